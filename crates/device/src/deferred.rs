@@ -1,0 +1,172 @@
+//! Deferred destruction on a timeline semaphore.
+//!
+//! Every submission the context makes signals the next value of one timeline semaphore.
+//! An object dropped by its owner is tagged with the last value submitted at that moment
+//! and destroyed only once the semaphore has reached it — the GPU can no longer be using it.
+
+use crate::error::{DeviceError, Result, VkResultExt};
+use ash::vk;
+use gpu_allocator::vulkan::{Allocation, Allocator};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
+use std::time::Duration;
+
+/// How long any wait for the GPU may take before it is reported as an error rather than
+/// hanging the process.
+pub const GPU_TIMEOUT: Duration = Duration::from_secs(120);
+
+/// An object waiting for the GPU to finish with it.
+pub(crate) enum Garbage {
+    Buffer(vk::Buffer, Allocation),
+    Image(vk::Image, Allocation),
+    ImageView(vk::ImageView),
+    Sampler(vk::Sampler),
+    Pipeline(vk::Pipeline),
+    PipelineLayout(vk::PipelineLayout),
+    DescriptorSetLayout(vk::DescriptorSetLayout),
+    CommandPool(vk::CommandPool),
+}
+
+impl Garbage {
+    /// # Safety
+    /// The object belongs to `device` and the GPU no longer uses it.
+    unsafe fn destroy(self, device: &ash::Device, allocator: &mut Allocator) {
+        match self {
+            Garbage::Buffer(b, a) => {
+                device.destroy_buffer(b, None);
+                let _ = allocator.free(a);
+            }
+            Garbage::Image(i, a) => {
+                device.destroy_image(i, None);
+                let _ = allocator.free(a);
+            }
+            Garbage::ImageView(v) => device.destroy_image_view(v, None),
+            Garbage::Sampler(s) => device.destroy_sampler(s, None),
+            Garbage::Pipeline(p) => device.destroy_pipeline(p, None),
+            Garbage::PipelineLayout(p) => device.destroy_pipeline_layout(p, None),
+            Garbage::DescriptorSetLayout(l) => device.destroy_descriptor_set_layout(l, None),
+            Garbage::CommandPool(p) => device.destroy_command_pool(p, None),
+        }
+    }
+}
+
+/// The timeline semaphore, the last value submitted on it, and the objects to destroy.
+pub(crate) struct DeferredQueue {
+    timeline: vk::Semaphore,
+    submitted: AtomicU64,
+    pending: Mutex<Vec<(u64, Garbage)>>,
+}
+
+impl DeferredQueue {
+    pub(crate) fn new(device: &ash::Device) -> Result<Self> {
+        let mut kind = vk::SemaphoreTypeCreateInfo::default()
+            .semaphore_type(vk::SemaphoreType::TIMELINE)
+            .initial_value(0);
+        let info = vk::SemaphoreCreateInfo::default().push_next(&mut kind);
+        // SAFETY: `device` is live; the semaphore is destroyed in `destroy_semaphore`.
+        let timeline = unsafe { device.create_semaphore(&info, None) }.vk("vkCreateSemaphore")?;
+        Ok(Self {
+            timeline,
+            submitted: AtomicU64::new(0),
+            pending: Mutex::new(Vec::new()),
+        })
+    }
+
+    /// The timeline semaphore every context submission signals.
+    pub(crate) fn timeline(&self) -> vk::Semaphore {
+        self.timeline
+    }
+
+    /// Reserves the value the next submission signals. Call with the queue lock held, so
+    /// values reach the queue in increasing order.
+    pub(crate) fn next_value(&self) -> u64 {
+        self.submitted.fetch_add(1, Ordering::SeqCst) + 1
+    }
+
+    /// The last value handed to a submission.
+    pub(crate) fn last_submitted(&self) -> u64 {
+        self.submitted.load(Ordering::SeqCst)
+    }
+
+    /// The value the GPU has reached.
+    pub(crate) fn completed(&self, device: &ash::Device) -> Result<u64> {
+        // SAFETY: the semaphore is live for the queue's lifetime.
+        unsafe { device.get_semaphore_counter_value(self.timeline) }
+            .vk("vkGetSemaphoreCounterValue")
+    }
+
+    /// Blocks until the GPU reaches `value` (or [`GPU_TIMEOUT`] passes).
+    pub(crate) fn wait(&self, device: &ash::Device, value: u64) -> Result<()> {
+        let semaphores = [self.timeline];
+        let values = [value];
+        let info = vk::SemaphoreWaitInfo::default()
+            .semaphores(&semaphores)
+            .values(&values);
+        // SAFETY: the semaphore is live; the info's arrays outlive the call.
+        match unsafe { device.wait_semaphores(&info, GPU_TIMEOUT.as_nanos() as u64) } {
+            Ok(()) => Ok(()),
+            Err(vk::Result::TIMEOUT) => Err(DeviceError::Timeout {
+                what: "waiting for the GPU",
+            }),
+            Err(e) => Err(e).vk("vkWaitSemaphores"),
+        }
+    }
+
+    /// Queues `garbage` behind everything submitted so far.
+    pub(crate) fn push(&self, garbage: Garbage) {
+        let value = self.last_submitted();
+        self.pending
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .push((value, garbage));
+    }
+
+    /// Destroys every queued object the GPU has finished with.
+    pub(crate) fn collect(&self, device: &ash::Device, allocator: &Mutex<Allocator>) -> Result<()> {
+        let completed = self.completed(device)?;
+        let ready: Vec<Garbage> = {
+            let mut pending = self.pending.lock().unwrap_or_else(|p| p.into_inner());
+            let (ready, waiting): (Vec<_>, Vec<_>) = pending
+                .drain(..)
+                .partition(|(value, _)| *value <= completed);
+            *pending = waiting;
+            ready.into_iter().map(|(_, g)| g).collect()
+        };
+        if !ready.is_empty() {
+            let mut allocator = allocator.lock().unwrap_or_else(|p| p.into_inner());
+            for garbage in ready {
+                // SAFETY: tagged with a value the GPU has passed.
+                unsafe { garbage.destroy(device, &mut allocator) };
+            }
+        }
+        Ok(())
+    }
+
+    /// Waits for all submitted work (errors are logged: this runs during teardown).
+    ///
+    /// # Safety
+    /// `device` is the device the semaphore belongs to.
+    pub(crate) unsafe fn wait_all(&self, device: &ash::Device) {
+        if let Err(e) = self.wait(device, self.last_submitted()) {
+            tracing::error!("while tearing down the Vulkan context: {e}");
+            let _ = device.device_wait_idle();
+        }
+    }
+
+    /// Destroys everything still queued.
+    ///
+    /// # Safety
+    /// The GPU has finished all work ([`Self::wait_all`]).
+    pub(crate) unsafe fn destroy_all(&self, device: &ash::Device, allocator: &mut Allocator) {
+        let pending = std::mem::take(&mut *self.pending.lock().unwrap_or_else(|p| p.into_inner()));
+        for (_, garbage) in pending {
+            garbage.destroy(device, allocator);
+        }
+    }
+
+    /// # Safety
+    /// No submission may signal or wait on the semaphore any more.
+    pub(crate) unsafe fn destroy_semaphore(&self, device: &ash::Device) {
+        device.destroy_semaphore(self.timeline, None);
+    }
+}

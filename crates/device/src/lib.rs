@@ -1,0 +1,52 @@
+//! `ashlight-device`: the Vulkan layer under ashlight, on raw `ash`.
+//!
+//! - [`Context`]: instance (with `VK_EXT_debug_utils` and, when asked, the Khronos validation
+//!   layer with synchronization validation), physical-device choice, a headless device with a
+//!   graphics+compute queue, and gpu-allocator memory.
+//! - [`Buffer`], [`Image`], [`ImageView`], [`Sampler`], [`PipelineLayout`], [`Pipeline`]:
+//!   resources destroyed only once the GPU is done with them (a timeline semaphore).
+//! - Submission: [`Context::submit_and_wait`] and a [`FrameRing`] of frames in flight.
+//! - Transfers: staging uploads and readback ([`ReadbackImage`]).
+//! - The synchronisation table [`Access`] → `(stage, access, layout)` that every barrier is
+//!   derived from.
+//!
+//! # Environment
+//! - `ASHLIGHT_VALIDATION=0|1` turns validation off or on (default: on in debug builds).
+//! - `ASHLIGHT_DEVICE=INDEX|NAME` picks a device by index or name substring.
+#![deny(missing_docs)]
+
+mod access;
+mod commands;
+mod context;
+mod debug;
+mod deferred;
+mod error;
+mod format;
+mod pipeline;
+mod resources;
+mod selection;
+mod submit;
+mod transfer;
+
+pub use access::{buffer_barrier, image_barrier, Access, AccessInfo, ShaderStages};
+pub use context::{
+    enumerate_adapters, Context, ContextDesc, DeviceCapabilities, Ownership, QueueInfo,
+};
+pub use debug::{validation_from_env, ValidationCounters};
+pub use deferred::GPU_TIMEOUT;
+pub use error::{DeviceError, Result};
+pub use format::{aspect_of, has_stencil, is_depth, FormatInfo};
+pub use pipeline::{
+    Blend, DepthBias, DepthState, GraphicsPipelineDesc, Pipeline, PipelineLayout, SetLayoutDesc,
+    ShaderStage,
+};
+pub use resources::{
+    Buffer, BufferDesc, Image, ImageDesc, ImageKind, ImageView, MemoryLocation, Sampler,
+    SamplerDesc,
+};
+pub use selection::{choose, AdapterInfo, DeviceSelector};
+pub use submit::FrameRing;
+pub use transfer::ReadbackImage;
+
+pub use ash;
+pub use ash::vk;

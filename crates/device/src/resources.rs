@@ -1,0 +1,550 @@
+//! GPU resources backed by gpu-allocator: [`Buffer`], [`Image`] (2D or cube, mips, layers,
+//! samples) with its default [`vk::ImageView`], extra [`ImageView`]s and [`Sampler`]s.
+//!
+//! Each keeps its [`Context`] alive and, when dropped, hands its Vulkan objects to the
+//! context's deferred-destruction queue: they are destroyed once the GPU has passed every
+//! submission made before the drop.
+
+use crate::context::Context;
+use crate::deferred::Garbage;
+use crate::error::{DeviceError, Result, VkResultExt};
+use crate::format::{aspect_of, FormatInfo};
+use ash::vk;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+pub use gpu_allocator::MemoryLocation;
+
+/// How to create a [`Buffer`].
+#[derive(Clone, Debug)]
+pub struct BufferDesc<'a> {
+    /// Debug name (shown by the validation layer).
+    pub name: &'a str,
+    /// Size in bytes (non-zero).
+    pub size: u64,
+    /// Usage flags.
+    pub usage: vk::BufferUsageFlags,
+    /// Where the memory lives: `GpuOnly`, `CpuToGpu` (uploads) or `GpuToCpu` (readback).
+    pub location: MemoryLocation,
+}
+
+/// A buffer and its memory.
+pub struct Buffer {
+    ctx: Context,
+    raw: vk::Buffer,
+    allocation: Option<Allocation>,
+    size: u64,
+    usage: vk::BufferUsageFlags,
+}
+
+impl std::fmt::Debug for Buffer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Buffer")
+            .field("raw", &self.raw)
+            .field("size", &self.size)
+            .finish()
+    }
+}
+
+fn allocate(
+    ctx: &Context,
+    name: &str,
+    requirements: vk::MemoryRequirements,
+    location: MemoryLocation,
+    linear: bool,
+) -> Result<Allocation> {
+    ctx.allocator()
+        .allocate(&AllocationCreateDesc {
+            name,
+            requirements,
+            location,
+            linear,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        })
+        .map_err(|source| DeviceError::Allocation {
+            what: name.to_owned(),
+            source,
+        })
+}
+
+impl Buffer {
+    /// Creates a buffer and binds memory to it.
+    pub fn new(ctx: &Context, desc: &BufferDesc<'_>) -> Result<Self> {
+        if desc.size == 0 {
+            return Err(DeviceError::InvalidArgument(format!(
+                "buffer {:?} has size 0",
+                desc.name
+            )));
+        }
+        let device = ctx.device();
+        let info = vk::BufferCreateInfo::default()
+            .size(desc.size)
+            .usage(desc.usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE);
+        // SAFETY: valid create info; the buffer is destroyed through the deferred queue.
+        let raw = unsafe { device.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
+        let requirements = unsafe { device.get_buffer_memory_requirements(raw) };
+        let allocation = match allocate(ctx, desc.name, requirements, desc.location, true) {
+            Ok(a) => a,
+            Err(e) => {
+                unsafe { device.destroy_buffer(raw, None) };
+                return Err(e);
+            }
+        };
+        // SAFETY: the allocation satisfies the buffer's requirements and is unbound.
+        if let Err(e) =
+            unsafe { device.bind_buffer_memory(raw, allocation.memory(), allocation.offset()) }
+        {
+            ctx.defer(Garbage::Buffer(raw, allocation));
+            return Err(e).vk("vkBindBufferMemory");
+        }
+        ctx.set_name(raw, desc.name);
+        Ok(Self {
+            ctx: ctx.clone(),
+            raw,
+            allocation: Some(allocation),
+            size: desc.size,
+            usage: desc.usage,
+        })
+    }
+
+    /// The Vulkan handle.
+    pub fn raw(&self) -> vk::Buffer {
+        self.raw
+    }
+
+    /// Size in bytes.
+    pub fn size(&self) -> u64 {
+        self.size
+    }
+
+    /// Usage flags it was created with.
+    pub fn usage(&self) -> vk::BufferUsageFlags {
+        self.usage
+    }
+
+    /// The mapped memory of a host-visible buffer.
+    pub fn mapped(&self) -> Option<&[u8]> {
+        let a = self.allocation.as_ref()?;
+        a.mapped_slice().map(|s| &s[..self.size as usize])
+    }
+
+    /// The mapped memory of a host-visible buffer, writable.
+    pub fn mapped_mut(&mut self) -> Option<&mut [u8]> {
+        let size = self.size as usize;
+        let a = self.allocation.as_mut()?;
+        a.mapped_slice_mut().map(|s| &mut s[..size])
+    }
+
+    /// Copies `data` into a host-visible buffer at `offset`.
+    pub fn write(&mut self, offset: u64, data: &[u8]) -> Result<()> {
+        let size = self.size;
+        let mapped = self
+            .mapped_mut()
+            .ok_or_else(|| DeviceError::InvalidArgument("buffer is not host-visible".into()))?;
+        let end = offset
+            .checked_add(data.len() as u64)
+            .filter(|&end| end <= size)
+            .ok_or_else(|| {
+                DeviceError::InvalidArgument(format!(
+                    "{} bytes at offset {offset} do not fit a buffer of {size}",
+                    data.len()
+                ))
+            })?;
+        mapped[offset as usize..end as usize].copy_from_slice(data);
+        Ok(())
+    }
+}
+
+impl Drop for Buffer {
+    fn drop(&mut self) {
+        if let Some(allocation) = self.allocation.take() {
+            self.ctx.defer(Garbage::Buffer(self.raw, allocation));
+        }
+    }
+}
+
+/// The shape of an [`Image`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum ImageKind {
+    /// A 2D image (or 2D array).
+    #[default]
+    D2,
+    /// A cube map: `array_layers` is a multiple of 6 and the default view is a cube.
+    Cube,
+}
+
+/// How to create an [`Image`].
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct ImageDesc {
+    /// Debug name.
+    pub name: String,
+    /// Texel format.
+    pub format: vk::Format,
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// Mip levels (1 for none).
+    pub mip_levels: u32,
+    /// Array layers (6 for a cube).
+    pub array_layers: u32,
+    /// Samples per texel (1 or 4, ...).
+    pub samples: u32,
+    /// Usage flags.
+    pub usage: vk::ImageUsageFlags,
+    /// 2D or cube.
+    pub kind: ImageKind,
+}
+
+impl ImageDesc {
+    /// A single-level, single-layer, single-sample 2D image.
+    pub fn d2(
+        name: &str,
+        format: vk::Format,
+        width: u32,
+        height: u32,
+        usage: vk::ImageUsageFlags,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            format,
+            width,
+            height,
+            mip_levels: 1,
+            array_layers: 1,
+            samples: 1,
+            usage,
+            kind: ImageKind::D2,
+        }
+    }
+
+    /// The number of mip levels of a full chain for this size.
+    pub fn full_mip_chain(width: u32, height: u32) -> u32 {
+        32 - width.max(height).max(1).leading_zeros()
+    }
+}
+
+fn sample_count(samples: u32) -> Result<vk::SampleCountFlags> {
+    Ok(match samples {
+        1 => vk::SampleCountFlags::TYPE_1,
+        2 => vk::SampleCountFlags::TYPE_2,
+        4 => vk::SampleCountFlags::TYPE_4,
+        8 => vk::SampleCountFlags::TYPE_8,
+        16 => vk::SampleCountFlags::TYPE_16,
+        n => {
+            return Err(DeviceError::InvalidArgument(format!(
+                "{n} samples per texel is not a Vulkan sample count"
+            )))
+        }
+    })
+}
+
+/// An image, its memory and a default view of all its levels and layers.
+pub struct Image {
+    ctx: Context,
+    raw: vk::Image,
+    view: vk::ImageView,
+    allocation: Option<Allocation>,
+    desc: ImageDesc,
+}
+
+impl std::fmt::Debug for Image {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Image")
+            .field("raw", &self.raw)
+            .field("desc", &self.desc)
+            .finish()
+    }
+}
+
+impl Image {
+    /// Creates an image, binds device-local memory and creates its default view.
+    pub fn new(ctx: &Context, desc: &ImageDesc) -> Result<Self> {
+        if desc.width == 0 || desc.height == 0 || desc.mip_levels == 0 || desc.array_layers == 0 {
+            return Err(DeviceError::InvalidArgument(format!(
+                "image {:?} has a zero dimension: {}x{}, {} mips, {} layers",
+                desc.name, desc.width, desc.height, desc.mip_levels, desc.array_layers
+            )));
+        }
+        if desc.mip_levels > ImageDesc::full_mip_chain(desc.width, desc.height) {
+            return Err(DeviceError::InvalidArgument(format!(
+                "image {:?}: {} mip levels exceed the full chain of {}x{}",
+                desc.name, desc.mip_levels, desc.width, desc.height
+            )));
+        }
+        if desc.kind == ImageKind::Cube && (desc.array_layers % 6 != 0 || desc.width != desc.height)
+        {
+            return Err(DeviceError::InvalidArgument(format!(
+                "cube image {:?} needs square faces and a multiple of 6 layers",
+                desc.name
+            )));
+        }
+        let device = ctx.device();
+        let info = vk::ImageCreateInfo::default()
+            .flags(match desc.kind {
+                ImageKind::Cube => vk::ImageCreateFlags::CUBE_COMPATIBLE,
+                ImageKind::D2 => vk::ImageCreateFlags::empty(),
+            })
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(desc.format)
+            .extent(vk::Extent3D {
+                width: desc.width,
+                height: desc.height,
+                depth: 1,
+            })
+            .mip_levels(desc.mip_levels)
+            .array_layers(desc.array_layers)
+            .samples(sample_count(desc.samples)?)
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(desc.usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        // SAFETY: valid create info; destroyed through the deferred queue.
+        let raw = unsafe { device.create_image(&info, None) }.vk("vkCreateImage")?;
+        let requirements = unsafe { device.get_image_memory_requirements(raw) };
+        let allocation = match allocate(
+            ctx,
+            &desc.name,
+            requirements,
+            MemoryLocation::GpuOnly,
+            false,
+        ) {
+            Ok(a) => a,
+            Err(e) => {
+                unsafe { device.destroy_image(raw, None) };
+                return Err(e);
+            }
+        };
+        if let Err(e) =
+            unsafe { device.bind_image_memory(raw, allocation.memory(), allocation.offset()) }
+        {
+            ctx.defer(Garbage::Image(raw, allocation));
+            return Err(e).vk("vkBindImageMemory");
+        }
+        ctx.set_name(raw, &desc.name);
+        let view_type = match (desc.kind, desc.array_layers) {
+            (ImageKind::Cube, 6) => vk::ImageViewType::CUBE,
+            (ImageKind::Cube, _) => vk::ImageViewType::CUBE_ARRAY,
+            (ImageKind::D2, 1) => vk::ImageViewType::TYPE_2D,
+            (ImageKind::D2, _) => vk::ImageViewType::TYPE_2D_ARRAY,
+        };
+        let range = vk::ImageSubresourceRange {
+            aspect_mask: aspect_of(desc.format),
+            base_mip_level: 0,
+            level_count: desc.mip_levels,
+            base_array_layer: 0,
+            layer_count: desc.array_layers,
+        };
+        // Views need a usage that reads or renders the image; transfer-only images have none.
+        let viewable = desc.usage.intersects(
+            vk::ImageUsageFlags::SAMPLED
+                | vk::ImageUsageFlags::STORAGE
+                | vk::ImageUsageFlags::COLOR_ATTACHMENT
+                | vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+                | vk::ImageUsageFlags::INPUT_ATTACHMENT
+                | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
+        );
+        let view = if viewable {
+            match create_view(ctx, raw, desc.format, view_type, range) {
+                Ok(v) => v,
+                Err(e) => {
+                    ctx.defer(Garbage::Image(raw, allocation));
+                    return Err(e);
+                }
+            }
+        } else {
+            vk::ImageView::null()
+        };
+        Ok(Self {
+            ctx: ctx.clone(),
+            raw,
+            view,
+            allocation: Some(allocation),
+            desc: desc.clone(),
+        })
+    }
+
+    /// The Vulkan handle.
+    pub fn raw(&self) -> vk::Image {
+        self.raw
+    }
+
+    /// The default view: every level and layer (a cube view for cube images). Null for an
+    /// image whose usage allows no views (transfer-only).
+    pub fn view(&self) -> vk::ImageView {
+        self.view
+    }
+
+    /// What the image was created with.
+    pub fn desc(&self) -> &ImageDesc {
+        &self.desc
+    }
+
+    /// Its format.
+    pub fn format(&self) -> vk::Format {
+        self.desc.format
+    }
+
+    /// Width and height of level 0.
+    pub fn extent(&self) -> vk::Extent2D {
+        vk::Extent2D {
+            width: self.desc.width,
+            height: self.desc.height,
+        }
+    }
+
+    /// Every level and layer, with the aspect of its format.
+    pub fn full_range(&self) -> vk::ImageSubresourceRange {
+        vk::ImageSubresourceRange {
+            aspect_mask: aspect_of(self.desc.format),
+            base_mip_level: 0,
+            level_count: self.desc.mip_levels,
+            base_array_layer: 0,
+            layer_count: self.desc.array_layers,
+        }
+    }
+
+    /// Size and aspect facts of its format.
+    pub fn format_info(&self) -> Option<FormatInfo> {
+        FormatInfo::of(self.desc.format)
+    }
+
+    /// Creates another view, e.g. one cube face or one mip level.
+    pub fn create_view(
+        &self,
+        view_type: vk::ImageViewType,
+        range: vk::ImageSubresourceRange,
+    ) -> Result<ImageView> {
+        let raw = create_view(&self.ctx, self.raw, self.desc.format, view_type, range)?;
+        Ok(ImageView {
+            ctx: self.ctx.clone(),
+            raw,
+        })
+    }
+}
+
+fn create_view(
+    ctx: &Context,
+    image: vk::Image,
+    format: vk::Format,
+    view_type: vk::ImageViewType,
+    range: vk::ImageSubresourceRange,
+) -> Result<vk::ImageView> {
+    let info = vk::ImageViewCreateInfo::default()
+        .image(image)
+        .view_type(view_type)
+        .format(format)
+        .subresource_range(range);
+    // SAFETY: `image` is a live image of this device; the view is destroyed before it.
+    unsafe { ctx.device().create_image_view(&info, None) }.vk("vkCreateImageView")
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        if self.view != vk::ImageView::null() {
+            self.ctx.defer(Garbage::ImageView(self.view));
+        }
+        if let Some(allocation) = self.allocation.take() {
+            self.ctx.defer(Garbage::Image(self.raw, allocation));
+        }
+    }
+}
+
+/// An extra view of an [`Image`]. Keep the image alive as long as the view is used.
+pub struct ImageView {
+    ctx: Context,
+    raw: vk::ImageView,
+}
+
+impl ImageView {
+    /// The Vulkan handle.
+    pub fn raw(&self) -> vk::ImageView {
+        self.raw
+    }
+}
+
+impl Drop for ImageView {
+    fn drop(&mut self) {
+        self.ctx.defer(Garbage::ImageView(self.raw));
+    }
+}
+
+/// How to create a [`Sampler`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SamplerDesc {
+    /// Magnification filter.
+    pub mag_filter: vk::Filter,
+    /// Minification filter.
+    pub min_filter: vk::Filter,
+    /// Filter between mip levels.
+    pub mipmap_mode: vk::SamplerMipmapMode,
+    /// Wrap mode along u, v and w.
+    pub address_mode: [vk::SamplerAddressMode; 3],
+    /// Anisotropic filtering (clamped to the device's maximum; ignored without support).
+    pub max_anisotropy: Option<f32>,
+    /// Depth comparison for shadow maps.
+    pub compare: Option<vk::CompareOp>,
+    /// Border colour for `CLAMP_TO_BORDER`.
+    pub border_color: vk::BorderColor,
+}
+
+impl Default for SamplerDesc {
+    /// Trilinear, repeat, no anisotropy.
+    fn default() -> Self {
+        Self {
+            mag_filter: vk::Filter::LINEAR,
+            min_filter: vk::Filter::LINEAR,
+            mipmap_mode: vk::SamplerMipmapMode::LINEAR,
+            address_mode: [vk::SamplerAddressMode::REPEAT; 3],
+            max_anisotropy: None,
+            compare: None,
+            border_color: vk::BorderColor::FLOAT_OPAQUE_WHITE,
+        }
+    }
+}
+
+/// A sampler.
+pub struct Sampler {
+    ctx: Context,
+    raw: vk::Sampler,
+}
+
+impl Sampler {
+    /// Creates a sampler.
+    pub fn new(ctx: &Context, desc: &SamplerDesc) -> Result<Self> {
+        let anisotropy = match (desc.max_anisotropy, ctx.capabilities().max_anisotropy) {
+            (Some(wanted), Some(max)) if wanted > 1.0 => Some(wanted.min(max)),
+            _ => None,
+        };
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(desc.mag_filter)
+            .min_filter(desc.min_filter)
+            .mipmap_mode(desc.mipmap_mode)
+            .address_mode_u(desc.address_mode[0])
+            .address_mode_v(desc.address_mode[1])
+            .address_mode_w(desc.address_mode[2])
+            .anisotropy_enable(anisotropy.is_some())
+            .max_anisotropy(anisotropy.unwrap_or(1.0))
+            .compare_enable(desc.compare.is_some())
+            .compare_op(desc.compare.unwrap_or(vk::CompareOp::ALWAYS))
+            .min_lod(0.0)
+            .max_lod(vk::LOD_CLAMP_NONE)
+            .border_color(desc.border_color);
+        // SAFETY: valid create info; destroyed through the deferred queue.
+        let raw = unsafe { ctx.device().create_sampler(&info, None) }.vk("vkCreateSampler")?;
+        Ok(Self {
+            ctx: ctx.clone(),
+            raw,
+        })
+    }
+
+    /// The Vulkan handle.
+    pub fn raw(&self) -> vk::Sampler {
+        self.raw
+    }
+}
+
+impl Drop for Sampler {
+    fn drop(&mut self) {
+        self.ctx.defer(Garbage::Sampler(self.raw));
+    }
+}

@@ -1,0 +1,307 @@
+//! Uploads through staging buffers and readback of images and buffers to host memory.
+
+use crate::access::Access;
+use crate::context::Context;
+use crate::error::{DeviceError, Result};
+use crate::format::{aspect_of, is_depth, FormatInfo};
+use crate::resources::{Buffer, BufferDesc, Image, MemoryLocation};
+use ash::vk;
+
+/// An image level read back to host memory. Rows are `row_pitch` bytes apart (the device's
+/// optimal copy pitch), which may be more than `width × bytes_per_texel`.
+#[derive(Clone, Debug)]
+pub struct ReadbackImage {
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// The image's format (for depth/stencil formats: the depth aspect).
+    pub format: vk::Format,
+    /// Bytes per texel in `data`.
+    pub bytes_per_texel: u32,
+    /// Bytes from one row to the next in `data`.
+    pub row_pitch: usize,
+    /// The texels.
+    pub data: Vec<u8>,
+}
+
+impl ReadbackImage {
+    fn texel(&self, x: u32, y: u32) -> &[u8] {
+        assert!(
+            x < self.width && y < self.height,
+            "texel ({x}, {y}) out of range"
+        );
+        let start = y as usize * self.row_pitch + (x * self.bytes_per_texel) as usize;
+        &self.data[start..start + self.bytes_per_texel as usize]
+    }
+
+    /// The rows without padding: `height × width × bytes_per_texel` bytes.
+    pub fn tight(&self) -> Vec<u8> {
+        let row = (self.width * self.bytes_per_texel) as usize;
+        (0..self.height as usize)
+            .flat_map(|y| &self.data[y * self.row_pitch..y * self.row_pitch + row])
+            .copied()
+            .collect()
+    }
+
+    /// An 8-bit RGBA texel (`R8G8B8A8_*` or `B8G8R8A8_*`, returned as RGBA).
+    pub fn rgba8(&self, x: u32, y: u32) -> [u8; 4] {
+        let t = self.texel(x, y);
+        match self.format {
+            vk::Format::B8G8R8A8_UNORM | vk::Format::B8G8R8A8_SRGB => [t[2], t[1], t[0], t[3]],
+            _ => [t[0], t[1], t[2], t[3]],
+        }
+    }
+
+    /// A texel as four floats: half and single floats as stored, 8-bit formats as raw
+    /// `value / 255` (no sRGB decoding).
+    pub fn rgba_f32(&self, x: u32, y: u32) -> [f32; 4] {
+        let t = self.texel(x, y);
+        match self.format {
+            vk::Format::R16G16B16A16_SFLOAT => {
+                std::array::from_fn(|i| half::f16::from_le_bytes([t[2 * i], t[2 * i + 1]]).to_f32())
+            }
+            vk::Format::R32G32B32A32_SFLOAT => std::array::from_fn(|i| {
+                f32::from_le_bytes([t[4 * i], t[4 * i + 1], t[4 * i + 2], t[4 * i + 3]])
+            }),
+            _ => self.rgba8(x, y).map(|c| c as f32 / 255.0),
+        }
+    }
+
+    /// A depth value in 0..1 (`D16_UNORM`, `D32_SFLOAT`, `D24` in its 4-byte copy form).
+    pub fn depth(&self, x: u32, y: u32) -> f32 {
+        let t = self.texel(x, y);
+        match self.format {
+            vk::Format::D16_UNORM => u16::from_le_bytes([t[0], t[1]]) as f32 / 65535.0,
+            vk::Format::X8_D24_UNORM_PACK32 | vk::Format::D24_UNORM_S8_UINT => {
+                (u32::from_le_bytes([t[0], t[1], t[2], t[3]]) & 0x00ff_ffff) as f32 / 16_777_215.0
+            }
+            _ => f32::from_le_bytes([t[0], t[1], t[2], t[3]]),
+        }
+    }
+}
+
+fn copyable(format: vk::Format) -> Result<FormatInfo> {
+    FormatInfo::of(format).ok_or_else(|| {
+        DeviceError::InvalidArgument(format!("format {format:?} cannot be copied by ashlight"))
+    })
+}
+
+/// Only the depth aspect of a depth/stencil image is copied.
+fn copy_aspect(format: vk::Format) -> vk::ImageAspectFlags {
+    if is_depth(format) {
+        vk::ImageAspectFlags::DEPTH
+    } else {
+        aspect_of(format)
+    }
+}
+
+impl Context {
+    /// A host-visible buffer holding `data`, for staging.
+    fn staging_with(&self, name: &str, data: &[u8]) -> Result<Buffer> {
+        let mut staging = Buffer::new(
+            self,
+            &BufferDesc {
+                name,
+                size: data.len() as u64,
+                usage: vk::BufferUsageFlags::TRANSFER_SRC,
+                location: MemoryLocation::CpuToGpu,
+            },
+        )?;
+        staging.write(0, data)?;
+        Ok(staging)
+    }
+
+    /// Creates a device-local buffer holding `data` (usage gets `TRANSFER_DST` added), and
+    /// waits for the copy.
+    pub fn create_buffer_with_data(
+        &self,
+        name: &str,
+        data: &[u8],
+        usage: vk::BufferUsageFlags,
+    ) -> Result<Buffer> {
+        let buffer = Buffer::new(
+            self,
+            &BufferDesc {
+                name,
+                size: data.len() as u64,
+                usage: usage | vk::BufferUsageFlags::TRANSFER_DST,
+                location: MemoryLocation::GpuOnly,
+            },
+        )?;
+        let staging = self.staging_with("staging", data)?;
+        self.submit_and_wait(|cmd| {
+            let region = vk::BufferCopy::default().size(data.len() as u64);
+            // SAFETY: both buffers are live, large enough and have the transfer usages.
+            unsafe {
+                self.device()
+                    .cmd_copy_buffer(cmd, staging.raw(), buffer.raw(), &[region])
+            };
+            Ok(())
+        })?;
+        Ok(buffer)
+    }
+
+    /// Uploads tightly packed texels of mip level 0, every layer one after the other, and
+    /// leaves the image ready for `after` (its other levels are transitioned too).
+    pub fn upload_image(&self, image: &Image, data: &[u8], after: Access) -> Result<()> {
+        let desc = image.desc();
+        let info = copyable(desc.format)?;
+        let expected = desc.width as u64
+            * desc.height as u64
+            * info.bytes_per_texel as u64
+            * desc.array_layers as u64;
+        if data.len() as u64 != expected {
+            return Err(DeviceError::InvalidArgument(format!(
+                "image {:?} needs {expected} bytes of texels, got {}",
+                desc.name,
+                data.len()
+            )));
+        }
+        let staging = self.staging_with("staging", data)?;
+        self.submit_and_wait(|cmd| {
+            self.cmd_image_transition(cmd, image, Access::Nothing, Access::TransferWrite);
+            let region = vk::BufferImageCopy::default()
+                .image_subresource(vk::ImageSubresourceLayers {
+                    aspect_mask: copy_aspect(desc.format),
+                    mip_level: 0,
+                    base_array_layer: 0,
+                    layer_count: desc.array_layers,
+                })
+                .image_extent(vk::Extent3D {
+                    width: desc.width,
+                    height: desc.height,
+                    depth: 1,
+                });
+            // SAFETY: the image is in TRANSFER_DST_OPTIMAL; the staging buffer holds exactly
+            // the region's texels.
+            unsafe {
+                self.device().cmd_copy_buffer_to_image(
+                    cmd,
+                    staging.raw(),
+                    image.raw(),
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &[region],
+                )
+            };
+            self.cmd_image_transition(cmd, image, Access::TransferWrite, after);
+            Ok(())
+        })
+    }
+
+    /// Reads back one mip level of one layer. `current` is how the image was last used; it
+    /// is left in that state again.
+    pub fn read_image(
+        &self,
+        image: &Image,
+        current: Access,
+        mip_level: u32,
+        layer: u32,
+    ) -> Result<ReadbackImage> {
+        let desc = image.desc();
+        if mip_level >= desc.mip_levels || layer >= desc.array_layers || desc.samples != 1 {
+            return Err(DeviceError::InvalidArgument(format!(
+                "cannot read back level {mip_level} layer {layer} of {:?} ({} levels, {} layers, {} samples)",
+                desc.name, desc.mip_levels, desc.array_layers, desc.samples
+            )));
+        }
+        let info = copyable(desc.format)?;
+        let width = (desc.width >> mip_level).max(1);
+        let height = (desc.height >> mip_level).max(1);
+        let limits = unsafe {
+            self.instance()
+                .get_physical_device_properties(self.physical_device())
+        }
+        .limits;
+        let align = (limits.optimal_buffer_copy_row_pitch_alignment as usize).max(1);
+        let bpt = info.bytes_per_texel as usize;
+        let row_pitch = (width as usize * bpt).div_ceil(align) * align;
+        // bufferRowLength is in texels, so the pitch must be a whole number of texels.
+        let row_pitch = row_pitch.div_ceil(bpt) * bpt;
+        let size = row_pitch * height as usize;
+        let readback = Buffer::new(
+            self,
+            &BufferDesc {
+                name: "readback",
+                size: size as u64,
+                usage: vk::BufferUsageFlags::TRANSFER_DST,
+                location: MemoryLocation::GpuToCpu,
+            },
+        )?;
+        self.submit_and_wait(|cmd| {
+            self.cmd_image_transition(cmd, image, current, Access::TransferRead);
+            let region = vk::BufferImageCopy::default()
+                .buffer_row_length((row_pitch / bpt) as u32)
+                .image_subresource(vk::ImageSubresourceLayers {
+                    aspect_mask: copy_aspect(desc.format),
+                    mip_level,
+                    base_array_layer: layer,
+                    layer_count: 1,
+                })
+                .image_extent(vk::Extent3D {
+                    width,
+                    height,
+                    depth: 1,
+                });
+            // SAFETY: the image is in TRANSFER_SRC_OPTIMAL and the buffer holds the region.
+            unsafe {
+                self.device().cmd_copy_image_to_buffer(
+                    cmd,
+                    image.raw(),
+                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    readback.raw(),
+                    &[region],
+                )
+            };
+            self.cmd_buffer_barrier(cmd, &readback, Access::TransferWrite, Access::HostRead);
+            let restore = if current == Access::Nothing {
+                Access::TransferRead
+            } else {
+                current
+            };
+            self.cmd_image_transition(cmd, image, Access::TransferRead, restore);
+            Ok(())
+        })?;
+        let data = readback
+            .mapped()
+            .ok_or_else(|| DeviceError::InvalidArgument("readback memory is not mapped".into()))?
+            .to_vec();
+        Ok(ReadbackImage {
+            width,
+            height,
+            format: desc.format,
+            bytes_per_texel: info.bytes_per_texel,
+            row_pitch,
+            data,
+        })
+    }
+
+    /// Reads a buffer's contents back to the host (`current` is how it was last written).
+    pub fn read_buffer(&self, buffer: &Buffer, current: Access) -> Result<Vec<u8>> {
+        let readback = Buffer::new(
+            self,
+            &BufferDesc {
+                name: "readback",
+                size: buffer.size(),
+                usage: vk::BufferUsageFlags::TRANSFER_DST,
+                location: MemoryLocation::GpuToCpu,
+            },
+        )?;
+        self.submit_and_wait(|cmd| {
+            self.cmd_buffer_barrier(cmd, buffer, current, Access::TransferRead);
+            let region = vk::BufferCopy::default().size(buffer.size());
+            // SAFETY: both buffers are live and large enough; the source has TRANSFER_SRC
+            // usage (checked by the validation layer in tests).
+            unsafe {
+                self.device()
+                    .cmd_copy_buffer(cmd, buffer.raw(), readback.raw(), &[region])
+            };
+            self.cmd_buffer_barrier(cmd, &readback, Access::TransferWrite, Access::HostRead);
+            Ok(())
+        })?;
+        Ok(readback
+            .mapped()
+            .ok_or_else(|| DeviceError::InvalidArgument("readback memory is not mapped".into()))?
+            .to_vec())
+    }
+}

@@ -1,0 +1,411 @@
+//! GPU tests of ashlight-device on lavapipe (or whatever device `ASHLIGHT_DEVICE` picks),
+//! each with the validation layer and synchronization validation on and asserting that it
+//! reported nothing — including leaked objects, reported when the context is dropped.
+
+use ashlight_device::{
+    vk, Access, Buffer, BufferDesc, Context, ContextDesc, DeviceError, DeviceSelector, FrameRing,
+    Image, ImageDesc, MemoryLocation,
+};
+
+fn context() -> Context {
+    let _ = tracing_subscriber::fmt().with_test_writer().try_init();
+    Context::new(ContextDesc::for_tests()).expect("a Vulkan 1.3 device (lavapipe) is required")
+}
+
+/// Runs `body`, drops everything it made and the context, then asserts the validation layer
+/// reported no error or warning at any point.
+fn with_clean_context(body: impl FnOnce(&Context)) {
+    let ctx = context();
+    let counters = ctx.validation();
+    body(&ctx);
+    drop(ctx);
+    counters.assert_clean();
+}
+
+fn clear_colour(ctx: &Context, image: &Image, value: vk::ClearColorValue) {
+    ctx.submit_and_wait(|cmd| {
+        ctx.cmd_image_transition(cmd, image, Access::Nothing, Access::TransferWrite);
+        // SAFETY: the image is in TRANSFER_DST_OPTIMAL and has TRANSFER_DST usage.
+        unsafe {
+            ctx.device().cmd_clear_color_image(
+                cmd,
+                image.raw(),
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &value,
+                &[image.full_range()],
+            )
+        };
+        Ok(())
+    })
+    .unwrap();
+}
+
+const COPY: vk::ImageUsageFlags = vk::ImageUsageFlags::from_raw(
+    vk::ImageUsageFlags::TRANSFER_SRC.as_raw() | vk::ImageUsageFlags::TRANSFER_DST.as_raw(),
+);
+
+#[test]
+fn clear_and_read_back_exact_values_in_every_readback_format() {
+    with_clean_context(|ctx| {
+        let rgba8 = Image::new(
+            ctx,
+            &ImageDesc::d2("rgba8", vk::Format::R8G8B8A8_UNORM, 37, 19, COPY),
+        )
+        .unwrap();
+        clear_colour(
+            ctx,
+            &rgba8,
+            vk::ClearColorValue {
+                float32: [1.0, 0.0, 0.2, 1.0],
+            },
+        );
+        let back = ctx.read_image(&rgba8, Access::TransferWrite, 0, 0).unwrap();
+        assert_eq!((back.width, back.height), (37, 19));
+        assert!(back.row_pitch >= 37 * 4);
+        for (x, y) in [(0, 0), (36, 18), (17, 9)] {
+            assert_eq!(back.rgba8(x, y), [255, 0, 51, 255]);
+        }
+        assert_eq!(back.tight().len(), 37 * 19 * 4);
+
+        let half = Image::new(
+            ctx,
+            &ImageDesc::d2("rgba16f", vk::Format::R16G16B16A16_SFLOAT, 8, 8, COPY),
+        )
+        .unwrap();
+        clear_colour(
+            ctx,
+            &half,
+            vk::ClearColorValue {
+                float32: [0.25, 2.5, -1.0, 0.5],
+            },
+        );
+        let back = ctx.read_image(&half, Access::TransferWrite, 0, 0).unwrap();
+        assert_eq!(back.rgba_f32(3, 5), [0.25, 2.5, -1.0, 0.5]);
+
+        let full = Image::new(
+            ctx,
+            &ImageDesc::d2("rgba32f", vk::Format::R32G32B32A32_SFLOAT, 5, 3, COPY),
+        )
+        .unwrap();
+        clear_colour(
+            ctx,
+            &full,
+            vk::ClearColorValue {
+                float32: [0.1, 0.2, 1e6, -0.3],
+            },
+        );
+        let back = ctx.read_image(&full, Access::TransferWrite, 0, 0).unwrap();
+        assert_eq!(back.rgba_f32(4, 2), [0.1, 0.2, 1e6, -0.3]);
+
+        let depth = Image::new(
+            ctx,
+            &ImageDesc::d2("depth", vk::Format::D32_SFLOAT, 6, 4, COPY),
+        )
+        .unwrap();
+        ctx.submit_and_wait(|cmd| {
+            ctx.cmd_image_transition(cmd, &depth, Access::Nothing, Access::TransferWrite);
+            unsafe {
+                ctx.device().cmd_clear_depth_stencil_image(
+                    cmd,
+                    depth.raw(),
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &vk::ClearDepthStencilValue {
+                        depth: 0.375,
+                        stencil: 0,
+                    },
+                    &[depth.full_range()],
+                )
+            };
+            Ok(())
+        })
+        .unwrap();
+        let back = ctx.read_image(&depth, Access::TransferWrite, 0, 0).unwrap();
+        assert_eq!(back.depth(5, 3), 0.375);
+    });
+}
+
+#[test]
+fn upload_then_read_back_round_trips_images_and_buffers() {
+    with_clean_context(|ctx| {
+        let texels: Vec<u8> = (0..16 * 8 * 4).map(|i| (i * 7 % 251) as u8).collect();
+        let image = Image::new(
+            ctx,
+            &ImageDesc::d2(
+                "uploaded",
+                vk::Format::R8G8B8A8_UNORM,
+                16,
+                8,
+                COPY | vk::ImageUsageFlags::SAMPLED,
+            ),
+        )
+        .unwrap();
+        ctx.upload_image(
+            &image,
+            &texels,
+            Access::SampledRead(ashlight_device::ShaderStages::FRAGMENT),
+        )
+        .unwrap();
+        let back = ctx
+            .read_image(
+                &image,
+                Access::SampledRead(ashlight_device::ShaderStages::FRAGMENT),
+                0,
+                0,
+            )
+            .unwrap();
+        assert_eq!(back.tight(), texels);
+
+        let words: Vec<u8> = (0u32..1000).flat_map(|i| (i * 3).to_le_bytes()).collect();
+        let buffer = ctx
+            .create_buffer_with_data("data", &words, vk::BufferUsageFlags::TRANSFER_SRC)
+            .unwrap();
+        assert_eq!(
+            ctx.read_buffer(&buffer, Access::TransferWrite).unwrap(),
+            words
+        );
+
+        let wrong = ctx.upload_image(&image, &texels[..10], Access::TransferWrite);
+        assert!(matches!(wrong, Err(DeviceError::InvalidArgument(_))));
+    });
+}
+
+#[test]
+fn cube_maps_mips_layers_and_multisampled_images_are_created() {
+    with_clean_context(|ctx| {
+        let cube = Image::new(
+            ctx,
+            &ImageDesc {
+                mip_levels: ImageDesc::full_mip_chain(64, 64),
+                array_layers: 6,
+                kind: ashlight_device::ImageKind::Cube,
+                ..ImageDesc::d2(
+                    "cube",
+                    vk::Format::R16G16B16A16_SFLOAT,
+                    64,
+                    64,
+                    COPY | vk::ImageUsageFlags::SAMPLED,
+                )
+            },
+        )
+        .unwrap();
+        assert_eq!(cube.desc().mip_levels, 7);
+        clear_colour(
+            ctx,
+            &cube,
+            vk::ClearColorValue {
+                float32: [0.5, 0.25, 0.125, 1.0],
+            },
+        );
+        let face = ctx.read_image(&cube, Access::TransferWrite, 3, 4).unwrap();
+        assert_eq!((face.width, face.height), (8, 8));
+        assert_eq!(face.rgba_f32(7, 7), [0.5, 0.25, 0.125, 1.0]);
+        let face_view = cube
+            .create_view(
+                vk::ImageViewType::TYPE_2D,
+                vk::ImageSubresourceRange {
+                    aspect_mask: vk::ImageAspectFlags::COLOR,
+                    base_mip_level: 0,
+                    level_count: 1,
+                    base_array_layer: 2,
+                    layer_count: 1,
+                },
+            )
+            .unwrap();
+        assert_ne!(face_view.raw(), vk::ImageView::null());
+
+        let msaa = Image::new(
+            ctx,
+            &ImageDesc {
+                samples: 4,
+                ..ImageDesc::d2(
+                    "msaa",
+                    vk::Format::R16G16B16A16_SFLOAT,
+                    32,
+                    32,
+                    vk::ImageUsageFlags::COLOR_ATTACHMENT,
+                )
+            },
+        )
+        .unwrap();
+        assert_eq!(msaa.desc().samples, 4);
+        let bad = Image::new(
+            ctx,
+            &ImageDesc {
+                samples: 3,
+                ..msaa.desc().clone()
+            },
+        );
+        assert!(matches!(bad, Err(DeviceError::InvalidArgument(_))));
+        let zero = Buffer::new(
+            ctx,
+            &BufferDesc {
+                name: "zero",
+                size: 0,
+                usage: vk::BufferUsageFlags::STORAGE_BUFFER,
+                location: MemoryLocation::GpuOnly,
+            },
+        );
+        assert!(matches!(zero, Err(DeviceError::InvalidArgument(_))));
+    });
+}
+
+#[test]
+fn frames_in_flight_ring_and_deferred_destruction() {
+    with_clean_context(|ctx| {
+        let mut ring = FrameRing::new(ctx, 2).unwrap();
+        let target = Image::new(
+            ctx,
+            &ImageDesc::d2("target", vk::Format::R32G32B32A32_SFLOAT, 4, 4, COPY),
+        )
+        .unwrap();
+        let mut values = Vec::new();
+        for frame in 0..6u32 {
+            let cmd = ring.begin().unwrap();
+            // A per-frame transient image, dropped while its frame may still be in flight:
+            // the deferred queue must keep it alive until the GPU is done.
+            let scratch = Image::new(
+                ctx,
+                &ImageDesc::d2("scratch", vk::Format::R32G32B32A32_SFLOAT, 4, 4, COPY),
+            )
+            .unwrap();
+            let before = if frame == 0 {
+                Access::Nothing
+            } else {
+                Access::TransferWrite
+            };
+            ctx.cmd_image_transition(cmd, &scratch, Access::Nothing, Access::TransferWrite);
+            let colour = vk::ClearColorValue {
+                float32: [frame as f32, 0.0, 0.0, 1.0],
+            };
+            unsafe {
+                ctx.device().cmd_clear_color_image(
+                    cmd,
+                    scratch.raw(),
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &colour,
+                    &[scratch.full_range()],
+                );
+            }
+            ctx.cmd_image_transition(cmd, &scratch, Access::TransferWrite, Access::TransferRead);
+            ctx.cmd_image_transition(cmd, &target, before, Access::TransferWrite);
+            let region = vk::ImageCopy::default()
+                .src_subresource(vk::ImageSubresourceLayers {
+                    aspect_mask: vk::ImageAspectFlags::COLOR,
+                    mip_level: 0,
+                    base_array_layer: 0,
+                    layer_count: 1,
+                })
+                .dst_subresource(vk::ImageSubresourceLayers {
+                    aspect_mask: vk::ImageAspectFlags::COLOR,
+                    mip_level: 0,
+                    base_array_layer: 0,
+                    layer_count: 1,
+                })
+                .extent(vk::Extent3D {
+                    width: 4,
+                    height: 4,
+                    depth: 1,
+                });
+            unsafe {
+                ctx.device().cmd_copy_image(
+                    cmd,
+                    scratch.raw(),
+                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    target.raw(),
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &[region],
+                );
+            }
+            values.push(ring.end(&[], &[]).unwrap());
+            drop(scratch);
+        }
+        assert!(values.windows(2).all(|w| w[1] > w[0]));
+        ring.wait_all().unwrap();
+        let back = ctx
+            .read_image(&target, Access::TransferWrite, 0, 0)
+            .unwrap();
+        assert_eq!(back.rgba_f32(1, 1), [5.0, 0.0, 0.0, 1.0]);
+    });
+}
+
+#[test]
+fn a_deliberate_misuse_is_counted_as_a_validation_error() {
+    let ctx = context();
+    let counters = ctx.validation();
+    // No TRANSFER_DST usage: clearing it is invalid (VUID-vkCmdClearColorImage-image-00002).
+    let image = Image::new(
+        ctx_ref(&ctx),
+        &ImageDesc::d2(
+            "misused",
+            vk::Format::R8G8B8A8_UNORM,
+            4,
+            4,
+            vk::ImageUsageFlags::TRANSFER_SRC,
+        ),
+    )
+    .unwrap();
+    clear_colour(&ctx, &image, vk::ClearColorValue { float32: [1.0; 4] });
+    drop(image);
+    drop(ctx);
+    assert!(
+        counters.errors() >= 1,
+        "the validation layer did not notice the misuse"
+    );
+    assert!(
+        counters
+            .messages()
+            .iter()
+            .any(|m| m.contains("TRANSFER_DST")),
+        "{:?}",
+        counters.messages()
+    );
+}
+
+fn ctx_ref(ctx: &Context) -> &Context {
+    ctx
+}
+
+#[test]
+fn device_selection_by_name_picks_llvmpipe_and_unknown_names_are_typed_errors() {
+    let _ = tracing_subscriber::fmt().with_test_writer().try_init();
+    let ctx = Context::new(ContextDesc {
+        device: DeviceSelector::parse("llvmpipe"),
+        ..ContextDesc::for_tests()
+    })
+    .unwrap();
+    assert!(
+        ctx.adapter().name.contains("llvmpipe"),
+        "{}",
+        ctx.adapter().name
+    );
+    assert_eq!(ctx.adapter().driver_name, "llvmpipe");
+    assert!(
+        ctx.adapter().driver_info.contains("Mesa"),
+        "{}",
+        ctx.adapter().driver_info
+    );
+    assert!(ctx.ownership().instance && ctx.ownership().device);
+    let counters = ctx.validation();
+    drop(ctx);
+    counters.assert_clean();
+
+    let err = Context::new(ContextDesc {
+        device: DeviceSelector::parse("no-such-gpu-42"),
+        ..ContextDesc::for_tests()
+    })
+    .unwrap_err();
+    assert!(matches!(err, DeviceError::NoMatchingDevice { .. }), "{err}");
+    assert!(
+        err.to_string().contains("llvmpipe"),
+        "the error lists the devices there are: {err}"
+    );
+}
+
+#[test]
+fn adapters_are_listed_without_creating_a_device() {
+    let adapters = ashlight_device::enumerate_adapters().unwrap();
+    assert!(!adapters.is_empty());
+    let chosen = ashlight_device::choose(&adapters, &DeviceSelector::Best).unwrap();
+    assert!(chosen.missing.is_empty());
+    assert!(chosen.api_version >= vk::API_VERSION_1_3);
+}
