@@ -26,6 +26,7 @@ mod pipeline;
 mod resources;
 mod selection;
 mod submit;
+pub mod testing;
 mod transfer;
 
 pub use access::{buffer_barrier, image_barrier, Access, AccessInfo, ShaderStages};

@@ -7,19 +7,11 @@ use ashlight_device::{
     Image, ImageDesc, MemoryLocation,
 };
 
+use ashlight_device::testing::with_clean_context;
+
 fn context() -> Context {
     let _ = tracing_subscriber::fmt().with_test_writer().try_init();
-    Context::new(ContextDesc::for_tests()).expect("a Vulkan 1.3 device (lavapipe) is required")
-}
-
-/// Runs `body`, drops everything it made and the context, then asserts the validation layer
-/// reported no error or warning at any point.
-fn with_clean_context(body: impl FnOnce(&Context)) {
-    let ctx = context();
-    let counters = ctx.validation();
-    body(&ctx);
-    drop(ctx);
-    counters.assert_clean();
+    ashlight_device::testing::context()
 }
 
 fn clear_colour(ctx: &Context, image: &Image, value: vk::ClearColorValue) {
