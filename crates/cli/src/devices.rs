@@ -43,7 +43,11 @@ pub fn run(args: &DevicesArgs) -> Result<(), Failure> {
         println!("{}", serde_json::Value::Array(list));
     } else {
         for a in &adapters {
-            let mark = if chosen.as_ref().ok() == Some(&a.index) { "*" } else { " " };
+            let mark = if chosen.as_ref().ok() == Some(&a.index) {
+                "*"
+            } else {
+                " "
+            };
             let missing = if a.missing.is_empty() {
                 String::new()
             } else {

@@ -25,6 +25,7 @@ pub(crate) enum Garbage {
     PipelineLayout(vk::PipelineLayout),
     DescriptorSetLayout(vk::DescriptorSetLayout),
     CommandPool(vk::CommandPool),
+    QueryPool(vk::QueryPool),
 }
 
 impl Garbage {
@@ -46,6 +47,7 @@ impl Garbage {
             Garbage::PipelineLayout(p) => device.destroy_pipeline_layout(p, None),
             Garbage::DescriptorSetLayout(l) => device.destroy_descriptor_set_layout(l, None),
             Garbage::CommandPool(p) => device.destroy_command_pool(p, None),
+            Garbage::QueryPool(p) => device.destroy_query_pool(p, None),
         }
     }
 }

@@ -23,6 +23,7 @@ mod deferred;
 mod error;
 mod format;
 mod pipeline;
+mod query;
 mod resources;
 mod selection;
 mod submit;
@@ -41,6 +42,7 @@ pub use pipeline::{
     Blend, DepthBias, DepthState, GraphicsPipelineDesc, Pipeline, PipelineLayout, SetLayoutDesc,
     ShaderStage,
 };
+pub use query::TimestampPool;
 pub use resources::{
     Buffer, BufferDesc, Image, ImageDesc, ImageKind, ImageView, MemoryLocation, Sampler,
     SamplerDesc,

@@ -271,7 +271,8 @@ impl Image {
                 desc.name, desc.mip_levels, desc.width, desc.height
             )));
         }
-        if desc.kind == ImageKind::Cube && (!desc.array_layers.is_multiple_of(6) || desc.width != desc.height)
+        if desc.kind == ImageKind::Cube
+            && (!desc.array_layers.is_multiple_of(6) || desc.width != desc.height)
         {
             return Err(DeviceError::InvalidArgument(format!(
                 "cube image {:?} needs square faces and a multiple of 6 layers",

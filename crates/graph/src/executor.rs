@@ -1,0 +1,616 @@
+//! Recording a compiled graph: physical resources from a pool that persists across frames,
+//! one barrier batch per pass, dynamic rendering begun for graphics passes, and per-pass
+//! GPU timestamps and CPU record times.
+
+use crate::error::GraphError;
+use crate::graph::LoadOp;
+use crate::handle::{Buffer, Handle, Image};
+use crate::plan::{CompiledGraph, PlannedBarrier, PlannedPass, SlotDesc};
+use crate::resource::Origin;
+use crate::sync::SyncState;
+use ash::vk;
+use ashlight_device::{
+    aspect_of, has_stencil, is_depth, BufferDesc, Context, ImageDesc, TimestampPool,
+};
+use std::collections::HashMap;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// How many frames an unused pooled resource is kept before it is freed.
+const POOL_KEEP_FRAMES: u64 = 8;
+
+/// An image as a pass sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct ResolvedImage {
+    /// The image.
+    pub image: vk::Image,
+    /// A view of all of it.
+    pub view: vk::ImageView,
+    /// Its format.
+    pub format: vk::Format,
+    /// Its extent.
+    pub extent: vk::Extent2D,
+}
+
+/// A buffer as a pass sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct ResolvedBuffer {
+    /// The buffer.
+    pub buffer: vk::Buffer,
+    /// Its size.
+    pub size: u64,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Resolved {
+    Image(ResolvedImage),
+    Buffer(ResolvedBuffer),
+    Unused,
+}
+
+/// What a pass's closure gets: the command buffer, the context and its resources.
+pub struct PassContext<'r> {
+    /// The command buffer being recorded. For graphics passes, dynamic rendering has begun
+    /// on the declared attachments, with viewport and scissor set to the render area.
+    pub cmd: vk::CommandBuffer,
+    ctx: &'r Context,
+    resolved: &'r [Resolved],
+    graph: u32,
+    pass: &'r str,
+    extent: Option<vk::Extent2D>,
+}
+
+impl PassContext<'_> {
+    /// The Vulkan context.
+    pub fn context(&self) -> &Context {
+        self.ctx
+    }
+
+    /// The device functions.
+    pub fn device(&self) -> &ash::Device {
+        self.ctx.device()
+    }
+
+    /// The pass's name.
+    pub fn name(&self) -> &str {
+        self.pass
+    }
+
+    /// The render area of a graphics pass.
+    pub fn extent(&self) -> Option<vk::Extent2D> {
+        self.extent
+    }
+
+    fn foreign(&self) -> GraphError {
+        GraphError::ForeignHandle {
+            pass: self.pass.to_owned(),
+        }
+    }
+
+    /// The physical image behind `h`.
+    pub fn image(&self, h: Handle<Image>) -> Result<ResolvedImage, GraphError> {
+        match (h.graph == self.graph)
+            .then(|| self.resolved.get(h.index as usize))
+            .flatten()
+        {
+            Some(Resolved::Image(i)) => Ok(*i),
+            _ => Err(self.foreign()),
+        }
+    }
+
+    /// The physical buffer behind `h`.
+    pub fn buffer(&self, h: Handle<Buffer>) -> Result<ResolvedBuffer, GraphError> {
+        match (h.graph == self.graph)
+            .then(|| self.resolved.get(h.index as usize))
+            .flatten()
+        {
+            Some(Resolved::Buffer(b)) => Ok(*b),
+            _ => Err(self.foreign()),
+        }
+    }
+}
+
+/// A pooled physical resource.
+enum Physical {
+    Image(Arc<ashlight_device::Image>),
+    Buffer(Arc<ashlight_device::Buffer>),
+}
+
+impl Physical {
+    fn shared_elsewhere(&self) -> bool {
+        match self {
+            Physical::Image(i) => Arc::strong_count(i) > 1,
+            Physical::Buffer(b) => Arc::strong_count(b) > 1,
+        }
+    }
+}
+
+struct PoolEntry {
+    desc: SlotDesc,
+    physical: Physical,
+    /// Pending stages and writes of its last use (the next frame's first barrier waits on
+    /// them).
+    state: SyncState,
+    last_frame: u64,
+}
+
+/// Counters of the transient pool.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PoolStats {
+    /// Images and buffers allocated since the executor was made.
+    pub allocations: u64,
+    /// Resources currently pooled.
+    pub pooled: usize,
+}
+
+/// GPU and CPU time of one pass.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PassTiming {
+    /// The pass.
+    pub name: String,
+    /// GPU time in nanoseconds (from timestamps; `None` without timestamp support).
+    pub gpu_ns: Option<f64>,
+    /// CPU time spent recording it (barriers, rendering setup, its closure).
+    pub cpu_record_ns: f64,
+}
+
+/// The results of recording one frame.
+pub struct FrameOutputs {
+    graph: u32,
+    images: HashMap<u32, Arc<ashlight_device::Image>>,
+    buffers: HashMap<u32, Arc<ashlight_device::Buffer>>,
+    /// CPU record time of each pass, in execution order.
+    pub cpu_record_ns: Vec<(String, f64)>,
+}
+
+impl FrameOutputs {
+    /// An exported image (valid once the frame's submission has finished).
+    pub fn image(&self, h: Handle<Image>) -> Option<Arc<ashlight_device::Image>> {
+        (h.graph == self.graph)
+            .then(|| self.images.get(&h.index).cloned())
+            .flatten()
+    }
+
+    /// An exported buffer.
+    pub fn buffer(&self, h: Handle<Buffer>) -> Option<Arc<ashlight_device::Buffer>> {
+        (h.graph == self.graph)
+            .then(|| self.buffers.get(&h.index).cloned())
+            .flatten()
+    }
+}
+
+struct TimingSlot {
+    pool: Option<TimestampPool>,
+    names: Vec<String>,
+    cpu: Vec<f64>,
+}
+
+/// Records compiled graphs, frame after frame, reusing pooled transients.
+pub struct Executor {
+    ctx: Context,
+    pool: Vec<PoolEntry>,
+    frame: u64,
+    allocations: u64,
+    timing: Vec<TimingSlot>,
+}
+
+impl Executor {
+    /// An executor for a ring of `frames_in_flight` frames (timestamp queries per frame).
+    pub fn new(ctx: &Context, frames_in_flight: usize) -> Self {
+        Self {
+            ctx: ctx.clone(),
+            pool: Vec::new(),
+            frame: 0,
+            allocations: 0,
+            timing: (0..frames_in_flight.max(1))
+                .map(|_| TimingSlot {
+                    pool: None,
+                    names: Vec::new(),
+                    cpu: Vec::new(),
+                })
+                .collect(),
+        }
+    }
+
+    /// Pool counters.
+    pub fn pool_stats(&self) -> PoolStats {
+        PoolStats {
+            allocations: self.allocations,
+            pooled: self.pool.len(),
+        }
+    }
+
+    fn claim(&mut self, desc: &SlotDesc, claimed: &mut [bool]) -> Result<usize, GraphError> {
+        let found = self.pool.iter().enumerate().position(|(i, e)| {
+            !claimed[i] && e.desc.compatible(desc) && !e.physical.shared_elsewhere()
+        });
+        if let Some(i) = found {
+            claimed[i] = true;
+            return Ok(i);
+        }
+        let physical = match desc {
+            SlotDesc::Image(info, usage) => Physical::Image(Arc::new(ashlight_device::Image::new(
+                &self.ctx,
+                &ImageDesc {
+                    name: info.name.clone(),
+                    format: info.format,
+                    width: info.width,
+                    height: info.height,
+                    mip_levels: info.mip_levels,
+                    array_layers: info.array_layers,
+                    samples: info.samples,
+                    usage: *usage,
+                    kind: info.kind,
+                },
+            )?)),
+            SlotDesc::Buffer(info, usage) => {
+                Physical::Buffer(Arc::new(ashlight_device::Buffer::new(
+                    &self.ctx,
+                    &BufferDesc {
+                        name: &info.name,
+                        size: info.size,
+                        usage: *usage,
+                        location: info.location,
+                    },
+                )?))
+            }
+        };
+        self.allocations += 1;
+        self.pool.push(PoolEntry {
+            desc: desc.clone(),
+            physical,
+            state: SyncState::fresh(),
+            last_frame: self.frame,
+        });
+        Ok(self.pool.len() - 1)
+    }
+
+    /// Records `graph` into `cmd` (a command buffer in the recording state) as frame slot
+    /// `ring_slot` (`0..frames_in_flight`). Read the slot's GPU timings with
+    /// [`Executor::timings`] once its submission has finished.
+    pub fn execute(
+        &mut self,
+        graph: CompiledGraph<'_>,
+        cmd: vk::CommandBuffer,
+        ring_slot: usize,
+    ) -> Result<FrameOutputs, GraphError> {
+        self.frame += 1;
+        let CompiledGraph {
+            graph: graph_id,
+            plan,
+            origins,
+            mut closures,
+        } = graph;
+
+        // Physical resources.
+        let mut claimed = vec![false; self.pool.len() + plan.slots.len()];
+        let mut slot_entry = Vec::with_capacity(plan.slots.len());
+        for slot in &plan.slots {
+            if claimed.len() < self.pool.len() + 1 {
+                claimed.resize(self.pool.len() + 1, false);
+            }
+            let e = self.claim(&slot.desc, &mut claimed)?;
+            self.pool[e].last_frame = self.frame;
+            slot_entry.push(e);
+        }
+        let resolved: Vec<Resolved> = origins
+            .iter()
+            .enumerate()
+            .map(|(r, origin)| match origin {
+                Origin::ImportedImage(i) => Resolved::Image(ResolvedImage {
+                    image: i.image,
+                    view: i.view,
+                    format: i.format,
+                    extent: i.extent,
+                }),
+                Origin::ImportedBuffer(b) => Resolved::Buffer(ResolvedBuffer {
+                    buffer: b.buffer,
+                    size: b.size,
+                }),
+                _ => match plan.resources[r]
+                    .slot
+                    .map(|s| &self.pool[slot_entry[s]].physical)
+                {
+                    Some(Physical::Image(i)) => Resolved::Image(ResolvedImage {
+                        image: i.raw(),
+                        view: i.view(),
+                        format: i.format(),
+                        extent: i.extent(),
+                    }),
+                    Some(Physical::Buffer(b)) => Resolved::Buffer(ResolvedBuffer {
+                        buffer: b.raw(),
+                        size: b.size(),
+                    }),
+                    None => Resolved::Unused,
+                },
+            })
+            .collect();
+
+        // Timestamps: two per pass.
+        let ring_slot = ring_slot % self.timing.len();
+        let queries = 2 * plan.passes.len() as u32;
+        let timestamps = TimestampPool::supported(&self.ctx) && queries > 0;
+        if timestamps {
+            let slot = &mut self.timing[ring_slot];
+            if slot.pool.as_ref().is_none_or(|p| p.count() < queries) {
+                slot.pool = Some(TimestampPool::new(&self.ctx, queries.next_power_of_two())?);
+            }
+            if let Some(p) = &slot.pool {
+                p.cmd_reset(cmd);
+            }
+        }
+        let mut names = Vec::with_capacity(plan.passes.len());
+        let mut cpu = Vec::with_capacity(plan.passes.len());
+
+        for (position, pass) in plan.passes.iter().enumerate() {
+            let start = Instant::now();
+            self.record_barriers(cmd, &pass.barriers, &resolved, &plan, &slot_entry);
+            if timestamps {
+                if let Some(p) = &self.timing[ring_slot].pool {
+                    p.cmd_write(cmd, 2 * position as u32);
+                }
+            }
+            if pass.extent.is_some() {
+                self.begin_rendering(cmd, pass, &resolved);
+            }
+            let mut context = PassContext {
+                cmd,
+                ctx: &self.ctx,
+                resolved: &resolved,
+                graph: graph_id,
+                pass: &pass.name,
+                extent: pass.extent,
+            };
+            let result = match closures[position].take() {
+                Some(record) => record(&mut context),
+                None => Ok(()),
+            };
+            if pass.extent.is_some() {
+                // SAFETY: rendering was begun above on this command buffer.
+                unsafe { self.ctx.device().cmd_end_rendering(cmd) };
+            }
+            result.map_err(|e| match e {
+                e @ GraphError::Pass { .. } => e,
+                other => GraphError::Pass {
+                    pass: pass.name.clone(),
+                    source: Box::new(other),
+                },
+            })?;
+            if timestamps {
+                if let Some(p) = &self.timing[ring_slot].pool {
+                    p.cmd_write(cmd, 2 * position as u32 + 1);
+                }
+            }
+            names.push(pass.name.clone());
+            cpu.push(start.elapsed().as_nanos() as f64);
+        }
+        self.record_barriers(cmd, &plan.epilogue, &resolved, &plan, &slot_entry);
+
+        // The pool remembers each slot's last use for the next frame's first barrier.
+        for (s, slot) in plan.slots.iter().enumerate() {
+            if let Some(&last) = slot.resources.last() {
+                self.pool[slot_entry[s]].state = plan.resources[last.0 as usize].final_state;
+            }
+        }
+        let mut outputs = FrameOutputs {
+            graph: graph_id,
+            images: HashMap::new(),
+            buffers: HashMap::new(),
+            cpu_record_ns: names.iter().cloned().zip(cpu.iter().copied()).collect(),
+        };
+        for (r, pr) in plan.resources.iter().enumerate() {
+            if let (Some(_), Some(s)) = (pr.export, pr.slot) {
+                match &self.pool[slot_entry[s]].physical {
+                    Physical::Image(i) => {
+                        outputs.images.insert(r as u32, i.clone());
+                    }
+                    Physical::Buffer(b) => {
+                        outputs.buffers.insert(r as u32, b.clone());
+                    }
+                }
+            }
+        }
+        let frame = self.frame;
+        self.pool
+            .retain(|e| frame - e.last_frame <= POOL_KEEP_FRAMES || e.physical.shared_elsewhere());
+        let slot = &mut self.timing[ring_slot];
+        slot.names = names;
+        slot.cpu = cpu;
+        if !timestamps {
+            slot.pool = None;
+        }
+        Ok(outputs)
+    }
+
+    /// Per-pass timings of the frame last recorded in `ring_slot`. Call after its submission
+    /// finished.
+    pub fn timings(&self, ring_slot: usize) -> Result<Vec<PassTiming>, GraphError> {
+        let slot = &self.timing[ring_slot % self.timing.len()];
+        let stamps = match &slot.pool {
+            Some(p) => p.read_ns(2 * slot.names.len() as u32)?,
+            None => vec![None; 2 * slot.names.len()],
+        };
+        Ok(slot
+            .names
+            .iter()
+            .enumerate()
+            .map(|(i, name)| PassTiming {
+                name: name.clone(),
+                gpu_ns: match (stamps.get(2 * i), stamps.get(2 * i + 1)) {
+                    (Some(Some(a)), Some(Some(b))) => Some((b - a).max(0.0)),
+                    _ => None,
+                },
+                cpu_record_ns: slot.cpu[i],
+            })
+            .collect())
+    }
+
+    fn record_barriers(
+        &self,
+        cmd: vk::CommandBuffer,
+        barriers: &[PlannedBarrier],
+        resolved: &[Resolved],
+        plan: &crate::plan::Plan,
+        slot_entry: &[usize],
+    ) {
+        let mut images = Vec::new();
+        let mut buffers = Vec::new();
+        for b in barriers {
+            let mut spec = b.spec;
+            if b.from_previous_frame {
+                if let Some(s) = plan.resources[b.resource.0 as usize].slot {
+                    let previous = self.pool[slot_entry[s]].state;
+                    spec.src_stages = previous.pending_stages();
+                    spec.src_access = previous.write.map_or(vk::AccessFlags2::NONE, |w| w.1);
+                }
+                let layout_change = spec.old_layout != spec.new_layout;
+                if spec.src_stages == vk::PipelineStageFlags2::NONE && !layout_change {
+                    continue;
+                }
+            }
+            match resolved[b.resource.0 as usize] {
+                Resolved::Image(i) => {
+                    let (mips, layers) = match &plan.resources[b.resource.0 as usize].slot {
+                        Some(s) => match &plan.slots[*s].desc {
+                            SlotDesc::Image(info, _) => (info.mip_levels, info.array_layers),
+                            SlotDesc::Buffer(..) => (1, 1),
+                        },
+                        None => (vk::REMAINING_MIP_LEVELS, vk::REMAINING_ARRAY_LAYERS),
+                    };
+                    images.push(
+                        vk::ImageMemoryBarrier2::default()
+                            .src_stage_mask(spec.src_stages)
+                            .src_access_mask(spec.src_access)
+                            .dst_stage_mask(spec.dst_stages)
+                            .dst_access_mask(spec.dst_access)
+                            .old_layout(spec.old_layout)
+                            .new_layout(spec.new_layout)
+                            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                            .image(i.image)
+                            .subresource_range(vk::ImageSubresourceRange {
+                                aspect_mask: aspect_of(i.format),
+                                base_mip_level: 0,
+                                level_count: mips,
+                                base_array_layer: 0,
+                                layer_count: layers,
+                            }),
+                    );
+                }
+                Resolved::Buffer(buf) => buffers.push(
+                    vk::BufferMemoryBarrier2::default()
+                        .src_stage_mask(spec.src_stages)
+                        .src_access_mask(spec.src_access)
+                        .dst_stage_mask(spec.dst_stages)
+                        .dst_access_mask(spec.dst_access)
+                        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                        .buffer(buf.buffer)
+                        .offset(0)
+                        .size(vk::WHOLE_SIZE),
+                ),
+                Resolved::Unused => {}
+            }
+        }
+        self.ctx.cmd_barriers(cmd, &images, &buffers);
+    }
+
+    fn begin_rendering(&self, cmd: vk::CommandBuffer, pass: &PlannedPass, resolved: &[Resolved]) {
+        let Some(extent) = pass.extent else { return };
+        let view = |r: u32| match resolved[r as usize] {
+            Resolved::Image(i) => (i.view, i.format),
+            _ => (vk::ImageView::null(), vk::Format::UNDEFINED),
+        };
+        let colors: Vec<vk::RenderingAttachmentInfo<'_>> = pass
+            .colors
+            .iter()
+            .map(|c| {
+                let (image_view, _) = view(c.resource.0);
+                let (load_op, clear) = match c.load {
+                    LoadOp::Load => (vk::AttachmentLoadOp::LOAD, [0.0; 4]),
+                    LoadOp::Clear(v) => (vk::AttachmentLoadOp::CLEAR, v),
+                    LoadOp::DontCare => (vk::AttachmentLoadOp::DONT_CARE, [0.0; 4]),
+                };
+                let mut info = vk::RenderingAttachmentInfo::default()
+                    .image_view(image_view)
+                    .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+                    .load_op(load_op)
+                    .store_op(if c.store {
+                        vk::AttachmentStoreOp::STORE
+                    } else {
+                        vk::AttachmentStoreOp::DONT_CARE
+                    })
+                    .clear_value(vk::ClearValue {
+                        color: vk::ClearColorValue { float32: clear },
+                    });
+                if let Some(t) = c.resolve {
+                    info = info
+                        .resolve_mode(vk::ResolveModeFlags::AVERAGE)
+                        .resolve_image_view(view(t.0).0)
+                        .resolve_image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL);
+                }
+                info
+            })
+            .collect();
+        let depth = pass.depth.as_ref().map(|d| {
+            let (image_view, format) = view(d.resource.0);
+            let (load_op, (depth, stencil)) = match d.load {
+                LoadOp::Load => (vk::AttachmentLoadOp::LOAD, (1.0, 0)),
+                LoadOp::Clear(v) => (vk::AttachmentLoadOp::CLEAR, v),
+                LoadOp::DontCare => (vk::AttachmentLoadOp::DONT_CARE, (1.0, 0)),
+            };
+            let info = vk::RenderingAttachmentInfo::default()
+                .image_view(image_view)
+                .image_layout(if d.write {
+                    vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL
+                } else {
+                    vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL
+                })
+                .load_op(load_op)
+                .store_op(match (d.write, d.store) {
+                    (false, _) => vk::AttachmentStoreOp::NONE,
+                    (true, true) => vk::AttachmentStoreOp::STORE,
+                    (true, false) => vk::AttachmentStoreOp::DONT_CARE,
+                })
+                .clear_value(vk::ClearValue {
+                    depth_stencil: vk::ClearDepthStencilValue { depth, stencil },
+                });
+            (info, format)
+        });
+        let area = vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent,
+        };
+        let mut rendering = vk::RenderingInfo::default()
+            .render_area(area)
+            .layer_count(1)
+            .color_attachments(&colors);
+        if let Some((info, format)) = &depth {
+            if is_depth(*format) {
+                rendering = rendering.depth_attachment(info);
+            }
+            if has_stencil(*format) {
+                rendering = rendering.stencil_attachment(info);
+            }
+        }
+        let d = self.ctx.device();
+        // SAFETY: `cmd` is recording outside rendering; the attachments' views are live for
+        // the frame and in the layouts the pass's barriers put them in.
+        unsafe {
+            d.cmd_begin_rendering(cmd, &rendering);
+            d.cmd_set_viewport(
+                cmd,
+                0,
+                &[vk::Viewport {
+                    x: 0.0,
+                    y: 0.0,
+                    width: extent.width as f32,
+                    height: extent.height as f32,
+                    min_depth: 0.0,
+                    max_depth: 1.0,
+                }],
+            );
+            d.cmd_set_scissor(cmd, 0, &[area]);
+        }
+    }
+}

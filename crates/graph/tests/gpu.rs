@@ -1,0 +1,334 @@
+//! A three-pass graph on lavapipe with validation and synchronization validation on:
+//! raster into an HDR transient → compute reads it and writes a storage image → raster
+//! samples that into an imported target. Several frames in flight prove that pooled
+//! transients and barriers across frames are right.
+
+use ash::vk;
+use ashlight_device::testing::with_clean_context;
+use ashlight_device::{
+    Access, Blend, Context, FrameRing, GraphicsPipelineDesc, Image, ImageDesc, Pipeline,
+    PipelineLayout, ShaderStages,
+};
+use ashlight_graph::{Executor, Graph, ImageInfo, ImportedImage, LoadOp, PassKind};
+use ashlight_shaders::{builtin, compile_wgsl, convention, ShaderModule};
+
+const SIZE: u32 = 32;
+
+const INVERT: &str = r#"
+@group(0) @binding(0) var hdr: texture_2d<f32>;
+@group(0) @binding(1) var processed: texture_storage_2d<rgba16float, write>;
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = textureDimensions(hdr);
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    let c = textureLoad(hdr, vec2<i32>(id.xy), 0);
+    textureStore(processed, vec2<i32>(id.xy), vec4<f32>(vec3<f32>(1.0) - c.rgb, 1.0));
+}
+"#;
+
+const BLIT: &str = r#"
+@group(0) @binding(0) var source: texture_2d<f32>;
+
+@vertex
+fn vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+@fragment
+fn fs(@builtin(position) p: vec4<f32>) -> @location(0) vec4<f32> {
+    return textureLoad(source, vec2<i32>(p.xy), 0);
+}
+"#;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Vertex {
+    position: [f32; 3],
+    color: [f32; 4],
+}
+
+struct Pipelines {
+    solid_layout: PipelineLayout,
+    solid: Pipeline,
+    invert_layout: PipelineLayout,
+    invert: Pipeline,
+    blit_layout: PipelineLayout,
+    blit: Pipeline,
+}
+
+fn pipelines(ctx: &Context) -> Pipelines {
+    let solid_module = &builtin::SOLID;
+    let vs = solid_module.entry_point("vs_main").unwrap();
+    let (attributes, stride) = vs.interleaved_vertex_layout();
+    let bindings = [vk::VertexInputBindingDescription {
+        binding: 0,
+        stride,
+        input_rate: vk::VertexInputRate::VERTEX,
+    }];
+    let solid_layout = solid_module.pipeline_layout(ctx, false).unwrap();
+    let solid = Pipeline::graphics(
+        ctx,
+        &solid_layout,
+        &GraphicsPipelineDesc {
+            vertex: vs.stage(),
+            fragment: Some(solid_module.entry_point("fs_linear").unwrap().stage()),
+            vertex_bindings: &bindings,
+            vertex_attributes: &attributes,
+            color_attachments: &[(vk::Format::R16G16B16A16_SFLOAT, Blend::Replace)],
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let invert_module: ShaderModule = compile_wgsl(INVERT, "invert.wgsl").unwrap();
+    let invert_layout = invert_module.pipeline_layout(ctx, true).unwrap();
+    let invert = Pipeline::compute(
+        ctx,
+        &invert_layout,
+        "invert",
+        invert_module.entry_point("main").unwrap().stage(),
+    )
+    .unwrap();
+    let blit_module = compile_wgsl(BLIT, "blit.wgsl").unwrap();
+    let blit_layout = blit_module.pipeline_layout(ctx, true).unwrap();
+    let blit = Pipeline::graphics(
+        ctx,
+        &blit_layout,
+        &GraphicsPipelineDesc {
+            vertex: blit_module.entry_point("vs").unwrap().stage(),
+            fragment: Some(blit_module.entry_point("fs").unwrap().stage()),
+            color_attachments: &[(vk::Format::R8G8B8A8_UNORM, Blend::Replace)],
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    Pipelines {
+        solid_layout,
+        solid,
+        invert_layout,
+        invert,
+        blit_layout,
+        blit,
+    }
+}
+
+fn image_write(
+    binding: u32,
+    kind: vk::DescriptorType,
+    info: &[vk::DescriptorImageInfo],
+) -> vk::WriteDescriptorSet<'_> {
+    vk::WriteDescriptorSet::default()
+        .dst_binding(binding)
+        .descriptor_type(kind)
+        .image_info(info)
+}
+
+#[test]
+fn three_passes_over_several_frames_in_flight_give_the_expected_pixels() {
+    with_clean_context(|ctx| {
+        let p = pipelines(ctx);
+        let colour = [0.25, 0.5, 0.75, 1.0];
+        let vertices: Vec<Vertex> = [[-0.5, -0.5], [0.5, -0.5], [0.0, 0.5]]
+            .iter()
+            .map(|[x, y]| Vertex {
+                position: [*x, *y, 0.0],
+                color: colour,
+            })
+            .collect();
+        let vertex_buffer = ctx
+            .create_buffer_with_data(
+                "vertices",
+                bytemuck::cast_slice(&vertices),
+                vk::BufferUsageFlags::VERTEX_BUFFER,
+            )
+            .unwrap();
+        let target = Image::new(
+            ctx,
+            &ImageDesc::d2(
+                "target",
+                vk::Format::R8G8B8A8_UNORM,
+                SIZE,
+                SIZE,
+                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+            ),
+        )
+        .unwrap();
+        let clip_from_world = convention::orthographic(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0);
+        let mut constants = Vec::with_capacity(80);
+        constants.extend_from_slice(bytemuck::cast_slice(&clip_from_world.to_cols_array()));
+        constants.extend_from_slice(bytemuck::cast_slice(&[1.0f32; 4]));
+        let push = ctx.push_descriptor().expect("push descriptors");
+
+        let mut ring = FrameRing::new(ctx, 2).unwrap();
+        let mut executor = Executor::new(ctx, 2);
+        let mut allocations_after_first = 0;
+        const FRAMES: usize = 5;
+        for frame in 0..FRAMES {
+            let slot = ring.slot();
+            let cmd = ring.begin().unwrap();
+            let mut g = Graph::new();
+            let out = g.import_image(ImportedImage::from_image(
+                &target,
+                if frame == 0 {
+                    Access::Nothing
+                } else {
+                    Access::TransferRead
+                },
+                Access::TransferRead,
+            ));
+            let hdr = g.create_image(ImageInfo::d2(
+                "hdr",
+                vk::Format::R16G16B16A16_SFLOAT,
+                SIZE,
+                SIZE,
+            ));
+            let processed = g.create_image(ImageInfo::d2(
+                "processed",
+                vk::Format::R16G16B16A16_SFLOAT,
+                SIZE,
+                SIZE,
+            ));
+            // A pass nobody needs: culled, never recorded.
+            let unused = g.create_image(ImageInfo::d2(
+                "unused",
+                vk::Format::R8G8B8A8_UNORM,
+                SIZE,
+                SIZE,
+            ));
+            g.add_pass("unused", PassKind::Graphics)
+                .color_attachment(unused, LoadOp::Clear([1.0; 4]));
+            g.add_pass("unused", PassKind::Graphics)
+                .execute(|_| panic!("culled passes never run"));
+
+            let mut raster = g.add_pass("raster", PassKind::Graphics);
+            let hdr = raster.color_attachment(hdr, LoadOp::Clear([0.0, 0.0, 0.0, 1.0]));
+            raster.execute(|pc| {
+                let d = pc.device();
+                unsafe {
+                    d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::GRAPHICS, p.solid.raw());
+                    d.cmd_push_constants(
+                        pc.cmd,
+                        p.solid_layout.raw(),
+                        vk::ShaderStageFlags::VERTEX,
+                        0,
+                        &constants,
+                    );
+                    d.cmd_bind_vertex_buffers(pc.cmd, 0, &[vertex_buffer.raw()], &[0]);
+                    d.cmd_draw(pc.cmd, 3, 1, 0, 0);
+                }
+                Ok(())
+            });
+
+            let mut compute = g.add_pass("invert", PassKind::Compute);
+            compute.sampled(hdr, ShaderStages::COMPUTE);
+            let processed = compute.storage_write(processed, ShaderStages::COMPUTE);
+            compute.execute(|pc| {
+                let src = [vk::DescriptorImageInfo {
+                    sampler: vk::Sampler::null(),
+                    image_view: pc.image(hdr)?.view,
+                    image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                }];
+                let dst = [vk::DescriptorImageInfo {
+                    sampler: vk::Sampler::null(),
+                    image_view: pc.image(processed)?.view,
+                    image_layout: vk::ImageLayout::GENERAL,
+                }];
+                let writes = [
+                    image_write(0, vk::DescriptorType::SAMPLED_IMAGE, &src),
+                    image_write(1, vk::DescriptorType::STORAGE_IMAGE, &dst),
+                ];
+                unsafe {
+                    pc.device().cmd_bind_pipeline(
+                        pc.cmd,
+                        vk::PipelineBindPoint::COMPUTE,
+                        p.invert.raw(),
+                    );
+                    push.cmd_push_descriptor_set(
+                        pc.cmd,
+                        vk::PipelineBindPoint::COMPUTE,
+                        p.invert_layout.raw(),
+                        0,
+                        &writes,
+                    );
+                    pc.device().cmd_dispatch(pc.cmd, SIZE / 8, SIZE / 8, 1);
+                }
+                Ok(())
+            });
+
+            let mut present = g.add_pass("blit", PassKind::Graphics);
+            present.sampled(processed, ShaderStages::FRAGMENT);
+            present.color_attachment(out, LoadOp::DontCare);
+            present.execute(|pc| {
+                let src = [vk::DescriptorImageInfo {
+                    sampler: vk::Sampler::null(),
+                    image_view: pc.image(processed)?.view,
+                    image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                }];
+                let writes = [image_write(0, vk::DescriptorType::SAMPLED_IMAGE, &src)];
+                unsafe {
+                    pc.device().cmd_bind_pipeline(
+                        pc.cmd,
+                        vk::PipelineBindPoint::GRAPHICS,
+                        p.blit.raw(),
+                    );
+                    push.cmd_push_descriptor_set(
+                        pc.cmd,
+                        vk::PipelineBindPoint::GRAPHICS,
+                        p.blit_layout.raw(),
+                        0,
+                        &writes,
+                    );
+                    pc.device().cmd_draw(pc.cmd, 3, 1, 0, 0);
+                }
+                Ok(())
+            });
+
+            let compiled = g.compile().unwrap();
+            assert_eq!(compiled.plan().order(), ["raster", "invert", "blit"]);
+            assert_eq!(compiled.plan().culled, ["unused", "unused"]);
+            executor.execute(compiled, cmd, slot).unwrap();
+            ring.end(&[], &[]).unwrap();
+            if frame == 0 {
+                allocations_after_first = executor.pool_stats().allocations;
+                assert_eq!(allocations_after_first, 2, "hdr and processed");
+            }
+            if frame >= 2 {
+                // The frame two back used this ring slot; it is done now that begin() waited.
+                let timings = executor.timings((slot + 1) % 2).unwrap();
+                assert_eq!(timings.len(), 3);
+            }
+        }
+        ring.wait_all().unwrap();
+        // Frames reuse pooled transients: no allocation after the first frame's (two frames
+        // in flight may need a second set).
+        assert!(executor.pool_stats().allocations <= 2 * allocations_after_first);
+        let timings = executor.timings((FRAMES - 1) % 2).unwrap();
+        let names: Vec<&str> = timings.iter().map(|t| t.name.as_str()).collect();
+        assert_eq!(names, ["raster", "invert", "blit"]);
+        for t in &timings {
+            assert!(t.gpu_ns.is_some_and(|ns| ns >= 0.0), "{t:?}");
+            assert!(t.cpu_record_ns > 0.0);
+        }
+
+        let image = ctx.read_image(&target, Access::TransferRead, 0, 0).unwrap();
+        // Inside the triangle: 1 − (0.25, 0.5, 0.75).
+        for (x, y) in [(16, 17), (12, 21), (20, 21), (16, 10)] {
+            assert_eq!(
+                image.rgba8(x, y),
+                [191, 128, 64, 255],
+                "inside at ({x}, {y})"
+            );
+        }
+        // Outside: 1 − black.
+        for (x, y) in [(0, 0), (31, 31), (0, 31), (31, 0)] {
+            assert_eq!(
+                image.rgba8(x, y),
+                [255, 255, 255, 255],
+                "outside at ({x}, {y})"
+            );
+        }
+    });
+}

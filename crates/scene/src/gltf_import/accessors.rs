@@ -1,0 +1,420 @@
+//! Reading accessors into typed arrays, with every size checked against the real buffer
+//! lengths *before* anything is allocated.
+//!
+//! Handles every component type (normalised or not), byte strides, the column padding of
+//! small matrices, accessors without a buffer view (zeros) and sparse substitution.
+
+use std::borrow::Cow;
+use std::path::PathBuf;
+
+use gltf::accessor::{DataType, Dimensions};
+
+use crate::error::SceneError;
+
+/// Reads accessors from resolved buffers.
+pub(crate) struct Reader<'a> {
+    pub buffers: &'a [Cow<'a, [u8]>],
+    pub file: PathBuf,
+    pub max_elements: u64,
+}
+
+fn component_size(t: DataType) -> usize {
+    match t {
+        DataType::I8 | DataType::U8 => 1,
+        DataType::I16 | DataType::U16 => 2,
+        DataType::U32 | DataType::F32 => 4,
+    }
+}
+
+/// `(columns, rows)` of a type; vectors and scalars are one column.
+fn shape(d: Dimensions) -> (usize, usize) {
+    match d {
+        Dimensions::Scalar => (1, 1),
+        Dimensions::Vec2 => (1, 2),
+        Dimensions::Vec3 => (1, 3),
+        Dimensions::Vec4 => (1, 4),
+        Dimensions::Mat2 => (2, 2),
+        Dimensions::Mat3 => (3, 3),
+        Dimensions::Mat4 => (4, 4),
+    }
+}
+
+/// Byte layout of one element.
+#[derive(Clone, Copy)]
+struct Layout {
+    comp: DataType,
+    comp_size: usize,
+    rows: usize,
+    cols: usize,
+    /// Bytes between matrix columns (columns start on 4-byte boundaries).
+    col_stride: usize,
+    /// Bytes of one element, padding included.
+    size: usize,
+}
+
+impl Layout {
+    fn new(comp: DataType, dims: Dimensions) -> Layout {
+        let comp_size = component_size(comp);
+        let (cols, rows) = shape(dims);
+        let col_stride = if cols > 1 {
+            (rows * comp_size).div_ceil(4) * 4
+        } else {
+            rows * comp_size
+        };
+        Layout {
+            comp,
+            comp_size,
+            rows,
+            cols,
+            col_stride,
+            size: cols * col_stride,
+        }
+    }
+
+    fn components(&self) -> usize {
+        self.rows * self.cols
+    }
+
+    fn offset_of(&self, c: usize) -> usize {
+        (c / self.rows) * self.col_stride + (c % self.rows) * self.comp_size
+    }
+}
+
+/// A value read from one component.
+trait Component: Copy + Default {
+    fn decode(t: DataType, normalized: bool, b: &[u8]) -> Option<Self>;
+}
+
+impl Component for f32 {
+    fn decode(t: DataType, normalized: bool, b: &[u8]) -> Option<f32> {
+        Some(match t {
+            DataType::F32 => f32::from_le_bytes(b.get(..4)?.try_into().ok()?),
+            DataType::I8 => {
+                let v = f32::from(*b.first()? as i8);
+                if normalized {
+                    (v / 127.0).max(-1.0)
+                } else {
+                    v
+                }
+            }
+            DataType::U8 => {
+                let v = f32::from(*b.first()?);
+                if normalized {
+                    v / 255.0
+                } else {
+                    v
+                }
+            }
+            DataType::I16 => {
+                let v = f32::from(i16::from_le_bytes(b.get(..2)?.try_into().ok()?));
+                if normalized {
+                    (v / 32767.0).max(-1.0)
+                } else {
+                    v
+                }
+            }
+            DataType::U16 => {
+                let v = f32::from(u16::from_le_bytes(b.get(..2)?.try_into().ok()?));
+                if normalized {
+                    v / 65535.0
+                } else {
+                    v
+                }
+            }
+            DataType::U32 => {
+                let v = u32::from_le_bytes(b.get(..4)?.try_into().ok()?) as f32;
+                if normalized {
+                    v / u32::MAX as f32
+                } else {
+                    v
+                }
+            }
+        })
+    }
+}
+
+impl Component for u32 {
+    fn decode(t: DataType, _normalized: bool, b: &[u8]) -> Option<u32> {
+        match t {
+            DataType::U8 => b.first().map(|&v| u32::from(v)),
+            DataType::U16 => Some(u32::from(u16::from_le_bytes(b.get(..2)?.try_into().ok()?))),
+            DataType::U32 => Some(u32::from_le_bytes(b.get(..4)?.try_into().ok()?)),
+            _ => None,
+        }
+    }
+}
+
+impl<'a> Reader<'a> {
+    fn bad(&self, accessor: usize, reason: impl Into<String>) -> SceneError {
+        SceneError::BadAccessor {
+            file: self.file.clone(),
+            accessor,
+            reason: reason.into(),
+        }
+    }
+
+    /// The bytes of a buffer view, checked against its buffer.
+    fn view_bytes(&self, view: &gltf::buffer::View) -> Result<&'a [u8], SceneError> {
+        let buffer = view.buffer().index();
+        let data: &'a [u8] = self.buffers.get(buffer).map_or(&[], |b| b.as_ref());
+        let start = view.offset() as u64;
+        let end = start.saturating_add(view.length() as u64);
+        if end > data.len() as u64 {
+            return Err(SceneError::ViewOutOfBounds {
+                file: self.file.clone(),
+                view: view.index(),
+                buffer,
+                end,
+                len: data.len() as u64,
+            });
+        }
+        Ok(&data[start as usize..end as usize])
+    }
+
+    /// Checks that `count` elements of `elem_size` bytes, `stride` apart, starting at
+    /// `offset`, fit into the view; returns the view's bytes.
+    fn checked_region(
+        &self,
+        accessor: usize,
+        view: &gltf::buffer::View,
+        offset: usize,
+        count: usize,
+        elem_size: usize,
+        stride: usize,
+    ) -> Result<&'a [u8], SceneError> {
+        let bytes = self.view_bytes(view)?;
+        if count == 0 {
+            return Ok(bytes);
+        }
+        let needed = (stride as u128) * (count as u128 - 1) + elem_size as u128 + offset as u128;
+        if needed > bytes.len() as u128 {
+            return Err(SceneError::AccessorOutOfBounds {
+                file: self.file.clone(),
+                accessor,
+                view: view.index(),
+                needed: u64::try_from(needed).unwrap_or(u64::MAX),
+                available: bytes.len() as u64,
+            });
+        }
+        Ok(bytes)
+    }
+
+    fn read<T: Component>(&self, acc: &gltf::Accessor) -> Result<Vec<T>, SceneError> {
+        let index = acc.index();
+        let count = acc.count();
+        if count as u64 > self.max_elements {
+            return Err(SceneError::AccessorTooLarge {
+                file: self.file.clone(),
+                accessor: index,
+                count: count as u64,
+                limit: self.max_elements,
+            });
+        }
+        let layout = Layout::new(acc.data_type(), acc.dimensions());
+        let ncomp = layout.components();
+        let normalized = acc.normalized();
+        let decode = |b: &[u8]| {
+            T::decode(layout.comp, normalized, b).ok_or_else(|| {
+                self.bad(
+                    index,
+                    format!("component type {:?} not allowed here", layout.comp),
+                )
+            })
+        };
+
+        // Validate everything before allocating.
+        let dense = match acc.view() {
+            Some(view) => {
+                let stride = match view.stride() {
+                    Some(s) if s < layout.size => {
+                        return Err(self.bad(
+                            index,
+                            format!(
+                                "byteStride {s} is smaller than the {}-byte element",
+                                layout.size
+                            ),
+                        ))
+                    }
+                    Some(s) => s,
+                    None => layout.size,
+                };
+                let bytes =
+                    self.checked_region(index, &view, acc.offset(), count, layout.size, stride)?;
+                Some((bytes, stride))
+            }
+            None => None,
+        };
+        let sparse = match acc.sparse() {
+            Some(sp) => {
+                let n = sp.count();
+                if n > count {
+                    return Err(self.bad(
+                        index,
+                        format!("sparse count {n} exceeds the accessor count {count}"),
+                    ));
+                }
+                let ind = sp.indices();
+                let ind_type = match ind.index_type() {
+                    gltf::accessor::sparse::IndexType::U8 => DataType::U8,
+                    gltf::accessor::sparse::IndexType::U16 => DataType::U16,
+                    gltf::accessor::sparse::IndexType::U32 => DataType::U32,
+                };
+                let isz = component_size(ind_type);
+                let ibytes = self.checked_region(index, &ind.view(), ind.offset(), n, isz, isz)?;
+                let vals = sp.values();
+                let vbytes = self.checked_region(
+                    index,
+                    &vals.view(),
+                    vals.offset(),
+                    n,
+                    layout.size,
+                    layout.size,
+                )?;
+                Some((
+                    n,
+                    ind_type,
+                    isz,
+                    ind.offset(),
+                    ibytes,
+                    vals.offset(),
+                    vbytes,
+                ))
+            }
+            None => None,
+        };
+        if dense.is_none() {
+            // All zeros (plus sparse values): nothing backs the claimed size, so it may not
+            // decode to more bytes than the file's buffers hold (at least 1 MiB).
+            let claimed = count as u128 * (ncomp * 4) as u128;
+            let allowed = self
+                .buffers
+                .iter()
+                .map(|b| b.len() as u128)
+                .sum::<u128>()
+                .max(1 << 20);
+            if claimed > allowed {
+                return Err(SceneError::AccessorTooLarge {
+                    file: self.file.clone(),
+                    accessor: index,
+                    count: count as u64,
+                    limit: u64::try_from(allowed / (ncomp * 4) as u128).unwrap_or(u64::MAX),
+                });
+            }
+        }
+        let mut out = vec![T::default(); count * ncomp];
+        if let Some((bytes, stride)) = dense {
+            let base = acc.offset();
+            for (e, chunk) in out.chunks_exact_mut(ncomp).enumerate() {
+                let at = base + e * stride;
+                for (c, slot) in chunk.iter_mut().enumerate() {
+                    let o = at + layout.offset_of(c);
+                    *slot = decode(bytes.get(o..).unwrap_or(&[]))?;
+                }
+            }
+        }
+        if let Some((n, ind_type, isz, ioff, ibytes, voff, vbytes)) = sparse {
+            for k in 0..n {
+                let io = ioff + k * isz;
+                let target = u32::decode(ind_type, false, ibytes.get(io..).unwrap_or(&[]))
+                    .ok_or_else(|| self.bad(index, "sparse index cut short"))?
+                    as usize;
+                if target >= count {
+                    return Err(self.bad(
+                        index,
+                        format!("sparse index {target} is out of range for {count} elements"),
+                    ));
+                }
+                let at = voff + k * layout.size;
+                for c in 0..ncomp {
+                    let o = at + layout.offset_of(c);
+                    out[target * ncomp + c] = decode(vbytes.get(o..).unwrap_or(&[]))?;
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    fn expect_dims(
+        &self,
+        acc: &gltf::Accessor,
+        allowed: &[Dimensions],
+        what: &str,
+    ) -> Result<(), SceneError> {
+        if allowed.contains(&acc.dimensions()) {
+            Ok(())
+        } else {
+            Err(self.bad(
+                acc.index(),
+                format!("{what} must be {allowed:?}, found {:?}", acc.dimensions()),
+            ))
+        }
+    }
+
+    /// Reads floats (any component type; normalised integers are mapped to `[0,1]`/`[-1,1]`),
+    /// flattened, after checking the type is one of `allowed`.
+    pub fn floats(
+        &self,
+        acc: &gltf::Accessor,
+        allowed: &[Dimensions],
+        what: &str,
+    ) -> Result<Vec<f32>, SceneError> {
+        self.expect_dims(acc, allowed, what)?;
+        self.read::<f32>(acc)
+    }
+
+    /// Reads unsigned integers (`UNSIGNED_BYTE/SHORT/INT` only), flattened.
+    pub fn uints(
+        &self,
+        acc: &gltf::Accessor,
+        allowed: &[Dimensions],
+        what: &str,
+    ) -> Result<Vec<u32>, SceneError> {
+        self.expect_dims(acc, allowed, what)?;
+        if matches!(
+            acc.data_type(),
+            DataType::F32 | DataType::I8 | DataType::I16
+        ) {
+            return Err(self.bad(
+                acc.index(),
+                format!(
+                    "{what} must be unsigned integers, found {:?}",
+                    acc.data_type()
+                ),
+            ));
+        }
+        self.read::<u32>(acc)
+    }
+}
+
+/// The number of floats per element of a type.
+pub(crate) fn dims_components(d: Dimensions) -> usize {
+    let (c, r) = shape(d);
+    c * r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matrix_column_padding() {
+        let l = Layout::new(DataType::U8, Dimensions::Mat3);
+        assert_eq!((l.col_stride, l.size), (4, 12));
+        assert_eq!(l.offset_of(3), 4);
+        let l = Layout::new(DataType::I16, Dimensions::Mat3);
+        assert_eq!((l.col_stride, l.size), (8, 24));
+        let l = Layout::new(DataType::F32, Dimensions::Vec3);
+        assert_eq!((l.col_stride, l.size), (12, 12));
+        assert_eq!(l.offset_of(2), 8);
+    }
+
+    #[test]
+    fn normalized_decoding() {
+        assert_eq!(f32::decode(DataType::I8, true, &[0x81]), Some(-1.0));
+        assert_eq!(f32::decode(DataType::I8, true, &[0x80]), Some(-1.0));
+        assert_eq!(f32::decode(DataType::U8, true, &[255]), Some(1.0));
+        assert_eq!(f32::decode(DataType::U16, true, &[0xff, 0xff]), Some(1.0));
+        assert_eq!(f32::decode(DataType::I16, false, &[0xfe, 0xff]), Some(-2.0));
+        assert_eq!(u32::decode(DataType::F32, false, &[0, 0, 0, 0]), None);
+    }
+}

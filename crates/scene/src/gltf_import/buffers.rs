@@ -1,0 +1,50 @@
+//! Resolving glTF buffers to bytes.
+
+use std::borrow::Cow;
+
+use super::Ctx;
+use crate::error::SceneError;
+
+/// Loads every buffer of `doc`: the GLB `BIN` chunk, a data URI or an external file.
+pub(crate) fn load_buffers<'a>(
+    doc: &gltf::Document,
+    bin: Option<&'a [u8]>,
+    ctx: &Ctx,
+) -> Result<Vec<Cow<'a, [u8]>>, SceneError> {
+    let mut out = Vec::new();
+    for buffer in doc.buffers() {
+        let index = buffer.index();
+        let data: Cow<'a, [u8]> = match buffer.source() {
+            gltf::buffer::Source::Bin => match bin {
+                Some(b) => Cow::Borrowed(b),
+                None => {
+                    return Err(SceneError::MissingBuffer {
+                        file: ctx.file.clone(),
+                        buffer: index,
+                        reason: "refers to the GLB BIN chunk, which is absent".into(),
+                    })
+                }
+            },
+            gltf::buffer::Source::Uri(uri) => {
+                Cow::Owned(super::uri::read_uri(uri, ctx.base_dir.as_deref()).map_err(
+                    |reason| SceneError::MissingBuffer {
+                        file: ctx.file.clone(),
+                        buffer: index,
+                        reason,
+                    },
+                )?)
+            }
+        };
+        let expected = buffer.length() as u64;
+        if (data.len() as u64) < expected {
+            return Err(SceneError::BufferTooShort {
+                file: ctx.file.clone(),
+                buffer: index,
+                expected,
+                actual: data.len() as u64,
+            });
+        }
+        out.push(data);
+    }
+    Ok(out)
+}

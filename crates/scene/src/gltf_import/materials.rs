@@ -1,0 +1,327 @@
+//! glTF materials → [`Material`], texture colour spaces, and the `extras.ashlight` override.
+
+use glam::{Vec2, Vec3, Vec4};
+use serde::Deserialize;
+
+use super::Ctx;
+use crate::error::SceneError;
+use crate::model::{
+    f0_from_ior, ior_from_f0, AlphaMode, ColorSpace, FresnelMode, Material, TextureRef,
+    TextureTransform,
+};
+
+/// Converts every material; records in `usage[texture]` the colour space each use implies.
+pub(crate) fn load_materials(
+    doc: &gltf::Document,
+    usage: &mut [Option<ColorSpace>],
+    ctx: &mut Ctx,
+) -> Result<Vec<Material>, SceneError> {
+    let mut out = Vec::new();
+    for m in doc.materials() {
+        let index = m.index().unwrap_or(out.len());
+        out.push(convert(&m, index, usage, ctx)?);
+    }
+    Ok(out)
+}
+
+fn note_usage(
+    usage: &mut [Option<ColorSpace>],
+    r: &Option<TextureRef>,
+    space: ColorSpace,
+    ctx: &mut Ctx,
+) {
+    let Some(r) = r else { return };
+    if let Some(slot) = usage.get_mut(r.texture) {
+        match slot {
+            None => *slot = Some(space),
+            Some(s) if *s == space => {}
+            Some(_) => {
+                ctx.warn(format!(
+                    "texture {} is used both as colour (sRGB) and as data (linear); treating it as sRGB",
+                    r.texture
+                ));
+                *slot = Some(ColorSpace::Srgb);
+            }
+        }
+    }
+}
+
+fn convert(
+    m: &gltf::Material,
+    index: usize,
+    usage: &mut [Option<ColorSpace>],
+    ctx: &mut Ctx,
+) -> Result<Material, SceneError> {
+    let pbr = m.pbr_metallic_roughness();
+    let info_ref = |i: Option<gltf::texture::Info>, ctx: &mut Ctx| {
+        i.map(|i| {
+            let transform = i.texture_transform().map(|t| TextureTransform {
+                offset: Vec2::from(t.offset()),
+                rotation: t.rotation(),
+                scale: Vec2::from(t.scale()),
+                tex_coord: t.tex_coord(),
+            });
+            make_ref(i.texture().index(), i.tex_coord(), transform, index, ctx)
+        })
+    };
+    let base_color_texture = info_ref(pbr.base_color_texture(), ctx);
+    let metallic_roughness_texture = info_ref(pbr.metallic_roughness_texture(), ctx);
+    let emissive_texture = info_ref(m.emissive_texture(), ctx);
+    let normal = m.normal_texture();
+    let normal_texture = normal.as_ref().map(|n| {
+        let t = raw_transform(n.extension_value("KHR_texture_transform"));
+        make_ref(n.texture().index(), n.tex_coord(), t, index, ctx)
+    });
+    let occlusion = m.occlusion_texture();
+    let occlusion_texture = occlusion.as_ref().map(|o| {
+        let t = raw_transform(o.extension_value("KHR_texture_transform"));
+        make_ref(o.texture().index(), o.tex_coord(), t, index, ctx)
+    });
+    note_usage(usage, &base_color_texture, ColorSpace::Srgb, ctx);
+    note_usage(usage, &emissive_texture, ColorSpace::Srgb, ctx);
+    note_usage(usage, &metallic_roughness_texture, ColorSpace::Linear, ctx);
+    note_usage(usage, &normal_texture, ColorSpace::Linear, ctx);
+    note_usage(usage, &occlusion_texture, ColorSpace::Linear, ctx);
+
+    let alpha_mode = match m.alpha_mode() {
+        gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+        gltf::material::AlphaMode::Mask => AlphaMode::Mask {
+            cutoff: m.alpha_cutoff().unwrap_or(0.5),
+        },
+        gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+    };
+    let mut mat = Material {
+        name: m.name().map(str::to_owned),
+        base_color_factor: Vec4::from(pbr.base_color_factor()),
+        base_color_texture,
+        metallic_factor: pbr.metallic_factor(),
+        roughness_factor: pbr.roughness_factor(),
+        metallic_roughness_texture,
+        normal_texture,
+        normal_scale: normal.as_ref().map_or(1.0, |n| n.scale()),
+        occlusion_texture,
+        occlusion_strength: occlusion.as_ref().map_or(1.0, |o| o.strength()),
+        emissive_factor: Vec3::from(m.emissive_factor()),
+        emissive_strength: m.emissive_strength().unwrap_or(1.0),
+        emissive_texture,
+        alpha_mode,
+        double_sided: m.double_sided(),
+        unlit: m.unlit(),
+        ..Material::default()
+    };
+    mat.derive_lighting_params();
+    if let Some(raw) = m.extras() {
+        apply_override(&mut mat, raw.get(), index, ctx)?;
+    }
+    Ok(mat)
+}
+
+fn make_ref(
+    texture: usize,
+    tex_coord: u32,
+    transform: Option<TextureTransform>,
+    material: usize,
+    ctx: &mut Ctx,
+) -> TextureRef {
+    let tex_coord = transform.and_then(|t| t.tex_coord).unwrap_or(tex_coord);
+    if tex_coord > 1 {
+        ctx.warn(format!(
+            "material {material}: texture {texture} uses TEXCOORD_{tex_coord}; only sets 0 and 1 are imported"
+        ));
+    }
+    TextureRef {
+        texture,
+        tex_coord,
+        transform,
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct RawTransform {
+    offset: Option<[f32; 2]>,
+    rotation: Option<f32>,
+    scale: Option<[f32; 2]>,
+    tex_coord: Option<u32>,
+}
+
+/// `KHR_texture_transform` from raw extension JSON (normal and occlusion references, which the
+/// `gltf` crate does not type). Malformed objects are ignored.
+fn raw_transform(v: Option<&serde_json::Value>) -> Option<TextureTransform> {
+    let t: RawTransform = serde_json::from_value(v?.clone()).ok()?;
+    Some(TextureTransform {
+        offset: Vec2::from(t.offset.unwrap_or([0.0, 0.0])),
+        rotation: t.rotation.unwrap_or(0.0),
+        scale: Vec2::from(t.scale.unwrap_or([1.0, 1.0])),
+        tex_coord: t.tex_coord,
+    })
+}
+
+// ---- extras.ashlight override ------------------------------------------------------------
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Override {
+    phong: Option<PhongOverride>,
+    cook_torrance: Option<CookTorranceOverride>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PhongOverride {
+    ambient: Option<[f32; 3]>,
+    diffuse: Option<[f32; 3]>,
+    specular: Option<[f32; 3]>,
+    emissive: Option<[f32; 3]>,
+    shininess: Option<f32>,
+    schlick: Option<bool>,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum Rgb {
+    Scalar(f32),
+    Triple([f32; 3]),
+}
+
+impl Rgb {
+    fn vec(&self) -> Vec3 {
+        match self {
+            Rgb::Scalar(s) => Vec3::splat(*s),
+            Rgb::Triple(t) => Vec3::from(*t),
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum FresnelJson {
+    Full,
+    Schlick,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CookTorranceOverride {
+    ambient: Option<[f32; 3]>,
+    diffuse: Option<[f32; 3]>,
+    emissive: Option<[f32; 3]>,
+    m: Option<f32>,
+    ior: Option<Rgb>,
+    f0: Option<Rgb>,
+    specular_scale: Option<Rgb>,
+    fresnel: Option<FresnelJson>,
+}
+
+/// Applies `extras.ashlight` (see the crate docs for the JSON form) to `mat`.
+/// Other keys of `extras` are left alone.
+pub(crate) fn apply_override(
+    mat: &mut Material,
+    extras_json: &str,
+    material: usize,
+    ctx: &Ctx,
+) -> Result<(), SceneError> {
+    let bad = |reason: String| SceneError::BadMaterialOverride {
+        file: ctx.file.clone(),
+        material,
+        reason,
+    };
+    let Ok(serde_json::Value::Object(map)) = serde_json::from_str::<serde_json::Value>(extras_json)
+    else {
+        return Ok(());
+    };
+    let Some(v) = map.get("ashlight") else {
+        return Ok(());
+    };
+    let o: Override = serde_json::from_value(v.clone()).map_err(|e| bad(e.to_string()))?;
+    let colour = |name: &str, c: Option<[f32; 3]>| -> Result<Option<Vec3>, SceneError> {
+        match c {
+            Some(c) if c.iter().all(|x| x.is_finite() && *x >= 0.0) => Ok(Some(Vec3::from(c))),
+            Some(c) => Err(bad(format!("{name} {c:?} must be finite and non-negative"))),
+            None => Ok(None),
+        }
+    };
+    if let Some(p) = o.phong {
+        let ph = &mut mat.phong;
+        if let Some(c) = colour("phong.ambient", p.ambient)? {
+            ph.ambient = c;
+        }
+        if let Some(c) = colour("phong.diffuse", p.diffuse)? {
+            ph.diffuse = c;
+        }
+        if let Some(c) = colour("phong.specular", p.specular)? {
+            ph.specular = c;
+        }
+        if let Some(c) = colour("phong.emissive", p.emissive)? {
+            ph.emissive = c;
+        }
+        if let Some(s) = p.shininess {
+            if !(s.is_finite() && s >= 0.0) {
+                return Err(bad(format!("phong.shininess {s} must be finite and >= 0")));
+            }
+            ph.shininess = s;
+        }
+        if let Some(s) = p.schlick {
+            ph.schlick = s;
+        }
+    }
+    if let Some(c) = o.cook_torrance {
+        let ct = &mut mat.cook_torrance;
+        if let Some(v) = colour("cook_torrance.ambient", c.ambient)? {
+            ct.ambient = v;
+        }
+        if let Some(v) = colour("cook_torrance.diffuse", c.diffuse)? {
+            ct.diffuse = v;
+        }
+        if let Some(v) = colour("cook_torrance.emissive", c.emissive)? {
+            ct.emissive = v;
+        }
+        if let Some(m) = c.m {
+            if !(m.is_finite() && m >= 1e-3) {
+                return Err(bad(format!("cook_torrance.m {m} must be >= 0.001")));
+            }
+            ct.m = m;
+        }
+        match (c.ior, c.f0) {
+            (Some(_), Some(_)) => {
+                return Err(bad(
+                    "give cook_torrance.ior or cook_torrance.f0, not both".into()
+                ))
+            }
+            (Some(ior), None) => {
+                let ior = ior.vec();
+                if !(ior.is_finite() && ior.min_element() > 0.0) {
+                    return Err(bad(format!("cook_torrance.ior {ior} must be > 0")));
+                }
+                ct.ior = ior;
+                ct.f0 = f0_from_ior(ior);
+            }
+            (None, Some(f0)) => {
+                let f0 = f0.vec();
+                if !(f0.is_finite() && f0.min_element() >= 0.0 && f0.max_element() < 1.0) {
+                    return Err(bad(format!("cook_torrance.f0 {f0} must be in [0, 1)")));
+                }
+                let f0 = f0.min(Vec3::splat(0.99999));
+                ct.f0 = f0;
+                ct.ior = ior_from_f0(f0);
+            }
+            (None, None) => {}
+        }
+        if let Some(s) = c.specular_scale {
+            let s = s.vec();
+            if !(s.is_finite() && s.min_element() >= 0.0) {
+                return Err(bad(format!(
+                    "cook_torrance.specular_scale {s} must be >= 0"
+                )));
+            }
+            ct.specular_scale = s;
+        }
+        if let Some(f) = c.fresnel {
+            ct.fresnel = match f {
+                FresnelJson::Full => FresnelMode::Full,
+                FresnelJson::Schlick => FresnelMode::Schlick,
+            };
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,247 @@
+//! glTF 2.0 import (`.gltf` with external files or data URIs, and `.glb`).
+//!
+//! The pipeline: split the container ([`container`]) → parse the JSON → reject unsupported
+//! required extensions ([`extensions`]) → validate with the `gltf` crate → resolve buffers
+//! ([`buffers`]) → decode images ([`images`]) → materials ([`materials`]) → meshes
+//! ([`meshes`], reading through [`accessors`]) → nodes, cameras, lights ([`nodes`]) → skins
+//! and animations ([`animation`]) → tangents and bounds.
+
+mod accessors;
+mod animation;
+mod buffers;
+mod container;
+pub mod extensions;
+mod images;
+mod materials;
+mod meshes;
+mod nodes;
+mod uri;
+
+use std::path::{Path, PathBuf};
+
+use crate::error::SceneError;
+use crate::model::{ColorSpace, Material, Sampler, Scene, Texture};
+use crate::options::LoadOptions;
+use crate::tangents;
+
+/// State shared by the import steps.
+pub(crate) struct Ctx {
+    pub file: PathBuf,
+    pub base_dir: Option<PathBuf>,
+    pub options: LoadOptions,
+    pub warnings: Vec<String>,
+}
+
+impl Ctx {
+    /// Records a non-fatal problem.
+    pub fn warn(&mut self, message: String) {
+        self.warnings.push(message);
+    }
+}
+
+/// Reads and imports a `.gltf` or `.glb` file.
+pub(crate) fn load_path(path: &Path, options: &LoadOptions) -> Result<Scene, SceneError> {
+    let bytes = std::fs::read(path).map_err(|source| SceneError::Io {
+        file: path.into(),
+        source,
+    })?;
+    let expect_glb = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("glb"));
+    let base_dir = path.parent().map(Path::to_path_buf);
+    import(&bytes, path.into(), base_dir, expect_glb, options)
+}
+
+/// Imports glTF from memory.
+pub(crate) fn load_slice(
+    bytes: &[u8],
+    base_dir: Option<&Path>,
+    options: &LoadOptions,
+) -> Result<Scene, SceneError> {
+    import(
+        bytes,
+        PathBuf::from("<memory>"),
+        base_dir.map(Path::to_path_buf),
+        false,
+        options,
+    )
+}
+
+fn import(
+    bytes: &[u8],
+    file: PathBuf,
+    base_dir: Option<PathBuf>,
+    expect_glb: bool,
+    options: &LoadOptions,
+) -> Result<Scene, SceneError> {
+    let mut ctx = Ctx {
+        file,
+        base_dir,
+        options: options.clone(),
+        warnings: Vec::new(),
+    };
+    let parts = container::split(bytes, &ctx.file, expect_glb)?;
+    let mut root = gltf::json::Root::from_slice(parts.json).map_err(|source| SceneError::Json {
+        file: ctx.file.clone(),
+        source,
+    })?;
+    // ashlight decides which required extensions it supports (the `gltf` crate's own list
+    // lacks KHR_mesh_quantization), so they are checked here and hidden from its validation.
+    let extensions_required = std::mem::take(&mut root.extensions_required);
+    extensions::check_required(&extensions_required, &ctx)?;
+    precheck(&root, &ctx)?;
+    let doc = gltf::Document::from_json(root).map_err(|e| invalid(e, &ctx))?;
+    let extensions_used: Vec<String> = doc.extensions_used().map(str::to_owned).collect();
+    extensions::warn_unsupported_used(&extensions_used, &mut ctx);
+
+    let buffers = buffers::load_buffers(&doc, parts.bin, &ctx)?;
+    let reader = accessors::Reader {
+        buffers: &buffers,
+        file: ctx.file.clone(),
+        max_elements: ctx.options.max_accessor_elements,
+    };
+    let nodes = nodes::load_nodes(&doc, &mut ctx)?;
+    let roots = nodes::scene_roots(&doc, &nodes, &ctx)?;
+    let images = images::load_images(&doc, &buffers, &ctx)?;
+    let mut usage = vec![None; doc.textures().len()];
+    let materials = materials::load_materials(&doc, &mut usage, &mut ctx)?;
+    let textures = doc
+        .textures()
+        .map(|t| {
+            let image_index = t.source().index();
+            Texture {
+                name: t.name().map(str::to_owned),
+                image_index,
+                image: images[image_index].clone(),
+                sampler: sampler(&t.sampler()),
+                color_space: usage[t.index()].unwrap_or(ColorSpace::Linear),
+            }
+        })
+        .collect();
+    let mut meshes = meshes::load_meshes(&doc, &reader, &mut ctx)?;
+    if ctx.options.generate_tangents {
+        add_tangents(&mut meshes, &materials, &mut ctx);
+    }
+    let skins = animation::load_skins(&doc, &reader)?;
+    let animations = animation::load_animations(&doc, &reader)?;
+
+    for w in &ctx.warnings {
+        tracing::warn!(file = %ctx.file.display(), "{w}");
+    }
+    let mut scene = Scene {
+        nodes,
+        roots,
+        meshes,
+        materials,
+        default_material: Material::default(),
+        textures,
+        cameras: nodes::load_cameras(&doc),
+        lights: nodes::load_lights(&doc),
+        skins,
+        animations,
+        bounds: Default::default(),
+        extensions_used,
+        extensions_required,
+        warnings: ctx.warnings,
+    };
+    scene.update_bounds();
+    Ok(scene)
+}
+
+/// MikkTSpace tangents for primitives whose material has a normal map but that carry none.
+fn add_tangents(meshes: &mut [crate::model::Mesh], materials: &[Material], ctx: &mut Ctx) {
+    for (mi, mesh) in meshes.iter_mut().enumerate() {
+        for (pi, prim) in mesh.primitives.iter_mut().enumerate() {
+            let Some(normal_map) = prim
+                .material
+                .and_then(|m| materials.get(m))
+                .and_then(|m| m.normal_texture)
+            else {
+                continue;
+            };
+            if !prim.tangents.is_empty() || !prim.topology.is_triangles() {
+                continue;
+            }
+            if !tangents::generate_tangents(prim, normal_map.tex_coord) {
+                ctx.warn(format!(
+                    "mesh {mi} primitive {pi}: normal-mapped but tangents could not be generated \
+                     (missing or non-finite TEXCOORD_{} or normals)",
+                    normal_map.tex_coord
+                ));
+            }
+        }
+    }
+}
+
+fn sampler(s: &gltf::texture::Sampler) -> Sampler {
+    use crate::model::{Filter, MipmapFilter, Wrap};
+    use gltf::texture::{MagFilter, MinFilter, WrappingMode};
+    let wrap = |w: WrappingMode| match w {
+        WrappingMode::ClampToEdge => Wrap::ClampToEdge,
+        WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
+        WrappingMode::Repeat => Wrap::Repeat,
+    };
+    let (min_filter, mipmap_filter) = match s.min_filter() {
+        None => (Filter::Linear, MipmapFilter::Linear),
+        Some(MinFilter::Nearest) => (Filter::Nearest, MipmapFilter::None),
+        Some(MinFilter::Linear) => (Filter::Linear, MipmapFilter::None),
+        Some(MinFilter::NearestMipmapNearest) => (Filter::Nearest, MipmapFilter::Nearest),
+        Some(MinFilter::LinearMipmapNearest) => (Filter::Linear, MipmapFilter::Nearest),
+        Some(MinFilter::NearestMipmapLinear) => (Filter::Nearest, MipmapFilter::Linear),
+        Some(MinFilter::LinearMipmapLinear) => (Filter::Linear, MipmapFilter::Linear),
+    };
+    Sampler {
+        mag_filter: match s.mag_filter() {
+            Some(MagFilter::Nearest) => Filter::Nearest,
+            _ => Filter::Linear,
+        },
+        min_filter,
+        mipmap_filter,
+        wrap_s: wrap(s.wrap_s()),
+        wrap_t: wrap(s.wrap_t()),
+    }
+}
+
+/// Checks done before the `gltf` crate's validation, which indexes the accessor array with a
+/// primitive's POSITION index unchecked.
+fn precheck(root: &gltf::json::Root, ctx: &Ctx) -> Result<(), SceneError> {
+    let mut problems = Vec::new();
+    for (mi, mesh) in root.meshes.iter().enumerate() {
+        for (pi, prim) in mesh.primitives.iter().enumerate() {
+            for (semantic, index) in &prim.attributes {
+                if index.value() >= root.accessors.len() {
+                    let name = match semantic {
+                        gltf::json::validation::Checked::Valid(s) => s.to_string(),
+                        gltf::json::validation::Checked::Invalid => "?".into(),
+                    };
+                    problems.push(format!(
+                        "meshes[{mi}].primitives[{pi}].attributes[\"{name}\"]: accessor {} out of bounds",
+                        index.value()
+                    ));
+                }
+            }
+        }
+    }
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(SceneError::Invalid {
+            file: ctx.file.clone(),
+            problems,
+        })
+    }
+}
+
+fn invalid(e: gltf::Error, ctx: &Ctx) -> SceneError {
+    let problems = match e {
+        gltf::Error::Validation(list) => list
+            .into_iter()
+            .map(|(path, err)| format!("{}: {err}", path.as_str()))
+            .collect(),
+        other => vec![other.to_string()],
+    };
+    SceneError::Invalid {
+        file: ctx.file.clone(),
+        problems,
+    }
+}

@@ -1,0 +1,88 @@
+//! Skins and keyframe animations, parsed into plain data (no evaluation here).
+
+use glam::Mat4;
+
+/// A skin: joints and their inverse bind matrices.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Skin {
+    /// The name in the file, if any.
+    pub name: Option<String>,
+    /// Node indices of the joints; `JOINTS_0` values index this list.
+    pub joints: Vec<usize>,
+    /// One matrix per joint (identity when the file gives none).
+    pub inverse_bind_matrices: Vec<Mat4>,
+    /// The skeleton root node, if the file names one.
+    pub skeleton: Option<usize>,
+}
+
+/// How values between keyframes are computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interpolation {
+    /// Linear (spherical linear for rotations).
+    Linear,
+    /// Hold the previous keyframe's value.
+    Step,
+    /// Cubic Hermite spline; each keyframe stores in-tangent, value, out-tangent.
+    CubicSpline,
+}
+
+/// Which node property a channel animates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AnimatedProperty {
+    /// Translation (3 components per value).
+    Translation,
+    /// Rotation quaternion `xyzw` (4 components per value).
+    Rotation,
+    /// Scale (3 components per value).
+    Scale,
+    /// Morph target weights (one component per target).
+    MorphWeights,
+}
+
+/// Keyframes of one animated quantity.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AnimationSampler {
+    /// Interpolation mode.
+    pub interpolation: Interpolation,
+    /// Keyframe times in seconds, increasing.
+    pub times: Vec<f32>,
+    /// Output values, flattened: `times.len() × components` floats (three times that for
+    /// cubic splines: in-tangent, value, out-tangent per keyframe). Normalised integer outputs
+    /// are already converted to floats.
+    pub values: Vec<f32>,
+    /// Floats per value (3 for translation/scale, 4 for rotation, the target count for
+    /// weights).
+    pub components: usize,
+}
+
+/// Binds a sampler to a node property.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Channel {
+    /// The animated node.
+    pub node: usize,
+    /// The animated property.
+    pub property: AnimatedProperty,
+    /// Index into [`Animation::samplers`].
+    pub sampler: usize,
+}
+
+/// A named animation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Animation {
+    /// The name in the file, if any.
+    pub name: Option<String>,
+    /// Its channels.
+    pub channels: Vec<Channel>,
+    /// Its samplers.
+    pub samplers: Vec<AnimationSampler>,
+}
+
+impl Animation {
+    /// The last keyframe time over all samplers (0 for an empty animation).
+    pub fn duration(&self) -> f32 {
+        self.samplers
+            .iter()
+            .filter_map(|s| s.times.last().copied())
+            .fold(0.0, f32::max)
+    }
+}

@@ -1,0 +1,185 @@
+//! Every broken file in `tests/corpus/` must give its expected error kind — never a panic.
+
+use std::path::{Path, PathBuf};
+
+use ashlight_scene::{LoadOptions, Scene, SceneError};
+
+fn corpus() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus")
+}
+
+/// File → expected [`SceneError::kind`].
+const EXPECTED: &[(&str, &str)] = &[
+    ("empty.gltf", "Empty"),
+    ("truncated_header.glb", "Truncated"),
+    ("truncated_body.glb", "Truncated"),
+    ("truncated_bin_chunk.glb", "Truncated"),
+    ("bad_magic.glb", "BadMagic"),
+    ("version1.glb", "BadContainer"),
+    ("glb_missing_bin.glb", "MissingBuffer"),
+    ("invalid_json.gltf", "Json"),
+    ("wrong_json_type.gltf", "Json"),
+    ("dangling_indices.gltf", "Invalid"),
+    ("dangling_position.gltf", "Invalid"),
+    ("required_extension.gltf", "UnsupportedExtension"),
+    ("accessor_overrun.gltf", "AccessorOutOfBounds"),
+    ("huge_accessor.gltf", "AccessorTooLarge"),
+    ("huge_viewless_accessor.gltf", "AccessorTooLarge"),
+    ("view_overrun.gltf", "ViewOutOfBounds"),
+    ("buffer_too_short.gltf", "BufferTooShort"),
+    ("missing_buffer_file.gltf", "MissingBuffer"),
+    ("bad_base64.gltf", "MissingBuffer"),
+    ("stride_too_small.gltf", "BadAccessor"),
+    ("float_indices.gltf", "BadAccessor"),
+    ("position_vec2.gltf", "BadAccessor"),
+    ("sparse_index_out_of_range.gltf", "BadAccessor"),
+    ("index_out_of_range.gltf", "IndexOutOfRange"),
+    ("nan_position.gltf", "NonFinitePosition"),
+    ("inf_position.gltf", "NonFinitePosition"),
+    ("attribute_count_mismatch.gltf", "AttributeCountMismatch"),
+    ("node_cycle.gltf", "BadHierarchy"),
+    ("node_self_child.gltf", "BadHierarchy"),
+    ("node_two_parents.gltf", "BadHierarchy"),
+    ("missing_image.gltf", "MissingImage"),
+    ("undecodable_image.gltf", "ImageDecode"),
+    ("huge_image.gltf", "ImageDecode"),
+    ("not_an_image.gltf", "ImageDecode"),
+    ("override_wrong_type.gltf", "BadMaterialOverride"),
+    ("override_ior_and_f0.gltf", "BadMaterialOverride"),
+    ("override_unknown_key.gltf", "BadMaterialOverride"),
+];
+
+#[test]
+fn every_broken_file_gives_its_error_kind() {
+    let mut failures = Vec::new();
+    for (name, kind) in EXPECTED {
+        let path = corpus().join(name);
+        match Scene::load(&path, &LoadOptions::default()) {
+            Ok(_) => failures.push(format!("{name}: loaded, expected {kind}")),
+            Err(e) if e.kind() == *kind => {
+                let msg = e.to_string();
+                assert!(
+                    msg.contains(name),
+                    "{name}: message lacks the file name: {msg}"
+                );
+            }
+            Err(e) => failures.push(format!("{name}: got {} ({e}), expected {kind}", e.kind())),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_corpus_file_is_in_the_table() {
+    for entry in std::fs::read_dir(corpus()).unwrap() {
+        let name = entry.unwrap().file_name().into_string().unwrap();
+        if name.ends_with(".gltf") || name.ends_with(".glb") {
+            assert!(
+                name.starts_with("valid_") || EXPECTED.iter().any(|(n, _)| *n == name),
+                "{name} has no expected error"
+            );
+        }
+    }
+}
+
+#[test]
+fn errors_name_their_indices() {
+    let e = Scene::load(
+        corpus().join("index_out_of_range.gltf"),
+        &LoadOptions::default(),
+    )
+    .unwrap_err();
+    match e {
+        SceneError::IndexOutOfRange {
+            mesh,
+            primitive,
+            value,
+            vertex_count,
+            ..
+        } => assert_eq!((mesh, primitive, value, vertex_count), (0, 0, 5, 3)),
+        other => panic!("{other}"),
+    }
+    let e = Scene::load(corpus().join("huge_accessor.gltf"), &LoadOptions::default()).unwrap_err();
+    assert!(
+        matches!(e, SceneError::AccessorTooLarge { accessor: 0, count, .. } if count == 1 << 40)
+    );
+    let e = Scene::load(
+        corpus().join("required_extension.gltf"),
+        &LoadOptions::default(),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("KHR_draco_mesh_compression"), "{e}");
+}
+
+#[test]
+fn from_slice_without_base_dir_rejects_external_uris() {
+    let bytes = std::fs::read(corpus().join("missing_buffer_file.gltf")).unwrap();
+    let e = Scene::from_slice(&bytes, None, &LoadOptions::default()).unwrap_err();
+    assert_eq!(e.kind(), "MissingBuffer");
+    assert!(e.to_string().contains("no base directory"), "{e}");
+    assert!(e.to_string().contains("<memory>"), "{e}");
+}
+
+#[test]
+fn every_prefix_of_a_glb_fails_cleanly() {
+    let bytes =
+        std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/assets/Box/Box.glb"))
+            .unwrap();
+    for len in 0..bytes.len() {
+        let r = Scene::from_slice(&bytes[..len], None, &LoadOptions::default());
+        assert!(r.is_err(), "prefix of {len} bytes loaded");
+    }
+    assert!(Scene::from_slice(&bytes, None, &LoadOptions::default()).is_ok());
+}
+
+#[test]
+fn byte_flips_never_panic() {
+    // A small deterministic mutation sweep over the GLB (what the fuzzer does at scale).
+    let bytes =
+        std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/assets/Box/Box.glb"))
+            .unwrap();
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    for _ in 0..400 {
+        let mut b = bytes.clone();
+        for _ in 0..4 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let at = (state % b.len() as u64) as usize;
+            b[at] = (state >> 32) as u8;
+        }
+        let _ = Scene::from_slice(&b, None, &LoadOptions::default());
+    }
+}
+
+#[test]
+fn deep_json_nesting_does_not_overflow() {
+    let s = Scene::load(
+        corpus().join("valid_deep_nesting.gltf"),
+        &LoadOptions::default(),
+    );
+    assert!(s.is_ok(), "{:?}", s.err());
+}
+
+#[test]
+fn no_such_scene() {
+    let e = Scene::load(
+        corpus().join("valid_features.gltf"),
+        &LoadOptions {
+            scene: Some(5),
+            ..LoadOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            SceneError::NoSuchScene {
+                scene: 5,
+                count: 2,
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
