@@ -215,7 +215,10 @@ impl Access {
     pub fn image_usage(self) -> vk::ImageUsageFlags {
         use vk::ImageUsageFlags as U;
         match self {
-            Access::SampledRead(_) | Access::DepthSampledRead(_) => U::SAMPLED,
+            Access::SampledRead(_) => U::SAMPLED,
+            // DEPTH_STENCIL_READ_ONLY_OPTIMAL needs the attachment usage as well (the
+            // validation layer enforces VUID-VkImageMemoryBarrier2-oldLayout-01210).
+            Access::DepthSampledRead(_) => U::SAMPLED | U::DEPTH_STENCIL_ATTACHMENT,
             Access::StorageRead(_) | Access::StorageWrite(_) | Access::StorageReadWrite(_) => {
                 U::STORAGE
             }

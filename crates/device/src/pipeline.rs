@@ -194,6 +194,9 @@ pub struct GraphicsPipelineDesc<'a> {
     pub depth_format: Option<vk::Format>,
     /// Samples per pixel.
     pub samples: vk::SampleCountFlags,
+    /// Dynamic state beyond viewport and scissor (cull mode, front face, depth bias,
+    /// stencil ops and masks — all core in Vulkan 1.3).
+    pub extra_dynamic_states: &'a [vk::DynamicState],
 }
 
 impl Default for GraphicsPipelineDesc<'_> {
@@ -216,6 +219,7 @@ impl Default for GraphicsPipelineDesc<'_> {
             color_attachments: &[],
             depth_format: None,
             samples: vk::SampleCountFlags::TYPE_1,
+            extra_dynamic_states: &[],
         }
     }
 }
@@ -324,7 +328,8 @@ impl Pipeline {
             .map(|(_, b)| b.state())
             .collect();
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blends);
-        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        let mut dynamic_states = vec![vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        dynamic_states.extend_from_slice(desc.extra_dynamic_states);
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
         let color_formats: Vec<vk::Format> =
             desc.color_attachments.iter().map(|(f, _)| *f).collect();

@@ -170,6 +170,10 @@ pub enum ImageKind {
     D2,
     /// A cube map: `array_layers` is a multiple of 6 and the default view is a cube.
     Cube,
+    /// A 2D array whose default view is a 2D array view even with one layer.
+    D2Array,
+    /// A cube array whose default view is a cube array view even with six layers.
+    CubeArray,
 }
 
 /// How to create an [`Image`].
@@ -271,7 +275,7 @@ impl Image {
                 desc.name, desc.mip_levels, desc.width, desc.height
             )));
         }
-        if desc.kind == ImageKind::Cube
+        if matches!(desc.kind, ImageKind::Cube | ImageKind::CubeArray)
             && (!desc.array_layers.is_multiple_of(6) || desc.width != desc.height)
         {
             return Err(DeviceError::InvalidArgument(format!(
@@ -282,8 +286,8 @@ impl Image {
         let device = ctx.device();
         let info = vk::ImageCreateInfo::default()
             .flags(match desc.kind {
-                ImageKind::Cube => vk::ImageCreateFlags::CUBE_COMPATIBLE,
-                ImageKind::D2 => vk::ImageCreateFlags::empty(),
+                ImageKind::Cube | ImageKind::CubeArray => vk::ImageCreateFlags::CUBE_COMPATIBLE,
+                ImageKind::D2 | ImageKind::D2Array => vk::ImageCreateFlags::empty(),
             })
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
@@ -326,7 +330,8 @@ impl Image {
             (ImageKind::Cube, 6) => vk::ImageViewType::CUBE,
             (ImageKind::Cube, _) => vk::ImageViewType::CUBE_ARRAY,
             (ImageKind::D2, 1) => vk::ImageViewType::TYPE_2D,
-            (ImageKind::D2, _) => vk::ImageViewType::TYPE_2D_ARRAY,
+            (ImageKind::D2, _) | (ImageKind::D2Array, _) => vk::ImageViewType::TYPE_2D_ARRAY,
+            (ImageKind::CubeArray, _) => vk::ImageViewType::CUBE_ARRAY,
         };
         let range = vk::ImageSubresourceRange {
             aspect_mask: aspect_of(desc.format),
@@ -457,6 +462,22 @@ pub struct ImageView {
 }
 
 impl ImageView {
+    /// A view of any image of this device, including one owned elsewhere (an imported
+    /// image). The image must outlive every use of the view.
+    pub fn of_raw_image(
+        ctx: &Context,
+        image: vk::Image,
+        format: vk::Format,
+        view_type: vk::ImageViewType,
+        range: vk::ImageSubresourceRange,
+    ) -> Result<Self> {
+        let raw = create_view(ctx, image, format, view_type, range)?;
+        Ok(Self {
+            ctx: ctx.clone(),
+            raw,
+        })
+    }
+
     /// The Vulkan handle.
     pub fn raw(&self) -> vk::ImageView {
         self.raw

@@ -341,6 +341,7 @@ impl Executor {
         }
         let mut names = Vec::with_capacity(plan.passes.len());
         let mut cpu = Vec::with_capacity(plan.passes.len());
+        let mut layer_views = Vec::new();
 
         for (position, pass) in plan.passes.iter().enumerate() {
             let start = Instant::now();
@@ -351,7 +352,10 @@ impl Executor {
                 }
             }
             if pass.extent.is_some() {
-                self.begin_rendering(cmd, pass, &resolved);
+                let layer_view = self.layer_view(pass, &resolved)?;
+                self.begin_rendering(cmd, pass, &resolved, layer_view.as_ref().map(|v| v.raw()));
+                // Destroyed once the GPU has finished this frame (deferred destruction).
+                layer_views.extend(layer_view);
             }
             let mut context = PassContext {
                 cmd,
@@ -515,7 +519,41 @@ impl Executor {
         self.ctx.cmd_barriers(cmd, &images, &buffers);
     }
 
-    fn begin_rendering(&self, cmd: vk::CommandBuffer, pass: &PlannedPass, resolved: &[Resolved]) {
+    /// A single-layer view for a pass that renders into one layer of its depth attachment.
+    fn layer_view(
+        &self,
+        pass: &PlannedPass,
+        resolved: &[Resolved],
+    ) -> Result<Option<ashlight_device::ImageView>, GraphError> {
+        let Some((d, layer)) = pass.depth.as_ref().and_then(|d| d.layer.map(|l| (d, l))) else {
+            return Ok(None);
+        };
+        let Resolved::Image(i) = resolved[d.resource.0 as usize] else {
+            return Ok(None);
+        };
+        let range = vk::ImageSubresourceRange {
+            aspect_mask: aspect_of(i.format),
+            base_mip_level: 0,
+            level_count: 1,
+            base_array_layer: layer,
+            layer_count: 1,
+        };
+        Ok(Some(ashlight_device::ImageView::of_raw_image(
+            &self.ctx,
+            i.image,
+            i.format,
+            vk::ImageViewType::TYPE_2D,
+            range,
+        )?))
+    }
+
+    fn begin_rendering(
+        &self,
+        cmd: vk::CommandBuffer,
+        pass: &PlannedPass,
+        resolved: &[Resolved],
+        depth_layer_view: Option<vk::ImageView>,
+    ) {
         let Some(extent) = pass.extent else { return };
         let view = |r: u32| match resolved[r as usize] {
             Resolved::Image(i) => (i.view, i.format),
@@ -553,7 +591,8 @@ impl Executor {
             })
             .collect();
         let depth = pass.depth.as_ref().map(|d| {
-            let (image_view, format) = view(d.resource.0);
+            let (whole, format) = view(d.resource.0);
+            let image_view = depth_layer_view.unwrap_or(whole);
             let (load_op, (depth, stencil)) = match d.load {
                 LoadOp::Load => (vk::AttachmentLoadOp::LOAD, (1.0, 0)),
                 LoadOp::Clear(v) => (vk::AttachmentLoadOp::CLEAR, v),

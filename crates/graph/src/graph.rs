@@ -48,6 +48,7 @@ pub(crate) struct Use {
 #[derive(Clone, Debug)]
 pub(crate) struct ColorAttachment {
     pub resource: u32,
+    pub layer: Option<u32>,
     pub load: LoadOp<[f32; 4]>,
     pub resolve: Option<u32>,
 }
@@ -55,6 +56,7 @@ pub(crate) struct ColorAttachment {
 #[derive(Clone, Debug)]
 pub(crate) struct DepthAttachment {
     pub resource: u32,
+    pub layer: Option<u32>,
     pub load: LoadOp<(f32, u32)>,
     pub write: bool,
 }
@@ -374,6 +376,7 @@ impl<'a> PassBuilder<'_, 'a> {
         if next != h {
             self.graph.passes[self.pass].colors.push(ColorAttachment {
                 resource: h.index,
+                layer: None,
                 load,
                 resolve: None,
             });
@@ -416,7 +419,31 @@ impl<'a> PassBuilder<'_, 'a> {
         h: Handle<Image>,
         load: LoadOp<(f32, u32)>,
     ) -> Handle<Image> {
-        let next = if load == LoadOp::Load {
+        self.depth_attachment_impl(h, None, load)
+    }
+
+    /// Renders into one array layer of `h` as the depth attachment (one face of a cube
+    /// shadow map, one light's layer of a shadow-map array). The whole image gets a new
+    /// version: layers are not tracked separately, so such passes run one after another.
+    pub fn depth_attachment_layer(
+        &mut self,
+        h: Handle<Image>,
+        layer: u32,
+        load: LoadOp<(f32, u32)>,
+    ) -> Handle<Image> {
+        self.depth_attachment_impl(h, Some(layer), load)
+    }
+
+    fn depth_attachment_impl(
+        &mut self,
+        h: Handle<Image>,
+        layer: Option<u32>,
+        load: LoadOp<(f32, u32)>,
+    ) -> Handle<Image> {
+        // Rendering into one layer keeps the others: previous contents, if any, are read.
+        let has_contents = self.check(h)
+            && (h.version > 0 || self.graph.resources[h.index as usize].origin.is_imported());
+        let next = if load == LoadOp::Load || (layer.is_some() && has_contents) {
             self.read_write(h, Access::DepthStencilAttachmentWrite)
         } else {
             self.write(h, Access::DepthStencilAttachmentWrite)
@@ -424,6 +451,7 @@ impl<'a> PassBuilder<'_, 'a> {
         if next != h {
             self.graph.passes[self.pass].depth = Some(DepthAttachment {
                 resource: h.index,
+                layer,
                 load,
                 write: true,
             });
@@ -438,6 +466,7 @@ impl<'a> PassBuilder<'_, 'a> {
         if self.graph.passes[self.pass].uses.len() > before {
             self.graph.passes[self.pass].depth = Some(DepthAttachment {
                 resource: h.index,
+                layer: None,
                 load: LoadOp::Load,
                 write: false,
             });

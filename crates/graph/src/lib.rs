@@ -16,6 +16,7 @@ mod error;
 mod executor;
 mod graph;
 mod handle;
+pub mod passes;
 mod plan;
 mod resource;
 mod sync;

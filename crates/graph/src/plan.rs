@@ -72,6 +72,8 @@ pub struct PlannedColor {
 pub struct PlannedDepth {
     /// The image.
     pub resource: ResourceId,
+    /// The array layer rendered into (`None`: the whole single-layer image).
+    pub layer: Option<u32>,
     /// Load op.
     pub load: LoadOp<(f32, u32)>,
     /// Depth writes enabled (else read-only).
@@ -310,18 +312,19 @@ fn check_attachments(
     pass: &PassNode<'_>,
     resources: &[ResourceNode],
 ) -> Result<Option<vk::Extent2D>, GraphError> {
-    let mut ids: Vec<(usize, bool)> = pass
+    // (resource, is a resolve target, renders into one layer)
+    let mut ids: Vec<(usize, bool, bool)> = pass
         .colors
         .iter()
-        .map(|c| (c.resource as usize, false))
+        .map(|c| (c.resource as usize, false, c.layer.is_some()))
         .collect();
     ids.extend(
         pass.colors
             .iter()
-            .filter_map(|c| c.resolve.map(|r| (r as usize, true))),
+            .filter_map(|c| c.resolve.map(|r| (r as usize, true, false))),
     );
     if let Some(d) = &pass.depth {
-        ids.push((d.resource as usize, false));
+        ids.push((d.resource as usize, false, d.layer.is_some()));
     }
     if ids.is_empty() {
         return Ok(None);
@@ -334,12 +337,12 @@ fn check_attachments(
     }
     let mut extent: Option<vk::Extent2D> = None;
     let mut samples: Option<u32> = None;
-    for (r, is_resolve) in ids {
+    for (r, is_resolve, layered) in ids {
         let node = &resources[r];
         let Some((_, e, s, mips, layers)) = node.origin.image_shape() else {
             continue;
         };
-        if mips != 1 || layers != 1 {
+        if mips != 1 || (layers != 1 && !layered) {
             return Err(GraphError::UnsupportedAttachment {
                 pass: pass.name.clone(),
                 resource: node.name.clone(),
@@ -683,6 +686,7 @@ impl<'a> Graph<'a> {
                     .collect(),
                 depth: pass.depth.as_ref().map(|d| PlannedDepth {
                     resource: ResourceId(d.resource),
+                    layer: d.layer,
                     load: d.load,
                     write: d.write,
                     store: d.write && is_read_later(d.resource as usize),

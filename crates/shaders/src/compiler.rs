@@ -167,30 +167,33 @@ pub fn compile(
             message: e.message().to_owned(),
         }
     })?;
-    let info = Validator::new(ValidationFlags::all(), Capabilities::IMMEDIATES)
-        .validate(&module)
-        .map_err(|e| {
-            let (file, line, column) = match e.location(&pre.source) {
-                Some(loc) => {
-                    let (file, line) = pre.origin(loc.line_number);
-                    (file, line, loc.line_position)
-                }
-                None => (name.to_owned(), 0, 0),
-            };
-            let mut message = e.as_inner().to_string();
-            let mut cause = std::error::Error::source(e.as_inner());
-            while let Some(c) = cause {
-                message.push_str(": ");
-                message.push_str(&c.to_string());
-                cause = c.source();
+    let info = Validator::new(
+        ValidationFlags::all(),
+        Capabilities::IMMEDIATES | Capabilities::CUBE_ARRAY_TEXTURES,
+    )
+    .validate(&module)
+    .map_err(|e| {
+        let (file, line, column) = match e.location(&pre.source) {
+            Some(loc) => {
+                let (file, line) = pre.origin(loc.line_number);
+                (file, line, loc.line_position)
             }
-            ShaderError::Validation {
-                file,
-                line,
-                column,
-                message,
-            }
-        })?;
+            None => (name.to_owned(), 0, 0),
+        };
+        let mut message = e.as_inner().to_string();
+        let mut cause = std::error::Error::source(e.as_inner());
+        while let Some(c) = cause {
+            message.push_str(": ");
+            message.push_str(&c.to_string());
+            cause = c.source();
+        }
+        ShaderError::Validation {
+            file,
+            line,
+            column,
+            message,
+        }
+    })?;
 
     let options = spirv_options();
     let mut entry_points = Vec::with_capacity(module.entry_points.len());

@@ -36,6 +36,25 @@ pub fn orthographic(left: f32, right: f32, bottom: f32, top: f32, near: f32, far
     Y_FLIP * directx::orthographic(left, right, bottom, top, near, far)
 }
 
+/// The view-projection of each face of a point light's cube shadow map at `position`, in
+/// Vulkan's cube layer order (+X, −X, +Y, −Y, +Z, −Z). Per lighting.md S2.2 these use
+/// `perspective_rh(90°, 1, n, f)` **without** [`Y_FLIP`] and the table's up vectors, so the
+/// texel a face writes for a direction is the texel cube sampling reads for it. (Without the
+/// flip the winding seen on screen is reversed: shadow passes draw without culling.)
+pub fn cube_face_views(position: glam::Vec3, near: f32, far: f32) -> [Mat4; 6] {
+    use glam::Vec3;
+    let faces = [
+        (Vec3::X, Vec3::NEG_Y),
+        (Vec3::NEG_X, Vec3::NEG_Y),
+        (Vec3::Y, Vec3::Z),
+        (Vec3::NEG_Y, Vec3::NEG_Z),
+        (Vec3::Z, Vec3::NEG_Y),
+        (Vec3::NEG_Z, Vec3::NEG_Y),
+    ];
+    let projection = directx::perspective(std::f32::consts::FRAC_PI_2, 1.0, near, far);
+    faces.map(|(dir, up)| projection * glam::camera::rh::view::look_to_mat4(position, dir, up))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -96,6 +115,16 @@ mod tests {
         close(
             ndc(o, Vec3::new(4.0, 2.0, -11.0)),
             Vec3::new(1.0, -1.0, 1.0),
+        );
+    }
+
+    #[test]
+    fn cube_faces_match_the_spec_worked_example() {
+        // S2.2 [TEST]: light at the origin, n = 0.1, f = 10, p = (2, 0.5, −0.3) on face +X.
+        let faces = cube_face_views(Vec3::ZERO, 0.1, 10.0);
+        close(
+            ndc(faces[0], Vec3::new(2.0, 0.5, -0.3)),
+            Vec3::new(0.15, -0.25, 0.959596),
         );
     }
 

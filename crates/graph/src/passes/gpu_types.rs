@@ -1,0 +1,105 @@
+//! The GPU-side structs of `shaders/lib/frame.wgsl`, byte for byte (every field a vec4 or a
+//! mat4, so WGSL's uniform and storage layouts agree with `#[repr(C)]`).
+
+use bytemuck::{Pod, Zeroable};
+
+/// The most lights one frame evaluates (`MAX_LIGHTS` in the WGSL).
+pub const MAX_LIGHTS: usize = 16;
+
+/// `Light` in frame.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
+pub struct GpuLight {
+    /// xyz view-space position, w kind.
+    pub position: [f32; 4],
+    /// xyz view-space direction or spot axis, w cos cut-off.
+    pub direction: [f32; 4],
+    /// rgb ambient, w spot exponent.
+    pub ambient: [f32; 4],
+    /// rgb diffuse, w attenuated.
+    pub diffuse: [f32; 4],
+    /// rgb specular, w spotlight.
+    pub specular: [f32; 4],
+    /// k_c, k_l, k_q, w shadow kind.
+    pub attenuation: [f32; 4],
+    /// layer, near, far, texel size.
+    pub shadow: [f32; 4],
+    /// View space → light clip space.
+    pub shadow_from_view: [[f32; 4]; 4],
+}
+
+/// `Frame` in frame.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuFrame {
+    /// World → view.
+    pub view_from_world: [[f32; 4]; 4],
+    /// View → clip (Vulkan convention).
+    pub clip_from_view: [[f32; 4]; 4],
+    /// View → world.
+    pub world_from_view: [[f32; 4]; 4],
+    /// rgb global ambient.
+    pub global_ambient: [f32; 4],
+    /// model, flags, light count, PCF radius.
+    pub settings: [u32; 4],
+    /// 2D map size, cube size, receiver bias, normal offset factor.
+    pub shadow_params: [f32; 4],
+    /// The lights.
+    pub lights: [GpuLight; MAX_LIGHTS],
+}
+
+/// `Material` in frame.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
+pub struct GpuMaterial {
+    /// rgb I_e, w f.
+    pub emissive: [f32; 4],
+    /// rgb ρ_a, w u_F.
+    pub ambient: [f32; 4],
+    /// rgb ρ_d, w m.
+    pub diffuse: [f32; 4],
+    /// rgb ρ_s, w Schlick (Cook-Torrance).
+    pub specular: [f32; 4],
+    /// rgb η, w metallic.
+    pub ior: [f32; 4],
+    /// rgb s, w perceptual roughness.
+    pub specular_scale: [f32; 4],
+    /// glTF base colour.
+    pub base_color: [f32; 4],
+    /// rgb F0, w double-sided.
+    pub f0: [f32; 4],
+    /// rgb Cook-Torrance I_e.
+    pub ct_emissive: [f32; 4],
+    /// rgb Cook-Torrance ρ_a.
+    pub ct_ambient: [f32; 4],
+    /// rgb Cook-Torrance ρ_d.
+    pub ct_diffuse: [f32; 4],
+}
+
+/// `Draw` in frame.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
+pub struct GpuDraw {
+    /// Local → world.
+    pub world_from_local: [[f32; 4]; 4],
+    /// Inverse transpose of the upper 3×3.
+    pub normal_from_local: [[f32; 4]; 4],
+    /// x: material index.
+    pub material: [u32; 4],
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_match_the_wgsl_layout() {
+        assert_eq!(std::mem::size_of::<GpuLight>(), 7 * 16 + 64);
+        assert_eq!(
+            std::mem::size_of::<GpuFrame>(),
+            3 * 64 + 3 * 16 + MAX_LIGHTS * 176
+        );
+        assert_eq!(std::mem::size_of::<GpuMaterial>(), 11 * 16);
+        assert_eq!(std::mem::size_of::<GpuDraw>(), 2 * 64 + 16);
+    }
+}

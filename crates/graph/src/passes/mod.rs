@@ -1,0 +1,27 @@
+//! The course's lighting as explicit graph passes (lighting.md): shadow maps, planar
+//! projected shadows, Phong (flat, Gouraud, Phong shading), Cook-Torrance, the glTF BRDF,
+//! MSAA and the tone-map compute pass.
+//!
+//! Use: upload a [`GpuScene`], make a [`LightingRenderer`], then per frame
+//! [`LightingRenderer::prepare_frame`] and [`LightingRenderer::add_passes`] into a
+//! [`crate::Graph`].
+
+mod frame;
+mod gpu_types;
+mod lights;
+mod pipelines;
+mod scene;
+mod settings;
+
+pub use frame::{Camera, FrameTargets, LightingRenderer, PreparedFrame};
+pub use gpu_types::{GpuDraw, GpuFrame, GpuLight, GpuMaterial, MAX_LIGHTS};
+pub use lights::{
+    directional_shadow, planar_shadow_allowed, planar_shadow_matrix, point_shadow, spot_shadow,
+    LightDesc, LightKind, ShadowCamera,
+};
+pub use pipelines::{DEPTH_FORMAT, HDR_FORMAT, LDR_FORMAT, SHADOW_FORMAT};
+pub use scene::{gpu_material, DrawItem, GpuScene, MeshVertex, SceneObject};
+pub use settings::{
+    LightingSettings, PhongMode, ShadingModel, ShadowSettings, ShadowTechniques, SpecularForm,
+    Tonemap,
+};

@@ -1,0 +1,235 @@
+//! The lighting passes' pipelines, built on demand from the built-in shaders and cached.
+
+use super::scene::MeshVertex;
+use super::settings::PhongMode;
+use crate::error::GraphError;
+use ash::vk;
+use ashlight_device::{
+    Blend, Context, DepthState, GraphicsPipelineDesc, Pipeline, PipelineLayout, SetLayoutDesc,
+};
+use ashlight_shaders::{builtin, EntryPoint, ShaderModule};
+use std::collections::HashMap;
+
+/// The HDR colour format of the lighting pass.
+pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// The depth/stencil format of the lighting pass (stencil for planar shadows).
+pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
+/// The shadow-map format.
+pub const SHADOW_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+/// The 8-bit output of the tone-map pass.
+pub const LDR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+
+/// Which pipeline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum PipelineKind {
+    /// Forward lighting in a shading mode, filled or as lines.
+    Forward { mode: PhongMode, wireframe: bool },
+    /// Planar projected shadows.
+    Planar,
+    /// Shadow-map depth.
+    ShadowDepth,
+}
+
+const FORWARD_DYNAMIC: [vk::DynamicState; 9] = [
+    vk::DynamicState::CULL_MODE,
+    vk::DynamicState::FRONT_FACE,
+    vk::DynamicState::DEPTH_BIAS,
+    vk::DynamicState::DEPTH_BIAS_ENABLE,
+    vk::DynamicState::STENCIL_TEST_ENABLE,
+    vk::DynamicState::STENCIL_OP,
+    vk::DynamicState::STENCIL_COMPARE_MASK,
+    vk::DynamicState::STENCIL_WRITE_MASK,
+    vk::DynamicState::STENCIL_REFERENCE,
+];
+
+/// Pipelines and layouts of the lighting passes.
+pub struct LightingPipelines {
+    ctx: Context,
+    /// The layout every scene shader shares: set 0 (push descriptors) and push constants.
+    pub(crate) scene_layout: PipelineLayout,
+    pub(crate) tonemap_layout: PipelineLayout,
+    pub(crate) tonemap: Pipeline,
+    cache: HashMap<(PipelineKind, u32), Pipeline>,
+}
+
+fn entry<'m>(module: &'m ShaderModule, name: &str) -> Result<&'m EntryPoint, GraphError> {
+    module
+        .entry_point(name)
+        .ok_or_else(|| GraphError::InvalidResource {
+            resource: module.name.to_string(),
+            detail: format!("built-in shader has no entry point {name:?}"),
+        })
+}
+
+fn sample_flags(samples: u32) -> vk::SampleCountFlags {
+    match samples {
+        4 => vk::SampleCountFlags::TYPE_4,
+        2 => vk::SampleCountFlags::TYPE_2,
+        8 => vk::SampleCountFlags::TYPE_8,
+        _ => vk::SampleCountFlags::TYPE_1,
+    }
+}
+
+impl LightingPipelines {
+    /// The layouts and the tone-map pipeline; scene pipelines are made on first use.
+    pub fn new(ctx: &Context) -> Result<Self, GraphError> {
+        // Every scene shader's bindings are a subset of forward.wgsl's; stages widened to
+        // both graphics stages so one layout serves them all.
+        let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let bindings: Vec<_> = builtin::FORWARD
+            .set_layout_bindings(0)
+            .into_iter()
+            .map(|b| b.stage_flags(stages))
+            .collect();
+        let push_size = [
+            &builtin::FORWARD,
+            &builtin::SHADOW_DEPTH,
+            &builtin::PLANAR_SHADOW,
+        ]
+        .iter()
+        .map(|m| m.push_constant_size())
+        .max()
+        .unwrap_or(0);
+        let scene_layout = PipelineLayout::new(
+            ctx,
+            &[SetLayoutDesc {
+                bindings,
+                push_descriptor: true,
+            }],
+            &[vk::PushConstantRange {
+                stage_flags: stages,
+                offset: 0,
+                size: push_size,
+            }],
+        )?;
+        let tonemap_layout = builtin::TONEMAP.pipeline_layout(ctx, true)?;
+        let tonemap = Pipeline::compute(
+            ctx,
+            &tonemap_layout,
+            "tonemap",
+            entry(&builtin::TONEMAP, "main")?.stage(),
+        )?;
+        Ok(Self {
+            ctx: ctx.clone(),
+            scene_layout,
+            tonemap_layout,
+            tonemap,
+            cache: HashMap::new(),
+        })
+    }
+
+    /// Creates `kind` for `samples` if it is not cached yet.
+    pub(crate) fn prepare(&mut self, kind: PipelineKind, samples: u32) -> Result<(), GraphError> {
+        if self.cache.contains_key(&(kind, samples)) {
+            return Ok(());
+        }
+        let pipeline = self.create(kind, samples)?;
+        self.cache.insert((kind, samples), pipeline);
+        Ok(())
+    }
+
+    /// A prepared pipeline.
+    pub(crate) fn get(&self, kind: PipelineKind, samples: u32) -> Result<&Pipeline, GraphError> {
+        self.cache
+            .get(&(kind, samples))
+            .ok_or_else(|| GraphError::InvalidResource {
+                resource: format!("{kind:?}"),
+                detail: "pipeline used before it was prepared".into(),
+            })
+    }
+
+    fn create(&self, kind: PipelineKind, samples: u32) -> Result<Pipeline, GraphError> {
+        let bindings = [vk::VertexInputBindingDescription {
+            binding: 0,
+            stride: MeshVertex::STRIDE,
+            input_rate: vk::VertexInputRate::VERTEX,
+        }];
+        let (module, vs, fs) = match kind {
+            PipelineKind::Forward { mode, .. } => (
+                &builtin::FORWARD,
+                if mode == PhongMode::Gouraud {
+                    "vs_gouraud"
+                } else {
+                    "vs_main"
+                },
+                Some(match mode {
+                    PhongMode::Phong => "fs_phong",
+                    PhongMode::Flat => "fs_flat",
+                    PhongMode::Gouraud => "fs_gouraud",
+                }),
+            ),
+            PipelineKind::Planar => (&builtin::PLANAR_SHADOW, "vs_main", Some("fs_main")),
+            PipelineKind::ShadowDepth => (&builtin::SHADOW_DEPTH, "vs_main", None),
+        };
+        let vs = entry(module, vs)?;
+        let fs = fs.map(|f| entry(module, f)).transpose()?;
+        let attributes: Vec<_> = vs
+            .vertex_inputs
+            .iter()
+            .filter_map(|v| MeshVertex::attribute(v.location))
+            .collect();
+        let name = format!("{kind:?} x{samples}");
+        let hdr = [(HDR_FORMAT, Blend::Replace)];
+        let blended = [(HDR_FORMAT, Blend::Alpha)];
+        let desc = match kind {
+            PipelineKind::Forward { wireframe, .. } => GraphicsPipelineDesc {
+                name: &name,
+                vertex: vs.stage(),
+                fragment: fs.map(|f| f.stage()),
+                vertex_bindings: &bindings,
+                vertex_attributes: &attributes,
+                polygon_mode: if wireframe {
+                    vk::PolygonMode::LINE
+                } else {
+                    vk::PolygonMode::FILL
+                },
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS,
+                    write: true,
+                }),
+                stencil: Some(vk::StencilOpState::default()),
+                color_attachments: &hdr,
+                depth_format: Some(DEPTH_FORMAT),
+                samples: sample_flags(samples),
+                extra_dynamic_states: &FORWARD_DYNAMIC,
+                ..Default::default()
+            },
+            PipelineKind::Planar => GraphicsPipelineDesc {
+                name: &name,
+                vertex: vs.stage(),
+                fragment: fs.map(|f| f.stage()),
+                vertex_bindings: &bindings,
+                vertex_attributes: &attributes,
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS_OR_EQUAL,
+                    write: false,
+                }),
+                stencil: Some(vk::StencilOpState::default()),
+                color_attachments: &blended,
+                depth_format: Some(DEPTH_FORMAT),
+                samples: sample_flags(samples),
+                extra_dynamic_states: &FORWARD_DYNAMIC,
+                ..Default::default()
+            },
+            PipelineKind::ShadowDepth => GraphicsPipelineDesc {
+                name: &name,
+                vertex: vs.stage(),
+                fragment: None,
+                vertex_bindings: &bindings,
+                vertex_attributes: &attributes,
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS_OR_EQUAL,
+                    write: true,
+                }),
+                depth_bias: Some(ashlight_device::DepthBias {
+                    constant: 0.0,
+                    slope: 0.0,
+                }),
+                depth_format: Some(SHADOW_FORMAT),
+                extra_dynamic_states: &[vk::DynamicState::DEPTH_BIAS],
+                ..Default::default()
+            },
+        };
+        Ok(Pipeline::graphics(&self.ctx, &self.scene_layout, &desc)?)
+    }
+}

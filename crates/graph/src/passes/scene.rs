@@ -1,0 +1,232 @@
+//! The scene on the GPU: one vertex and one index buffer for every primitive, a storage
+//! buffer of per-draw transforms and one of materials.
+
+use super::gpu_types::{GpuDraw, GpuMaterial};
+use crate::error::GraphError;
+use ash::vk;
+use ashlight_device::{Buffer, Context};
+use ashlight_scene::{Aabb, Material, Primitive, Scene};
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat3, Mat4, Vec4};
+
+/// The interleaved vertex every lighting shader reads (locations 0, 1, 2).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
+pub struct MeshVertex {
+    /// Position.
+    pub position: [f32; 3],
+    /// Normal.
+    pub normal: [f32; 3],
+    /// First texture coordinate set.
+    pub uv: [f32; 2],
+}
+
+impl MeshVertex {
+    /// Bytes per vertex.
+    pub const STRIDE: u32 = std::mem::size_of::<MeshVertex>() as u32;
+
+    /// The attribute of `location` (0 position, 1 normal, 2 uv).
+    pub fn attribute(location: u32) -> Option<vk::VertexInputAttributeDescription> {
+        let (format, offset) = match location {
+            0 => (vk::Format::R32G32B32_SFLOAT, 0),
+            1 => (vk::Format::R32G32B32_SFLOAT, 12),
+            2 => (vk::Format::R32G32_SFLOAT, 24),
+            _ => return None,
+        };
+        Some(vk::VertexInputAttributeDescription {
+            location,
+            binding: 0,
+            format,
+            offset,
+        })
+    }
+}
+
+/// One draw of the scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DrawItem {
+    /// First index in the shared index buffer.
+    pub first_index: u32,
+    /// Number of indices.
+    pub index_count: u32,
+    /// Added to each index.
+    pub vertex_offset: i32,
+    /// Local → world.
+    pub world: Mat4,
+    /// Index into the material buffer.
+    pub material: u32,
+    /// Double-sided (not culled).
+    pub double_sided: bool,
+    /// The world matrix mirrors (negative determinant): front faces are clockwise.
+    pub mirrored: bool,
+    /// Casts shadows.
+    pub casts_shadows: bool,
+    /// Receives planar projected shadows on this world-space plane `(a, b, c, d)`.
+    pub planar_receiver: Option<Vec4>,
+    /// World-space bounds.
+    pub bounds: Aabb,
+}
+
+/// One object to upload: a primitive, where it is, how it looks.
+#[derive(Clone, Copy, Debug)]
+pub struct SceneObject<'a> {
+    /// The triangles.
+    pub primitive: &'a Primitive,
+    /// Local → world.
+    pub world: Mat4,
+    /// Its material.
+    pub material: &'a Material,
+    /// Casts shadows.
+    pub casts_shadows: bool,
+    /// Receives planar shadows on this plane.
+    pub planar_receiver: Option<Vec4>,
+}
+
+/// The scene's geometry, draws and materials on the GPU.
+pub struct GpuScene {
+    pub(crate) vertices: Buffer,
+    pub(crate) indices: Buffer,
+    pub(crate) draw_buffer: Buffer,
+    pub(crate) material_buffer: Buffer,
+    /// The draws.
+    pub draws: Vec<DrawItem>,
+    /// World bounds of everything.
+    pub bounds: Aabb,
+}
+
+/// The GPU form of a material (both lighting models' parameters; the frame picks one).
+pub fn gpu_material(m: &Material) -> GpuMaterial {
+    let p = &m.phong;
+    let c = &m.cook_torrance;
+    GpuMaterial {
+        emissive: p.emissive.extend(p.shininess).to_array(),
+        ambient: p
+            .ambient
+            .extend(if p.schlick { 1.0 } else { 0.0 })
+            .to_array(),
+        diffuse: p.diffuse.extend(c.m).to_array(),
+        specular: p
+            .specular
+            .extend(match c.fresnel {
+                ashlight_scene::FresnelMode::Full => 0.0,
+                ashlight_scene::FresnelMode::Schlick => 1.0,
+            })
+            .to_array(),
+        ior: c.ior.extend(m.metallic_factor).to_array(),
+        specular_scale: c.specular_scale.extend(m.roughness_factor).to_array(),
+        base_color: m.base_color_factor.to_array(),
+        f0: c
+            .f0
+            .extend(if m.double_sided { 1.0 } else { 0.0 })
+            .to_array(),
+        ct_emissive: c.emissive.extend(0.0).to_array(),
+        ct_ambient: c.ambient.extend(0.0).to_array(),
+        ct_diffuse: c.diffuse.extend(0.0).to_array(),
+    }
+}
+
+impl GpuScene {
+    /// Uploads every draw of an imported or procedural scene (triangle primitives only;
+    /// others are skipped). Every draw casts shadows.
+    pub fn from_scene(ctx: &Context, scene: &Scene) -> Result<Self, GraphError> {
+        let objects: Vec<SceneObject<'_>> = scene
+            .draws()
+            .filter(|d| d.primitive.topology.is_triangles())
+            .map(|d| SceneObject {
+                primitive: d.primitive,
+                world: d.world,
+                material: d.material,
+                casts_shadows: true,
+                planar_receiver: None,
+            })
+            .collect();
+        Self::upload(ctx, &objects)
+    }
+
+    /// Uploads the given objects.
+    pub fn upload(ctx: &Context, objects: &[SceneObject<'_>]) -> Result<Self, GraphError> {
+        let mut vertices: Vec<MeshVertex> = Vec::new();
+        let mut indices: Vec<u32> = Vec::new();
+        let mut draws = Vec::new();
+        let mut gpu_draws = Vec::new();
+        let mut materials: Vec<GpuMaterial> = Vec::new();
+        let mut bounds = Aabb::EMPTY;
+        for o in objects {
+            let prim = o.primitive;
+            let vertex_offset = vertices.len() as i32;
+            let first_index = indices.len() as u32;
+            for (i, p) in prim.positions.iter().enumerate() {
+                vertices.push(MeshVertex {
+                    position: p.to_array(),
+                    normal: prim
+                        .normals
+                        .get(i)
+                        .map_or([0.0, 0.0, 1.0], |n| n.to_array()),
+                    uv: prim.uv0.get(i).map_or([0.0; 2], |t| t.to_array()),
+                });
+            }
+            indices.extend(prim.triangles().iter().flatten());
+            let index_count = indices.len() as u32 - first_index;
+            let material = gpu_material(o.material);
+            let material_index = match materials.iter().position(|m| *m == material) {
+                Some(i) => i,
+                None => {
+                    materials.push(material);
+                    materials.len() - 1
+                }
+            } as u32;
+            let normal = Mat3::from_mat4(o.world).inverse().transpose();
+            gpu_draws.push(GpuDraw {
+                world_from_local: o.world.to_cols_array_2d(),
+                normal_from_local: Mat4::from_mat3(normal).to_cols_array_2d(),
+                material: [material_index, 0, 0, 0],
+            });
+            let world_bounds = prim.bounds.transformed(&o.world);
+            bounds = bounds.union(world_bounds);
+            draws.push(DrawItem {
+                first_index,
+                index_count,
+                vertex_offset,
+                world: o.world,
+                material: material_index,
+                double_sided: o.material.double_sided,
+                mirrored: o.world.determinant() < 0.0,
+                casts_shadows: o.casts_shadows,
+                planar_receiver: o.planar_receiver,
+                bounds: world_bounds,
+            });
+        }
+        if vertices.is_empty() || indices.is_empty() {
+            return Err(GraphError::InvalidResource {
+                resource: "scene".into(),
+                detail: "the scene has no triangles to draw".into(),
+            });
+        }
+        let upload =
+            |name: &str, bytes: &[u8], usage| ctx.create_buffer_with_data(name, bytes, usage);
+        Ok(Self {
+            vertices: upload(
+                "scene vertices",
+                bytemuck::cast_slice(&vertices),
+                vk::BufferUsageFlags::VERTEX_BUFFER,
+            )?,
+            indices: upload(
+                "scene indices",
+                bytemuck::cast_slice(&indices),
+                vk::BufferUsageFlags::INDEX_BUFFER,
+            )?,
+            draw_buffer: upload(
+                "scene draws",
+                bytemuck::cast_slice(&gpu_draws),
+                vk::BufferUsageFlags::STORAGE_BUFFER,
+            )?,
+            material_buffer: upload(
+                "scene materials",
+                bytemuck::cast_slice(&materials),
+                vk::BufferUsageFlags::STORAGE_BUFFER,
+            )?,
+            draws,
+            bounds,
+        })
+    }
+}

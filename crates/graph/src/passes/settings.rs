@@ -1,0 +1,191 @@
+//! What a lighting frame can be asked to do: lighting model, shading mode, specular form,
+//! shadows, tone mapping, MSAA.
+
+use glam::Vec3;
+
+/// The lighting model (lighting.md S3, S4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ShadingModel {
+    /// Phong (S3.9).
+    #[default]
+    Phong,
+    /// Cook-Torrance exactly as the course states it (S4.2).
+    CookTorrance,
+    /// The glTF 2.0 metallic-roughness BRDF.
+    Gltf,
+}
+
+/// Where lighting is evaluated (S3.11).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum PhongMode {
+    /// One normal per face: the true face normal, lighting per fragment.
+    Flat,
+    /// Lighting per vertex, colour interpolated.
+    Gouraud,
+    /// Normal interpolated, lighting per fragment.
+    #[default]
+    Phong,
+}
+
+/// Which Phong specular form (S3.2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SpecularForm {
+    /// `(r·v)^f`.
+    #[default]
+    Reflection,
+    /// `(h·n)^f`.
+    Halfway,
+}
+
+/// Tone-map operators of the final pass.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Tonemap {
+    /// Clamp to [0, 1].
+    None,
+    /// `x / (1 + x)`.
+    Reinhard,
+    /// Narkowicz's ACES fit.
+    Aces,
+    /// Khronos PBR Neutral.
+    #[default]
+    PbrNeutral,
+}
+
+impl Tonemap {
+    /// The operator's id in tonemap.wgsl.
+    pub fn id(self) -> u32 {
+        match self {
+            Tonemap::None => 0,
+            Tonemap::Reinhard => 1,
+            Tonemap::Aces => 2,
+            Tonemap::PbrNeutral => 3,
+        }
+    }
+}
+
+/// Which shadow techniques run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct ShadowTechniques {
+    /// Shadow maps for shadow-casting lights.
+    pub maps: bool,
+    /// Planar projected shadows onto receiver planes.
+    pub planar: bool,
+}
+
+/// Shadow-map parameters (S2.2 defaults).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadowSettings {
+    /// Techniques.
+    pub techniques: ShadowTechniques,
+    /// Width and height of each 2D shadow map (and cube face).
+    pub map_size: u32,
+    /// PCF kernel radius in texels: `(2r + 1)²` comparisons (1 → 3×3).
+    pub pcf_radius: u32,
+    /// Rasteriser constant depth bias.
+    pub bias_constant: f32,
+    /// Rasteriser slope-scaled depth bias.
+    pub bias_slope: f32,
+    /// Receiver bias in depth units subtracted from `d_ref`.
+    pub receiver_bias: f32,
+    /// Normal offset `k_n` in shadow texels.
+    pub normal_offset: f32,
+    /// Planar shadow opacity (0: no darkening, 1: black).
+    pub planar_opacity: f32,
+}
+
+impl Default for ShadowSettings {
+    fn default() -> Self {
+        Self {
+            techniques: ShadowTechniques::default(),
+            map_size: 1024,
+            pcf_radius: 1,
+            bias_constant: 1.25,
+            bias_slope: 1.75,
+            receiver_bias: 0.0,
+            normal_offset: 1.0,
+            planar_opacity: 0.5,
+        }
+    }
+}
+
+/// Everything global about how a frame is lit (S3.8 "Global").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightingSettings {
+    /// Lighting model.
+    pub model: ShadingModel,
+    /// Flat, Gouraud or Phong shading.
+    pub mode: PhongMode,
+    /// Phong's specular form.
+    pub specular: SpecularForm,
+    /// Local viewer (else `v = (0,0,1)` in view space).
+    pub local_viewer: bool,
+    /// Two-sided lighting.
+    pub two_sided: bool,
+    /// Global ambient `I_a^{in,global}`.
+    pub global_ambient: Vec3,
+    /// Enable emissive, ambient, diffuse, specular terms.
+    pub enable: [bool; 4],
+    /// Shadows.
+    pub shadows: ShadowSettings,
+    /// Draw wireframe (polygon mode LINE) instead of filled triangles.
+    pub wireframe: bool,
+    /// 1 or 4 samples per pixel.
+    pub msaa: u32,
+    /// Tone-map operator.
+    pub tonemap: Tonemap,
+    /// Exposure in EV (the HDR image is scaled by 2^EV before tone mapping).
+    pub exposure_ev: f32,
+    /// Background (clear) colour of the HDR target, linear RGBA.
+    pub background: [f32; 4],
+}
+
+impl Default for LightingSettings {
+    fn default() -> Self {
+        Self {
+            model: ShadingModel::Phong,
+            mode: PhongMode::Phong,
+            specular: SpecularForm::Reflection,
+            local_viewer: true,
+            two_sided: true,
+            global_ambient: Vec3::splat(0.2),
+            enable: [true; 4],
+            shadows: ShadowSettings::default(),
+            wireframe: false,
+            msaa: 1,
+            tonemap: Tonemap::default(),
+            exposure_ev: 0.0,
+            background: [0.0, 0.0, 0.0, 1.0],
+        }
+    }
+}
+
+impl LightingSettings {
+    /// The flag bits of frame.wgsl.
+    pub fn flags(&self) -> u32 {
+        let mut f = 0;
+        if self.local_viewer {
+            f |= 1;
+        }
+        if self.specular == SpecularForm::Halfway {
+            f |= 2;
+        }
+        if self.two_sided {
+            f |= 4;
+        }
+        for (i, on) in self.enable.iter().enumerate() {
+            if *on {
+                f |= 8 << i;
+            }
+        }
+        f
+    }
+
+    /// The model id of frame.wgsl.
+    pub fn model_id(&self) -> u32 {
+        match self.model {
+            ShadingModel::Phong => 0,
+            ShadingModel::CookTorrance => 1,
+            ShadingModel::Gltf => 2,
+        }
+    }
+}

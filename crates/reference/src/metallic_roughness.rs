@@ -1,0 +1,151 @@
+//! The glTF 2.0 metallic-roughness BRDF (glTF 2.0 specification, Appendix B). **Not defined
+//! by lighting.md**; see the crate docs for the provenance and the choices made here.
+//!
+//! `α = roughness²`, GGX/Trowbridge–Reitz `D = α²/(π((n·h)²(α²−1)+1)²)`, height-correlated
+//! Smith visibility `V = 0.5/((n·ℓ)√((n·v)²(1−α²)+α²) + (n·v)√((n·ℓ)²(1−α²)+α²))`,
+//! `F = F₀ + (1−F₀)(1−v·h)^5` with `F₀ = lerp(0.04, baseColor, metallic)`,
+//! `f = (1−F)·c_diff/π + F·D·V`, `c_diff = lerp(baseColor, 0, metallic)`;
+//! radiance `= f·E·(n·ℓ)` per light.
+
+use glam::DVec3;
+
+use crate::error::ReferenceError;
+use crate::fresnel::fresnel_schlick_rgb;
+use crate::lights::Light;
+use crate::surface::{shading_normal, Globals, Shaded, SurfacePoint, Viewer};
+
+/// Smallest `α = roughness²` used (avoids the delta-function limit).
+pub const MIN_ALPHA: f64 = 1e-3;
+
+/// glTF metallic-roughness material (factors only, linear).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MetallicRoughnessMaterial {
+    /// `baseColorFactor.rgb` (linear).
+    pub base_color: DVec3,
+    /// `metallicFactor ∈ [0,1]`.
+    pub metallic: f64,
+    /// `roughnessFactor ∈ [0,1]` (perceptual; `α = roughness²`).
+    pub roughness: f64,
+    /// `emissiveFactor` (× `emissive_strength`), linear.
+    pub emissive: DVec3,
+}
+
+impl MetallicRoughnessMaterial {
+    /// A validated material (`metallic`, `roughness` in `[0,1]`, base colour finite).
+    pub fn new(
+        base_color: DVec3,
+        metallic: f64,
+        roughness: f64,
+        emissive: DVec3,
+    ) -> Result<Self, ReferenceError> {
+        if !(0.0..=1.0).contains(&metallic) || !(0.0..=1.0).contains(&roughness) {
+            return Err(ReferenceError::InvalidMaterial(
+                "metallic and roughness must be in [0, 1]",
+            ));
+        }
+        if !base_color.is_finite() || !emissive.is_finite() {
+            return Err(ReferenceError::InvalidMaterial("colours must be finite"));
+        }
+        Ok(Self {
+            base_color,
+            metallic,
+            roughness,
+            emissive,
+        })
+    }
+
+    /// `α = max(roughness², 1e-3)`.
+    pub fn alpha(&self) -> f64 {
+        (self.roughness * self.roughness).max(MIN_ALPHA)
+    }
+
+    /// `F₀ = lerp((0.04,0.04,0.04), baseColor, metallic)`.
+    pub fn f0(&self) -> DVec3 {
+        DVec3::splat(0.04).lerp(self.base_color, self.metallic)
+    }
+
+    /// `c_diff = lerp(baseColor, 0, metallic)`; also used as `ρ_a` (S3.8 mapping).
+    pub fn diffuse_colour(&self) -> DVec3 {
+        self.base_color * (1.0 - self.metallic)
+    }
+}
+
+/// GGX / Trowbridge–Reitz `D(n·h)` with `α` (not roughness); 0 for `n·h ≤ 0`.
+pub fn ggx_d(n_dot_h: f64, alpha: f64) -> f64 {
+    if n_dot_h <= 0.0 {
+        return 0.0;
+    }
+    let a2 = alpha * alpha;
+    let t = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0;
+    a2 / (std::f64::consts::PI * t * t)
+}
+
+/// Height-correlated Smith visibility `V = G/(4(n·ℓ)(n·v))`; 0 unless both cosines > 0.
+pub fn smith_ggx_correlated_v(n_dot_l: f64, n_dot_v: f64, alpha: f64) -> f64 {
+    if n_dot_l <= 0.0 || n_dot_v <= 0.0 {
+        return 0.0;
+    }
+    let a2 = alpha * alpha;
+    let gv = n_dot_l * (n_dot_v * n_dot_v * (1.0 - a2) + a2).sqrt();
+    let gl = n_dot_v * (n_dot_l * n_dot_l * (1.0 - a2) + a2).sqrt();
+    0.5 / (gv + gl)
+}
+
+/// `(diffuse BRDF, specular BRDF)` for unit `n, ℓ, v` (without the `n·ℓ` cosine). Both are
+/// zero unless `n·ℓ > 0`; the specular lobe is also zero unless `n·v > 0` (the same
+/// light-and-viewer-on-one-side rule as S4.2). `v·h` is clamped to `[0,1]` inside `F`.
+pub fn brdf(n: DVec3, l: DVec3, v: DVec3, material: &MetallicRoughnessMaterial) -> (DVec3, DVec3) {
+    let nl = n.dot(l);
+    let nv = n.dot(v);
+    if nl <= 0.0 {
+        return (DVec3::ZERO, DVec3::ZERO);
+    }
+    let h = (l + v).normalize_or_zero();
+    let alpha = material.alpha();
+    let f = fresnel_schlick_rgb(v.dot(h), material.f0());
+    let diffuse = (DVec3::ONE - f) * material.diffuse_colour() / std::f64::consts::PI;
+    let specular = if nv > 0.0 {
+        f * ggx_d(n.dot(h), alpha) * smith_ggx_correlated_v(nl, nv, alpha)
+    } else {
+        DVec3::ZERO
+    };
+    (diffuse, specular)
+}
+
+/// Sums `f·E·(n·ℓ)` over lights (E = the light's diffuse colour × δ·δ' for the diffuse lobe and
+/// specular colour × δ·δ' for the specular lobe, equal for glTF lights), plus emissive and
+/// `c_diff ∗ (global ambient + Σ light ambient·δ·δ')`. Same enable, visibility and two-sided
+/// rules as the other models.
+pub fn shade_metallic_roughness(
+    point: &SurfacePoint,
+    viewer: &Viewer,
+    material: &MetallicRoughnessMaterial,
+    lights: &[Light],
+    globals: &Globals,
+    visibility: impl Fn(usize) -> f64,
+) -> Shaded {
+    let n = shading_normal(point.normal, point.front_facing, globals.two_sided);
+    let p = point.position;
+    let v = viewer.v(p);
+    let rho_a = material.diffuse_colour();
+    let e_a = Globals::flag(globals.enable_ambient);
+    let e_d = Globals::flag(globals.enable_diffuse);
+    let e_s = Globals::flag(globals.enable_specular);
+    let mut nonspec = Globals::flag(globals.enable_emissive) * material.emissive
+        + e_a * rho_a * globals.global_ambient;
+    let mut spec = DVec3::ZERO;
+    for (i, light) in lights.iter().enumerate() {
+        let Some(sample) = light.sample(p) else {
+            continue;
+        };
+        nonspec += e_a * rho_a * sample.ambient;
+        let nl = n.dot(sample.l);
+        if nl > 0.0 {
+            let vis = visibility(i);
+            let (fd, fs) = brdf(n, sample.l, v, material);
+            nonspec += vis * e_d * fd * sample.diffuse * nl;
+            spec += vis * e_s * fs * sample.specular * nl;
+        }
+    }
+    Shaded { nonspec, spec }
+}

@@ -1,0 +1,97 @@
+// The data every lighting shader sees: the frame (camera, global settings, lights),
+// materials and per-draw transforms. Mirrored byte for byte by
+// crates/graph/src/passes/gpu_types.rs; lighting is evaluated in view space (lighting.md S0).
+
+const MAX_LIGHTS: u32 = 16u;
+
+const LIGHT_DIRECTIONAL: u32 = 0u;
+const LIGHT_POINT: u32 = 1u;
+const LIGHT_SPOT: u32 = 2u;
+
+const SHADOW_NONE: u32 = 0u;
+const SHADOW_MAP_2D: u32 = 1u;
+const SHADOW_MAP_CUBE: u32 = 2u;
+
+// Frame.settings.y bits.
+const FLAG_LOCAL_VIEWER: u32 = 1u;
+const FLAG_HALFWAY: u32 = 2u;
+const FLAG_TWO_SIDED: u32 = 4u;
+const FLAG_EMISSIVE: u32 = 8u;
+const FLAG_AMBIENT: u32 = 16u;
+const FLAG_DIFFUSE: u32 = 32u;
+const FLAG_SPECULAR: u32 = 64u;
+
+// Frame.settings.x: the lighting model.
+const MODEL_PHONG: u32 = 0u;
+const MODEL_COOK_TORRANCE: u32 = 1u;
+const MODEL_GLTF: u32 = 2u;
+
+struct Light {
+    // xyz: view-space position; w: kind (LIGHT_*).
+    position: vec4<f32>,
+    // xyz: view-space travel direction (directional) or spot axis; w: cos of the spot cut-off.
+    direction: vec4<f32>,
+    // rgb: ambient intensity; w: spot exponent c.
+    ambient: vec4<f32>,
+    // rgb: diffuse intensity; w: 1 if distance attenuation applies.
+    diffuse: vec4<f32>,
+    // rgb: specular intensity; w: 1 if the light is a spotlight.
+    specular: vec4<f32>,
+    // xyz: k_c, k_l, k_q; w: shadow kind (SHADOW_*).
+    attenuation: vec4<f32>,
+    // x: shadow layer (2D array layer or cube index); y: near; z: far; w: world size of one
+    // shadow texel per unit distance (perspective) or absolute (orthographic), for the
+    // normal offset.
+    shadow: vec4<f32>,
+    // View space -> the light's clip space (2D shadow maps).
+    shadow_from_view: mat4x4<f32>,
+}
+
+struct Frame {
+    view_from_world: mat4x4<f32>,
+    clip_from_view: mat4x4<f32>,
+    world_from_view: mat4x4<f32>,
+    // rgb: global ambient; w: unused.
+    global_ambient: vec4<f32>,
+    // x: model (MODEL_*), y: flags (FLAG_*), z: light count, w: PCF kernel radius in texels.
+    settings: vec4<u32>,
+    // x: 2D shadow map size in texels, y: cube shadow map size, z: receiver bias, w: normal
+    // offset factor k_n.
+    shadow_params: vec4<f32>,
+    lights: array<Light, 16>,
+}
+
+struct Material {
+    // rgb: emissive I_e; w: Phong specular exponent f.
+    emissive: vec4<f32>,
+    // rgb: ambient reflectivity rho_a; w: use-Fresnel u_F (Phong).
+    ambient: vec4<f32>,
+    // rgb: diffuse reflectivity rho_d; w: Beckmann roughness m (Cook-Torrance).
+    diffuse: vec4<f32>,
+    // rgb: specular reflectivity rho_s (Phong); w: 1 for Schlick's Fresnel (Cook-Torrance).
+    specular: vec4<f32>,
+    // rgb: index of refraction per channel (Cook-Torrance); w: glTF metallic.
+    ior: vec4<f32>,
+    // rgb: Cook-Torrance specular scale s; w: glTF perceptual roughness.
+    specular_scale: vec4<f32>,
+    // rgba: glTF base colour (linear).
+    base_color: vec4<f32>,
+    // rgb: F0 (Cook-Torrance Schlick); w: 1 if double-sided.
+    f0: vec4<f32>,
+    // Cook-Torrance's own emissive, ambient and diffuse (rgb).
+    ct_emissive: vec4<f32>,
+    ct_ambient: vec4<f32>,
+    ct_diffuse: vec4<f32>,
+}
+
+struct Draw {
+    world_from_local: mat4x4<f32>,
+    // Inverse transpose of the upper 3x3 of world_from_local (columns 0..2).
+    normal_from_local: mat4x4<f32>,
+    // x: material index.
+    material: vec4<u32>,
+}
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(0) @binding(1) var<storage, read> materials: array<Material>;
+@group(0) @binding(2) var<storage, read> draws: array<Draw>;

@@ -1,0 +1,256 @@
+// The course's lighting models, line by line from spec/lighting.md: Phong (S3.9),
+// Cook-Torrance as the book states it (S4.2-S4.5), and the glTF 2.0 metallic-roughness BRDF.
+// Requires frame.wgsl. Shadow visibility comes from the caller (shadows.wgsl).
+
+#include "frame.wgsl"
+
+const PI: f32 = 3.14159265358979;
+
+// pow(x, f) with the robust rules of S3.9: 1 when f = 0, 0 when x <= 0.
+fn safe_pow(x: f32, f: f32) -> f32 {
+    if f == 0.0 {
+        return 1.0;
+    }
+    if x <= 0.0 {
+        return 0.0;
+    }
+    return pow(x, f);
+}
+
+struct LightSample {
+    // Unit vector from the point toward the light.
+    l: vec3<f32>,
+    // delta * delta' (attenuation times spot factor), S3.5.
+    factor: f32,
+}
+
+fn sample_light(light: Light, p: vec3<f32>) -> LightSample {
+    var out: LightSample;
+    let kind = u32(light.position.w);
+    if kind == LIGHT_DIRECTIONAL {
+        out.l = -normalize(light.direction.xyz);
+        out.factor = 1.0;
+        return out;
+    }
+    let to_light = light.position.xyz - p;
+    let d = length(to_light);
+    out.l = to_light / max(d, 1e-20);
+    var delta = 1.0;
+    if light.diffuse.w > 0.5 {
+        let k = light.attenuation.xyz;
+        delta = 1.0 / max(k.x + k.y * d + k.z * d * d, 1e-8);
+    }
+    var delta_spot = 1.0;
+    if light.specular.w > 0.5 {
+        let cos_phi = dot(-out.l, normalize(light.direction.xyz));
+        if cos_phi >= light.direction.w {
+            let c = light.ambient.w;
+            if c != 0.0 {
+                delta_spot = pow(max(cos_phi, 0.0), c);
+            }
+        } else {
+            delta_spot = 0.0;
+        }
+    }
+    out.factor = delta * delta_spot;
+    return out;
+}
+
+struct Shaded {
+    // Emissive + ambient + diffuse: what a colour texture modulates.
+    nonspec: vec3<f32>,
+    // Specular.
+    spec: vec3<f32>,
+}
+
+fn flag(bit: u32) -> f32 {
+    return select(0.0, 1.0, (frame.settings.y & bit) != 0u);
+}
+
+// The unit vector toward the viewer (S3.1).
+fn view_vector(p: vec3<f32>) -> vec3<f32> {
+    if (frame.settings.y & FLAG_LOCAL_VIEWER) != 0u {
+        return normalize(-p);
+    }
+    return vec3<f32>(0.0, 0.0, 1.0);
+}
+
+// Phong's specular factor S_i for one light (S3.9).
+fn phong_specular_factor(l: vec3<f32>, n: vec3<f32>, v: vec3<f32>, ln: f32, f: f32) -> f32 {
+    var base = 0.0;
+    if (frame.settings.y & FLAG_HALFWAY) != 0u {
+        let hh = l + v;
+        if length(hh) >= 1e-6 {
+            base = max(dot(normalize(hh), n), 0.0);
+        }
+    } else {
+        base = max(dot(2.0 * ln * n - l, v), 0.0);
+    }
+    return safe_pow(base, f);
+}
+
+// Beckmann D (S4.3).
+fn beckmann(cos_psi: f32, m_in: f32) -> f32 {
+    let m = max(m_in, 1e-3);
+    if cos_psi < 1e-4 {
+        return 0.0;
+    }
+    let c2 = cos_psi * cos_psi;
+    let tan2 = (1.0 - c2) / c2;
+    return exp(-tan2 / (m * m)) / (PI * m * m * c2 * c2);
+}
+
+// G/(n·v), the robust closed forms of S4.4 (ComputeG with the non-coplanar fix).
+fn g_over_nv(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> f32 {
+    let nl = dot(n, l);
+    let nv = dot(n, v);
+    if nv <= 1e-6 || nl <= 1e-6 {
+        return 0.0;
+    }
+    let lv = l + v;
+    if length(lv) == 0.0 {
+        return 1.0 / nv;
+    }
+    let h = normalize(lv);
+    let vl = dot(v, l);
+    let n0 = nl * l + nv * v - vl * nv * l - vl * nl * v;
+    let n0_len = length(n0);
+    if n0_len <= 1e-12 {
+        // m = h: use G/(n·v) directly (G = 1 in practice).
+        return 1.0 / nv;
+    }
+    let m = n0 / n0_len;
+    let h_opp = 2.0 * dot(m, h) * m - h;
+    if dot(v, h_opp) >= 0.0 || dot(m, v) >= dot(m, l) {
+        return 1.0 / nv;
+    }
+    if dot(l, h_opp) >= 0.0 {
+        return 2.0 * dot(m, h) / (dot(h, v) * dot(n, m));
+    }
+    return 1.0 / nl;
+}
+
+// The full unpolarised Fresnel equation (IV.29) for one channel, with the guards of S4.5.
+fn fresnel_full(c_in: f32, eta: f32) -> f32 {
+    if abs(eta - 1.0) < 1e-6 {
+        return 0.0;
+    }
+    let c = clamp(c_in, 0.0, 1.0);
+    let g2 = eta * eta + c * c - 1.0;
+    if g2 <= 0.0 {
+        return 1.0;
+    }
+    let g = sqrt(g2);
+    let a = (g - c) / (g + c);
+    let b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0);
+    return clamp(0.5 * a * a * (1.0 + b * b), 0.0, 1.0);
+}
+
+fn cook_torrance_fresnel(mat: Material, c: f32) -> vec3<f32> {
+    if mat.specular.w > 0.5 {
+        let f0 = mat.f0.rgb;
+        return f0 + (vec3<f32>(1.0) - f0) * pow(1.0 - clamp(c, 0.0, 1.0), 5.0);
+    }
+    return vec3<f32>(
+        fresnel_full(c, mat.ior.r),
+        fresnel_full(c, mat.ior.g),
+        fresnel_full(c, mat.ior.b),
+    );
+}
+
+// glTF 2.0 metallic-roughness BRDF (glTF 2.0 Appendix B): GGX D, height-correlated Smith
+// visibility, Schlick F at v·h, Lambertian diffuse weighted by 1 − F; times n·l. Returns
+// (diffuse, specular) factors per unit light intensity; alpha = max(roughness², 1e-3).
+fn gltf_brdf(mat: Material, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> Shaded {
+    var out: Shaded;
+    out.nonspec = vec3<f32>(0.0);
+    out.spec = vec3<f32>(0.0);
+    let nl = dot(n, l);
+    let nv = dot(n, v);
+    if nl <= 0.0 {
+        return out;
+    }
+    let lv = l + v;
+    var h = vec3<f32>(0.0);
+    if length(lv) > 0.0 {
+        h = normalize(lv);
+    }
+    let metallic = mat.ior.w;
+    let roughness = mat.specular_scale.w;
+    let alpha = max(roughness * roughness, 1e-3);
+    let a2 = alpha * alpha;
+    let base = mat.base_color.rgb;
+    let f0 = mix(vec3<f32>(0.04), base, metallic);
+    let f = f0 + (vec3<f32>(1.0) - f0) * pow(clamp(1.0 - dot(v, h), 0.0, 1.0), 5.0);
+    let c_diff = base * (1.0 - metallic);
+    out.nonspec = (vec3<f32>(1.0) - f) * c_diff / PI * nl;
+    let nh = dot(n, h);
+    if nv > 0.0 && nh > 0.0 {
+        let t = nh * nh * (a2 - 1.0) + 1.0;
+        let d = a2 / (PI * t * t);
+        let gv = nl * sqrt(nv * nv * (1.0 - a2) + a2);
+        let gl = nv * sqrt(nl * nl * (1.0 - a2) + a2);
+        out.spec = f * d * (0.5 / (gv + gl)) * nl;
+    }
+    return out;
+}
+
+// All lights at view-space point p with unit normal n (already flipped for two-sided
+// lighting); `visibility[i]` is light i's shadow factor V_i.
+fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, visibility: array<f32, 16>) -> Shaded {
+    let v = view_vector(p);
+    let model = frame.settings.x;
+    var mat = mat_in;
+    if model == MODEL_COOK_TORRANCE {
+        mat.emissive = vec4<f32>(mat.ct_emissive.rgb, mat.emissive.w);
+        mat.ambient = vec4<f32>(mat.ct_ambient.rgb, mat.ambient.w);
+        mat.diffuse = vec4<f32>(mat.ct_diffuse.rgb, mat.diffuse.w);
+    }
+    if model == MODEL_GLTF {
+        // glTF has no ambient reflectivity: the diffuse colour stands in (S3.8 mapping).
+        mat.ambient = vec4<f32>(mat.base_color.rgb * (1.0 - mat.ior.w), mat.ambient.w);
+    }
+    let e_a = flag(FLAG_AMBIENT);
+    let e_d = flag(FLAG_DIFFUSE);
+    let e_s = flag(FLAG_SPECULAR);
+    var out: Shaded;
+    out.nonspec = flag(FLAG_EMISSIVE) * mat.emissive.rgb + e_a * mat.ambient.rgb * frame.global_ambient.rgb;
+    out.spec = vec3<f32>(0.0);
+    let count = min(frame.settings.z, MAX_LIGHTS);
+    for (var i = 0u; i < count; i = i + 1u) {
+        let light = frame.lights[i];
+        let s = sample_light(light, p);
+        let l = s.l;
+        let ln = dot(l, n);
+        let a_i = e_a * mat.ambient.rgb * light.ambient.rgb;
+        var d_i = vec3<f32>(0.0);
+        var s_i = vec3<f32>(0.0);
+        if ln > 0.0 {
+            if model == MODEL_GLTF {
+                let b = gltf_brdf(mat, n, l, v);
+                d_i = e_d * b.nonspec * light.diffuse.rgb;
+                s_i = e_s * b.spec * light.specular.rgb;
+            } else {
+                d_i = e_d * mat.diffuse.rgb * light.diffuse.rgb * ln;
+                if model == MODEL_COOK_TORRANCE {
+                    let nv = dot(n, v);
+                    if nv > 0.0 {
+                        let h = normalize(l + v);
+                        let d = beckmann(dot(n, h), mat.diffuse.w);
+                        let f = cook_torrance_fresnel(mat, dot(l, h));
+                        s_i = e_s * mat.specular_scale.rgb * f * light.specular.rgb * (d * ln * g_over_nv(n, l, v));
+                    }
+                } else {
+                    let sf = phong_specular_factor(l, n, v, ln, mat.emissive.w);
+                    let beta = mat.ambient.w * pow(1.0 - ln, 5.0);
+                    let rs = mix(mat.specular.rgb, vec3<f32>(1.0), beta);
+                    s_i = e_s * rs * light.specular.rgb * sf;
+                }
+            }
+        }
+        let vis = visibility[i];
+        out.nonspec = out.nonspec + s.factor * (a_i + vis * d_i);
+        out.spec = out.spec + s.factor * vis * s_i;
+    }
+    return out;
+}

@@ -1,0 +1,16 @@
+// Depth from a light's point of view, for shadow maps (lighting.md S2.2). Depth only: no
+// fragment shader. Depth bias is rasteriser state.
+
+#include "frame.wgsl"
+
+struct ShadowPush {
+    clip_from_world: mat4x4<f32>,
+    draw: u32,
+}
+
+var<immediate> push: ShadowPush;
+
+@vertex
+fn vs_main(@location(0) position: vec3<f32>) -> @builtin(position) vec4<f32> {
+    return push.clip_from_world * draws[push.draw].world_from_local * vec4<f32>(position, 1.0);
+}

@@ -1,0 +1,85 @@
+// The final pass: HDR (linear, scene-referred) in, exposure, a tone-map operator, sRGB
+// encoding, 8-bit out (lighting.md S5).
+
+#include "color.wgsl"
+
+const TONEMAP_NONE: u32 = 0u;
+const TONEMAP_REINHARD: u32 = 1u;
+const TONEMAP_ACES: u32 = 2u;
+const TONEMAP_PBR_NEUTRAL: u32 = 3u;
+
+struct TonemapPush {
+    // TONEMAP_*; "none" clamps.
+    op: u32,
+    // 2^EV.
+    exposure: f32,
+}
+
+var<immediate> push: TonemapPush;
+
+@group(0) @binding(0) var hdr: texture_2d<f32>;
+@group(0) @binding(1) var ldr: texture_storage_2d<rgba8unorm, write>;
+
+fn reinhard(x: vec3<f32>) -> vec3<f32> {
+    return x / (vec3<f32>(1.0) + x);
+}
+
+// Narkowicz's fit of the ACES filmic curve.
+fn aces_fitted(x: vec3<f32>) -> vec3<f32> {
+    let a = 2.51;
+    let b = 0.03;
+    let c = 2.43;
+    let d = 0.59;
+    let e = 0.14;
+    return clamp((x * (a * x + b)) / (x * (c * x + d) + e), vec3<f32>(0.0), vec3<f32>(1.0));
+}
+
+// Khronos PBR Neutral.
+fn pbr_neutral(color_in: vec3<f32>) -> vec3<f32> {
+    let start_compression = 0.8 - 0.04;
+    let desaturation = 0.15;
+    var color = color_in;
+    let x = min(color.r, min(color.g, color.b));
+    var offset = 0.04;
+    if x < 0.08 {
+        offset = x - 6.25 * x * x;
+    }
+    color = color - vec3<f32>(offset);
+    let peak = max(color.r, max(color.g, color.b));
+    if peak < start_compression {
+        return color;
+    }
+    let d = 1.0 - start_compression;
+    let new_peak = 1.0 - d * d / (peak + d - start_compression);
+    color = color * (new_peak / peak);
+    let g = 1.0 - 1.0 / (desaturation * (peak - new_peak) + 1.0);
+    return mix(color, vec3<f32>(new_peak), g);
+}
+
+fn tonemap(x: vec3<f32>) -> vec3<f32> {
+    switch push.op {
+        case TONEMAP_REINHARD: {
+            return reinhard(x);
+        }
+        case TONEMAP_ACES: {
+            return aces_fitted(x);
+        }
+        case TONEMAP_PBR_NEUTRAL: {
+            return pbr_neutral(x);
+        }
+        default: {
+            return x;
+        }
+    }
+}
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = textureDimensions(hdr);
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    let c = textureLoad(hdr, vec2<i32>(id.xy), 0);
+    let mapped = tonemap(max(c.rgb, vec3<f32>(0.0)) * push.exposure);
+    textureStore(ldr, vec2<i32>(id.xy), vec4<f32>(linear_to_srgb(mapped), clamp(c.a, 0.0, 1.0)));
+}
