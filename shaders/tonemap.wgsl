@@ -13,12 +13,15 @@ struct TonemapPush {
     op: u32,
     // 2^EV.
     exposure: f32,
+    // 1: divide colour by alpha first (straight-alpha output for transparent backgrounds).
+    unpremultiply: u32,
 }
 
 var<immediate> push: TonemapPush;
 
 @group(0) @binding(0) var hdr: texture_2d<f32>;
 @group(0) @binding(1) var ldr: texture_storage_2d<rgba8unorm, write>;
+@group(0) @binding(2) var ldr_float: texture_storage_2d<rgba32float, write>;
 
 fn reinhard(x: vec3<f32>) -> vec3<f32> {
     return x / (vec3<f32>(1.0) + x);
@@ -73,13 +76,31 @@ fn tonemap(x: vec3<f32>) -> vec3<f32> {
     }
 }
 
+// The mapped, clamped, sRGB-encoded value of texel `p` of the HDR image.
+fn final_colour(p: vec2<i32>) -> vec4<f32> {
+    var c = textureLoad(hdr, p, 0);
+    if push.unpremultiply != 0u && c.a > 0.0 {
+        c = vec4<f32>(c.rgb / c.a, c.a);
+    }
+    let mapped = tonemap(max(c.rgb, vec3<f32>(0.0)) * push.exposure);
+    return vec4<f32>(linear_to_srgb(mapped), clamp(c.a, 0.0, 1.0));
+}
+
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = textureDimensions(hdr);
     if id.x >= size.x || id.y >= size.y {
         return;
     }
-    let c = textureLoad(hdr, vec2<i32>(id.xy), 0);
-    let mapped = tonemap(max(c.rgb, vec3<f32>(0.0)) * push.exposure);
-    textureStore(ldr, vec2<i32>(id.xy), vec4<f32>(linear_to_srgb(mapped), clamp(c.a, 0.0, 1.0)));
+    textureStore(ldr, vec2<i32>(id.xy), final_colour(vec2<i32>(id.xy)));
+}
+
+// The same, into a float image (for 16-bit output).
+@compute @workgroup_size(8, 8)
+fn main_float(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = textureDimensions(hdr);
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    textureStore(ldr_float, vec2<i32>(id.xy), final_colour(vec2<i32>(id.xy)));
 }

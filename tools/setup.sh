@@ -4,7 +4,7 @@
 # uses. Run as root (or with sudo). Safe to run again: it installs only what is missing.
 set -euo pipefail
 
-packages=(libvulkan1 mesa-vulkan-drivers vulkan-validationlayers pkg-config gcc)
+packages=(libvulkan1 mesa-vulkan-drivers vulkan-validationlayers gcc g++)
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,6 +1,6 @@
 //! `ashlight devices`: the Vulkan devices and the one ashlight would choose.
 
-use crate::Failure;
+use crate::failure::Failure;
 use ashlight_device::{choose, enumerate_adapters, DeviceSelector};
 
 /// Arguments of `ashlight devices`.

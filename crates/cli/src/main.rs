@@ -1,17 +1,25 @@
-//! `ashlight`: the command-line front end.
+//! `ashlight`: render the course's scenes and glTF 2.0 models with Vulkan.
 //!
-//! Exit codes: 0 success, 2 usage (clap), 5 no suitable Vulkan device, 1 anything else.
+//! Exit codes: 0 success; 2 usage (clap); 3 `compare` over its threshold (or `test`
+//! failures); 4 bad input or an unsupported required extension; 5 no suitable Vulkan
+//! device; 1 anything else.
 
+mod compare;
 mod devices;
+mod failure;
+mod inspect;
+mod parse;
+mod render;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
-/// A Vulkan renderer for the classic computer-graphics course.
+/// A Vulkan renderer for the classic computer-graphics course: Phong and Cook-Torrance
+/// lighting, shadow maps and planar shadows, glTF 2.0 scenes.
 #[derive(Parser)]
-#[command(name = "ashlight", version, about)]
+#[command(name = "ashlight", version, about, propagate_version = true)]
 struct Cli {
-    /// More log output (repeat for more).
+    /// More log output (-v info and error causes, -vv debug, -vvv trace).
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
     verbose: u8,
     /// Only errors.
@@ -23,8 +31,14 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Render scenes (glTF files or built-ins) to PNG or EXR.
+    Render(Box<render::RenderArgs>),
+    /// Describe a glTF file without rendering it.
+    Inspect(inspect::InspectArgs),
     /// List Vulkan devices: type, driver, API version, and which one ashlight would choose.
     Devices(devices::DevicesArgs),
+    /// Compare two images with the FLIP metric.
+    Compare(compare::CompareArgs),
 }
 
 fn init_logging(verbose: u8, quiet: bool) {
@@ -47,39 +61,21 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     init_logging(cli.verbose, cli.quiet);
     let result = match cli.command {
+        Command::Render(args) => render::run(&args, cli.quiet),
+        Command::Inspect(args) => inspect::run(&args),
         Command::Devices(args) => devices::run(&args),
+        Command::Compare(args) => compare::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(failure) => {
-            eprintln!("ashlight: {}", failure.message);
+            eprintln!("ashlight: error: {}", failure.message);
+            if cli.verbose > 0 {
+                for cause in &failure.causes {
+                    eprintln!("  caused by: {cause}");
+                }
+            }
             ExitCode::from(failure.code)
-        }
-    }
-}
-
-/// A failed command: the one line to print and the exit code.
-pub struct Failure {
-    /// Exit code (see the crate docs).
-    pub code: u8,
-    /// One readable line.
-    pub message: String,
-}
-
-impl From<ashlight_device::DeviceError> for Failure {
-    fn from(e: ashlight_device::DeviceError) -> Self {
-        use ashlight_device::DeviceError as E;
-        let code = match e {
-            E::NoVulkanDriver { .. }
-            | E::NoMatchingDevice { .. }
-            | E::UnsuitableDevice { .. }
-            | E::NoGraphicsComputeQueue { .. }
-            | E::ValidationLayerMissing => 5,
-            _ => 1,
-        };
-        Failure {
-            code,
-            message: e.to_string(),
         }
     }
 }

@@ -220,7 +220,7 @@ impl Executor {
         }
     }
 
-    fn claim(&mut self, desc: &SlotDesc, claimed: &mut [bool]) -> Result<usize, GraphError> {
+    fn claim(&mut self, desc: &SlotDesc, claimed: &mut Vec<bool>) -> Result<usize, GraphError> {
         let found = self.pool.iter().enumerate().position(|(i, e)| {
             !claimed[i] && e.desc.compatible(desc) && !e.physical.shared_elsewhere()
         });
@@ -262,7 +262,13 @@ impl Executor {
             state: SyncState::fresh(),
             last_frame: self.frame,
         });
-        Ok(self.pool.len() - 1)
+        // The new entry is this slot's: no other slot of the frame may claim it.
+        let index = self.pool.len() - 1;
+        if claimed.len() <= index {
+            claimed.resize(index + 1, false);
+        }
+        claimed[index] = true;
+        Ok(index)
     }
 
     /// Records `graph` into `cmd` (a command buffer in the recording state) as frame slot
@@ -283,12 +289,9 @@ impl Executor {
         } = graph;
 
         // Physical resources.
-        let mut claimed = vec![false; self.pool.len() + plan.slots.len()];
+        let mut claimed = vec![false; self.pool.len()];
         let mut slot_entry = Vec::with_capacity(plan.slots.len());
         for slot in &plan.slots {
-            if claimed.len() < self.pool.len() + 1 {
-                claimed.resize(self.pool.len() + 1, false);
-            }
             let e = self.claim(&slot.desc, &mut claimed)?;
             self.pool[e].last_frame = self.frame;
             slot_entry.push(e);

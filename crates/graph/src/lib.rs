@@ -20,6 +20,7 @@ pub mod passes;
 mod plan;
 mod resource;
 mod sync;
+pub mod textures;
 
 pub use blackboard::Blackboard;
 pub use error::GraphError;

@@ -332,3 +332,45 @@ fn three_passes_over_several_frames_in_flight_give_the_expected_pixels() {
         }
     });
 }
+
+#[test]
+fn identical_transients_alive_at_once_get_distinct_images_every_frame() {
+    with_clean_context(|ctx| {
+        let mut ring = FrameRing::new(ctx, 1).unwrap();
+        let mut executor = Executor::new(ctx, 1);
+        for frame in 0..3 {
+            let cmd = ring.begin().unwrap();
+            let mut g = Graph::new();
+            let info = |n: &str| ImageInfo::d2(n, vk::Format::R8G8B8A8_UNORM, 8, 8);
+            let a = g.create_image(info("a"));
+            let b = g.create_image(info("b"));
+            let mut p = g.add_pass("clear both", PassKind::Graphics);
+            let a = p.color_attachment(a, LoadOp::Clear([1.0, 0.0, 0.0, 1.0]));
+            let b = p.color_attachment(b, LoadOp::Clear([0.0, 0.0, 1.0, 1.0]));
+            g.export(a, Access::TransferRead);
+            g.export(b, Access::TransferRead);
+            let out = executor.execute(g.compile().unwrap(), cmd, 0).unwrap();
+            ring.end(&[], &[]).unwrap();
+            ring.wait_all().unwrap();
+            let (ia, ib) = (out.image(a).unwrap(), out.image(b).unwrap());
+            assert_ne!(
+                ia.raw(),
+                ib.raw(),
+                "frame {frame}: two live transients share an image"
+            );
+            assert_eq!(
+                ctx.read_image(&ia, Access::TransferRead, 0, 0)
+                    .unwrap()
+                    .rgba8(3, 3),
+                [255, 0, 0, 255]
+            );
+            assert_eq!(
+                ctx.read_image(&ib, Access::TransferRead, 0, 0)
+                    .unwrap()
+                    .rgba8(3, 3),
+                [0, 0, 255, 255]
+            );
+        }
+        assert_eq!(executor.pool_stats().allocations, 2);
+    });
+}

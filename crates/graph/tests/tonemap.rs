@@ -4,7 +4,7 @@
 use ash::vk;
 use ashlight_device::testing::with_clean_context;
 use ashlight_device::{Access, FrameRing, Image, ImageDesc, ShaderStages};
-use ashlight_graph::passes::{LightingRenderer, Tonemap};
+use ashlight_graph::passes::{LightingRenderer, Tonemap, TonemapOutput, TonemapParams};
 use ashlight_graph::{Executor, Graph, ImportedImage};
 use ashlight_reference::tonemap::{FinalPass, OutputEncoding, ToneMap};
 use glam::DVec3;
@@ -60,7 +60,20 @@ fn every_operator_and_the_srgb_encode_match_the_reference_on_a_ramp() {
             let cmd = ring.begin().unwrap();
             let mut g = Graph::new();
             let input = g.import_image(ImportedImage::from_image(&hdr, sampled, sampled));
-            let ldr = renderer.add_tonemap(&mut g, input, W, H, op, ev);
+            let ldr = renderer.add_tonemap(
+                &mut g,
+                input,
+                vk::Extent2D {
+                    width: W,
+                    height: H,
+                },
+                TonemapParams {
+                    operator: op,
+                    exposure_ev: ev,
+                    output: TonemapOutput::Unorm8,
+                    unpremultiply: false,
+                },
+            );
             g.export(ldr, Access::TransferRead);
             let out = executor.execute(g.compile().unwrap(), cmd, 0).unwrap();
             ring.end(&[], &[]).unwrap();

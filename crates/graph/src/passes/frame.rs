@@ -8,7 +8,8 @@ use super::lights::{
     LightDesc, LightKind,
 };
 use super::pipelines::{
-    LightingPipelines, PipelineKind, DEPTH_FORMAT, HDR_FORMAT, LDR_FORMAT, SHADOW_FORMAT,
+    LightingPipelines, PipelineKind, AOV_DEPTH_FORMAT, AOV_FORMATS, DEPTH_FORMAT, HDR_FORMAT,
+    LDR_FORMAT, SHADOW_FORMAT,
 };
 use super::scene::GpuScene;
 use super::settings::LightingSettings;
@@ -95,8 +96,27 @@ pub struct PreparedFrame {
     shadow_jobs: Vec<ShadowJob>,
     layers_2d: u32,
     cubes: u32,
-    /// (light homogeneous vector, light index) of planar-shadow lights.
+    /// Homogeneous vectors of the planar-shadow lights.
     planar_lights: Vec<Vec4>,
+    /// A sub-rectangle to render into (letterboxing); `None`: the whole target.
+    viewport: Option<vk::Rect2D>,
+}
+
+impl PreparedFrame {
+    /// Renders into `rect` only (the rest keeps the background): a camera whose aspect ratio
+    /// differs from the output's is letterboxed, not stretched.
+    pub fn set_viewport(&mut self, rect: vk::Rect2D) {
+        self.viewport = Some(rect);
+    }
+}
+
+/// Where the tone-map pass writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TonemapOutput {
+    /// `R8G8B8A8_UNORM` holding sRGB-encoded values (8-bit PNG).
+    Unorm8,
+    /// `R32G32B32A32_SFLOAT` holding sRGB-encoded values (16-bit PNG).
+    Float32,
 }
 
 /// The lighting renderer: pipelines, the shadow sampler, and one frame-uniform buffer per
@@ -272,16 +292,42 @@ impl LightingRenderer {
             layers_2d,
             cubes,
             planar_lights,
+            viewport: None,
         })
     }
 
-    /// Adds the frame's passes to `graph`; returns the HDR and tone-mapped images.
+    /// Adds the frame's passes to `graph`, tone map included; returns the HDR and
+    /// tone-mapped images.
     pub fn add_passes<'a>(
         &'a self,
         graph: &mut Graph<'a>,
         frame: &PreparedFrame,
         scene: &'a GpuScene,
     ) -> Result<FrameTargets, GraphError> {
+        let hdr = self.add_lighting(graph, frame, scene)?;
+        let s = &frame.settings;
+        let ldr = self.add_tonemap(
+            graph,
+            hdr,
+            frame.extent,
+            TonemapParams {
+                operator: s.tonemap,
+                exposure_ev: s.exposure_ev,
+                output: TonemapOutput::Unorm8,
+                unpremultiply: false,
+            },
+        );
+        Ok(FrameTargets { hdr, ldr })
+    }
+
+    /// Adds the shadow and lighting passes; returns the linear HDR image (resolved when
+    /// multisampled).
+    pub fn add_lighting<'a>(
+        &'a self,
+        graph: &mut Graph<'a>,
+        frame: &PreparedFrame,
+        scene: &'a GpuScene,
+    ) -> Result<Handle<Image>, GraphError> {
         let settings = frame.settings;
         let samples = sample_count(&settings);
         let size = settings.shadows.map_size;
@@ -370,31 +416,159 @@ impl LightingRenderer {
         }
         let prepared = frame.slot;
         let planar = frame.planar_lights.clone();
+        let viewport = frame.viewport;
         pass.execute(move |pc| {
-            self.record_lighting(pc, scene, prepared, maps, cubes, &settings, &planar)
+            self.record_lighting(
+                pc, scene, prepared, maps, cubes, &settings, &planar, viewport,
+            )
         });
-
-        let ldr = self.add_tonemap(graph, hdr, w, h, settings.tonemap, settings.exposure_ev);
-        Ok(FrameTargets { hdr, ldr })
+        Ok(hdr)
     }
 
-    /// Adds the tone-map compute pass: `hdr` (`w`×`h`, linear) scaled by 2^`exposure_ev`,
-    /// mapped by `operator`, sRGB-encoded into a new 8-bit image.
+    /// Creates the pipeline of [`LightingRenderer::add_aovs`].
+    pub fn prepare_aovs(&mut self) -> Result<(), GraphError> {
+        self.pipelines.prepare(PipelineKind::Aov, 1)
+    }
+
+    /// Adds the auxiliary-output pass (one sample per pixel): linear view-space depth (0 for
+    /// background), world normal, diffuse albedo and draw index + 1 (0 for background).
+    /// Call [`LightingRenderer::prepare_aovs`] first.
+    pub fn add_aovs<'a>(
+        &'a self,
+        graph: &mut Graph<'a>,
+        frame: &PreparedFrame,
+        scene: &'a GpuScene,
+    ) -> Result<AovTargets, GraphError> {
+        let (w, h) = (frame.extent.width, frame.extent.height);
+        let names = ["aov depth", "aov normal", "aov albedo", "aov instance"];
+        let images: Vec<Handle<Image>> = names
+            .iter()
+            .zip(AOV_FORMATS)
+            .map(|(n, f)| graph.create_image(ImageInfo::d2(n, f, w, h)))
+            .collect();
+        let depth = graph.create_image(ImageInfo::d2("aov depth buffer", AOV_DEPTH_FORMAT, w, h));
+        let mut pass = graph.add_pass("aovs", PassKind::Graphics);
+        let written: Vec<Handle<Image>> = images
+            .iter()
+            .map(|i| pass.color_attachment(*i, LoadOp::Clear([0.0; 4])))
+            .collect();
+        pass.depth_attachment(depth, LoadOp::Clear((1.0, 0)));
+        let (slot, viewport) = (frame.slot, frame.viewport);
+        pass.execute(move |pc| {
+            let pipeline = self.pipelines.get(PipelineKind::Aov, 1)?;
+            let d = pc.device();
+            // SAFETY: recording inside the AOV pass with its pipeline's dynamic states.
+            unsafe { d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw()) };
+            if let Some(rect) = viewport {
+                set_viewport(pc, rect);
+            }
+            self.bind_scene(pc, scene, vk::PipelineBindPoint::GRAPHICS, slot, None)?;
+            for (i, draw) in scene.draws.iter().enumerate() {
+                unsafe {
+                    d.cmd_set_cull_mode(
+                        pc.cmd,
+                        if draw.double_sided {
+                            vk::CullModeFlags::NONE
+                        } else {
+                            vk::CullModeFlags::BACK
+                        },
+                    );
+                    d.cmd_set_front_face(
+                        pc.cmd,
+                        if draw.mirrored {
+                            vk::FrontFace::CLOCKWISE
+                        } else {
+                            vk::FrontFace::COUNTER_CLOCKWISE
+                        },
+                    );
+                }
+                self.push_constants(pc, &(i as u32).to_le_bytes());
+                unsafe {
+                    d.cmd_draw_indexed(
+                        pc.cmd,
+                        draw.index_count,
+                        1,
+                        draw.first_index,
+                        draw.vertex_offset,
+                        0,
+                    )
+                };
+            }
+            Ok(())
+        });
+        Ok(AovTargets {
+            depth: written[0],
+            normal: written[1],
+            albedo: written[2],
+            instance: written[3],
+        })
+    }
+
+    /// Adds a compute pass averaging `factor`×`factor` blocks of `hdr` (supersampling's
+    /// resolve); returns the smaller image.
+    pub fn add_downsample<'a>(
+        &'a self,
+        graph: &mut Graph<'a>,
+        hdr: Handle<Image>,
+        small: vk::Extent2D,
+        factor: u32,
+    ) -> Handle<Image> {
+        let out = graph.create_image(ImageInfo::d2(
+            "hdr downsampled",
+            HDR_FORMAT,
+            small.width,
+            small.height,
+        ));
+        let mut pass = graph.add_pass("downsample", PassKind::Compute);
+        pass.sampled(hdr, ShaderStages::COMPUTE);
+        let out = pass.storage_write(out, ShaderStages::COMPUTE);
+        pass.execute(move |pc| {
+            let (src, dst) = (pc.image(hdr)?, pc.image(out)?);
+            let p = &self.pipelines;
+            self.dispatch_image_pass(
+                pc,
+                &p.downsample,
+                &p.downsample_layout,
+                src.view,
+                dst.view,
+                dst.extent,
+                &[factor.max(1)],
+            )
+        });
+        out
+    }
+
+    /// Adds the tone-map compute pass: `hdr` (linear) scaled by 2^EV, mapped, clamped and
+    /// sRGB-encoded into a new image of `extent`.
     pub fn add_tonemap<'a>(
         &'a self,
         graph: &mut Graph<'a>,
         hdr: Handle<Image>,
-        w: u32,
-        h: u32,
-        operator: super::settings::Tonemap,
-        exposure_ev: f32,
+        extent: vk::Extent2D,
+        params: TonemapParams,
     ) -> Handle<Image> {
-        let ldr = graph.create_image(ImageInfo::d2("ldr", LDR_FORMAT, w, h));
+        let format = match params.output {
+            TonemapOutput::Unorm8 => LDR_FORMAT,
+            TonemapOutput::Float32 => vk::Format::R32G32B32A32_SFLOAT,
+        };
+        let ldr = graph.create_image(ImageInfo::d2("ldr", format, extent.width, extent.height));
         let mut pass = graph.add_pass("tonemap", PassKind::Compute);
         pass.sampled(hdr, ShaderStages::COMPUTE);
         let ldr = pass.storage_write(ldr, ShaderStages::COMPUTE);
-        let push = [operator.id(), exposure_ev.exp2().to_bits()];
-        pass.execute(move |pc| self.record_tonemap(pc, hdr, ldr, push));
+        let push = [
+            params.operator.id(),
+            params.exposure_ev.exp2().to_bits(),
+            u32::from(params.unpremultiply),
+        ];
+        pass.execute(move |pc| {
+            let (src, dst) = (pc.image(hdr)?, pc.image(ldr)?);
+            let p = &self.pipelines;
+            let (pipeline, layout) = match params.output {
+                TonemapOutput::Unorm8 => (&p.tonemap, &p.tonemap_layout),
+                TonemapOutput::Float32 => (&p.tonemap_float, &p.tonemap_float_layout),
+            };
+            self.dispatch_image_pass(pc, pipeline, layout, src.view, dst.view, dst.extent, &push)
+        });
         ldr
     }
 
@@ -558,6 +732,7 @@ impl LightingRenderer {
         cubes: Handle<Image>,
         settings: &LightingSettings,
         planar: &[Vec4],
+        viewport: Option<vk::Rect2D>,
     ) -> Result<(), GraphError> {
         let samples = sample_count(settings);
         let pipeline = self.pipelines.get(
@@ -570,6 +745,9 @@ impl LightingRenderer {
         let views = (pc.image(maps)?.view, pc.image(cubes)?.view);
         let d = pc.device();
         unsafe { d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw()) };
+        if let Some(rect) = viewport {
+            set_viewport(pc, rect);
+        }
         self.bind_scene(
             pc,
             scene,
@@ -710,30 +888,34 @@ impl LightingRenderer {
         Ok(())
     }
 
-    fn record_tonemap(
+    /// Binds a compute pipeline whose binding 0 is a sampled image and binding 1 a storage
+    /// image, pushes `push`, and dispatches 8×8 groups over `extent`.
+    #[allow(clippy::too_many_arguments)]
+    fn dispatch_image_pass(
         &self,
         pc: &mut PassContext<'_>,
-        hdr: Handle<Image>,
-        ldr: Handle<Image>,
-        push: [u32; 2],
+        pipeline: &ashlight_device::Pipeline,
+        layout: &ashlight_device::PipelineLayout,
+        source: vk::ImageView,
+        target: vk::ImageView,
+        extent: vk::Extent2D,
+        push: &[u32],
     ) -> Result<(), GraphError> {
-        let source = pc.image(hdr)?;
-        let target = pc.image(ldr)?;
         let push_fns = self
             .ctx
             .push_descriptor()
             .ok_or_else(|| GraphError::InvalidResource {
                 resource: "device".into(),
-                detail: "VK_KHR_push_descriptor is required by the tone-map pass".into(),
+                detail: "VK_KHR_push_descriptor is required by the compute passes".into(),
             })?;
         let src = [vk::DescriptorImageInfo {
             sampler: vk::Sampler::null(),
-            image_view: source.view,
+            image_view: source,
             image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
         }];
         let dst = [vk::DescriptorImageInfo {
             sampler: vk::Sampler::null(),
-            image_view: target.view,
+            image_view: target,
             image_layout: vk::ImageLayout::GENERAL,
         }];
         let writes = [
@@ -747,36 +929,76 @@ impl LightingRenderer {
                 .image_info(&dst),
         ];
         let d = pc.device();
-        // SAFETY: recording inside the tone-map pass; the images are in the layouts the
-        // pass declared.
+        // SAFETY: recording inside a compute pass that declared the source sampled and the
+        // target a storage write, so both are in the layouts named above.
         unsafe {
-            d.cmd_bind_pipeline(
-                pc.cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                self.pipelines.tonemap.raw(),
-            );
+            d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw());
             push_fns.cmd_push_descriptor_set(
                 pc.cmd,
                 vk::PipelineBindPoint::COMPUTE,
-                self.pipelines.tonemap_layout.raw(),
+                layout.raw(),
                 0,
                 &writes,
             );
             d.cmd_push_constants(
                 pc.cmd,
-                self.pipelines.tonemap_layout.raw(),
+                layout.raw(),
                 vk::ShaderStageFlags::COMPUTE,
                 0,
-                bytemuck::cast_slice(&push),
+                bytemuck::cast_slice(push),
             );
             d.cmd_dispatch(
                 pc.cmd,
-                target.extent.width.div_ceil(8),
-                target.extent.height.div_ceil(8),
+                extent.width.div_ceil(8),
+                extent.height.div_ceil(8),
                 1,
             );
         }
         Ok(())
+    }
+}
+
+/// How the tone-map pass maps and encodes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TonemapParams {
+    /// The operator.
+    pub operator: super::settings::Tonemap,
+    /// Exposure in EV.
+    pub exposure_ev: f32,
+    /// The output format.
+    pub output: TonemapOutput,
+    /// Divide colour by alpha before mapping (transparent backgrounds: the output has
+    /// straight alpha).
+    pub unpremultiply: bool,
+}
+
+/// The auxiliary outputs of [`LightingRenderer::add_aovs`].
+#[derive(Clone, Copy, Debug)]
+pub struct AovTargets {
+    /// `R32_SFLOAT` linear view-space depth.
+    pub depth: Handle<Image>,
+    /// `R16G16B16A16_SFLOAT` world normal.
+    pub normal: Handle<Image>,
+    /// `R16G16B16A16_SFLOAT` diffuse albedo.
+    pub albedo: Handle<Image>,
+    /// `R32_UINT` draw index + 1.
+    pub instance: Handle<Image>,
+}
+
+/// Restricts rendering to `rect` (letterboxing).
+fn set_viewport(pc: &PassContext<'_>, rect: vk::Rect2D) {
+    let viewport = vk::Viewport {
+        x: rect.offset.x as f32,
+        y: rect.offset.y as f32,
+        width: rect.extent.width as f32,
+        height: rect.extent.height as f32,
+        min_depth: 0.0,
+        max_depth: 1.0,
+    };
+    // SAFETY: called inside graphics passes whose pipelines have dynamic viewport/scissor.
+    unsafe {
+        pc.device().cmd_set_viewport(pc.cmd, 0, &[viewport]);
+        pc.device().cmd_set_scissor(pc.cmd, 0, &[rect]);
     }
 }
 

@@ -13,13 +13,17 @@ mod pipelines;
 mod scene;
 mod settings;
 
-pub use frame::{Camera, FrameTargets, LightingRenderer, PreparedFrame};
+pub use frame::{
+    AovTargets, Camera, FrameTargets, LightingRenderer, PreparedFrame, TonemapOutput, TonemapParams,
+};
 pub use gpu_types::{GpuDraw, GpuFrame, GpuLight, GpuMaterial, MAX_LIGHTS};
 pub use lights::{
     directional_shadow, planar_shadow_allowed, planar_shadow_matrix, point_shadow, spot_shadow,
     LightDesc, LightKind, ShadowCamera,
 };
-pub use pipelines::{DEPTH_FORMAT, HDR_FORMAT, LDR_FORMAT, SHADOW_FORMAT};
+pub use pipelines::{
+    AOV_DEPTH_FORMAT, AOV_FORMATS, DEPTH_FORMAT, HDR_FORMAT, LDR_FORMAT, SHADOW_FORMAT,
+};
 pub use scene::{gpu_material, DrawItem, GpuScene, MeshVertex, SceneObject};
 pub use settings::{
     LightingSettings, PhongMode, ShadingModel, ShadowSettings, ShadowTechniques, SpecularForm,

@@ -28,7 +28,19 @@ pub(crate) enum PipelineKind {
     Planar,
     /// Shadow-map depth.
     ShadowDepth,
+    /// Auxiliary outputs.
+    Aov,
 }
+
+/// The formats of the auxiliary outputs: depth, normal, albedo, instance.
+pub const AOV_FORMATS: [vk::Format; 4] = [
+    vk::Format::R32_SFLOAT,
+    vk::Format::R16G16B16A16_SFLOAT,
+    vk::Format::R16G16B16A16_SFLOAT,
+    vk::Format::R32_UINT,
+];
+/// The depth format of the AOV pass.
+pub const AOV_DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
 const FORWARD_DYNAMIC: [vk::DynamicState; 9] = [
     vk::DynamicState::CULL_MODE,
@@ -49,6 +61,10 @@ pub struct LightingPipelines {
     pub(crate) scene_layout: PipelineLayout,
     pub(crate) tonemap_layout: PipelineLayout,
     pub(crate) tonemap: Pipeline,
+    pub(crate) tonemap_float_layout: PipelineLayout,
+    pub(crate) tonemap_float: Pipeline,
+    pub(crate) downsample_layout: PipelineLayout,
+    pub(crate) downsample: Pipeline,
     cache: HashMap<(PipelineKind, u32), Pipeline>,
 }
 
@@ -102,18 +118,30 @@ impl LightingPipelines {
                 size: push_size,
             }],
         )?;
-        let tonemap_layout = builtin::TONEMAP.pipeline_layout(ctx, true)?;
-        let tonemap = Pipeline::compute(
-            ctx,
-            &tonemap_layout,
-            "tonemap",
-            entry(&builtin::TONEMAP, "main")?.stage(),
-        )?;
+        let compute =
+            |module: &ShaderModule, name: &str| -> Result<(PipelineLayout, Pipeline), GraphError> {
+                let e = entry(module, name)?;
+                // One layout per entry point: the two tone-map entries bind different formats.
+                let single = ShaderModule {
+                    name: module.name.clone(),
+                    entry_points: std::borrow::Cow::Owned(vec![e.clone()]),
+                };
+                let layout = single.pipeline_layout(ctx, true)?;
+                let pipeline = Pipeline::compute(ctx, &layout, name, e.stage())?;
+                Ok((layout, pipeline))
+            };
+        let (tonemap_layout, tonemap) = compute(&builtin::TONEMAP, "main")?;
+        let (tonemap_float_layout, tonemap_float) = compute(&builtin::TONEMAP, "main_float")?;
+        let (downsample_layout, downsample) = compute(&builtin::DOWNSAMPLE, "main")?;
         Ok(Self {
             ctx: ctx.clone(),
             scene_layout,
             tonemap_layout,
             tonemap,
+            tonemap_float_layout,
+            tonemap_float,
+            downsample_layout,
+            downsample,
             cache: HashMap::new(),
         })
     }
@@ -160,6 +188,7 @@ impl LightingPipelines {
             ),
             PipelineKind::Planar => (&builtin::PLANAR_SHADOW, "vs_main", Some("fs_main")),
             PipelineKind::ShadowDepth => (&builtin::SHADOW_DEPTH, "vs_main", None),
+            PipelineKind::Aov => (&builtin::AOV, "vs_main", Some("fs_main")),
         };
         let vs = entry(module, vs)?;
         let fs = fs.map(|f| entry(module, f)).transpose()?;
@@ -171,6 +200,7 @@ impl LightingPipelines {
         let name = format!("{kind:?} x{samples}");
         let hdr = [(HDR_FORMAT, Blend::Replace)];
         let blended = [(HDR_FORMAT, Blend::Alpha)];
+        let aov_targets = AOV_FORMATS.map(|f| (f, Blend::Replace));
         let desc = match kind {
             PipelineKind::Forward { wireframe, .. } => GraphicsPipelineDesc {
                 name: &name,
@@ -209,6 +239,21 @@ impl LightingPipelines {
                 depth_format: Some(DEPTH_FORMAT),
                 samples: sample_flags(samples),
                 extra_dynamic_states: &FORWARD_DYNAMIC,
+                ..Default::default()
+            },
+            PipelineKind::Aov => GraphicsPipelineDesc {
+                name: &name,
+                vertex: vs.stage(),
+                fragment: fs.map(|f| f.stage()),
+                vertex_bindings: &bindings,
+                vertex_attributes: &attributes,
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS,
+                    write: true,
+                }),
+                color_attachments: &aov_targets,
+                depth_format: Some(AOV_DEPTH_FORMAT),
+                extra_dynamic_states: &[vk::DynamicState::CULL_MODE, vk::DynamicState::FRONT_FACE],
                 ..Default::default()
             },
             PipelineKind::ShadowDepth => GraphicsPipelineDesc {

@@ -1,0 +1,42 @@
+//! `ashlight`: the library facade.
+//!
+//! A [`Renderer`] turns a [`RenderScene`] — a glTF 2.0 file ([`load_scene`]) or one of the
+//! course's [`builtin`] scenes — and [`RenderOptions`] into a [`RenderOutput`]: linear HDR
+//! (for EXR), tone-mapped sRGB (for PNG), auxiliary outputs and timings.
+//!
+//! ```no_run
+//! let mut renderer = ashlight::Renderer::new()?;
+//! let scene = ashlight::builtin::load(ashlight::builtin::DEFAULT)?;
+//! let out = renderer.render(&scene, &ashlight::RenderOptions::default(), false)?;
+//! out.write_png(std::path::Path::new("teapot.png"))?;
+//! # Ok::<(), ashlight::Error>(())
+//! ```
+#![deny(missing_docs)]
+
+pub mod builtin;
+pub mod camera;
+mod error;
+mod options;
+mod output;
+mod render_scene;
+mod renderer;
+
+pub use error::{Error, Result};
+pub use options::{Aov, CameraOptions, RenderOptions, ShadowMode, UpAxis};
+pub use output::{sibling, write_atomically, AovImage, RenderOutput, Timings};
+pub use render_scene::{default_light_rig, LookAt, Object, Preset, RenderScene, SceneCamera};
+pub use renderer::{camera_meta, effective_settings, Renderer};
+
+pub use ashlight_device as device;
+pub use ashlight_graph::passes::{PhongMode, ShadingModel, Tonemap};
+pub use ashlight_scene as scene;
+
+/// Loads a glTF 2.0 file (`.gltf` or `.glb`) as a [`RenderScene`].
+pub fn load_scene(path: &std::path::Path) -> Result<RenderScene> {
+    let scene = ashlight_scene::Scene::load(path, &ashlight_scene::LoadOptions::default())?;
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "scene".into());
+    Ok(RenderScene::from_gltf(&scene, &name))
+}

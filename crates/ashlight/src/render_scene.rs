@@ -1,0 +1,215 @@
+//! [`RenderScene`]: what one render draws — objects with materials, the course's lights,
+//! cameras, and a preset of lighting settings — made from a glTF scene or a built-in one.
+
+use ashlight_graph::passes::{LightDesc, LightKind, LightingSettings, ShadingModel};
+use ashlight_scene::{Aabb, LightKind as GltfLightKind, Material, Primitive, Projection, Scene};
+use glam::{Mat4, Vec3, Vec4};
+
+/// One drawable object.
+#[derive(Clone, Debug)]
+pub struct Object {
+    /// Its triangles (local space).
+    pub primitive: Primitive,
+    /// Local → world.
+    pub world: Mat4,
+    /// Index into [`RenderScene::materials`].
+    pub material: usize,
+    /// Casts shadows.
+    pub casts_shadows: bool,
+    /// Receives planar projected shadows on this world plane `(a, b, c, d)`.
+    pub planar_receiver: Option<Vec4>,
+}
+
+/// A camera placed in the scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneCamera {
+    /// Camera → world (the camera looks down its −Z, +Y up).
+    pub world: Mat4,
+    /// Its projection.
+    pub projection: Projection,
+}
+
+/// A preset camera by eye and target.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LookAt {
+    /// Eye.
+    pub eye: Vec3,
+    /// Target.
+    pub target: Vec3,
+    /// Up.
+    pub up: Vec3,
+    /// Vertical field of view (degrees).
+    pub fov_deg: f32,
+}
+
+/// How a scene renders when options do not say otherwise.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Preset {
+    /// Lighting settings.
+    pub settings: LightingSettings,
+    /// A camera, when the scene defines one outside its own cameras.
+    pub camera: Option<LookAt>,
+    /// The output size the scene was designed for.
+    pub size: Option<(u32, u32)>,
+}
+
+/// A scene ready to render.
+#[derive(Clone, Debug)]
+pub struct RenderScene {
+    /// A name for messages and `{model}` templates.
+    pub name: String,
+    /// The objects.
+    pub objects: Vec<Object>,
+    /// The materials.
+    pub materials: Vec<Material>,
+    /// Lights (empty: the default light rig is used).
+    pub lights: Vec<LightDesc>,
+    /// Cameras defined by the scene file.
+    pub cameras: Vec<SceneCamera>,
+    /// Defaults.
+    pub preset: Preset,
+}
+
+/// The plane `(a, b, c, d)` a primitive lies in after `world`, if it is flat.
+fn plane_of(primitive: &Primitive, world: &Mat4) -> Option<Vec4> {
+    let points: Vec<Vec3> = primitive
+        .positions
+        .iter()
+        .map(|p| world.transform_point3(*p))
+        .collect();
+    let tri = primitive.triangles().into_iter().find_map(|[a, b, c]| {
+        let (a, b, c) = (
+            points.get(a as usize)?,
+            points.get(b as usize)?,
+            points.get(c as usize)?,
+        );
+        let n = (*b - *a).cross(*c - *a);
+        (n.length() > 1e-8).then(|| (n.normalize(), *a))
+    })?;
+    let (n, p0) = tri;
+    let size = Aabb::from_points(points.iter()).size().length().max(1e-6);
+    points
+        .iter()
+        .all(|p| (p - p0).dot(n).abs() <= 1e-4 * size)
+        .then(|| n.extend(-n.dot(p0)))
+}
+
+impl RenderScene {
+    /// World bounds of all objects.
+    pub fn bounds(&self) -> Aabb {
+        self.objects.iter().fold(Aabb::EMPTY, |b, o| {
+            b.union(o.primitive.bounds.transformed(&o.world))
+        })
+    }
+
+    /// Converts an imported glTF scene: every triangle primitive becomes an object (flat
+    /// ones also receive planar shadows), `KHR_lights_punctual` lights are mapped to the
+    /// course's light model (lighting.md S3.8: colour × intensity as diffuse and specular,
+    /// inverse-square attenuation, the spot cone's outer angle as the cut-off), and the
+    /// preset is the glTF BRDF with shadow maps.
+    pub fn from_gltf(scene: &Scene, name: &str) -> Self {
+        let mut materials = scene.materials.clone();
+        let default_material = materials.len();
+        materials.push(scene.default_material.clone());
+        let objects = scene
+            .draws()
+            .filter(|d| d.primitive.topology.is_triangles())
+            .map(|d| Object {
+                planar_receiver: plane_of(d.primitive, &d.world),
+                primitive: d.primitive.clone(),
+                world: d.world,
+                material: d.primitive.material.unwrap_or(default_material),
+                casts_shadows: true,
+            })
+            .collect();
+        let lights = scene
+            .light_instances()
+            .map(|(world, light)| {
+                let colour = light.color * light.intensity;
+                let position = world.transform_point3(Vec3::ZERO);
+                let axis = world.transform_vector3(Vec3::NEG_Z).normalize_or_zero();
+                let kind = match light.kind {
+                    GltfLightKind::Directional => LightKind::Directional { direction: axis },
+                    GltfLightKind::Point => LightKind::Point { position },
+                    GltfLightKind::Spot {
+                        outer_cone_angle, ..
+                    } => LightKind::Spot {
+                        position,
+                        axis,
+                        cutoff: outer_cone_angle,
+                        exponent: 0.0,
+                    },
+                };
+                LightDesc {
+                    attenuation: (!matches!(kind, LightKind::Directional { .. }))
+                        .then_some(Vec3::new(0.0, 0.0, 1.0)),
+                    casts_shadows: true,
+                    ..LightDesc::new(kind, colour)
+                }
+            })
+            .collect();
+        let cameras = scene
+            .camera_instances()
+            .map(|(world, c)| SceneCamera {
+                world,
+                projection: c.projection,
+            })
+            .collect();
+        Self {
+            name: name.to_owned(),
+            objects,
+            materials,
+            lights,
+            cameras,
+            preset: Preset {
+                settings: LightingSettings {
+                    model: ShadingModel::Gltf,
+                    global_ambient: Vec3::splat(0.03),
+                    ..LightingSettings::default()
+                },
+                camera: None,
+                size: None,
+            },
+        }
+    }
+}
+
+/// The default light rig for scenes without lights (documented in `--help`): a white key
+/// light from the upper left front that casts shadows, a dimmer fill light from the right,
+/// and the preset's global ambient.
+pub fn default_light_rig(bounds: &Aabb) -> Vec<LightDesc> {
+    let _ = bounds;
+    let key = LightDesc {
+        casts_shadows: true,
+        ..LightDesc::new(
+            LightKind::Directional {
+                direction: Vec3::new(0.4, -1.0, -0.6).normalize(),
+            },
+            Vec3::splat(2.5),
+        )
+    };
+    let fill = LightDesc::new(
+        LightKind::Directional {
+            direction: Vec3::new(-0.6, -0.3, -0.5).normalize(),
+        },
+        Vec3::splat(0.6),
+    );
+    vec![key, fill]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ashlight_scene::procedural;
+
+    #[test]
+    fn flat_primitives_are_planar_receivers_and_curved_ones_are_not() {
+        let plane = procedural::plane(4.0, 4.0, 2);
+        let p = plane_of(&plane, &Mat4::from_translation(Vec3::new(0.0, -1.0, 0.0))).unwrap();
+        assert!(
+            (p - Vec4::new(0.0, 1.0, 0.0, 1.0)).abs().max_element() < 1e-5,
+            "{p}"
+        );
+        assert!(plane_of(&procedural::sphere(1.0, 8, 4), &Mat4::IDENTITY).is_none());
+    }
+}

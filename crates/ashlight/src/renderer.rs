@@ -1,0 +1,357 @@
+//! [`Renderer`]: one Vulkan context, the lighting passes, and everything needed to turn a
+//! [`RenderScene`] and [`RenderOptions`] into a [`RenderOutput`]. Several renders reuse the
+//! same device, pipelines and pooled transients.
+
+use crate::camera::{self, ResolvedCamera};
+use crate::options::{Aov, RenderOptions, ShadowMode};
+use crate::output::{AovImage, RenderOutput, Timings};
+use crate::render_scene::{default_light_rig, RenderScene};
+use crate::{Error, Result};
+use ash::vk;
+use ashlight_device::{Access, Context, ContextDesc, FrameRing, ReadbackImage};
+use ashlight_graph::passes::{
+    GpuScene, LightDesc, LightingRenderer, LightingSettings, SceneObject, ShadowTechniques,
+    TonemapOutput, TonemapParams,
+};
+use ashlight_graph::{Executor, Graph};
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+/// Renders scenes.
+pub struct Renderer {
+    ctx: Context,
+    lighting: LightingRenderer,
+    executor: Executor,
+    ring: FrameRing,
+}
+
+/// The settings a render uses: the scene's preset with the options applied.
+pub fn effective_settings(scene: &RenderScene, options: &RenderOptions) -> LightingSettings {
+    let mut s = scene.preset.settings;
+    if let Some(m) = options.shading {
+        s.model = m;
+    }
+    if let Some(m) = options.phong_mode {
+        s.mode = m;
+    }
+    if let Some(w) = options.wireframe {
+        s.wireframe = w;
+    }
+    if let Some(shadows) = options.shadows {
+        s.shadows.techniques = match shadows {
+            ShadowMode::Off => ShadowTechniques {
+                maps: false,
+                planar: false,
+            },
+            ShadowMode::Map => ShadowTechniques {
+                maps: true,
+                planar: false,
+            },
+            ShadowMode::Planar => ShadowTechniques {
+                maps: false,
+                planar: true,
+            },
+            ShadowMode::Both => ShadowTechniques {
+                maps: true,
+                planar: true,
+            },
+        };
+    }
+    s.shadows.map_size = options.shadow_map_size;
+    s.shadows.pcf_radius = options.pcf;
+    if let Some(a) = options.ambient {
+        s.global_ambient = a;
+    }
+    s.msaa = options.msaa;
+    s.tonemap = options.tonemap;
+    s.exposure_ev = options.exposure;
+    s.background = if options.transparent {
+        [0.0; 4]
+    } else {
+        options.background
+    };
+    s
+}
+
+fn texels(image: &ReadbackImage, channels: usize) -> Vec<f32> {
+    let bytes = image.tight();
+    match image.format {
+        vk::Format::R32_UINT => bytes
+            .chunks_exact(4)
+            .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]) as f32)
+            .collect(),
+        vk::Format::R32_SFLOAT => bytes
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect(),
+        _ => (0..image.height)
+            .flat_map(|y| (0..image.width).map(move |x| (x, y)))
+            .flat_map(|(x, y)| image.rgba_f32(x, y).into_iter().take(channels))
+            .collect(),
+    }
+}
+
+impl Renderer {
+    /// A renderer on the device `ASHLIGHT_DEVICE` names (or the best one), validation as
+    /// `ASHLIGHT_VALIDATION` says.
+    pub fn new() -> Result<Self> {
+        Self::with_context(Context::new(ContextDesc::default())?)
+    }
+
+    /// A renderer on an existing context.
+    pub fn with_context(ctx: Context) -> Result<Self> {
+        Ok(Self {
+            lighting: LightingRenderer::new(&ctx, 1)?,
+            executor: Executor::new(&ctx, 1),
+            ring: FrameRing::new(&ctx, 1)?,
+            ctx,
+        })
+    }
+
+    /// The Vulkan context.
+    pub fn context(&self) -> &Context {
+        &self.ctx
+    }
+
+    /// Renders `scene`. With `sixteen_bit`, the output holds a 16-bit image instead of the
+    /// 8-bit one.
+    pub fn render(
+        &mut self,
+        scene: &RenderScene,
+        options: &RenderOptions,
+        sixteen_bit: bool,
+    ) -> Result<RenderOutput> {
+        options.validate()?;
+        if scene.objects.is_empty() {
+            return Err(Error::InvalidOption(format!(
+                "scene {:?} has no triangles to draw",
+                scene.name
+            )));
+        }
+        let (w, h) = (options.width, options.height);
+        let factor = options.ssaa.max(1);
+        let camera = camera::resolve(scene, &options.camera, w, h)?;
+        let settings = effective_settings(scene, options);
+        let bounds = scene.bounds();
+        let mut lights: Vec<LightDesc> = if scene.lights.is_empty() {
+            default_light_rig(&bounds)
+        } else {
+            scene.lights.clone()
+        };
+        for l in &mut lights {
+            l.ambient *= options.light_scale;
+            l.diffuse *= options.light_scale;
+            l.specular *= options.light_scale;
+        }
+        if lights.len() > ashlight_graph::passes::MAX_LIGHTS {
+            tracing::warn!(
+                "the scene has {} lights; the first {} are used",
+                lights.len(),
+                ashlight_graph::passes::MAX_LIGHTS
+            );
+            lights.truncate(ashlight_graph::passes::MAX_LIGHTS);
+        }
+
+        let upload_start = Instant::now();
+        let objects: Vec<SceneObject<'_>> = scene
+            .objects
+            .iter()
+            .map(|o| SceneObject {
+                primitive: &o.primitive,
+                world: o.world,
+                material: &scene.materials[o.material.min(scene.materials.len().saturating_sub(1))],
+                casts_shadows: o.casts_shadows,
+                planar_receiver: o.planar_receiver,
+            })
+            .collect();
+        let gpu_scene = GpuScene::upload(&self.ctx, &objects)?;
+        let upload_ms = upload_start.elapsed().as_secs_f64() * 1e3;
+
+        let big = vk::Extent2D {
+            width: w * factor,
+            height: h * factor,
+        };
+        let mut prepared =
+            self.lighting
+                .prepare_frame(0, big, &gpu_scene, &camera.camera, &lights, &settings)?;
+        let v = camera.viewport;
+        if v.extent.width != w || v.extent.height != h {
+            prepared.set_viewport(vk::Rect2D {
+                offset: vk::Offset2D {
+                    x: v.offset.x * factor as i32,
+                    y: v.offset.y * factor as i32,
+                },
+                extent: vk::Extent2D {
+                    width: v.extent.width * factor,
+                    height: v.extent.height * factor,
+                },
+            });
+        }
+        // AOVs at the output size, never supersampled.
+        let aov_frame = if options.aovs.is_empty() {
+            None
+        } else {
+            self.lighting.prepare_aovs()?;
+            let small = vk::Extent2D {
+                width: w,
+                height: h,
+            };
+            let mut f = self.lighting.prepare_frame(
+                0,
+                small,
+                &gpu_scene,
+                &camera.camera,
+                &lights,
+                &settings,
+            )?;
+            if v.extent.width != w || v.extent.height != h {
+                f.set_viewport(v);
+            }
+            Some(f)
+        };
+
+        let compile_start = Instant::now();
+        let cmd = self.ring.begin()?;
+        let mut graph = Graph::new();
+        let mut hdr = self
+            .lighting
+            .add_lighting(&mut graph, &prepared, &gpu_scene)?;
+        let small = vk::Extent2D {
+            width: w,
+            height: h,
+        };
+        if factor > 1 {
+            hdr = self.lighting.add_downsample(&mut graph, hdr, small, factor);
+        }
+        let ldr = self.lighting.add_tonemap(
+            &mut graph,
+            hdr,
+            small,
+            TonemapParams {
+                operator: settings.tonemap,
+                exposure_ev: settings.exposure_ev,
+                output: if sixteen_bit {
+                    TonemapOutput::Float32
+                } else {
+                    TonemapOutput::Unorm8
+                },
+                unpremultiply: options.transparent,
+            },
+        );
+        graph.export(hdr, Access::TransferRead);
+        graph.export(ldr, Access::TransferRead);
+        let aov_targets = if let Some(aov_frame) = &aov_frame {
+            let t = self.lighting.add_aovs(&mut graph, aov_frame, &gpu_scene)?;
+            for h in [t.depth, t.normal, t.albedo, t.instance] {
+                graph.export(h, Access::TransferRead);
+            }
+            Some(t)
+        } else {
+            None
+        };
+        let compiled = graph.compile()?;
+        let compile_ms = compile_start.elapsed().as_secs_f64() * 1e3;
+        let slot = self.ring.slot();
+        let outputs = self.executor.execute(compiled, cmd, slot)?;
+        let wait_start = Instant::now();
+        self.ring.end(&[], &[])?;
+        self.ring.wait_all()?;
+
+        let read = |h| -> Result<ReadbackImage> {
+            let image = outputs
+                .image(h)
+                .ok_or_else(|| Error::InvalidOption("an output image was not exported".into()))?;
+            Ok(self.ctx.read_image(&image, Access::TransferRead, 0, 0)?)
+        };
+        let hdr_image = read(hdr)?;
+        let ldr_image = read(ldr)?;
+        let mut aovs = BTreeMap::new();
+        if let Some(t) = aov_targets {
+            for (aov, handle, channels) in [
+                (Aov::Depth, t.depth, 1),
+                (Aov::Normal, t.normal, 3),
+                (Aov::Albedo, t.albedo, 3),
+                (Aov::Instance, t.instance, 1),
+            ] {
+                if options.aovs.contains(&aov) {
+                    aovs.insert(
+                        aov.name(),
+                        AovImage {
+                            channels,
+                            data: texels(&read(handle)?, channels),
+                        },
+                    );
+                }
+            }
+        }
+        let gpu_wait_ms = wait_start.elapsed().as_secs_f64() * 1e3;
+        let passes = self
+            .executor
+            .timings(slot)?
+            .into_iter()
+            .map(|t| (t.name, t.gpu_ns.map(|n| n * 1e-6), t.cpu_record_ns * 1e-6))
+            .collect();
+        let pixels = |f: &dyn Fn(u32, u32) -> [f32; 4]| -> Vec<[f32; 4]> {
+            (0..h)
+                .flat_map(|y| (0..w).map(move |x| (x, y)))
+                .map(|(x, y)| f(x, y))
+                .collect()
+        };
+        let hdr_pixels = pixels(&|x, y| hdr_image.rgba_f32(x, y));
+        let (ldr8, ldr16) = if sixteen_bit {
+            let p = pixels(&|x, y| ldr_image.rgba_f32(x, y));
+            (
+                None,
+                Some(
+                    p.iter()
+                        .map(|c| c.map(|v| (v.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16))
+                        .collect(),
+                ),
+            )
+        } else {
+            (
+                Some(
+                    (0..h)
+                        .flat_map(|y| (0..w).map(move |x| (x, y)))
+                        .map(|(x, y)| ldr_image.rgba8(x, y))
+                        .collect(),
+                ),
+                None,
+            )
+        };
+        Ok(RenderOutput {
+            width: w,
+            height: h,
+            hdr: hdr_pixels,
+            ldr8,
+            ldr16,
+            aovs,
+            camera,
+            timings: Timings {
+                passes,
+                upload_ms,
+                compile_ms,
+                gpu_wait_ms,
+            },
+        })
+    }
+}
+
+/// What `--meta` writes about a camera: intrinsics and extrinsics with the convention stated.
+pub fn camera_meta(c: &ResolvedCamera) -> serde_json::Value {
+    let world_from_camera = camera::world_from_camera(c);
+    serde_json::json!({
+        "convention": "right-handed world; the camera looks down its local -Z with +Y up; image row 0 is the top; matrices are column-major arrays of 16",
+        "projection": if c.fov_y.is_some() { "perspective" } else { "orthographic" },
+        "position": c.eye.to_array(),
+        "fov_y_degrees": c.fov_y.map(|f| f.to_degrees()),
+        "ortho_half_height": c.half_height,
+        "near": c.near,
+        "far": c.far,
+        "intrinsics": c.intrinsics().map(|[fx, fy, cx, cy]| serde_json::json!({ "fx": fx, "fy": fy, "cx": cx, "cy": cy })),
+        "viewport": [c.viewport.offset.x, c.viewport.offset.y, c.viewport.extent.width, c.viewport.extent.height],
+        "world_from_camera": world_from_camera.to_cols_array(),
+        "camera_from_world": c.camera.view_from_world.to_cols_array(),
+        "clip_from_camera": c.camera.clip_from_view.to_cols_array(),
+    })
+}

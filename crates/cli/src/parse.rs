@@ -1,0 +1,64 @@
+//! Parsers for option values: `WxH`, `X,Y,Z`, `R,G,B[,A]`, lists.
+
+/// `WxH`, e.g. `256x256`.
+pub fn size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("{s:?} is not WIDTHxHEIGHT"))?;
+    let parse = |t: &str| {
+        t.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("{s:?} is not WIDTHxHEIGHT"))
+    };
+    let (w, h) = (parse(w)?, parse(h)?);
+    if w == 0 || h == 0 {
+        return Err(format!("{s:?}: width and height must be positive"));
+    }
+    Ok((w, h))
+}
+
+fn floats(s: &str, n: std::ops::RangeInclusive<usize>) -> Result<Vec<f32>, String> {
+    let v: Vec<f32> = s
+        .split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<f32>()
+                .map_err(|_| format!("{t:?} in {s:?} is not a number"))
+        })
+        .collect::<Result<_, _>>()?;
+    if !n.contains(&v.len()) || v.iter().any(|x| !x.is_finite()) {
+        return Err(format!(
+            "{s:?} needs {} to {} finite numbers",
+            n.start(),
+            n.end()
+        ));
+    }
+    Ok(v)
+}
+
+/// `X,Y,Z`.
+pub fn vec3(s: &str) -> Result<glam::Vec3, String> {
+    let v = floats(s, 3..=3)?;
+    Ok(glam::Vec3::new(v[0], v[1], v[2]))
+}
+
+/// `R,G,B` or `R,G,B,A` (linear, alpha defaults to 1).
+pub fn rgba(s: &str) -> Result<[f32; 4], String> {
+    let v = floats(s, 3..=4)?;
+    Ok([v[0], v[1], v[2], v.get(3).copied().unwrap_or(1.0)])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_parse_and_bad_ones_are_explained() {
+        assert_eq!(size("256x128"), Ok((256, 128)));
+        assert!(size("256").is_err() && size("0x5").is_err() && size("ax5").is_err());
+        assert_eq!(vec3("1, 2,3").unwrap(), glam::Vec3::new(1.0, 2.0, 3.0));
+        assert!(vec3("1,2").is_err() && vec3("1,2,nan").is_err());
+        assert_eq!(rgba("0.1,0.2,0.3").unwrap(), [0.1, 0.2, 0.3, 1.0]);
+        assert_eq!(rgba("0,0,0,0").unwrap(), [0.0; 4]);
+    }
+}

@@ -1,0 +1,382 @@
+//! `ashlight render`: scenes to PNG or EXR.
+
+use crate::failure::{self, Failure};
+use crate::parse;
+use ashlight::{
+    builtin, camera_meta, Aov, CameraOptions, RenderOptions, RenderScene, Renderer, ShadowMode,
+    UpAxis,
+};
+use ashlight_device::{Context, ContextDesc, DeviceSelector};
+use clap::{Args, ValueEnum};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Shading {
+    Phong,
+    CookTorrance,
+    Gltf,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Mode {
+    Flat,
+    Gouraud,
+    Phong,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Shadows {
+    Off,
+    Map,
+    Planar,
+    Both,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ToneMapping {
+    None,
+    Reinhard,
+    Aces,
+    PbrNeutral,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum AovArg {
+    Depth,
+    Normal,
+    Albedo,
+    Instance,
+}
+
+/// Arguments of `ashlight render`.
+#[derive(Args, Debug)]
+#[command(after_help = "\
+With no INPUT and no --builtin, renders the built-in default scene (teapot-gouraud-specular).
+Scenes without lights get the default light rig: a white key light from the upper left front
+(directional, 2.5, casts shadows) and a fill light from the right (0.6); scenes without a camera
+are framed automatically (azimuth 30°, elevation 20°).
+Output format by extension: .png (8-bit sRGB, straight alpha; --png16 for 16 bits), .exr
+(scene-linear before tone mapping; half floats, --exr-float for 32-bit); -o - writes PNG to stdout.
+-o accepts {model} (the input's name) and {n} (its position) for several inputs.")]
+pub struct RenderArgs {
+    /// glTF 2.0 files (.gltf, .glb).
+    inputs: Vec<PathBuf>,
+    /// Output file (.png or .exr), a template with {model}/{n}, or - for PNG on stdout.
+    #[arg(short, long, default_value = "{model}.png")]
+    output: String,
+    /// Render a built-in scene (see --list-builtins).
+    #[arg(long)]
+    builtin: Option<String>,
+    /// List the built-in scenes and exit.
+    #[arg(long)]
+    list_builtins: bool,
+    /// Output size WIDTHxHEIGHT (default: the scene's preset, else 512x512).
+    #[arg(long, value_parser = parse::size)]
+    size: Option<(u32, u32)>,
+    /// Multisample anti-aliasing: 1 or 4 samples.
+    #[arg(long, default_value_t = 1)]
+    msaa: u32,
+    /// Supersampling: render N× larger and average (the course's anti-aliasing).
+    #[arg(long, default_value_t = 1)]
+    ssaa: u32,
+    /// Background colour R,G,B[,A], linear.
+    #[arg(long, value_parser = parse::rgba)]
+    background: Option<[f32; 4]>,
+    /// Transparent background (alpha 0 where nothing is drawn).
+    #[arg(long)]
+    no_background: bool,
+    /// Lighting model (default: the scene's; glTF files use the glTF BRDF).
+    #[arg(long, value_enum)]
+    shading: Option<Shading>,
+    /// Shading mode: flat, Gouraud or Phong shading.
+    #[arg(long, value_enum)]
+    phong_mode: Option<Mode>,
+    /// Draw edges only.
+    #[arg(long)]
+    wireframe: bool,
+    /// Shadow technique (default: the scene's; glTF files use shadow maps).
+    #[arg(long, value_enum)]
+    shadows: Option<Shadows>,
+    /// Shadow-map size in texels.
+    #[arg(long, default_value_t = 1024)]
+    shadow_map_size: u32,
+    /// Percentage-closer filtering radius in texels (1 → 3×3 taps).
+    #[arg(long, default_value_t = 1)]
+    pcf: u32,
+    /// Use the scene's camera with this index.
+    #[arg(long)]
+    camera_index: Option<usize>,
+    /// Camera position X,Y,Z.
+    #[arg(long, value_parser = parse::vec3)]
+    camera_position: Option<glam::Vec3>,
+    /// Camera target X,Y,Z.
+    #[arg(long, value_parser = parse::vec3)]
+    camera_target: Option<glam::Vec3>,
+    /// Up axis: +Y, -Z, ...
+    #[arg(long, value_parser = |s: &str| UpAxis::parse(s).ok_or_else(|| format!("{s:?} is not an axis like +Y or -Z")))]
+    up: Option<UpAxis>,
+    /// Vertical field of view in degrees.
+    #[arg(long)]
+    fov: Option<f32>,
+    /// Orthographic projection.
+    #[arg(long)]
+    orthographic: bool,
+    /// Orbit: azimuth in degrees around the up axis.
+    #[arg(long, allow_negative_numbers = true)]
+    azimuth: Option<f32>,
+    /// Orbit: elevation in degrees.
+    #[arg(long, allow_negative_numbers = true)]
+    elevation: Option<f32>,
+    /// Multiply every light's intensity.
+    #[arg(long, default_value_t = 1.0)]
+    light_scale: f32,
+    /// Global ambient R,G,B.
+    #[arg(long, value_parser = parse::vec3)]
+    ambient: Option<glam::Vec3>,
+    /// Tone-map operator.
+    #[arg(long, value_enum, default_value = "pbr-neutral")]
+    tonemap: ToneMapping,
+    /// Exposure in EV (the image is scaled by 2^EV before tone mapping).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    exposure: f32,
+    /// Auxiliary outputs, comma separated: EXR channels, or extra files beside a PNG.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    aov: Vec<AovArg>,
+    /// Write a JSON file with device, options, timings and the camera.
+    #[arg(long)]
+    meta: Option<PathBuf>,
+    /// 16-bit PNG.
+    #[arg(long)]
+    png16: bool,
+    /// 32-bit float EXR channels.
+    #[arg(long)]
+    exr_float: bool,
+    /// Vulkan device by name substring or index (default: ASHLIGHT_DEVICE, else the best).
+    #[arg(long)]
+    device: Option<String>,
+    /// Enable the Khronos validation layer.
+    #[arg(long)]
+    validation: bool,
+}
+
+/// What to render: a file or a built-in.
+enum Job {
+    File(PathBuf),
+    Builtin(String),
+}
+
+impl Job {
+    fn load(&self) -> Result<RenderScene, ashlight::Error> {
+        match self {
+            Job::File(p) => ashlight::load_scene(p),
+            Job::Builtin(name) => builtin::load(name),
+        }
+    }
+}
+
+fn options(args: &RenderArgs, scene: &RenderScene) -> RenderOptions {
+    let (width, height) = args.size.or(scene.preset.size).unwrap_or((512, 512));
+    let defaults = RenderOptions::default();
+    RenderOptions {
+        width,
+        height,
+        msaa: args.msaa,
+        ssaa: args.ssaa,
+        background: args.background.unwrap_or(defaults.background),
+        transparent: args.no_background,
+        shading: args.shading.map(|s| match s {
+            Shading::Phong => ashlight::ShadingModel::Phong,
+            Shading::CookTorrance => ashlight::ShadingModel::CookTorrance,
+            Shading::Gltf => ashlight::ShadingModel::Gltf,
+        }),
+        phong_mode: args.phong_mode.map(|m| match m {
+            Mode::Flat => ashlight::PhongMode::Flat,
+            Mode::Gouraud => ashlight::PhongMode::Gouraud,
+            Mode::Phong => ashlight::PhongMode::Phong,
+        }),
+        wireframe: args.wireframe.then_some(true),
+        shadows: args.shadows.map(|s| match s {
+            Shadows::Off => ShadowMode::Off,
+            Shadows::Map => ShadowMode::Map,
+            Shadows::Planar => ShadowMode::Planar,
+            Shadows::Both => ShadowMode::Both,
+        }),
+        shadow_map_size: args.shadow_map_size,
+        pcf: args.pcf,
+        camera: CameraOptions {
+            index: args.camera_index,
+            position: args.camera_position,
+            target: args.camera_target,
+            up: args.up,
+            fov_deg: args.fov,
+            orthographic: args.orthographic,
+            azimuth_deg: args.azimuth,
+            elevation_deg: args.elevation,
+        },
+        light_scale: args.light_scale,
+        ambient: args.ambient,
+        tonemap: match args.tonemap {
+            ToneMapping::None => ashlight::Tonemap::None,
+            ToneMapping::Reinhard => ashlight::Tonemap::Reinhard,
+            ToneMapping::Aces => ashlight::Tonemap::Aces,
+            ToneMapping::PbrNeutral => ashlight::Tonemap::PbrNeutral,
+        },
+        exposure: args.exposure,
+        aovs: args
+            .aov
+            .iter()
+            .map(|a| match a {
+                AovArg::Depth => Aov::Depth,
+                AovArg::Normal => Aov::Normal,
+                AovArg::Albedo => Aov::Albedo,
+                AovArg::Instance => Aov::Instance,
+            })
+            .collect(),
+    }
+}
+
+fn output_path(template: &str, model: &str, n: usize) -> PathBuf {
+    PathBuf::from(
+        template
+            .replace("{model}", model)
+            .replace("{n}", &n.to_string()),
+    )
+}
+
+fn extension(path: &Path) -> String {
+    path.extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default()
+}
+
+/// Runs `ashlight render`.
+pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
+    let started = Instant::now();
+    if args.list_builtins {
+        for b in builtin::BUILTINS {
+            let mark = if b.name == builtin::DEFAULT {
+                " (default)"
+            } else {
+                ""
+            };
+            println!("{:<26} {}{mark}", b.name, b.description);
+        }
+        return Ok(());
+    }
+    let mut jobs: Vec<Job> = args.inputs.iter().cloned().map(Job::File).collect();
+    if let Some(b) = &args.builtin {
+        jobs.push(Job::Builtin(b.clone()));
+    }
+    if jobs.is_empty() {
+        jobs.push(Job::Builtin(builtin::DEFAULT.into()));
+    }
+    let to_stdout = args.output == "-";
+    if jobs.len() > 1
+        && (to_stdout || !(args.output.contains("{model}") || args.output.contains("{n}")))
+    {
+        return Err(Failure::new(
+            failure::USAGE,
+            "several inputs need an -o template with {model} or {n}",
+        ));
+    }
+    for job in &jobs {
+        if let Job::File(p) = job {
+            if !p.exists() {
+                return Err(Failure::new(
+                    failure::BAD_INPUT,
+                    format!("{}: no such file", p.display()),
+                ));
+            }
+        }
+    }
+    let mut desc = ContextDesc::default();
+    if let Some(d) = &args.device {
+        desc.device = DeviceSelector::parse(d);
+    }
+    if args.validation {
+        desc.validation = true;
+    }
+    let ctx = Context::new(desc)?;
+    let adapter = ctx.adapter().clone();
+    let mut renderer = Renderer::with_context(ctx)?;
+    let progress =
+        (jobs.len() > 1 && !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()))
+            .then(|| indicatif::ProgressBar::new(jobs.len() as u64));
+    for (n, job) in jobs.iter().enumerate() {
+        let scene = job.load()?;
+        let options = options(args, &scene);
+        let path = output_path(&args.output, &scene.name, n);
+        let ext = if to_stdout {
+            "png".to_owned()
+        } else {
+            extension(&path)
+        };
+        if ext != "png" && ext != "exr" {
+            return Err(Failure::new(
+                failure::USAGE,
+                format!("{}: the output must end in .png or .exr", path.display()),
+            ));
+        }
+        let render_start = Instant::now();
+        let out = renderer.render(&scene, &options, args.png16 && ext == "png")?;
+        let render_ms = render_start.elapsed().as_secs_f64() * 1e3;
+        if to_stdout {
+            let bytes = out.encode_png()?;
+            std::io::stdout()
+                .write_all(&bytes)
+                .map_err(|e| Failure::new(failure::OTHER, format!("writing to stdout: {e}")))?;
+        } else if ext == "exr" {
+            out.write_exr(&path, args.exr_float)?;
+        } else {
+            out.write_png(&path)?;
+        }
+        if let Some(meta) = &args.meta {
+            let json = serde_json::json!({
+                "ashlight_version": env!("CARGO_PKG_VERSION"),
+                "input": match job { Job::File(p) => p.display().to_string(), Job::Builtin(b) => format!("builtin:{b}") },
+                "output": if to_stdout { "-".to_owned() } else { path.display().to_string() },
+                "device": { "name": adapter.name, "driver": adapter.driver_name, "driver_info": adapter.driver_info, "api_version": adapter.api_version_string() },
+                "options": format!("{options:?}"),
+                "settings": format!("{:?}", ashlight::effective_settings(&scene, &options)),
+                "size": [out.width, out.height],
+                "camera": camera_meta(&out.camera),
+                "timings_ms": {
+                    "total_since_start": started.elapsed().as_secs_f64() * 1e3,
+                    "render": render_ms,
+                    "upload": out.timings.upload_ms,
+                    "compile_and_record": out.timings.compile_ms,
+                    "gpu_wait_and_readback": out.timings.gpu_wait_ms,
+                    "passes": out.timings.passes.iter().map(|(name, gpu, cpu)| serde_json::json!({ "name": name, "gpu": gpu, "cpu_record": cpu })).collect::<Vec<_>>(),
+                },
+            });
+            let meta_path = if jobs.len() > 1 {
+                ashlight::sibling(meta, &n.to_string(), "json")
+            } else {
+                meta.clone()
+            };
+            let text = serde_json::to_string_pretty(&json).unwrap_or_default();
+            ashlight::write_atomically(&meta_path, |f| f.write_all(text.as_bytes()))?;
+        }
+        if let Some(p) = &progress {
+            p.inc(1);
+        } else if !quiet && !to_stdout {
+            tracing::info!("wrote {} in {render_ms:.0} ms", path.display());
+        }
+    }
+    if let Some(p) = progress {
+        p.finish_and_clear();
+    }
+    let validation = renderer.context().validation();
+    if validation.errors() > 0 {
+        return Err(Failure::new(
+            failure::OTHER,
+            format!(
+                "the Vulkan validation layer reported {} error(s)",
+                validation.errors()
+            ),
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,456 @@
+//! End-to-end tests of the `ashlight` command on lavapipe. The debug binary runs with the
+//! validation layer on and exits non-zero if it reported any error.
+
+use assert_cmd::Command;
+use std::path::{Path, PathBuf};
+
+fn ashlight() -> Command {
+    let mut c = Command::cargo_bin("ashlight").expect("the ashlight binary is built");
+    c.env("ASHLIGHT_VALIDATION", "1")
+        .env_remove("ASHLIGHT_DEVICE");
+    c
+}
+
+fn assets() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/assets")
+}
+
+fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
+/// All channels of an EXR file by name.
+fn read_exr(path: &Path) -> (usize, usize, std::collections::HashMap<String, Vec<f32>>) {
+    use exr::prelude::*;
+    let image = read_all_flat_layers_from_file(path).unwrap();
+    let layer = &image.layer_data[0];
+    let (w, h) = (layer.size.width(), layer.size.height());
+    let mut out = std::collections::HashMap::new();
+    for c in &layer.channel_data.list {
+        out.insert(c.name.to_string(), c.sample_data.values_as_f32().collect());
+    }
+    (w, h, out)
+}
+
+#[test]
+fn devices_lists_llvmpipe_as_chosen() {
+    let out = ashlight().args(["devices", "--json"]).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let chosen: Vec<_> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|d| d["chosen"] == true)
+        .collect();
+    assert_eq!(chosen.len(), 1);
+    assert!(chosen[0]["name"].as_str().unwrap().contains("llvmpipe"));
+    assert_eq!(
+        chosen[0]["api_version"].as_str().unwrap().get(..3),
+        Some("1.3")
+    );
+}
+
+#[test]
+fn render_with_no_input_draws_the_default_scene_to_png_and_meta() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("default.png");
+    let meta = dir.path().join("meta.json");
+    let out = ashlight()
+        .args(["render", "--size", "96x64", "-o"])
+        .arg(&png)
+        .arg("--meta")
+        .arg(&meta)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (w, h, px) = read_png(&png);
+    assert_eq!((w, h), (96, 64));
+    // The teapot covers the centre; the background the corners.
+    let at = |x: u32, y: u32| &px[((y * w + x) * 4) as usize..((y * w + x) * 4 + 4) as usize];
+    assert_ne!(at(48, 34), at(0, 0));
+    let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&meta).unwrap()).unwrap();
+    assert!(m["device"]["name"].as_str().unwrap().contains("llvmpipe"));
+    assert_eq!(m["camera"]["position"], serde_json::json!([0.0, 2.5, 9.0]));
+    assert_eq!(m["camera"]["projection"], "perspective");
+    assert!((m["camera"]["fov_y_degrees"].as_f64().unwrap() - 40.0).abs() < 1e-4);
+    assert_eq!(
+        m["camera"]["camera_from_world"].as_array().unwrap().len(),
+        16
+    );
+    assert!(m["camera"]["convention"].as_str().unwrap().contains("-Z"));
+    assert!(m["timings_ms"]["passes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|p| p["name"] == "lighting"));
+}
+
+#[test]
+fn exr_holds_the_analytic_linear_colours_of_the_face_normal_cube() {
+    let dir = tempfile::tempdir().unwrap();
+    let exr = dir.path().join("cube.exr");
+    let out = ashlight()
+        .args([
+            "render",
+            "--builtin",
+            "cube-face-normals",
+            "--size",
+            "128x128",
+            "--exr-float",
+            "-o",
+        ])
+        .arg(&exr)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (w, h, ch) = read_exr(&exr);
+    assert_eq!((w, h), (128, 128));
+    // Project the face centres with the scene's camera (reference-scenes.md RS-07).
+    let scene = ashlight::builtin::load("cube-face-normals").unwrap();
+    let cam = ashlight::camera::resolve(&scene, &Default::default(), 128, 128).unwrap();
+    let clip = cam.camera.clip_from_view * cam.camera.view_from_world;
+    for (centre, expected) in [
+        (
+            glam::Vec3::new(1.0, 0.0, 0.0),
+            [0.373809, 0.046726, 0.046726],
+        ),
+        (
+            glam::Vec3::new(0.0, 1.0, 0.0),
+            [0.587618, 0.073452, 0.073452],
+        ),
+        (
+            glam::Vec3::new(0.0, 0.0, 1.0),
+            [0.801427, 0.100178, 0.100178],
+        ),
+    ] {
+        let ndc = clip.project_point3(centre);
+        let (x, y) = (
+            ((ndc.x + 1.0) * 64.0) as usize,
+            ((ndc.y + 1.0) * 64.0) as usize,
+        );
+        let i = y * w + x;
+        let got = [ch["R"][i], ch["G"][i], ch["B"][i]];
+        for c in 0..3 {
+            assert!(
+                (got[c] - expected[c]).abs() < 2e-3,
+                "face at {centre}: {got:?} vs {expected:?}"
+            );
+        }
+        assert_eq!(ch["A"][i], 1.0);
+    }
+}
+
+#[test]
+fn aov_depth_equals_the_analytic_depth_of_the_wall() {
+    let dir = tempfile::tempdir().unwrap();
+    let exr = dir.path().join("wall.exr");
+    let out = ashlight()
+        .args([
+            "render",
+            "--builtin",
+            "spotlight-wall",
+            "--size",
+            "64x64",
+            "--msaa",
+            "4",
+            "--aov",
+            "depth,normal,instance",
+            "-o",
+        ])
+        .arg(&exr)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (_, _, ch) = read_exr(&exr);
+    // The wall z = −5 fills the 90° view of a camera at the origin looking down −z.
+    let z = &ch["Z"];
+    assert!(
+        z.iter().all(|d| (d - 5.0).abs() < 1e-3),
+        "depths {:?}",
+        &z[..8]
+    );
+    assert!(ch["N.Z"].iter().all(|n| (n - 1.0).abs() < 1e-3));
+    assert!(ch["instance"].iter().all(|i| *i == 1.0));
+}
+
+#[test]
+fn transparent_background_has_alpha_zero_where_nothing_is_drawn() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("t.png");
+    let out = ashlight()
+        .args(["render", "--no-background", "--size", "64x64", "-o"])
+        .arg(&png)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (w, _, px) = read_png(&png);
+    assert_eq!(px[3], 0, "corner alpha");
+    let centre = ((32 * w + 32) * 4 + 3) as usize;
+    assert_eq!(px[centre], 255, "teapot alpha");
+}
+
+#[test]
+fn png_goes_to_stdout_with_dash() {
+    let out = ashlight()
+        .args([
+            "render",
+            "--builtin",
+            "teapot-unlit",
+            "--size",
+            "32x32",
+            "-o",
+            "-",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(&out.stdout[..8], b"\x89PNG\r\n\x1a\n");
+}
+
+#[test]
+fn several_inputs_share_a_device_and_fill_the_template() {
+    let dir = tempfile::tempdir().unwrap();
+    let template = dir.path().join("{model}-{n}.png");
+    let out = ashlight()
+        .arg("render")
+        .arg(assets().join("Box/Box.glb"))
+        .arg(assets().join("sphere/sphere.gltf"))
+        .args(["--size", "48x48", "-o"])
+        .arg(&template)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.path().join("Box-0.png").exists());
+    assert!(dir.path().join("sphere-1.png").exists());
+    // Without a template, several inputs are a usage error.
+    let out = ashlight()
+        .arg("render")
+        .arg(assets().join("Box/Box.glb"))
+        .arg(assets().join("sphere/sphere.gltf"))
+        .args(["-o", "x.png"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn inspect_reports_counts_without_rendering() {
+    let out = ashlight()
+        .arg("inspect")
+        .arg(assets().join("Box/Box.glb"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["mesh_count"], 1);
+    assert_eq!(v["primitive_count"], 1);
+    assert_eq!(v["vertex_count"], 24);
+    assert_eq!(v["triangle_count"], 12);
+    assert_eq!(v["materials"].as_array().unwrap().len(), 1);
+    let text = ashlight()
+        .arg("inspect")
+        .arg(assets().join("Box/Box.glb"))
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&text.stdout).contains("12 triangles"));
+}
+
+#[test]
+fn bad_input_exits_4_with_one_line_and_leaves_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.gltf");
+    std::fs::write(&bad, b"{ this is not json").unwrap();
+    let png = dir.path().join("out.png");
+    let out = ashlight()
+        .arg("render")
+        .arg(&bad)
+        .arg("-o")
+        .arg(&png)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(4),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("bad.gltf"), "{stderr}");
+    assert!(!png.exists());
+    assert!(std::fs::read_dir(dir.path()).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .contains("tmp")));
+
+    let missing = ashlight()
+        .args(["render", "no-such-file.glb"])
+        .output()
+        .unwrap();
+    assert_eq!(missing.status.code(), Some(4));
+}
+
+#[test]
+fn a_required_unsupported_extension_exits_4_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("draco.gltf");
+    std::fs::write(
+        &file,
+        br#"{"asset":{"version":"2.0"},"extensionsUsed":["KHR_draco_mesh_compression"],"extensionsRequired":["KHR_draco_mesh_compression"],"scenes":[{"nodes":[]}],"scene":0}"#,
+    )
+    .unwrap();
+    let out = ashlight()
+        .arg("render")
+        .arg(&file)
+        .arg("-o")
+        .arg(dir.path().join("o.png"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(4));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("KHR_draco_mesh_compression"));
+}
+
+#[test]
+fn no_matching_device_exits_5() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = ashlight()
+        .env("ASHLIGHT_DEVICE", "no-such-gpu")
+        .args(["render", "--size", "16x16", "-o"])
+        .arg(dir.path().join("o.png"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(5),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("llvmpipe"));
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(
+        ashlight()
+            .args(["render", "--msaa", "3"])
+            .output()
+            .unwrap()
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(
+        ashlight()
+            .args(["render", "--size", "abc"])
+            .output()
+            .unwrap()
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(
+        ashlight()
+            .args(["render", "--builtin", "nope"])
+            .output()
+            .unwrap()
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(
+        ashlight()
+            .args(["render", "-o", "out.bmp"])
+            .output()
+            .unwrap()
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(
+        ashlight().arg("frobnicate").output().unwrap().status.code(),
+        Some(2)
+    );
+}
+
+#[test]
+fn compare_passes_identical_images_and_exits_3_over_the_threshold() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("a.png");
+    let b = dir.path().join("b.png");
+    for (path, mode) in [(&a, "phong"), (&b, "flat")] {
+        let out = ashlight()
+            .args([
+                "render",
+                "--builtin",
+                "teapot-gouraud-specular",
+                "--size",
+                "64x64",
+                "--phong-mode",
+                mode,
+                "-o",
+            ])
+            .arg(path)
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+    }
+    let same = ashlight().arg("compare").arg(&a).arg(&a).output().unwrap();
+    assert!(same.status.success());
+    assert!(String::from_utf8_lossy(&same.stdout).contains("FLIP mean 0.000000"));
+    let diff = dir.path().join("diff.png");
+    let different = ashlight()
+        .arg("compare")
+        .arg(&a)
+        .arg(&b)
+        .args(["--threshold", "0.0001", "--diff"])
+        .arg(&diff)
+        .output()
+        .unwrap();
+    assert_eq!(
+        different.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&different.stdout)
+    );
+    assert_eq!(read_png(&diff).0, 64);
+}

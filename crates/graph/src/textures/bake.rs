@@ -1,0 +1,299 @@
+//! The environment compute passes, recorded into one submission:
+//!
+//! 1. upload the equirectangular image (RGBA16F, one level);
+//! 2. `equirect_to_cube`: every cube texel looks up its direction's equirect texel;
+//! 3. the cube's mip chain by blits (the other passes sample it with a solid-angle LOD);
+//! 4. `ibl_irradiance` (one dispatch), `ibl_prefilter` (one dispatch per level) and
+//!    `ibl_brdf_lut` (into a buffer of packed halves, then copied into the RG16F table).
+//!
+//! Bindings (set 0, push descriptors; push constants in brackets):
+//!
+//! | shader | 0 | 1 | 2 | push |
+//! |---|---|---|---|---|
+//! | `equirect_to_cube` | equirect `texture_2d<f32>` | sampler (repeat u, clamp v) | cube level 0 `texture_storage_2d_array<rgba16float, write>` | — |
+//! | `ibl_irradiance` | environment `texture_cube<f32>` | sampler | irradiance (2D array view) | `sample_count: u32` |
+//! | `ibl_prefilter` | environment `texture_cube<f32>` | sampler | prefiltered level k (2D array view) | `roughness: f32, sample_count: u32` |
+//! | `ibl_brdf_lut` | `array<u32>` storage buffer (`pack2x16float(A, B)`, row-major) | | | `width, height, sample_count: u32` |
+
+use super::compute::{Descriptor, Kernel};
+use super::equirect::EquirectImage;
+use super::error::TextureError;
+use super::hash::Fnv128;
+use super::mipmaps::{cmd_generate_mips, MipChain};
+use super::params::EnvironmentParams;
+use super::staging::{layout, regions, Staging};
+use super::upload::TEXTURE_ACCESS;
+use ash::vk;
+use ashlight_device::{
+    buffer_barrier, image_barrier, Access, Buffer, BufferDesc, Context, Image, ImageDesc,
+    ImageView, MemoryLocation, Sampler, SamplerDesc, ShaderStages,
+};
+use ashlight_shaders::{builtin, ShaderModule};
+
+/// The largest finite half float: brighter texels are clamped to it.
+const HALF_MAX: f32 = 65504.0;
+
+/// The images the passes fill.
+pub(crate) struct Targets<'a> {
+    pub(crate) cube: &'a Image,
+    pub(crate) irradiance: &'a Image,
+    pub(crate) prefiltered: &'a Image,
+    pub(crate) brdf_lut: &'a Image,
+    pub(crate) cube_sampler: &'a Sampler,
+}
+
+fn modules() -> [&'static ShaderModule; 4] {
+    [
+        &builtin::EQUIRECT_TO_CUBE,
+        &builtin::IBL_IRRADIANCE,
+        &builtin::IBL_PREFILTER,
+        &builtin::IBL_BRDF_LUT,
+    ]
+}
+
+/// A hash of the passes' SPIR-V: a changed shader invalidates cached maps.
+pub(crate) fn shader_hash() -> u128 {
+    let mut h = Fnv128::default();
+    for m in modules() {
+        for e in m.entry_points.iter() {
+            h.write(bytemuck::cast_slice(&e.spirv));
+        }
+    }
+    h.finish()
+}
+
+/// The equirect texels as RGBA16F bytes.
+fn half_texels(source: &EquirectImage) -> Vec<u8> {
+    source
+        .rgba()
+        .iter()
+        .flat_map(|&v| half::f16::from_f32(v.min(HALF_MAX)).to_le_bytes())
+        .collect()
+}
+
+/// A 2D-array view of one level of a cube, for storage writes.
+fn level_view(image: &Image, level: u32) -> Result<ImageView, TextureError> {
+    Ok(image.create_view(
+        vk::ImageViewType::TYPE_2D_ARRAY,
+        vk::ImageSubresourceRange {
+            base_mip_level: level,
+            level_count: 1,
+            ..image.full_range()
+        },
+    )?)
+}
+
+fn whole(image: &Image) -> vk::ImageSubresourceRange {
+    image.full_range()
+}
+
+fn push_bytes(words: &[u32]) -> Vec<u8> {
+    bytemuck::cast_slice(words).to_vec()
+}
+
+/// Runs every pass; returns the number of compute dispatches recorded.
+pub(crate) fn bake(
+    ctx: &Context,
+    t: &Targets<'_>,
+    source: &EquirectImage,
+    params: &EnvironmentParams,
+) -> Result<u32, TextureError> {
+    let [to_cube, irradiance, prefilter, lut] = modules().map(|m| Kernel::new(ctx, m));
+    let (to_cube, irradiance, prefilter, lut) = (to_cube?, irradiance?, prefilter?, lut?);
+    let equirect = Image::new(
+        ctx,
+        &ImageDesc::d2(
+            "equirect",
+            super::environment::ENVIRONMENT_FORMAT,
+            source.width(),
+            source.height(),
+            vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
+        ),
+    )?;
+    let equirect_sampler = Sampler::new(
+        ctx,
+        &SamplerDesc {
+            mipmap_mode: vk::SamplerMipmapMode::NEAREST,
+            address_mode: [
+                vk::SamplerAddressMode::REPEAT,
+                vk::SamplerAddressMode::CLAMP_TO_EDGE,
+                vk::SamplerAddressMode::CLAMP_TO_EDGE,
+            ],
+            ..SamplerDesc::default()
+        },
+    )?;
+    let texels = half_texels(source);
+    let (offsets, total) = layout(&[texels.len() as u64]);
+    let staging = Staging::upload(ctx, &[&texels], &offsets, total)?;
+    let copy = regions(&equirect, 0..1, offsets[0])?;
+    let lut_size = params.brdf_lut_size;
+    let lut_buffer = Buffer::new(
+        ctx,
+        &BufferDesc {
+            name: "brdf lut texels",
+            size: lut_size as u64 * lut_size as u64 * 4,
+            usage: vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC,
+            location: MemoryLocation::GpuOnly,
+        },
+    )?;
+    let cube0 = level_view(t.cube, 0)?;
+    let irradiance_view = level_view(t.irradiance, 0)?;
+    let prefiltered_views = (0..params.prefiltered_levels)
+        .map(|l| level_view(t.prefiltered, l))
+        .collect::<Result<Vec<_>, _>>()?;
+    let compute_read = Access::SampledRead(ShaderStages::COMPUTE);
+    let compute_write = Access::StorageWrite(ShaderStages::COMPUTE);
+    let mut dispatches = 0;
+    ctx.submit_and_wait(|cmd| {
+        // Equirect upload; the cube's level 0 and the IBL cubes become storage targets.
+        let level0 = vk::ImageSubresourceRange {
+            level_count: 1,
+            ..whole(t.cube)
+        };
+        let start: Vec<_> = [
+            image_barrier(
+                Access::Nothing,
+                Access::TransferWrite,
+                equirect.raw(),
+                whole(&equirect),
+            ),
+            image_barrier(Access::Nothing, compute_write, t.cube.raw(), level0),
+            image_barrier(
+                Access::Nothing,
+                compute_write,
+                t.irradiance.raw(),
+                whole(t.irradiance),
+            ),
+            image_barrier(
+                Access::Nothing,
+                compute_write,
+                t.prefiltered.raw(),
+                whole(t.prefiltered),
+            ),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        ctx.cmd_barriers(cmd, &start, &[]);
+        staging.cmd_copy_to(ctx, cmd, &equirect, &copy);
+        ctx.cmd_image_transition(cmd, &equirect, Access::TransferWrite, compute_read);
+
+        let size = params.cube_size;
+        to_cube.dispatch(
+            ctx,
+            cmd,
+            &[
+                Descriptor::Sampled(equirect.view()),
+                Descriptor::Sampler(equirect_sampler.raw()),
+                Descriptor::Storage(cube0.raw()),
+            ],
+            &[],
+            [size, size, 6],
+        );
+        dispatches += 1;
+        // TEXTURE_ACCESS includes compute sampling, so the IBL passes can read it next.
+        cmd_generate_mips(
+            ctx,
+            cmd,
+            &[MipChain {
+                image: t.cube,
+                level0: compute_write,
+            }],
+            TEXTURE_ACCESS,
+        );
+
+        let env = [
+            Descriptor::Sampled(t.cube.view()),
+            Descriptor::Sampler(t.cube_sampler.raw()),
+        ];
+        let n = params.irradiance_size;
+        irradiance.dispatch(
+            ctx,
+            cmd,
+            &[env[0], env[1], Descriptor::Storage(irradiance_view.raw())],
+            &push_bytes(&[params.irradiance_samples]),
+            [n, n, 6],
+        );
+        dispatches += 1;
+        for (level, view) in prefiltered_views.iter().enumerate() {
+            let n = (params.prefiltered_size >> level).max(1);
+            let roughness = params.roughness_of_level(level as u32);
+            prefilter.dispatch(
+                ctx,
+                cmd,
+                &[env[0], env[1], Descriptor::Storage(view.raw())],
+                &push_bytes(&[roughness.to_bits(), params.prefilter_samples]),
+                [n, n, 6],
+            );
+            dispatches += 1;
+        }
+        lut.dispatch(
+            ctx,
+            cmd,
+            &[Descriptor::Buffer(lut_buffer.raw())],
+            &push_bytes(&[lut_size, lut_size, params.brdf_samples]),
+            [lut_size, lut_size, 1],
+        );
+        dispatches += 1;
+
+        // The table's texels go from the buffer into the RG16F image.
+        let to_copy = buffer_barrier(compute_write, Access::TransferRead, lut_buffer.raw());
+        let lut_dst = image_barrier(
+            Access::Nothing,
+            Access::TransferWrite,
+            t.brdf_lut.raw(),
+            whole(t.brdf_lut),
+        );
+        ctx.cmd_barriers(cmd, lut_dst.as_slice(), to_copy.as_slice());
+        let region = vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            })
+            .image_extent(vk::Extent3D {
+                width: lut_size,
+                height: lut_size,
+                depth: 1,
+            });
+        // SAFETY: `cmd` is recording; the buffer holds `lut_size²` 4-byte texels, written by
+        // the dispatch above and made visible to transfers by the barrier; the table is in
+        // TRANSFER_DST_OPTIMAL and has TRANSFER_DST usage.
+        unsafe {
+            ctx.device().cmd_copy_buffer_to_image(
+                cmd,
+                lut_buffer.raw(),
+                t.brdf_lut.raw(),
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &[region],
+            )
+        };
+        let done: Vec<_> = [
+            image_barrier(
+                Access::TransferWrite,
+                TEXTURE_ACCESS,
+                t.brdf_lut.raw(),
+                whole(t.brdf_lut),
+            ),
+            image_barrier(
+                compute_write,
+                TEXTURE_ACCESS,
+                t.irradiance.raw(),
+                whole(t.irradiance),
+            ),
+            image_barrier(
+                compute_write,
+                TEXTURE_ACCESS,
+                t.prefiltered.raw(),
+                whole(t.prefiltered),
+            ),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        ctx.cmd_barriers(cmd, &done, &[]);
+        Ok(())
+    })?;
+    Ok(dispatches)
+}

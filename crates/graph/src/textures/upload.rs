@@ -1,0 +1,247 @@
+//! Texture upload: scene textures become sampled images in their colour space's format with
+//! a GPU-generated mip chain and a sampler from their glTF sampler state — many textures in
+//! one submission, images shared between textures that use the same pixels the same way.
+
+use super::error::TextureError;
+use super::mipmaps::{check_blit_support, cmd_generate_mips, MipChain};
+use super::sampler::{sampler_desc, uses_mipmaps};
+use super::staging::{layout, regions, Staging};
+use ash::vk;
+use ashlight_device::{image_barrier, Access, Context, Image, ImageDesc, Sampler, ShaderStages};
+use ashlight_scene::{ColorSpace, ImageData, Texture};
+use std::collections::HashMap;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// How uploaded textures and environment maps are left: sampled by graphics and compute
+/// shaders (`SHADER_READ_ONLY_OPTIMAL`). Passes reading them need no barrier.
+pub const TEXTURE_ACCESS: Access =
+    Access::SampledRead(ShaderStages::GRAPHICS.union(ShaderStages::COMPUTE));
+
+/// The image format of a texture: `R8G8B8A8_SRGB` for sRGB colour (sampling decodes to
+/// linear), `R8G8B8A8_UNORM` for linear data.
+pub fn texture_format(color_space: ColorSpace) -> vk::Format {
+    match color_space {
+        ColorSpace::Srgb => vk::Format::R8G8B8A8_SRGB,
+        ColorSpace::Linear => vk::Format::R8G8B8A8_UNORM,
+    }
+}
+
+/// A texture on the GPU: its image (possibly shared with other textures) and its sampler.
+pub struct GpuTexture {
+    image: Arc<Image>,
+    sampler: Sampler,
+    color_space: ColorSpace,
+}
+
+/// What a shader binds for one texture: a sampled-image view and a sampler, both valid while
+/// the owning [`GpuTexture`] (or `TextureSet`) lives; the image is in [`TEXTURE_ACCESS`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TextureBinding {
+    /// The view of every mip level.
+    pub view: vk::ImageView,
+    /// The sampler.
+    pub sampler: vk::Sampler,
+}
+
+impl GpuTexture {
+    /// The image (in [`TEXTURE_ACCESS`]).
+    pub fn image(&self) -> &Image {
+        &self.image
+    }
+
+    /// The view of all mip levels.
+    pub fn view(&self) -> vk::ImageView {
+        self.image.view()
+    }
+
+    /// The sampler made from the glTF sampler state.
+    pub fn sampler(&self) -> vk::Sampler {
+        self.sampler.raw()
+    }
+
+    /// View and sampler together.
+    pub fn binding(&self) -> TextureBinding {
+        TextureBinding {
+            view: self.view(),
+            sampler: self.sampler(),
+        }
+    }
+
+    /// The colour space the texels are stored in.
+    pub fn color_space(&self) -> ColorSpace {
+        self.color_space
+    }
+
+    /// Mip levels of the image (1 for textures sampled without mipmapping).
+    pub fn mip_levels(&self) -> u32 {
+        self.image.desc().mip_levels
+    }
+}
+
+/// What [`upload_textures`] did.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct UploadStats {
+    /// Textures uploaded.
+    pub textures: usize,
+    /// Distinct images created (textures sharing pixels, colour space and mip policy share one).
+    pub images: usize,
+    /// Blits recorded for mip generation.
+    pub blits: u32,
+    /// Wall time of the submission (copies and mip generation), waiting included.
+    pub gpu_time: Duration,
+}
+
+fn texture_name(t: &Texture, index: usize) -> String {
+    t.name
+        .clone()
+        .or_else(|| t.image.name.clone())
+        .unwrap_or_else(|| format!("texture {index}"))
+}
+
+fn check_pixels(name: &str, data: &ImageData, max_dim: u32) -> Result<(), TextureError> {
+    let bad = |detail: String| TextureError::InvalidTexture {
+        name: name.to_owned(),
+        detail,
+    };
+    if data.width == 0 || data.height == 0 {
+        return Err(bad(format!("size {}x{}", data.width, data.height)));
+    }
+    if data.width > max_dim || data.height > max_dim {
+        return Err(bad(format!(
+            "{}x{} exceeds the device's maximum image size {max_dim}",
+            data.width, data.height
+        )));
+    }
+    let want = data.width as u64 * data.height as u64 * 4;
+    if data.pixels.len() as u64 != want {
+        return Err(bad(format!(
+            "{}x{} RGBA8 needs {want} bytes, got {}",
+            data.width,
+            data.height,
+            data.pixels.len()
+        )));
+    }
+    Ok(())
+}
+
+/// Which image a texture's pixels go into: the same decoded pixels, format (colour space)
+/// and mip policy share one image.
+type ImageKey = (*const ImageData, vk::Format, bool);
+
+/// Uploads `textures` in one submission and generates their mip chains on the GPU. Textures
+/// whose sampler does not mipmap get one level; when a format cannot be blitted with linear
+/// filtering, its textures fall back to one level (a `tracing` warning says so).
+pub fn upload_textures(
+    ctx: &Context,
+    textures: &[&Texture],
+) -> Result<(Vec<GpuTexture>, UploadStats), TextureError> {
+    // SAFETY: the physical device belongs to the context's live instance.
+    let max_dim = unsafe {
+        ctx.instance()
+            .get_physical_device_properties(ctx.physical_device())
+    }
+    .limits
+    .max_image_dimension2_d;
+    let mut blit_ok: HashMap<vk::Format, bool> = HashMap::new();
+    let mut keys: HashMap<ImageKey, usize> = HashMap::new();
+    let mut images: Vec<(Image, &ImageData)> = Vec::new();
+    let mut image_of = Vec::with_capacity(textures.len());
+    for (i, t) in textures.iter().enumerate() {
+        let name = texture_name(t, i);
+        check_pixels(&name, &t.image, max_dim)?;
+        let format = texture_format(t.color_space);
+        let blits = *blit_ok.entry(format).or_insert_with(|| {
+            check_blit_support(ctx, format)
+                .map_err(|e| tracing::warn!("{e}: textures get no mip chain"))
+                .is_ok()
+        });
+        let mips = uses_mipmaps(&t.sampler) && blits;
+        let key = (Arc::as_ptr(&t.image), format, mips);
+        let index = match keys.get(&key) {
+            Some(&index) => index,
+            None => {
+                let data = &*t.image;
+                let levels = if mips {
+                    ImageDesc::full_mip_chain(data.width, data.height)
+                } else {
+                    1
+                };
+                // TRANSFER_SRC: blit source for mips, and readback.
+                let usage = vk::ImageUsageFlags::SAMPLED
+                    | vk::ImageUsageFlags::TRANSFER_DST
+                    | vk::ImageUsageFlags::TRANSFER_SRC;
+                let desc = ImageDesc {
+                    mip_levels: levels,
+                    ..ImageDesc::d2(&name, format, data.width, data.height, usage)
+                };
+                images.push((Image::new(ctx, &desc)?, data));
+                keys.insert(key, images.len() - 1);
+                images.len() - 1
+            }
+        };
+        image_of.push(index);
+    }
+    let chunks: Vec<&[u8]> = images.iter().map(|(_, d)| d.pixels.as_slice()).collect();
+    let sizes: Vec<u64> = chunks.iter().map(|c| c.len() as u64).collect();
+    let (offsets, total) = layout(&sizes);
+    let mut stats = UploadStats {
+        textures: textures.len(),
+        images: images.len(),
+        ..UploadStats::default()
+    };
+    if !images.is_empty() {
+        let staging = Staging::upload(ctx, &chunks, &offsets, total)?;
+        let copies = images
+            .iter()
+            .zip(&offsets)
+            .map(|((image, _), &offset)| regions(image, 0..1, offset))
+            .collect::<Result<Vec<_>, _>>()?;
+        let start = Instant::now();
+        ctx.submit_and_wait(|cmd| {
+            let level0 = |image: &Image| vk::ImageSubresourceRange {
+                level_count: 1,
+                ..image.full_range()
+            };
+            let to_dst: Vec<_> = images
+                .iter()
+                .filter_map(|(image, _)| {
+                    image_barrier(
+                        Access::Nothing,
+                        Access::TransferWrite,
+                        image.raw(),
+                        level0(image),
+                    )
+                })
+                .collect();
+            ctx.cmd_barriers(cmd, &to_dst, &[]);
+            for ((image, _), r) in images.iter().zip(&copies) {
+                staging.cmd_copy_to(ctx, cmd, image, r);
+            }
+            let chains: Vec<_> = images
+                .iter()
+                .map(|(image, _)| MipChain {
+                    image,
+                    level0: Access::TransferWrite,
+                })
+                .collect();
+            stats.blits = cmd_generate_mips(ctx, cmd, &chains, TEXTURE_ACCESS);
+            Ok(())
+        })?;
+        stats.gpu_time = start.elapsed();
+    }
+    let shared: Vec<Arc<Image>> = images.into_iter().map(|(i, _)| Arc::new(i)).collect();
+    let anisotropy = ctx.capabilities().max_anisotropy;
+    let out = textures
+        .iter()
+        .zip(image_of)
+        .map(|(t, index)| {
+            Ok(GpuTexture {
+                image: shared[index].clone(),
+                sampler: Sampler::new(ctx, &sampler_desc(&t.sampler, anisotropy))?,
+                color_space: t.color_space,
+            })
+        })
+        .collect::<Result<Vec<_>, TextureError>>()?;
+    Ok((out, stats))
+}
