@@ -58,6 +58,11 @@ struct Frame {
     // x: 2D shadow map size in texels, y: cube shadow map size, z: receiver bias, w: normal
     // offset factor k_n.
     shadow_params: vec4<f32>,
+    // x: 1 with an environment map, y: its intensity, z: the prefiltered map's largest LOD,
+    // w: 1 to draw it as the background.
+    environment: vec4<f32>,
+    // Clip → view (the skybox's view rays).
+    view_from_clip: mat4x4<f32>,
     lights: array<Light, 16>,
 }
 
@@ -82,7 +87,27 @@ struct Material {
     ct_emissive: vec4<f32>,
     ct_ambient: vec4<f32>,
     ct_diffuse: vec4<f32>,
+    // x: present textures (TEX_* bits), y: texture coordinate set 1 bits (per slot), z: alpha
+    // mode (ALPHA_*), w: 1 to multiply by vertex colours.
+    textures: vec4<u32>,
+    // x: alpha cut-off, y: normal scale, z: occlusion strength, w: bump height scale.
+    texture_params: vec4<f32>,
+    // Per texture slot, two rows of the 2×3 KHR_texture_transform matrix.
+    uv_transform: array<vec4<f32>, 12>,
+    // rgb: mirror reflectivity of the environment (Phong).
+    mirror: vec4<f32>,
 }
+
+const TEX_BASE_COLOR: u32 = 0u;
+const TEX_METALLIC_ROUGHNESS: u32 = 1u;
+const TEX_NORMAL: u32 = 2u;
+const TEX_OCCLUSION: u32 = 3u;
+const TEX_EMISSIVE: u32 = 4u;
+const TEX_HEIGHT: u32 = 5u;
+
+const ALPHA_OPAQUE: u32 = 0u;
+const ALPHA_MASK: u32 = 1u;
+const ALPHA_BLEND: u32 = 2u;
 
 struct Draw {
     world_from_local: mat4x4<f32>,

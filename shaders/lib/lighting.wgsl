@@ -3,6 +3,7 @@
 // Requires frame.wgsl. Shadow visibility comes from the caller (shadows.wgsl).
 
 #include "frame.wgsl"
+#include "environment.wgsl"
 
 const PI: f32 = 3.14159265358979;
 
@@ -251,6 +252,33 @@ fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, visibility: array<f32, 16
         let vis = visibility[i];
         out.nonspec = out.nonspec + s.factor * (a_i + vis * d_i);
         out.spec = out.spec + s.factor * vis * s_i;
+    }
+    // The environment: a mirror term for Phong (textures.md §6), split-sum image-based
+    // lighting for Cook-Torrance and the glTF BRDF.
+    if has_environment() {
+        let r_world = view_to_world(2.0 * dot(v, n) * n - v);
+        if model == MODEL_PHONG {
+            out.spec = out.spec + e_s * mat.mirror.rgb * environment_radiance(r_world);
+        } else {
+            var f0 = mat.f0.rgb;
+            var c_diff = mat.diffuse.rgb;
+            var roughness = 0.0;
+            var scale = mat.specular_scale.rgb;
+            if model == MODEL_GLTF {
+                let metallic = mat.ior.w;
+                f0 = mix(vec3<f32>(0.04), mat.base_color.rgb, metallic);
+                c_diff = mat.base_color.rgb * (1.0 - metallic);
+                roughness = mat.specular_scale.w;
+                scale = vec3<f32>(1.0);
+            } else {
+                // Beckmann m ≈ √2·α of GGX, and the maps are indexed by perceptual
+                // roughness √α.
+                roughness = sqrt(max(mat.diffuse.w, 1e-3) / sqrt(2.0));
+            }
+            let ab = environment_brdf(max(dot(n, v), 1e-4), roughness);
+            out.spec = out.spec + e_s * scale * environment_prefiltered(r_world, roughness) * (f0 * ab.x + vec3<f32>(ab.y));
+            out.nonspec = out.nonspec + e_d * c_diff * environment_irradiance(view_to_world(n));
+        }
     }
     return out;
 }

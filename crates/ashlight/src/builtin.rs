@@ -140,6 +140,7 @@ fn teapot(
         name: name.into(),
         objects: vec![object(prim, Mat4::from_translation(-centre), 0)],
         materials: vec![material],
+        textures: vec![],
         lights: vec![white(LightKind::Point {
             position: Vec3::new(-5.0, 6.0, 6.0),
         })],
@@ -170,6 +171,7 @@ fn cube(name: &str, centre_normals: bool) -> RenderScene {
         name: name.into(),
         objects: vec![object(prim, Mat4::IDENTITY, 0)],
         materials: vec![material],
+        textures: vec![],
         lights: vec![white(LightKind::Directional { direction: -l })],
         cameras: vec![],
         preset: Preset {
@@ -222,6 +224,7 @@ fn tori() -> RenderScene {
         name: "tori".into(),
         objects,
         materials,
+        textures: vec![],
         lights: vec![
             light(-6.0, 6.0, 6.0),
             light(6.0, 6.0, 6.0),
@@ -278,6 +281,7 @@ fn shadows(name: &str, techniques: ShadowTechniques) -> RenderScene {
         name: name.into(),
         objects: vec![floor, plate],
         materials: vec![ground, red],
+        textures: vec![],
         lights: vec![light],
         cameras: vec![],
         preset: Preset {
@@ -311,6 +315,7 @@ fn spotlight_wall() -> RenderScene {
         name: "spotlight-wall".into(),
         objects: vec![object(quad, world, 0)],
         materials: vec![wall],
+        textures: vec![],
         lights: vec![spot],
         cameras: vec![],
         preset: Preset {

@@ -17,6 +17,21 @@ pub enum Error {
     /// An option is out of range or contradicts another.
     #[error("invalid option: {0}")]
     InvalidOption(String),
+    /// The host image given to [`crate::Renderer::record_into`] or
+    /// [`crate::Renderer::submit_into`] cannot be rendered into.
+    #[error("invalid host target: {0}")]
+    InvalidTarget(String),
+    /// A frame recorded into a host command buffer ([`crate::Renderer::record_into`]) has not
+    /// been released with [`crate::Renderer::frame_finished`]; ashlight cannot reuse its
+    /// resources yet.
+    #[error(
+        "the frame recorded by record_into has not been released: call frame_finished(token) \
+         once the host's submission has finished"
+    )]
+    FrameInFlight,
+    /// A [`crate::FrameToken`] that does not belong to the frame in flight.
+    #[error("this frame token does not belong to the frame in flight")]
+    WrongFrameToken,
     /// No built-in scene has this name.
     #[error("no built-in scene {name:?}; available: {available}")]
     UnknownBuiltin {

@@ -4,6 +4,9 @@
 //! course's [`builtin`] scenes — and [`RenderOptions`] into a [`RenderOutput`]: linear HDR
 //! (for EXR), tone-mapped sRGB (for PNG), auxiliary outputs and timings.
 //!
+//! A host application with its own Vulkan device embeds it instead: see [`HostTarget`],
+//! [`Renderer::from_external`], [`Renderer::record_into`] and [`Renderer::submit_into`].
+//!
 //! ```no_run
 //! let mut renderer = ashlight::Renderer::new()?;
 //! let scene = ashlight::builtin::load(ashlight::builtin::DEFAULT)?;
@@ -13,14 +16,18 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod bench;
 pub mod builtin;
 pub mod camera;
+mod embed;
 mod error;
 mod options;
 mod output;
 mod render_scene;
 mod renderer;
+pub mod suite;
 
+pub use embed::{FrameToken, HostTarget};
 pub use error::{Error, Result};
 pub use options::{Aov, CameraOptions, RenderOptions, ShadowMode, UpAxis};
 pub use output::{sibling, write_atomically, AovImage, RenderOutput, Timings};

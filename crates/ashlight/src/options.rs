@@ -124,6 +124,11 @@ pub struct RenderOptions {
     pub exposure: f32,
     /// Auxiliary outputs to produce.
     pub aovs: Vec<Aov>,
+    /// An equirectangular Radiance `.hdr` environment: image-based lighting, a mirror term
+    /// for Phong materials, and the background (unless transparent).
+    pub hdri: Option<std::path::PathBuf>,
+    /// Multiplies the environment's radiance.
+    pub hdri_intensity: f32,
 }
 
 impl Default for RenderOptions {
@@ -147,6 +152,8 @@ impl Default for RenderOptions {
             tonemap: Tonemap::PbrNeutral,
             exposure: 0.0,
             aovs: Vec::new(),
+            hdri: None,
+            hdri_intensity: 1.0,
         }
     }
 }
@@ -181,6 +188,9 @@ impl RenderOptions {
         }
         if !self.light_scale.is_finite() || self.light_scale < 0.0 {
             return bad("--light-scale must be a non-negative number".into());
+        }
+        if !self.hdri_intensity.is_finite() || self.hdri_intensity < 0.0 {
+            return bad("--hdri-intensity must be a non-negative number".into());
         }
         if !self.exposure.is_finite() {
             return bad("--exposure must be finite".into());

@@ -2,7 +2,9 @@
 //! cameras, and a preset of lighting settings — made from a glTF scene or a built-in one.
 
 use ashlight_graph::passes::{LightDesc, LightKind, LightingSettings, ShadingModel};
-use ashlight_scene::{Aabb, LightKind as GltfLightKind, Material, Primitive, Projection, Scene};
+use ashlight_scene::{
+    Aabb, LightKind as GltfLightKind, Material, Primitive, Projection, Scene, Texture,
+};
 use glam::{Mat4, Vec3, Vec4};
 
 /// One drawable object.
@@ -62,6 +64,8 @@ pub struct RenderScene {
     pub objects: Vec<Object>,
     /// The materials.
     pub materials: Vec<Material>,
+    /// The textures the materials refer to (by index).
+    pub textures: Vec<Texture>,
     /// Lights (empty: the default light rig is used).
     pub lights: Vec<LightDesc>,
     /// Cameras defined by the scene file.
@@ -159,6 +163,7 @@ impl RenderScene {
             name: name.to_owned(),
             objects,
             materials,
+            textures: scene.textures.clone(),
             lights,
             cameras,
             preset: Preset {

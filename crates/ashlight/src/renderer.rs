@@ -3,6 +3,7 @@
 //! same device, pipelines and pooled transients.
 
 use crate::camera::{self, ResolvedCamera};
+use crate::embed::RecordedFrame;
 use crate::options::{Aov, RenderOptions, ShadowMode};
 use crate::output::{AovImage, RenderOutput, Timings};
 use crate::render_scene::{default_light_rig, RenderScene};
@@ -10,19 +11,75 @@ use crate::{Error, Result};
 use ash::vk;
 use ashlight_device::{Access, Context, ContextDesc, FrameRing, ReadbackImage};
 use ashlight_graph::passes::{
-    GpuScene, LightDesc, LightingRenderer, LightingSettings, SceneObject, ShadowTechniques,
-    TonemapOutput, TonemapParams,
+    GpuScene, LightDesc, LightingRenderer, LightingSettings, PreparedFrame, SceneObject,
+    ShadowTechniques, TonemapOutput, TonemapParams,
 };
-use ashlight_graph::{Executor, Graph};
+use ashlight_graph::textures::{EnvironmentMaps, EnvironmentOptions};
+use ashlight_graph::{Executor, Graph, Handle, Image};
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-/// Renders scenes.
+/// Renders scenes: to memory ([`Renderer::render`]), or into an image a host application
+/// owns ([`Renderer::record_into`], [`Renderer::submit_into`]).
+///
+/// Dropping it frees every Vulkan object it created (through the context's deferred
+/// destruction) and nothing else.
 pub struct Renderer {
-    ctx: Context,
-    lighting: LightingRenderer,
-    executor: Executor,
-    ring: FrameRing,
+    pub(crate) ctx: Context,
+    pub(crate) lighting: LightingRenderer,
+    pub(crate) executor: Executor,
+    pub(crate) ring: FrameRing,
+    /// The frame [`Renderer::record_into`] recorded for the host, until
+    /// [`Renderer::frame_finished`].
+    pub(crate) recorded: Option<RecordedFrame>,
+    /// Identifies recorded frames.
+    pub(crate) frames_recorded: u64,
+    /// Environment maps loaded for `--hdri`, by path (loading one reads the disk cache or
+    /// runs the precomputation).
+    environments: std::collections::HashMap<std::path::PathBuf, std::sync::Arc<EnvironmentMaps>>,
+}
+
+/// A frame worked out on the CPU and uploaded ([`Renderer::setup_frame`]).
+pub(crate) struct FrameSetup {
+    pub(crate) camera: ResolvedCamera,
+    pub(crate) settings: LightingSettings,
+    pub(crate) lights: Vec<LightDesc>,
+    pub(crate) scene: GpuScene,
+    pub(crate) prepared: PreparedFrame,
+    pub(crate) upload_ms: f64,
+    /// The output size (before supersampling).
+    pub(crate) size: vk::Extent2D,
+    /// The supersampling factor.
+    pub(crate) factor: u32,
+    /// Unpremultiply in the tone map (transparent background).
+    pub(crate) transparent: bool,
+}
+
+/// Adds the lighting, the supersampling downsample and the tone map of `setup` to `graph`;
+/// returns the linear HDR image and the tone-mapped, sRGB-encoded one, both of the output
+/// size.
+pub(crate) fn add_colour<'a>(
+    lighting: &'a LightingRenderer,
+    graph: &mut Graph<'a>,
+    setup: &'a FrameSetup,
+    output: TonemapOutput,
+) -> Result<(Handle<Image>, Handle<Image>)> {
+    let mut hdr = lighting.add_lighting(graph, &setup.prepared, &setup.scene)?;
+    if setup.factor > 1 {
+        hdr = lighting.add_downsample(graph, hdr, setup.size, setup.factor);
+    }
+    let ldr = lighting.add_tonemap(
+        graph,
+        hdr,
+        setup.size,
+        TonemapParams {
+            operator: setup.settings.tonemap,
+            exposure_ev: setup.settings.exposure_ev,
+            output,
+            unpremultiply: setup.transparent,
+        },
+    );
+    Ok((hdr, ldr))
 }
 
 /// The settings a render uses: the scene's preset with the options applied.
@@ -100,10 +157,14 @@ impl Renderer {
 
     /// A renderer on an existing context.
     pub fn with_context(ctx: Context) -> Result<Self> {
+        crate::embed::check_renderer_requirements(&ctx)?;
         Ok(Self {
             lighting: LightingRenderer::new(&ctx, 1)?,
             executor: Executor::new(&ctx, 1),
             ring: FrameRing::new(&ctx, 1)?,
+            recorded: None,
+            frames_recorded: 0,
+            environments: std::collections::HashMap::new(),
             ctx,
         })
     }
@@ -113,14 +174,15 @@ impl Renderer {
         &self.ctx
     }
 
-    /// Renders `scene`. With `sixteen_bit`, the output holds a 16-bit image instead of the
-    /// 8-bit one.
-    pub fn render(
+    /// Works out a frame of `scene` with `options` on the CPU, uploads its geometry and
+    /// writes frame slot 0's uniforms: the part of a render that [`Renderer::render`] and the
+    /// embedding API ([`Renderer::record_into`], [`Renderer::submit_into`]) share. The
+    /// previous frame must have finished (see [`Renderer::begin_frame`]).
+    pub(crate) fn setup_frame(
         &mut self,
         scene: &RenderScene,
         options: &RenderOptions,
-        sixteen_bit: bool,
-    ) -> Result<RenderOutput> {
+    ) -> Result<FrameSetup> {
         options.validate()?;
         if scene.objects.is_empty() {
             return Err(Error::InvalidOption(format!(
@@ -164,9 +226,10 @@ impl Renderer {
                 planar_receiver: o.planar_receiver,
             })
             .collect();
-        let gpu_scene = GpuScene::upload(&self.ctx, &objects)?;
+        let gpu_scene = GpuScene::upload(&self.ctx, &objects, &scene.textures)?;
         let upload_ms = upload_start.elapsed().as_secs_f64() * 1e3;
 
+        self.configure_environment(options)?;
         let big = vk::Extent2D {
             width: w * factor,
             height: h * factor,
@@ -187,6 +250,66 @@ impl Renderer {
                 },
             });
         }
+        Ok(FrameSetup {
+            camera,
+            settings,
+            lights,
+            scene: gpu_scene,
+            prepared,
+            upload_ms,
+            size: vk::Extent2D {
+                width: w,
+                height: h,
+            },
+            factor,
+            transparent: options.transparent,
+        })
+    }
+
+    /// Loads (once per path) and selects the environment of `options.hdri`, or none.
+    fn configure_environment(&mut self, options: &RenderOptions) -> Result<()> {
+        let Some(path) = &options.hdri else {
+            self.lighting.set_environment(None, 0.0, false);
+            return Ok(());
+        };
+        let maps = match self.environments.get(path) {
+            Some(m) => m.clone(),
+            None => {
+                let maps = EnvironmentMaps::load(&self.ctx, path, &EnvironmentOptions::default())
+                    .map_err(|e| Error::Image {
+                    path: path.clone(),
+                    detail: e.to_string(),
+                })?;
+                let maps = std::sync::Arc::new(maps);
+                self.environments.insert(path.clone(), maps.clone());
+                maps
+            }
+        };
+        self.lighting
+            .set_environment(Some(maps), options.hdri_intensity, !options.transparent);
+        Ok(())
+    }
+
+    /// Renders `scene`. With `sixteen_bit`, the output holds a 16-bit image instead of the
+    /// 8-bit one.
+    pub fn render(
+        &mut self,
+        scene: &RenderScene,
+        options: &RenderOptions,
+        sixteen_bit: bool,
+    ) -> Result<RenderOutput> {
+        self.begin_frame()?;
+        let setup = self.setup_frame(scene, options)?;
+        let (w, h) = (options.width, options.height);
+        let FrameSetup {
+            ref camera,
+            ref settings,
+            ref lights,
+            scene: ref gpu_scene,
+            upload_ms,
+            ..
+        } = setup;
+        let v = camera.viewport;
         // AOVs at the output size, never supersampled.
         let aov_frame = if options.aovs.is_empty() {
             None
@@ -199,10 +322,10 @@ impl Renderer {
             let mut f = self.lighting.prepare_frame(
                 0,
                 small,
-                &gpu_scene,
+                gpu_scene,
                 &camera.camera,
-                &lights,
-                &settings,
+                lights,
+                settings,
             )?;
             if v.extent.width != w || v.extent.height != h {
                 f.set_viewport(v);
@@ -213,35 +336,16 @@ impl Renderer {
         let compile_start = Instant::now();
         let cmd = self.ring.begin()?;
         let mut graph = Graph::new();
-        let mut hdr = self
-            .lighting
-            .add_lighting(&mut graph, &prepared, &gpu_scene)?;
-        let small = vk::Extent2D {
-            width: w,
-            height: h,
+        let output = if sixteen_bit {
+            TonemapOutput::Float32
+        } else {
+            TonemapOutput::Unorm8
         };
-        if factor > 1 {
-            hdr = self.lighting.add_downsample(&mut graph, hdr, small, factor);
-        }
-        let ldr = self.lighting.add_tonemap(
-            &mut graph,
-            hdr,
-            small,
-            TonemapParams {
-                operator: settings.tonemap,
-                exposure_ev: settings.exposure_ev,
-                output: if sixteen_bit {
-                    TonemapOutput::Float32
-                } else {
-                    TonemapOutput::Unorm8
-                },
-                unpremultiply: options.transparent,
-            },
-        );
+        let (hdr, ldr) = add_colour(&self.lighting, &mut graph, &setup, output)?;
         graph.export(hdr, Access::TransferRead);
         graph.export(ldr, Access::TransferRead);
         let aov_targets = if let Some(aov_frame) = &aov_frame {
-            let t = self.lighting.add_aovs(&mut graph, aov_frame, &gpu_scene)?;
+            let t = self.lighting.add_aovs(&mut graph, aov_frame, gpu_scene)?;
             for h in [t.depth, t.normal, t.albedo, t.instance] {
                 graph.export(h, Access::TransferRead);
             }
@@ -326,7 +430,7 @@ impl Renderer {
             ldr8,
             ldr16,
             aovs,
-            camera,
+            camera: setup.camera,
             timings: Timings {
                 passes,
                 upload_ms,

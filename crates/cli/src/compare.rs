@@ -2,6 +2,7 @@
 //! heat-map of it.
 
 use crate::failure::{self, Failure};
+use ashlight::suite::FlipResult;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `ashlight compare`.
@@ -22,42 +23,16 @@ pub struct CompareArgs {
     diff: Option<PathBuf>,
 }
 
-/// FLIP statistics of a comparison.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FlipResult {
-    /// Mean error.
-    pub mean: f32,
-    /// The requested percentile.
-    pub percentile: f32,
-    /// The error map as RGB8 magma colours.
-    pub heat: Vec<u8>,
-    /// Width.
-    pub width: u32,
-    /// Height.
-    pub height: u32,
-}
-
 fn load_rgb8(path: &Path) -> Result<image::RgbImage, Failure> {
     image::open(path)
         .map(|i| i.into_rgb8())
         .map_err(|e| Failure::new(failure::BAD_INPUT, format!("{}: {e}", path.display())))
 }
 
-/// Compares two RGB8 images of the same size.
+/// Compares two RGB8 images of the same size (the suite's FLIP implementation).
 pub fn flip(reference: &image::RgbImage, test: &image::RgbImage, percentile: f32) -> FlipResult {
     let (w, h) = reference.dimensions();
-    let r = nv_flip::FlipImageRgb8::with_data(w, h, reference.as_raw());
-    let t = nv_flip::FlipImageRgb8::with_data(w, h, test.as_raw());
-    let error = nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
-    let mut pool = nv_flip::FlipPool::from_image(&error);
-    let heat = error.apply_color_lut(&nv_flip::magma_lut()).to_vec();
-    FlipResult {
-        mean: pool.mean(),
-        percentile: pool.get_percentile(percentile.clamp(0.0, 100.0) / 100.0, false),
-        heat,
-        width: w,
-        height: h,
-    }
+    ashlight::suite::flip(w, h, reference.as_raw(), test.as_raw(), percentile)
 }
 
 /// Runs `ashlight compare`.

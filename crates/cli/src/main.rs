@@ -4,12 +4,14 @@
 //! failures); 4 bad input or an unsupported required extension; 5 no suitable Vulkan
 //! device; 1 anything else.
 
+mod bench;
 mod compare;
 mod devices;
 mod failure;
 mod inspect;
 mod parse;
 mod render;
+mod test;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -37,8 +39,12 @@ enum Command {
     Inspect(inspect::InspectArgs),
     /// List Vulkan devices: type, driver, API version, and which one ashlight would choose.
     Devices(devices::DevicesArgs),
+    /// Measure per-pass GPU time, CPU time and memory against a trivial-pipeline floor.
+    Bench(Box<bench::BenchArgs>),
     /// Compare two images with the FLIP metric.
     Compare(compare::CompareArgs),
+    /// Run a render-test manifest: render each test, compare it with its golden by FLIP.
+    Test(test::TestArgs),
 }
 
 fn init_logging(verbose: u8, quiet: bool) {
@@ -58,6 +64,7 @@ fn init_logging(verbose: u8, quiet: bool) {
 }
 
 fn main() -> ExitCode {
+    let started = std::time::Instant::now();
     let cli = Cli::parse();
     init_logging(cli.verbose, cli.quiet);
     let result = match cli.command {
@@ -65,6 +72,8 @@ fn main() -> ExitCode {
         Command::Inspect(args) => inspect::run(&args),
         Command::Devices(args) => devices::run(&args),
         Command::Compare(args) => compare::run(&args),
+        Command::Bench(args) => bench::run(&args, started),
+        Command::Test(args) => test::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -141,6 +141,13 @@ pub struct RenderArgs {
     /// Exposure in EV (the image is scaled by 2^EV before tone mapping).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     exposure: f32,
+    /// Equirectangular Radiance .hdr environment: image-based lighting, mirror reflections
+    /// and the background (precomputed maps are cached, see ASHLIGHT_CACHE_DIR).
+    #[arg(long)]
+    hdri: Option<PathBuf>,
+    /// Multiply the environment's radiance.
+    #[arg(long, default_value_t = 1.0)]
+    hdri_intensity: f32,
     /// Auxiliary outputs, comma separated: EXR channels, or extra files beside a PNG.
     #[arg(long, value_enum, value_delimiter = ',')]
     aov: Vec<AovArg>,
@@ -176,7 +183,7 @@ impl Job {
     }
 }
 
-fn options(args: &RenderArgs, scene: &RenderScene) -> RenderOptions {
+pub(crate) fn options(args: &RenderArgs, scene: &RenderScene) -> RenderOptions {
     let (width, height) = args.size.or(scene.preset.size).unwrap_or((512, 512));
     let defaults = RenderOptions::default();
     RenderOptions {
@@ -234,6 +241,8 @@ fn options(args: &RenderArgs, scene: &RenderScene) -> RenderOptions {
                 AovArg::Instance => Aov::Instance,
             })
             .collect(),
+        hdri: args.hdri.clone(),
+        hdri_intensity: args.hdri_intensity,
     }
 }
 
@@ -249,6 +258,25 @@ fn extension(path: &Path) -> String {
     path.extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
         .unwrap_or_default()
+}
+
+/// The scene the arguments name (the first input, the built-in, or the default) and the
+/// context they ask for.
+pub(crate) fn first_scene(args: &RenderArgs) -> Result<(RenderScene, ContextDesc), Failure> {
+    let job = match (args.inputs.first(), &args.builtin) {
+        (Some(p), _) => Job::File(p.clone()),
+        (None, Some(b)) => Job::Builtin(b.clone()),
+        (None, None) => Job::Builtin(builtin::DEFAULT.into()),
+    };
+    let scene = job.load()?;
+    let mut desc = ContextDesc::default();
+    if let Some(d) = &args.device {
+        desc.device = DeviceSelector::parse(d);
+    }
+    if args.validation {
+        desc.validation = true;
+    }
+    Ok((scene, desc))
 }
 
 /// Runs `ashlight render`.

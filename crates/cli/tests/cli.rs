@@ -454,3 +454,50 @@ fn compare_passes_identical_images_and_exits_3_over_the_threshold() {
     );
     assert_eq!(read_png(&diff).0, 64);
 }
+
+#[test]
+fn hdri_lights_the_scene_and_fills_the_background_and_a_bad_one_exits_4() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("env.png");
+    let out = ashlight()
+        .env("ASHLIGHT_CACHE_DIR", dir.path().join("cache"))
+        .args(["render", "--builtin", "tori", "--size", "48x64", "--hdri"])
+        .arg(assets().join("environment/spiaggia_di_mondello_1k.hdr"))
+        .arg("-o")
+        .arg(&png)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (w, _, px) = read_png(&png);
+    // The corner shows the environment, not the dark default background.
+    assert!(
+        px[..3].iter().map(|c| *c as u32).sum::<u32>() > 150,
+        "corner {:?}",
+        &px[..4]
+    );
+    assert_eq!(w, 48);
+    assert!(
+        std::fs::read_dir(dir.path().join("cache")).unwrap().count() > 0,
+        "maps cached"
+    );
+
+    let bad = dir.path().join("bad.hdr");
+    std::fs::write(&bad, b"#?RADIANCE\nnot really").unwrap();
+    let out = ashlight()
+        .args(["render", "--size", "16x16", "--hdri"])
+        .arg(&bad)
+        .arg("-o")
+        .arg(dir.path().join("x.png"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(4),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -1,18 +1,20 @@
 //! [`Context`]: the Vulkan instance, physical device, device, queues and allocator.
 //!
-//! A context either creates these handles itself ([`Context::new`]) or, in a later step,
-//! adopts a host application's. Which ones it must destroy is recorded in [`Ownership`], and
+//! A context either creates these handles itself ([`Context::new`]) or adopts a host
+//! application's ([`Context::from_external`]). Which ones it must destroy is recorded in [`Ownership`], and
 //! nothing here assumes more; all device function pointers live in the context's own
 //! `ash::Device`, never in globals.
 
 use crate::debug::{self, ValidationCounters};
 use crate::deferred::{DeferredQueue, Garbage};
 use crate::error::{DeviceError, Result, VkResultExt};
+use crate::requirements::{DeviceFeatures, Requirements};
 use crate::selection::{self, AdapterInfo, DeviceSelector};
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 use std::ffi::{c_char, CStr, CString};
 use std::mem::ManuallyDrop;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
@@ -88,28 +90,107 @@ pub struct DeviceCapabilities {
     pub framebuffer_color_sample_counts: vk::SampleCountFlags,
 }
 
-pub(crate) struct Shared {
-    pub(crate) entry: ash::Entry,
-    pub(crate) instance: ash::Instance,
-    pub(crate) physical_device: vk::PhysicalDevice,
-    pub(crate) device: ash::Device,
-    pub(crate) adapter: AdapterInfo,
-    pub(crate) capabilities: DeviceCapabilities,
-    pub(crate) graphics: QueueInfo,
-    pub(crate) transfer: Option<QueueInfo>,
-    pub(crate) push_descriptor: Option<ash::khr::push_descriptor::Device>,
+/// The handles a context is built on and which of them it owns. Dropping it destroys, in
+/// this order, the device (when owned), ashlight's messenger (when it made one) and the
+/// instance (when owned), then releases the messenger's user data — on a failed build as at
+/// the end of [`Shared`]'s teardown. Borrowed handles are never destroyed.
+struct Handles {
+    entry: ash::Entry,
+    instance: ash::Instance,
+    physical_device: vk::PhysicalDevice,
+    /// Set once the device exists (created, or adopted from the host).
+    device: Option<ash::Device>,
     debug_instance: Option<ash::ext::debug_utils::Instance>,
-    pub(crate) debug_device: Option<ash::ext::debug_utils::Device>,
     messenger: vk::DebugUtilsMessengerEXT,
-    counters: Arc<ValidationCounters>,
-    /// The `Arc` reference handed to Vulkan as callback user data, as an address.
-    user_data: usize,
     ownership: Ownership,
+    user_data: UserData,
+}
+
+impl Handles {
+    /// Creates ashlight's own `VK_EXT_debug_utils` messenger on the instance (which must have
+    /// the extension enabled). A failure leaves the context without one: names and message
+    /// counts are a diagnostic, not a requirement.
+    fn create_messenger(&mut self) {
+        let debug = ash::ext::debug_utils::Instance::new(&self.entry, &self.instance);
+        // SAFETY: the instance has VK_EXT_debug_utils enabled (callers check); the callback
+        // and its user data stay valid until the messenger is destroyed in `Drop`.
+        match unsafe {
+            debug.create_debug_utils_messenger(&debug::messenger_info(self.user_data.ptr()), None)
+        } {
+            Ok(messenger) => {
+                self.messenger = messenger;
+                self.debug_instance = Some(debug);
+            }
+            Err(e) => tracing::warn!("vkCreateDebugUtilsMessengerEXT failed: {e}"),
+        }
+    }
+}
+
+impl Drop for Handles {
+    fn drop(&mut self) {
+        // SAFETY: reached on a failed build (nothing else uses the handles) or after
+        // `Shared::drop` waited for the GPU and destroyed every object ashlight made. Only
+        // owned handles are destroyed; the device goes first so that the layer's leak reports
+        // still reach the messenger.
+        unsafe {
+            if let (Some(device), true) = (&self.device, self.ownership.device) {
+                device.destroy_device(None);
+            }
+            if let Some(debug) = &self.debug_instance {
+                debug.destroy_debug_utils_messenger(self.messenger, None);
+            }
+            if self.ownership.instance {
+                self.instance.destroy_instance(None);
+            }
+        }
+    }
+}
+
+/// The validation counters and the reference to them handed to Vulkan as callback user
+/// data (kept as an address so the context stays `Send + Sync`). Released on drop, which
+/// [`Handles`] orders after the instance and messenger that could call back with it.
+struct UserData {
+    counters: Arc<ValidationCounters>,
+    address: usize,
+}
+
+impl UserData {
+    fn new() -> Self {
+        let counters = Arc::new(ValidationCounters::default());
+        let address = debug::into_user_data(counters.clone()) as usize;
+        Self { counters, address }
+    }
+
+    fn ptr(&self) -> *const ValidationCounters {
+        self.address as *const ValidationCounters
+    }
+}
+
+impl Drop for UserData {
+    fn drop(&mut self) {
+        // SAFETY: the pointer came from `into_user_data`; `Handles` drops this field after
+        // destroying every instance and messenger that was given it.
+        unsafe { debug::release_user_data(self.ptr()) };
+    }
+}
+
+pub(crate) struct Shared {
+    pub(crate) device: ash::Device,
+    adapter: AdapterInfo,
+    capabilities: DeviceCapabilities,
+    graphics: QueueInfo,
+    transfer: Option<QueueInfo>,
+    push_descriptor: Option<ash::khr::push_descriptor::Device>,
+    debug_device: Option<ash::ext::debug_utils::Device>,
     /// `vkQueueSubmit` needs the queue externally synchronised; this lock also keeps
     /// timeline values signalled in increasing order.
     pub(crate) queue_lock: Mutex<()>,
     pub(crate) allocator: ManuallyDrop<Mutex<Allocator>>,
     pub(crate) deferred: DeferredQueue,
+    /// Live [`ExternalSubmission`]s: while non-zero, deferred destruction is paused.
+    external_submissions: AtomicUsize,
+    /// Declared last: dropped after `Shared::drop` has destroyed what ashlight made.
+    handles: Handles,
 }
 
 /// The Vulkan context: instance, device, queues, memory and deferred destruction.
@@ -232,36 +313,42 @@ fn create_instance(
     })
 }
 
-/// What ashlight requires of a device and does not find, by name.
+/// What ashlight knows of one physical device, including what it lacks.
 ///
 /// # Safety
-/// `physical_device` belongs to `instance`.
-unsafe fn missing_requirements(
+/// `physical_device` belongs to `instance`, a live instance.
+unsafe fn adapter_info(
     instance: &ash::Instance,
     physical_device: vk::PhysicalDevice,
-    api_version: u32,
-) -> Vec<String> {
-    let mut missing = Vec::new();
-    if api_version < vk::API_VERSION_1_3 {
-        missing.push("Vulkan 1.3".to_owned());
-        return missing;
+    index: usize,
+) -> AdapterInfo {
+    let properties = instance.get_physical_device_properties(physical_device);
+    let modern = properties.api_version >= vk::API_VERSION_1_2;
+    let (driver_name, driver_info) = if modern {
+        let mut driver = vk::PhysicalDeviceDriverProperties::default();
+        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
+        instance.get_physical_device_properties2(physical_device, &mut props2);
+        (
+            cstr_lossy(driver.driver_name_as_c_str()),
+            cstr_lossy(driver.driver_info_as_c_str()),
+        )
+    } else {
+        (String::new(), String::new())
+    };
+    let features = if modern {
+        DeviceFeatures::supported(instance, physical_device)
+    } else {
+        DeviceFeatures::default()
+    };
+    AdapterInfo {
+        index,
+        name: cstr_lossy(properties.device_name_as_c_str()),
+        device_type: properties.device_type,
+        api_version: properties.api_version,
+        driver_name,
+        driver_info,
+        missing: Requirements::get().missing(properties.api_version, &features, &[]),
     }
-    let mut v12 = vk::PhysicalDeviceVulkan12Features::default();
-    let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
-    let mut features = vk::PhysicalDeviceFeatures2::default()
-        .push_next(&mut v12)
-        .push_next(&mut v13);
-    instance.get_physical_device_features2(physical_device, &mut features);
-    if v13.synchronization2 == vk::FALSE {
-        missing.push("synchronization2".into());
-    }
-    if v13.dynamic_rendering == vk::FALSE {
-        missing.push("dynamicRendering".into());
-    }
-    if v12.timeline_semaphore == vk::FALSE {
-        missing.push("timelineSemaphore".into());
-    }
-    missing
 }
 
 /// # Safety
@@ -270,103 +357,302 @@ unsafe fn adapters_of(instance: &ash::Instance) -> Result<Vec<(vk::PhysicalDevic
     let devices = instance
         .enumerate_physical_devices()
         .vk("vkEnumeratePhysicalDevices")?;
-    let mut out = Vec::with_capacity(devices.len());
-    for (index, pd) in devices.into_iter().enumerate() {
-        let properties = instance.get_physical_device_properties(pd);
-        let (driver_name, driver_info) = if properties.api_version >= vk::API_VERSION_1_2 {
-            let mut driver = vk::PhysicalDeviceDriverProperties::default();
-            let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
-            instance.get_physical_device_properties2(pd, &mut props2);
-            (
-                cstr_lossy(driver.driver_name_as_c_str()),
-                cstr_lossy(driver.driver_info_as_c_str()),
+    Ok(devices
+        .into_iter()
+        .enumerate()
+        .map(|(index, pd)| (pd, adapter_info(instance, pd, index)))
+        .collect())
+}
+
+/// A host application's Vulkan objects for [`Context::from_external`]. ashlight borrows them:
+/// it never destroys the instance or the device, and it loads its own function pointers for
+/// them (nothing global).
+#[derive(Clone)]
+pub struct ExternalDevice {
+    /// The loader entry points the host's instance was created through. With only a
+    /// `vkGetInstanceProcAddr` pointer, use
+    /// `ash::Entry::from_static_fn(ash::StaticFn { get_instance_proc_addr })`.
+    pub entry: ash::Entry,
+    /// The host's instance (created with API version [`ExternalDevice::api_version`]).
+    pub instance: vk::Instance,
+    /// The physical device `device` was created on.
+    pub physical_device: vk::PhysicalDevice,
+    /// The host's device.
+    pub device: vk::Device,
+    /// The family of `queue`; it must support graphics and compute.
+    pub queue_family: u32,
+    /// The queue ashlight records for and submits to. It is shared with the host; see
+    /// [`Context::from_external`] for the rules.
+    pub queue: vk::Queue,
+    /// The API version the instance was created with (`VkApplicationInfo::apiVersion`);
+    /// at least Vulkan 1.3.
+    pub api_version: u32,
+    /// The instance extensions the host enabled. With `VK_EXT_debug_utils` among them,
+    /// ashlight creates its own messenger (see [`Context::validation`]) and names its objects.
+    pub enabled_instance_extensions: Vec<CString>,
+    /// The device extensions the host enabled. ashlight uses only these.
+    pub enabled_extensions: Vec<CString>,
+    /// The features the host enabled on `device`. ashlight uses only these.
+    pub enabled_features: DeviceFeatures,
+}
+
+impl std::fmt::Debug for ExternalDevice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ExternalDevice")
+            .field("instance", &self.instance)
+            .field("physical_device", &self.physical_device)
+            .field("device", &self.device)
+            .field("queue_family", &self.queue_family)
+            .field("queue", &self.queue)
+            .field("api_version", &self.api_version)
+            .field(
+                "enabled_instance_extensions",
+                &self.enabled_instance_extensions,
             )
-        } else {
-            (String::new(), String::new())
-        };
-        out.push((
-            pd,
-            AdapterInfo {
-                index,
-                name: cstr_lossy(properties.device_name_as_c_str()),
-                device_type: properties.device_type,
-                api_version: properties.api_version,
-                driver_name,
-                driver_info,
-                missing: missing_requirements(instance, pd, properties.api_version),
-            },
-        ));
+            .field("enabled_extensions", &self.enabled_extensions)
+            .field("enabled_features", &self.enabled_features)
+            .finish_non_exhaustive()
     }
-    Ok(out)
+}
+
+/// Pauses the context's deferred destruction while commands that use ashlight's objects run
+/// in a submission ashlight does not make (see [`Context::begin_external_submission`]).
+/// Dropping it — once that submission has finished — resumes it.
+#[must_use = "deferred destruction resumes as soon as the guard is dropped"]
+pub struct ExternalSubmission {
+    ctx: Context,
+}
+
+impl std::fmt::Debug for ExternalSubmission {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ExternalSubmission").finish_non_exhaustive()
+    }
+}
+
+impl Drop for ExternalSubmission {
+    fn drop(&mut self) {
+        self.ctx
+            .shared
+            .external_submissions
+            .fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+/// What the owned and external paths hand to [`Context::assemble`].
+struct DeviceParts {
+    device: ash::Device,
+    adapter: AdapterInfo,
+    capabilities: DeviceCapabilities,
+    graphics: QueueInfo,
+    transfer: Option<QueueInfo>,
 }
 
 impl Context {
+    /// ashlight's requirements of a device, for a host that creates the device it passes to
+    /// [`Context::from_external`].
+    pub fn requirements() -> Requirements {
+        Requirements::get()
+    }
+
     /// Creates an instance, picks a physical device and creates a headless device on it
     /// (no surface is needed), with the validation layer when `desc.validation` is set.
     pub fn new(desc: ContextDesc) -> Result<Self> {
         let entry = load_entry()?;
-        let counters = Arc::new(ValidationCounters::default());
-        let user_data = debug::into_user_data(counters.clone());
-        let built = Self::build(entry, &desc, counters, user_data);
-        if built.is_err() {
-            // SAFETY: on failure every instance/messenger made with the pointer is gone.
-            unsafe { debug::release_user_data(user_data) };
-        }
-        built
-    }
-
-    fn build(
-        entry: ash::Entry,
-        desc: &ContextDesc,
-        counters: Arc<ValidationCounters>,
-        user_data: *const ValidationCounters,
-    ) -> Result<Self> {
+        let user_data = UserData::new();
         let instance = create_instance(
             &entry,
             &desc.application_name,
             desc.validation,
-            Some(user_data),
+            Some(user_data.ptr()),
         )?;
-        // From here on, failures must destroy the instance.
-        let guard = InstanceGuard(Some(instance.clone()));
-        let debug_instance = ash::ext::debug_utils::Instance::new(&entry, &instance);
-        // SAFETY: the create-info's callback and user data stay valid until the messenger is
-        // destroyed in `Shared::drop`.
-        let messenger = unsafe {
-            debug_instance.create_debug_utils_messenger(&debug::messenger_info(user_data), None)
-        }
-        .unwrap_or(vk::DebugUtilsMessengerEXT::null());
-        let result = (|| {
-            // SAFETY: `instance` is live.
-            let adapters = unsafe { adapters_of(&instance) }?;
-            let infos: Vec<AdapterInfo> = adapters.iter().map(|(_, a)| a.clone()).collect();
-            let chosen = selection::choose(&infos, &desc.device)?.clone();
-            let physical_device = adapters[chosen.index].0;
-            tracing::info!(
-                device = %chosen.name,
-                driver = %chosen.driver_name,
-                driver_info = %chosen.driver_info,
-                api = %chosen.api_version_string(),
-                validation = desc.validation,
-                "Vulkan device chosen"
-            );
-            // SAFETY: `physical_device` belongs to `instance`.
-            unsafe { create_device(&instance, physical_device, &chosen) }
-                .map(|d| (physical_device, chosen, d))
-        })();
-        let (physical_device, adapter, made) = match result {
-            Ok(v) => v,
-            Err(e) => {
-                if messenger != vk::DebugUtilsMessengerEXT::null() {
-                    unsafe { debug_instance.destroy_debug_utils_messenger(messenger, None) };
-                }
-                return Err(e);
-            }
+        let mut handles = Handles {
+            entry,
+            instance,
+            physical_device: vk::PhysicalDevice::null(),
+            device: None,
+            debug_instance: None,
+            messenger: vk::DebugUtilsMessengerEXT::null(),
+            ownership: Ownership {
+                instance: true,
+                device: true,
+            },
+            user_data,
         };
-        let allocator = Allocator::new(&AllocatorCreateDesc {
-            instance: instance.clone(),
-            device: made.device.clone(),
+        handles.create_messenger();
+        // From here on an early return drops `handles`, destroying what was made.
+        // SAFETY: the instance is live.
+        let adapters = unsafe { adapters_of(&handles.instance) }?;
+        let infos: Vec<AdapterInfo> = adapters.iter().map(|(_, a)| a.clone()).collect();
+        let chosen = selection::choose(&infos, &desc.device)?.clone();
+        handles.physical_device = adapters[chosen.index].0;
+        tracing::info!(
+            device = %chosen.name,
+            driver = %chosen.driver_name,
+            driver_info = %chosen.driver_info,
+            api = %chosen.api_version_string(),
+            validation = desc.validation,
+            "Vulkan device chosen"
+        );
+        // SAFETY: the physical device belongs to the instance and meets the requirements
+        // (`choose` only returns devices with nothing missing).
+        let parts = unsafe { create_device(&handles.instance, handles.physical_device, chosen) }?;
+        Self::assemble(handles, parts)
+    }
+
+    /// Builds a context over a host application's instance and device (see
+    /// [`ExternalDevice`]), for embedding ashlight in an application that already uses
+    /// Vulkan. [`Context::requirements`] says what the device must have enabled.
+    ///
+    /// ashlight creates, and destroys when the last clone of the context goes, only its own
+    /// objects: a gpu-allocator allocator, a timeline semaphore, command pools, pipelines,
+    /// buffers and images, and a debug messenger when the instance has `VK_EXT_debug_utils`
+    /// enabled. [`Context::ownership`] is `{ instance: false, device: false }`: the host's
+    /// instance and device are never destroyed, and must outlive the context.
+    ///
+    /// Validation: ashlight cannot add the validation layer to an instance it did not make.
+    /// If the host enabled it, the layer reports on ashlight's calls as on the host's — to
+    /// the host's messenger, and, when `VK_EXT_debug_utils` is enabled, also to ashlight's
+    /// own, whose counts [`Context::validation`] returns (they then include messages about
+    /// the host's objects). Without `VK_EXT_debug_utils` the counters stay at zero.
+    ///
+    /// The queue is shared: `vkQueueSubmit*` and `vkQueuePresentKHR` on it need external
+    /// synchronisation, so the host must not use it concurrently with an ashlight call that
+    /// submits; the simplest way is to take [`Context::lock_queue`] around its own submits and
+    /// presents. Every ashlight submission signals ashlight's own timeline semaphore (and the
+    /// semaphores the caller passes); ashlight waits only on that semaphore, never on the
+    /// queue or the device being idle (the one exception is documented on the `ashlight`
+    /// `Renderer`'s drop, for a recorded frame the host never released).
+    ///
+    /// Errors: [`DeviceError::HostRequirementNotEnabled`] naming every required feature,
+    /// extension or API version the host did not enable (or its queue's missing
+    /// capabilities). Optional features and extensions that are not enabled only turn the
+    /// matching [`DeviceCapabilities`] off (e.g. `push_descriptor: false` without
+    /// `VK_KHR_push_descriptor`).
+    ///
+    /// # Safety
+    /// - Every handle in `external` is live and valid: `device` was created from
+    ///   `physical_device`, which belongs to `instance`; `queue` is a queue of `device` in
+    ///   `queue_family`; `entry` holds the loader functions `instance` was created through.
+    /// - The extension and feature lists are exactly what the host enabled (or a subset).
+    /// - The instance and the device outlive the context and every object made from it, and
+    ///   the host keeps to the queue rules above.
+    pub unsafe fn from_external(external: ExternalDevice) -> Result<Self> {
+        let ExternalDevice {
+            entry,
+            instance,
             physical_device,
+            device,
+            queue_family,
+            queue,
+            api_version,
+            enabled_instance_extensions,
+            enabled_extensions,
+            enabled_features,
+        } = external;
+        if instance == vk::Instance::null() || device == vk::Device::null() {
+            return Err(DeviceError::InvalidArgument(
+                "ExternalDevice: null instance or device".into(),
+            ));
+        }
+        // SAFETY: the caller guarantees `instance` was created through `entry` and `device`
+        // from it; the tables hold function pointers for these handles only.
+        let instance = unsafe { ash::Instance::load(entry.static_fn(), instance) };
+        let device = unsafe { ash::Device::load(instance.fp_v1_0(), device) };
+        let mut handles = Handles {
+            entry,
+            instance,
+            physical_device,
+            device: None,
+            debug_instance: None,
+            messenger: vk::DebugUtilsMessengerEXT::null(),
+            ownership: Ownership {
+                instance: false,
+                device: false,
+            },
+            user_data: UserData::new(),
+        };
+        let has_instance_ext = |name: &CStr| {
+            enabled_instance_extensions
+                .iter()
+                .any(|e| e.as_c_str() == name)
+        };
+        if has_instance_ext(ash::ext::debug_utils::NAME) {
+            handles.create_messenger();
+        }
+        let instance = &handles.instance;
+        // SAFETY: the physical device belongs to the instance (caller's guarantee).
+        let adapter = unsafe { adapter_info(instance, physical_device, 0) };
+        let families =
+            unsafe { instance.get_physical_device_queue_family_properties(physical_device) };
+        let requirements = Requirements::get();
+        let extensions: Vec<&CStr> = enabled_extensions.iter().map(|e| e.as_c_str()).collect();
+        let mut missing = requirements.missing(
+            api_version.min(adapter.api_version),
+            &enabled_features,
+            &extensions,
+        );
+        match families.get(queue_family as usize) {
+            Some(f) if f.queue_flags.contains(requirements.queue_flags) => {}
+            Some(_) => missing.push(format!(
+                "a graphics and compute queue (family {queue_family} lacks one of them)"
+            )),
+            None => missing.push(format!("queue family {queue_family} (it does not exist)")),
+        }
+        if queue == vk::Queue::null() {
+            missing.push("a queue (the handle is null)".into());
+        }
+        if !missing.is_empty() {
+            return Err(DeviceError::HostRequirementNotEnabled {
+                device: adapter.name,
+                missing: missing.join(", "),
+            });
+        }
+        for name in requirements
+            .optional_features
+            .missing_from(&enabled_features)
+        {
+            tracing::info!("host device without optional feature {name}: not used");
+        }
+        let push_descriptor = extensions.contains(&ash::khr::push_descriptor::NAME);
+        // SAFETY: the physical device belongs to the instance.
+        let properties = unsafe { instance.get_physical_device_properties(physical_device) };
+        let parts = DeviceParts {
+            capabilities: capabilities_of(&properties, &enabled_features, push_descriptor),
+            graphics: QueueInfo {
+                family: queue_family,
+                queue,
+                timestamp_valid_bits: families[queue_family as usize].timestamp_valid_bits,
+            },
+            transfer: None,
+            adapter,
+            device,
+        };
+        tracing::info!(
+            device = %parts.adapter.name,
+            queue_family,
+            push_descriptor,
+            messenger = handles.debug_instance.is_some(),
+            "adopted the host's Vulkan device"
+        );
+        Self::assemble(handles, parts)
+    }
+
+    /// The setup both paths share once a device exists: the allocator, the deferred
+    /// destruction queue with its timeline semaphore, and the extension loaders. A failure
+    /// drops `handles`, which destroys the owned handles only.
+    fn assemble(mut handles: Handles, parts: DeviceParts) -> Result<Self> {
+        let DeviceParts {
+            device,
+            adapter,
+            capabilities,
+            graphics,
+            transfer,
+        } = parts;
+        handles.device = Some(device.clone());
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: handles.instance.clone(),
+            device: device.clone(),
+            physical_device: handles.physical_device,
             debug_settings: Default::default(),
             buffer_device_address: false,
             allocation_sizes: Default::default(),
@@ -374,75 +660,42 @@ impl Context {
         .map_err(|source| DeviceError::Allocation {
             what: "allocator".into(),
             source,
-        });
-        let allocator = match allocator {
-            Ok(a) => a,
-            Err(e) => {
-                unsafe {
-                    made.device.destroy_device(None);
-                    if messenger != vk::DebugUtilsMessengerEXT::null() {
-                        debug_instance.destroy_debug_utils_messenger(messenger, None);
-                    }
-                }
-                return Err(e);
-            }
-        };
-        let deferred = match DeferredQueue::new(&made.device) {
-            Ok(d) => d,
-            Err(e) => {
-                drop(allocator);
-                unsafe {
-                    made.device.destroy_device(None);
-                    if messenger != vk::DebugUtilsMessengerEXT::null() {
-                        debug_instance.destroy_debug_utils_messenger(messenger, None);
-                    }
-                }
-                return Err(e);
-            }
-        };
-        std::mem::forget(guard);
-        let debug_device = (messenger != vk::DebugUtilsMessengerEXT::null())
-            .then(|| ash::ext::debug_utils::Device::new(&instance, &made.device));
-        let push_descriptor = made
-            .capabilities
+        })?;
+        // On failure the allocator (which owns no Vulkan memory yet) drops first.
+        let deferred = DeferredQueue::new(&device)?;
+        let debug_device = handles
+            .debug_instance
+            .is_some()
+            .then(|| ash::ext::debug_utils::Device::new(&handles.instance, &device));
+        let push_descriptor = capabilities
             .push_descriptor
-            .then(|| ash::khr::push_descriptor::Device::new(&instance, &made.device));
+            .then(|| ash::khr::push_descriptor::Device::new(&handles.instance, &device));
         Ok(Context {
             shared: Arc::new(Shared {
-                entry,
-                instance,
-                physical_device,
-                device: made.device,
+                device,
                 adapter,
-                capabilities: made.capabilities,
-                graphics: made.graphics,
-                transfer: made.transfer,
+                capabilities,
+                graphics,
+                transfer,
                 push_descriptor,
-                debug_instance: (messenger != vk::DebugUtilsMessengerEXT::null())
-                    .then_some(debug_instance),
                 debug_device,
-                messenger,
-                counters,
-                user_data: user_data as usize,
-                ownership: Ownership {
-                    instance: true,
-                    device: true,
-                },
                 queue_lock: Mutex::new(()),
                 allocator: ManuallyDrop::new(Mutex::new(allocator)),
                 deferred,
+                external_submissions: AtomicUsize::new(0),
+                handles,
             }),
         })
     }
 
     /// The `ash` entry (loader functions).
     pub fn entry(&self) -> &ash::Entry {
-        &self.shared.entry
+        &self.shared.handles.entry
     }
 
     /// The instance and its function pointers.
     pub fn instance(&self) -> &ash::Instance {
-        &self.shared.instance
+        &self.shared.handles.instance
     }
 
     /// The device and its function pointers (loaded for this device only).
@@ -452,7 +705,7 @@ impl Context {
 
     /// The physical device.
     pub fn physical_device(&self) -> vk::PhysicalDevice {
-        self.shared.physical_device
+        self.shared.handles.physical_device
     }
 
     /// The chosen device's name, type, driver name and driver info.
@@ -470,7 +723,8 @@ impl Context {
         self.shared.graphics
     }
 
-    /// A separate transfer-only queue, when the device has one.
+    /// A separate transfer-only queue, when the device has one (never for an external
+    /// device: ashlight uses only the queue it is given).
     pub fn transfer_queue(&self) -> Option<QueueInfo> {
         self.shared.transfer
     }
@@ -482,13 +736,42 @@ impl Context {
 
     /// Which handles this context created and destroys.
     pub fn ownership(&self) -> Ownership {
-        self.shared.ownership
+        self.shared.handles.ownership
     }
 
     /// The validation counters. They outlive the context: keep a clone, drop the context
     /// (the layer reports leaked objects then) and check them afterwards.
     pub fn validation(&self) -> Arc<ValidationCounters> {
-        self.shared.counters.clone()
+        self.shared.handles.user_data.counters.clone()
+    }
+
+    /// Takes the lock ashlight holds around every `vkQueueSubmit2` on the graphics queue.
+    /// A host sharing the queue ([`Context::from_external`]) holds it around its own submits
+    /// and presents on that queue, so they never race with ashlight's. Do not call an
+    /// ashlight function that submits while holding it (it would deadlock).
+    pub fn lock_queue(&self) -> MutexGuard<'_, ()> {
+        self.shared
+            .queue_lock
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Declares that commands using ashlight's objects were (or will be) recorded into a
+    /// command buffer someone else submits — the host's, in the `ashlight` crate's
+    /// `record_into` — whose completion ashlight's timeline semaphore does not track. Until
+    /// the returned guard is dropped, deferred destruction is paused: objects dropped
+    /// meanwhile are destroyed only after every guard is gone, so drop it only once that
+    /// submission has finished.
+    pub fn begin_external_submission(&self) -> ExternalSubmission {
+        self.shared
+            .external_submissions
+            .fetch_add(1, Ordering::SeqCst);
+        ExternalSubmission { ctx: self.clone() }
+    }
+
+    /// Whether an [`ExternalSubmission`] guard is alive (deferred destruction paused).
+    pub(crate) fn garbage_held(&self) -> bool {
+        self.shared.external_submissions.load(Ordering::SeqCst) > 0
     }
 
     pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
@@ -522,23 +805,23 @@ impl Context {
     }
 }
 
-/// Destroys a half-built context's instance on early return.
-struct InstanceGuard(Option<ash::Instance>);
-
-impl Drop for InstanceGuard {
-    fn drop(&mut self) {
-        if let Some(instance) = self.0.take() {
-            // SAFETY: reached only on a failed build, when nothing else uses the instance.
-            unsafe { instance.destroy_instance(None) };
-        }
+/// The capabilities a device with `properties` and the `enabled` features offers.
+fn capabilities_of(
+    properties: &vk::PhysicalDeviceProperties,
+    enabled: &DeviceFeatures,
+    push_descriptor: bool,
+) -> DeviceCapabilities {
+    let limits = &properties.limits;
+    DeviceCapabilities {
+        push_descriptor,
+        max_anisotropy: enabled
+            .sampler_anisotropy
+            .then_some(limits.max_sampler_anisotropy),
+        wireframe: enabled.fill_mode_non_solid,
+        timestamp_period_ns: limits.timestamp_period,
+        max_push_constants_size: limits.max_push_constants_size,
+        framebuffer_color_sample_counts: limits.framebuffer_color_sample_counts,
     }
-}
-
-struct MadeDevice {
-    device: ash::Device,
-    capabilities: DeviceCapabilities,
-    graphics: QueueInfo,
-    transfer: Option<QueueInfo>,
 }
 
 /// Creates the logical device with ashlight's required features and the optional ones the
@@ -549,10 +832,11 @@ struct MadeDevice {
 unsafe fn create_device(
     instance: &ash::Instance,
     physical_device: vk::PhysicalDevice,
-    adapter: &AdapterInfo,
-) -> Result<MadeDevice> {
+    adapter: AdapterInfo,
+) -> Result<DeviceParts> {
+    let requirements = Requirements::get();
     let families = instance.get_physical_device_queue_family_properties(physical_device);
-    let gc = vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE;
+    let gc = requirements.queue_flags;
     let graphics_family = families
         .iter()
         .position(|f| f.queue_flags.contains(gc))
@@ -587,27 +871,21 @@ unsafe fn create_device(
             .iter()
             .any(|e| e.extension_name_as_c_str() == Ok(name))
     };
+    let mut extensions: Vec<*const c_char> = requirements
+        .required_extensions
+        .iter()
+        .map(|e| e.as_ptr())
+        .collect();
     let push_descriptor = has_ext(ash::khr::push_descriptor::NAME);
-    let mut extensions: Vec<*const c_char> = Vec::new();
     if push_descriptor {
         extensions.push(ash::khr::push_descriptor::NAME.as_ptr());
     }
 
-    let supported = instance.get_physical_device_features(physical_device);
-    let properties = instance.get_physical_device_properties(physical_device);
-    let core = vk::PhysicalDeviceFeatures::default()
-        .sampler_anisotropy(supported.sampler_anisotropy == vk::TRUE)
-        .fill_mode_non_solid(supported.fill_mode_non_solid == vk::TRUE)
-        .depth_clamp(supported.depth_clamp == vk::TRUE)
-        .depth_bias_clamp(supported.depth_bias_clamp == vk::TRUE)
-        .image_cube_array(supported.image_cube_array == vk::TRUE)
-        .shader_storage_image_write_without_format(
-            supported.shader_storage_image_write_without_format == vk::TRUE,
-        );
-    let mut v12 = vk::PhysicalDeviceVulkan12Features::default().timeline_semaphore(true);
-    let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
-        .synchronization2(true)
-        .dynamic_rendering(true);
+    let enabled =
+        requirements.features_to_enable(&DeviceFeatures::supported(instance, physical_device));
+    let core = enabled.core();
+    let mut v12 = enabled.vulkan12();
+    let mut v13 = enabled.vulkan13();
     let info = vk::DeviceCreateInfo::default()
         .queue_create_infos(&queue_infos)
         .enabled_extension_names(&extensions)
@@ -622,19 +900,12 @@ unsafe fn create_device(
         queue: device.get_device_queue(family, 0),
         timestamp_valid_bits: families[family as usize].timestamp_valid_bits,
     };
-    let limits = properties.limits;
-    Ok(MadeDevice {
-        capabilities: DeviceCapabilities {
-            push_descriptor,
-            max_anisotropy: (supported.sampler_anisotropy == vk::TRUE)
-                .then_some(limits.max_sampler_anisotropy),
-            wireframe: supported.fill_mode_non_solid == vk::TRUE,
-            timestamp_period_ns: limits.timestamp_period,
-            max_push_constants_size: limits.max_push_constants_size,
-            framebuffer_color_sample_counts: limits.framebuffer_color_sample_counts,
-        },
+    let properties = instance.get_physical_device_properties(physical_device);
+    Ok(DeviceParts {
+        capabilities: capabilities_of(&properties, &enabled, push_descriptor),
         graphics: queue(graphics_family),
         transfer: transfer_family.map(queue),
+        adapter,
         device,
     })
 }
@@ -642,8 +913,9 @@ unsafe fn create_device(
 impl Drop for Shared {
     fn drop(&mut self) {
         // SAFETY: this is the last reference to the context: every resource made from it is
-        // already dropped (they hold the context), so after the GPU finishes the submitted
-        // work nothing uses these objects any more.
+        // already dropped (they hold the context, as does every `ExternalSubmission`), so
+        // after the GPU finishes ashlight's submitted work nothing uses these objects any
+        // more. The handles themselves are destroyed (if owned) when `handles` drops next.
         unsafe {
             self.deferred.wait_all(&self.device);
             self.deferred.destroy_all(
@@ -652,16 +924,6 @@ impl Drop for Shared {
             );
             ManuallyDrop::drop(&mut self.allocator);
             self.deferred.destroy_semaphore(&self.device);
-            if self.ownership.device {
-                self.device.destroy_device(None);
-            }
-            if let Some(debug) = &self.debug_instance {
-                debug.destroy_debug_utils_messenger(self.messenger, None);
-            }
-            if self.ownership.instance {
-                self.instance.destroy_instance(None);
-            }
-            debug::release_user_data(self.user_data as *const ValidationCounters);
         }
     }
 }

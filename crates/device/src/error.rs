@@ -41,6 +41,18 @@ pub enum DeviceError {
         /// What is missing, comma separated (e.g. `Vulkan 1.3, synchronization2`).
         missing: String,
     },
+    /// A host application's device ([`crate::Context::from_external`]) lacks something
+    /// ashlight requires: the host did not enable it (see [`crate::Context::requirements`]).
+    #[error(
+        "the host's Vulkan device {device:?} cannot be used: it was not created with {missing} \
+         (see Context::requirements)"
+    )]
+    HostRequirementNotEnabled {
+        /// The device's name.
+        device: String,
+        /// What is missing, comma separated (e.g. `synchronization2, VK_KHR_push_descriptor`).
+        missing: String,
+    },
     /// The device has no queue family that supports both graphics and compute.
     #[error("Vulkan device {device:?} has no queue family with graphics and compute")]
     NoGraphicsComputeQueue {

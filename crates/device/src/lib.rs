@@ -2,7 +2,9 @@
 //!
 //! - [`Context`]: instance (with `VK_EXT_debug_utils` and, when asked, the Khronos validation
 //!   layer with synchronization validation), physical-device choice, a headless device with a
-//!   graphics+compute queue, and gpu-allocator memory.
+//!   graphics+compute queue, and gpu-allocator memory — or a host application's instance and
+//!   device adopted with [`Context::from_external`], after it enabled what
+//!   [`Context::requirements`] lists.
 //! - [`Buffer`], [`Image`], [`ImageView`], [`Sampler`], [`PipelineLayout`], [`Pipeline`]:
 //!   resources destroyed only once the GPU is done with them (a timeline semaphore).
 //! - Submission: [`Context::submit_and_wait`] and a [`FrameRing`] of frames in flight.
@@ -24,15 +26,18 @@ mod error;
 mod format;
 mod pipeline;
 mod query;
+mod requirements;
 mod resources;
 mod selection;
 mod submit;
+pub mod test_host;
 pub mod testing;
 mod transfer;
 
 pub use access::{buffer_barrier, image_barrier, Access, AccessInfo, ShaderStages};
 pub use context::{
-    enumerate_adapters, Context, ContextDesc, DeviceCapabilities, Ownership, QueueInfo,
+    enumerate_adapters, Context, ContextDesc, DeviceCapabilities, ExternalDevice,
+    ExternalSubmission, Ownership, QueueInfo,
 };
 pub use debug::{validation_from_env, ValidationCounters};
 pub use deferred::GPU_TIMEOUT;
@@ -43,6 +48,7 @@ pub use pipeline::{
     ShaderStage,
 };
 pub use query::TimestampPool;
+pub use requirements::{DeviceFeatures, Requirements};
 pub use resources::{
     Buffer, BufferDesc, Image, ImageDesc, ImageKind, ImageView, MemoryLocation, Sampler,
     SamplerDesc,

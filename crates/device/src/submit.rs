@@ -110,7 +110,11 @@ impl Context {
 
     /// Destroys dropped resources the GPU has finished with. Called by every wait; call it
     /// once per frame in long-running loops.
+    /// Does nothing while an [`crate::ExternalSubmission`] is alive.
     pub fn collect_garbage(&self) -> Result<()> {
+        if self.garbage_held() {
+            return Ok(());
+        }
         self.shared
             .deferred
             .collect(self.device(), &self.shared.allocator)

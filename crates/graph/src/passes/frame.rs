@@ -18,6 +18,7 @@ use crate::executor::PassContext;
 use crate::graph::{Graph, LoadOp, PassKind};
 use crate::handle::{Handle, Image};
 use crate::resource::ImageInfo;
+use crate::textures::{EnvironmentMaps, TextureBinding};
 use ash::vk;
 use ashlight_device::{
     Buffer, BufferDesc, Context, ImageKind, MemoryLocation, Sampler, SamplerDesc, ShaderStages,
@@ -100,6 +101,8 @@ pub struct PreparedFrame {
     planar_lights: Vec<Vec4>,
     /// A sub-rectangle to render into (letterboxing); `None`: the whole target.
     viewport: Option<vk::Rect2D>,
+    /// The camera's view matrix (blended draws are sorted by view depth).
+    view_from_world: Mat4,
 }
 
 impl PreparedFrame {
@@ -126,6 +129,43 @@ pub struct LightingRenderer {
     pipelines: LightingPipelines,
     shadow_sampler: Sampler,
     uniforms: Vec<Buffer>,
+    environment: Option<EnvironmentSetup>,
+    /// Bound when there is no environment: black 1×1 cubes and table.
+    blank_cube: ashlight_device::Image,
+    blank_lut: ashlight_device::Image,
+    blank_sampler: Sampler,
+}
+
+/// The environment a renderer lights with.
+struct EnvironmentSetup {
+    maps: std::sync::Arc<EnvironmentMaps>,
+    intensity: f32,
+    background: bool,
+}
+
+/// A black 1×1 image (a cube when `cube`) in the texture state the passes sample.
+fn blank_image(ctx: &Context, cube: bool) -> Result<ashlight_device::Image, GraphError> {
+    let layers = if cube { 6 } else { 1 };
+    let image = ashlight_device::Image::new(
+        ctx,
+        &ashlight_device::ImageDesc {
+            array_layers: layers,
+            kind: if cube { ImageKind::Cube } else { ImageKind::D2 },
+            ..ashlight_device::ImageDesc::d2(
+                if cube { "blank cube" } else { "blank table" },
+                HDR_FORMAT,
+                1,
+                1,
+                vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
+            )
+        },
+    )?;
+    ctx.upload_image(
+        &image,
+        &vec![0u8; 8 * layers as usize],
+        crate::textures::TEXTURE_ACCESS,
+    )?;
+    Ok(image)
 }
 
 fn sample_count(settings: &LightingSettings) -> u32 {
@@ -170,7 +210,33 @@ impl LightingRenderer {
             pipelines,
             shadow_sampler,
             uniforms,
+            environment: None,
+            blank_cube: blank_image(ctx, true)?,
+            blank_lut: blank_image(ctx, false)?,
+            blank_sampler: Sampler::new(
+                ctx,
+                &SamplerDesc {
+                    address_mode: [vk::SamplerAddressMode::CLAMP_TO_EDGE; 3],
+                    ..SamplerDesc::default()
+                },
+            )?,
         })
+    }
+
+    /// Lights later frames with an environment map (image-based lighting for Cook-Torrance
+    /// and the glTF BRDF, a mirror term for Phong materials), scaled by `intensity`, and
+    /// draws it as the background when `background` is set. `None` removes it.
+    pub fn set_environment(
+        &mut self,
+        maps: Option<std::sync::Arc<EnvironmentMaps>>,
+        intensity: f32,
+        background: bool,
+    ) {
+        self.environment = maps.map(|maps| EnvironmentSetup {
+            maps,
+            intensity,
+            background,
+        });
     }
 
     /// Works out the frame on the CPU (lights in view space, shadow cameras), writes frame
@@ -195,13 +261,16 @@ impl LightingRenderer {
             });
         }
         let samples = sample_count(settings);
-        self.pipelines.prepare(
-            PipelineKind::Forward {
-                mode: settings.mode,
-                wireframe: settings.wireframe,
-            },
-            samples,
-        )?;
+        for blend in [false, true] {
+            if !blend || scene.draws.iter().any(|d| d.blended) {
+                let kind = PipelineKind::Forward {
+                    mode: settings.mode,
+                    wireframe: settings.wireframe,
+                    blend,
+                };
+                self.pipelines.prepare(kind, samples)?;
+            }
+        }
         let view = camera.view_from_world;
         let world_from_view = view.inverse();
         let shadows = &settings.shadows;
@@ -280,8 +349,21 @@ impl LightingRenderer {
                 shadows.receiver_bias,
                 shadows.normal_offset,
             ],
+            environment: match &self.environment {
+                Some(e) => [
+                    1.0,
+                    e.intensity,
+                    e.maps.max_reflection_lod(),
+                    if e.background { 1.0 } else { 0.0 },
+                ],
+                None => [0.0; 4],
+            },
+            view_from_clip: camera.clip_from_view.inverse().to_cols_array_2d(),
             lights: gpu_lights,
         };
+        if self.environment.as_ref().is_some_and(|e| e.background) {
+            self.pipelines.prepare(PipelineKind::Skybox, samples)?;
+        }
         let slot = slot % self.uniforms.len();
         self.uniforms[slot].write(0, bytemuck::bytes_of(&frame))?;
         Ok(PreparedFrame {
@@ -293,6 +375,7 @@ impl LightingRenderer {
             cubes,
             planar_lights,
             viewport: None,
+            view_from_world: view,
         })
     }
 
@@ -417,12 +500,75 @@ impl LightingRenderer {
         let prepared = frame.slot;
         let planar = frame.planar_lights.clone();
         let viewport = frame.viewport;
+        let view_from_world = frame.view_from_world;
         pass.execute(move |pc| {
             self.record_lighting(
-                pc, scene, prepared, maps, cubes, &settings, &planar, viewport,
+                pc,
+                scene,
+                prepared,
+                maps,
+                cubes,
+                &settings,
+                &planar,
+                viewport,
+                view_from_world,
             )
         });
         Ok(hdr)
+    }
+
+    /// Creates the pipeline of [`LightingRenderer::add_floor`] for `samples` samples.
+    pub fn prepare_floor(&mut self, samples: u32) -> Result<(), GraphError> {
+        self.pipelines.prepare(PipelineKind::Floor, samples)
+    }
+
+    /// Adds the benchmarks' floor pass: the frame's geometry from its camera with depth
+    /// testing and a constant colour only (no shadows, lighting or tone map). Returns the
+    /// colour image. Call [`LightingRenderer::prepare_floor`] first.
+    pub fn add_floor<'a>(
+        &'a self,
+        graph: &mut Graph<'a>,
+        frame: &PreparedFrame,
+        scene: &'a GpuScene,
+    ) -> Result<Handle<Image>, GraphError> {
+        let (w, h) = (frame.extent.width, frame.extent.height);
+        let samples = sample_count(&frame.settings);
+        let colour = graph
+            .create_image(ImageInfo::d2("floor colour", HDR_FORMAT, w, h).with_samples(samples));
+        let depth = graph
+            .create_image(ImageInfo::d2("floor depth", DEPTH_FORMAT, w, h).with_samples(samples));
+        let mut pass = graph.add_pass("floor", PassKind::Graphics);
+        let colour = pass.color_attachment(colour, LoadOp::Clear([0.0, 0.0, 0.0, 1.0]));
+        pass.depth_attachment(depth, LoadOp::Clear((1.0, 0)));
+        pass.side_effect();
+        let slot = frame.slot;
+        pass.execute(move |pc| {
+            let pipeline = self.pipelines.get(PipelineKind::Floor, samples)?;
+            // SAFETY: recording inside the floor pass.
+            unsafe {
+                pc.device().cmd_bind_pipeline(
+                    pc.cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    pipeline.raw(),
+                )
+            };
+            self.bind_scene(pc, scene, vk::PipelineBindPoint::GRAPHICS, slot, None)?;
+            for (i, draw) in scene.draws.iter().enumerate() {
+                self.push_constants(pc, &(i as u32).to_le_bytes());
+                unsafe {
+                    pc.device().cmd_draw_indexed(
+                        pc.cmd,
+                        draw.index_count,
+                        1,
+                        draw.first_index,
+                        draw.vertex_offset,
+                        0,
+                    )
+                };
+            }
+            Ok(())
+        });
+        Ok(colour)
     }
 
     /// Creates the pipeline of [`LightingRenderer::add_aovs`].
@@ -572,6 +718,8 @@ impl LightingRenderer {
         ldr
     }
 
+    /// Binds the scene's vertex and index buffers and pushes set 0: frame uniforms,
+    /// materials, draws, and (when given) the shadow maps and one draw's textures.
     fn bind_scene(
         &self,
         pc: &PassContext<'_>,
@@ -580,6 +728,24 @@ impl LightingRenderer {
         slot: usize,
         shadow_views: Option<(vk::ImageView, vk::ImageView)>,
     ) -> Result<(), GraphError> {
+        let d = pc.device();
+        // SAFETY: recording inside a pass; the scene's buffers outlive the frame.
+        unsafe {
+            d.cmd_bind_vertex_buffers(pc.cmd, 0, &[scene.vertices.raw()], &[0]);
+            d.cmd_bind_index_buffer(pc.cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
+        }
+        self.push_set(pc, scene, bind_point, slot, shadow_views, None)
+    }
+
+    fn push_set(
+        &self,
+        pc: &PassContext<'_>,
+        scene: &GpuScene,
+        bind_point: vk::PipelineBindPoint,
+        slot: usize,
+        shadow_views: Option<(vk::ImageView, vk::ImageView)>,
+        textures: Option<&[TextureBinding; 6]>,
+    ) -> Result<(), GraphError> {
         let push = self
             .ctx
             .push_descriptor()
@@ -587,75 +753,112 @@ impl LightingRenderer {
                 resource: "device".into(),
                 detail: "VK_KHR_push_descriptor is required by the lighting passes".into(),
             })?;
-        let frame = [vk::DescriptorBufferInfo {
-            buffer: self.uniforms[slot].raw(),
-            offset: 0,
-            range: vk::WHOLE_SIZE,
-        }];
-        let materials = [vk::DescriptorBufferInfo {
-            buffer: scene.material_buffer.raw(),
-            offset: 0,
-            range: vk::WHOLE_SIZE,
-        }];
-        let draws = [vk::DescriptorBufferInfo {
-            buffer: scene.draw_buffer.raw(),
-            offset: 0,
-            range: vk::WHOLE_SIZE,
-        }];
-        let mut writes = vec![
-            vk::WriteDescriptorSet::default()
-                .dst_binding(0)
-                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-                .buffer_info(&frame),
-            vk::WriteDescriptorSet::default()
-                .dst_binding(1)
-                .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
-                .buffer_info(&materials),
-            vk::WriteDescriptorSet::default()
-                .dst_binding(2)
-                .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
-                .buffer_info(&draws),
-        ];
-        let layout = vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL;
-        let (maps, cubes, sampler);
-        if let Some((m, c)) = shadow_views {
-            maps = [vk::DescriptorImageInfo {
+        let buffer = |b: vk::Buffer| {
+            [vk::DescriptorBufferInfo {
+                buffer: b,
+                offset: 0,
+                range: vk::WHOLE_SIZE,
+            }]
+        };
+        let (frame, materials, draws) = (
+            buffer(self.uniforms[slot].raw()),
+            buffer(scene.material_buffer.raw()),
+            buffer(scene.draw_buffer.raw()),
+        );
+        let image = |view: vk::ImageView, layout| {
+            [vk::DescriptorImageInfo {
                 sampler: vk::Sampler::null(),
-                image_view: m,
+                image_view: view,
                 image_layout: layout,
-            }];
-            cubes = [vk::DescriptorImageInfo {
-                sampler: vk::Sampler::null(),
-                image_view: c,
-                image_layout: layout,
-            }];
-            sampler = [vk::DescriptorImageInfo {
-                sampler: self.shadow_sampler.raw(),
+            }]
+        };
+        let sampler = |s: vk::Sampler| {
+            [vk::DescriptorImageInfo {
+                sampler: s,
                 image_view: vk::ImageView::null(),
                 image_layout: vk::ImageLayout::UNDEFINED,
-            }];
-            writes.push(
-                vk::WriteDescriptorSet::default()
-                    .dst_binding(3)
-                    .descriptor_type(vk::DescriptorType::SAMPLED_IMAGE)
-                    .image_info(&maps),
-            );
-            writes.push(
-                vk::WriteDescriptorSet::default()
-                    .dst_binding(4)
-                    .descriptor_type(vk::DescriptorType::SAMPLED_IMAGE)
-                    .image_info(&cubes),
-            );
-            writes.push(
-                vk::WriteDescriptorSet::default()
-                    .dst_binding(5)
-                    .descriptor_type(vk::DescriptorType::SAMPLER)
-                    .image_info(&sampler),
-            );
+            }]
+        };
+        let depth_layout = vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL;
+        let shadow = shadow_views.map(|(m, c)| {
+            (
+                image(m, depth_layout),
+                image(c, depth_layout),
+                sampler(self.shadow_sampler.raw()),
+            )
+        });
+        let tex = textures.map(|t| {
+            t.map(|b| {
+                (
+                    image(b.view, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL),
+                    sampler(b.sampler),
+                )
+            })
+        });
+        let write = |binding: u32, kind: vk::DescriptorType| {
+            vk::WriteDescriptorSet::default()
+                .dst_binding(binding)
+                .descriptor_type(kind)
+        };
+        let mut writes = vec![
+            write(0, vk::DescriptorType::UNIFORM_BUFFER).buffer_info(&frame),
+            write(1, vk::DescriptorType::STORAGE_BUFFER).buffer_info(&materials),
+            write(2, vk::DescriptorType::STORAGE_BUFFER).buffer_info(&draws),
+        ];
+        if let Some((maps, cubes, s)) = &shadow {
+            writes.push(write(3, vk::DescriptorType::SAMPLED_IMAGE).image_info(maps));
+            writes.push(write(4, vk::DescriptorType::SAMPLED_IMAGE).image_info(cubes));
+            writes.push(write(5, vk::DescriptorType::SAMPLER).image_info(s));
         }
-        let d = pc.device();
-        // SAFETY: recording inside the pass; every buffer and view is alive until the frame
-        // finishes (scene and renderer outlive the graph, transients the frame).
+        if let Some(tex) = &tex {
+            for (i, (view, s)) in tex.iter().enumerate() {
+                writes.push(
+                    write(6 + 2 * i as u32, vk::DescriptorType::SAMPLED_IMAGE).image_info(view),
+                );
+                writes.push(write(7 + 2 * i as u32, vk::DescriptorType::SAMPLER).image_info(s));
+            }
+        }
+        let read_only = vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL;
+        let env = match &self.environment {
+            Some(e) => {
+                let m = &e.maps;
+                [
+                    image(m.cube().view(), read_only),
+                    sampler(m.cube_sampler()),
+                    image(m.irradiance().view(), read_only),
+                    image(m.prefiltered().view(), read_only),
+                    image(m.brdf_lut().view(), read_only),
+                    sampler(m.lut_sampler()),
+                ]
+            }
+            None => {
+                let (cube, lut) = (self.blank_cube.view(), self.blank_lut.view());
+                let s = self.blank_sampler.raw();
+                [
+                    image(cube, read_only),
+                    sampler(s),
+                    image(cube, read_only),
+                    image(cube, read_only),
+                    image(lut, read_only),
+                    sampler(s),
+                ]
+            }
+        };
+        if shadow.is_some() {
+            let kinds = [
+                vk::DescriptorType::SAMPLED_IMAGE,
+                vk::DescriptorType::SAMPLER,
+                vk::DescriptorType::SAMPLED_IMAGE,
+                vk::DescriptorType::SAMPLED_IMAGE,
+                vk::DescriptorType::SAMPLED_IMAGE,
+                vk::DescriptorType::SAMPLER,
+            ];
+            for (i, info) in env.iter().enumerate() {
+                writes.push(write(18 + i as u32, kinds[i]).image_info(info));
+            }
+        }
+        // SAFETY: recording inside a pass with a pipeline of `scene_layout` bound; every
+        // buffer, view and sampler outlives the frame.
         unsafe {
             push.cmd_push_descriptor_set(
                 pc.cmd,
@@ -663,10 +866,8 @@ impl LightingRenderer {
                 self.pipelines.scene_layout.raw(),
                 0,
                 &writes,
-            );
-            d.cmd_bind_vertex_buffers(pc.cmd, 0, &[scene.vertices.raw()], &[0]);
-            d.cmd_bind_index_buffer(pc.cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
-        }
+            )
+        };
         Ok(())
     }
 
@@ -733,21 +934,24 @@ impl LightingRenderer {
         settings: &LightingSettings,
         planar: &[Vec4],
         viewport: Option<vk::Rect2D>,
+        view_from_world: Mat4,
     ) -> Result<(), GraphError> {
         let samples = sample_count(settings);
-        let pipeline = self.pipelines.get(
-            PipelineKind::Forward {
-                mode: settings.mode,
-                wireframe: settings.wireframe,
-            },
-            samples,
-        )?;
+        let forward = |blend| PipelineKind::Forward {
+            mode: settings.mode,
+            wireframe: settings.wireframe,
+            blend,
+        };
         let views = (pc.image(maps)?.view, pc.image(cubes)?.view);
         let d = pc.device();
-        unsafe { d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw()) };
-        if let Some(rect) = viewport {
-            set_viewport(pc, rect);
-        }
+        let bind = |pipeline: &ashlight_device::Pipeline| {
+            // SAFETY: recording inside the lighting pass.
+            unsafe { d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw()) };
+            if let Some(rect) = viewport {
+                set_viewport(pc, rect);
+            }
+        };
+        bind(self.pipelines.get(forward(false), samples)?);
         self.bind_scene(
             pc,
             scene,
@@ -755,59 +959,117 @@ impl LightingRenderer {
             slot,
             Some(views),
         )?;
-        let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
-        for (i, draw) in scene.draws.iter().enumerate() {
-            let receiver = !planar.is_empty() && draw.planar_receiver.is_some();
-            // SAFETY: recording inside the lighting pass with its pipeline bound; all of these
-            // states are declared dynamic in it.
+        // Opaque and masked draws, then planar shadows, then blended draws back to front.
+        let view = |i: usize| -> f32 {
+            let c = scene.draws[i].bounds.center();
+            (view_from_world * c.extend(1.0)).z
+        };
+        let mut blended: Vec<usize> = (0..scene.draws.len())
+            .filter(|&i| scene.draws[i].blended)
+            .collect();
+        blended.sort_by(|&a, &b| view(a).total_cmp(&view(b)));
+        let opaque: Vec<usize> = (0..scene.draws.len())
+            .filter(|&i| !scene.draws[i].blended)
+            .collect();
+        let mut pushed: Option<[TextureBinding; 6]> = None;
+        let draw_one =
+            |i: usize, pushed: &mut Option<[TextureBinding; 6]>| -> Result<(), GraphError> {
+                let draw = &scene.draws[i];
+                let textures = scene.draw_textures[i];
+                if *pushed != Some(textures) {
+                    self.push_set(
+                        pc,
+                        scene,
+                        vk::PipelineBindPoint::GRAPHICS,
+                        slot,
+                        Some(views),
+                        Some(&textures),
+                    )?;
+                    *pushed = Some(textures);
+                }
+                let receiver = !planar.is_empty() && draw.planar_receiver.is_some();
+                let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
+                // SAFETY: recording inside the lighting pass with a forward pipeline bound; all of
+                // these states are declared dynamic in it.
+                unsafe {
+                    d.cmd_set_cull_mode(
+                        pc.cmd,
+                        if draw.double_sided {
+                            vk::CullModeFlags::NONE
+                        } else {
+                            vk::CullModeFlags::BACK
+                        },
+                    );
+                    d.cmd_set_front_face(
+                        pc.cmd,
+                        if draw.mirrored {
+                            vk::FrontFace::CLOCKWISE
+                        } else {
+                            vk::FrontFace::COUNTER_CLOCKWISE
+                        },
+                    );
+                    // Receivers of planar shadows: pushed back (S2.1 step 1) and marked with
+                    // stencil bit 0x80.
+                    d.cmd_set_depth_bias_enable(pc.cmd, receiver);
+                    d.cmd_set_depth_bias(pc.cmd, 1.0, 0.0, 1.0);
+                    d.cmd_set_stencil_test_enable(pc.cmd, receiver);
+                    d.cmd_set_stencil_op(
+                        pc.cmd,
+                        faces,
+                        vk::StencilOp::KEEP,
+                        vk::StencilOp::REPLACE,
+                        vk::StencilOp::KEEP,
+                        vk::CompareOp::ALWAYS,
+                    );
+                    d.cmd_set_stencil_compare_mask(pc.cmd, faces, 0xff);
+                    d.cmd_set_stencil_write_mask(pc.cmd, faces, 0xff);
+                    d.cmd_set_stencil_reference(pc.cmd, faces, 0x80);
+                }
+                self.push_constants(pc, &(i as u32).to_le_bytes());
+                unsafe {
+                    d.cmd_draw_indexed(
+                        pc.cmd,
+                        draw.index_count,
+                        1,
+                        draw.first_index,
+                        draw.vertex_offset,
+                        0,
+                    )
+                };
+                Ok(())
+            };
+        for &i in &opaque {
+            draw_one(i, &mut pushed)?;
+        }
+        if !planar.is_empty() {
+            self.record_planar(pc, scene, settings, planar)?;
+        }
+        if self.environment.as_ref().is_some_and(|e| e.background) {
+            bind(self.pipelines.get(PipelineKind::Skybox, samples)?);
+            let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
+            // SAFETY: recording inside the lighting pass; these states are dynamic.
             unsafe {
-                d.cmd_set_cull_mode(
-                    pc.cmd,
-                    if draw.double_sided {
-                        vk::CullModeFlags::NONE
-                    } else {
-                        vk::CullModeFlags::BACK
-                    },
-                );
-                d.cmd_set_front_face(
-                    pc.cmd,
-                    if draw.mirrored {
-                        vk::FrontFace::CLOCKWISE
-                    } else {
-                        vk::FrontFace::COUNTER_CLOCKWISE
-                    },
-                );
-                // Receivers of planar shadows: pushed back (S2.1 step 1) and marked with
-                // stencil bit 0x80.
-                d.cmd_set_depth_bias_enable(pc.cmd, receiver);
-                d.cmd_set_depth_bias(pc.cmd, 1.0, 0.0, 1.0);
-                d.cmd_set_stencil_test_enable(pc.cmd, receiver);
+                d.cmd_set_cull_mode(pc.cmd, vk::CullModeFlags::NONE);
+                d.cmd_set_depth_bias_enable(pc.cmd, false);
+                d.cmd_set_stencil_test_enable(pc.cmd, false);
                 d.cmd_set_stencil_op(
                     pc.cmd,
                     faces,
                     vk::StencilOp::KEEP,
-                    vk::StencilOp::REPLACE,
+                    vk::StencilOp::KEEP,
                     vk::StencilOp::KEEP,
                     vk::CompareOp::ALWAYS,
                 );
-                d.cmd_set_stencil_compare_mask(pc.cmd, faces, 0xff);
-                d.cmd_set_stencil_write_mask(pc.cmd, faces, 0xff);
-                d.cmd_set_stencil_reference(pc.cmd, faces, 0x80);
+                d.cmd_draw(pc.cmd, 3, 1, 0, 0);
             }
-            self.push_constants(pc, &(i as u32).to_le_bytes());
-            unsafe {
-                d.cmd_draw_indexed(
-                    pc.cmd,
-                    draw.index_count,
-                    1,
-                    draw.first_index,
-                    draw.vertex_offset,
-                    0,
-                )
-            };
         }
-        if !planar.is_empty() {
-            self.record_planar(pc, scene, settings, planar)?;
+        if !blended.is_empty() {
+            bind(self.pipelines.get(forward(true), samples)?);
+            // The planar pass bound another pipeline: push the set again.
+            pushed = None;
+            for &i in &blended {
+                draw_one(i, &mut pushed)?;
+            }
         }
         Ok(())
     }
@@ -817,7 +1079,7 @@ impl LightingRenderer {
     /// per light, and only on receiver pixels (bit 0x80).
     fn record_planar(
         &self,
-        pc: &mut PassContext<'_>,
+        pc: &PassContext<'_>,
         scene: &GpuScene,
         settings: &LightingSettings,
         planar: &[Vec4],

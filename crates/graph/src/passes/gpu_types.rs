@@ -44,6 +44,10 @@ pub struct GpuFrame {
     pub settings: [u32; 4],
     /// 2D map size, cube size, receiver bias, normal offset factor.
     pub shadow_params: [f32; 4],
+    /// Environment present, intensity, largest prefiltered LOD, drawn as background.
+    pub environment: [f32; 4],
+    /// Clip → view.
+    pub view_from_clip: [[f32; 4]; 4],
     /// The lights.
     pub lights: [GpuLight; MAX_LIGHTS],
 }
@@ -74,6 +78,14 @@ pub struct GpuMaterial {
     pub ct_ambient: [f32; 4],
     /// rgb Cook-Torrance ρ_d.
     pub ct_diffuse: [f32; 4],
+    /// Present textures, texture-coordinate-set bits, alpha mode, vertex colours on.
+    pub textures: [u32; 4],
+    /// Alpha cut-off, normal scale, occlusion strength, height scale.
+    pub texture_params: [f32; 4],
+    /// Per texture slot, two rows of its 2×3 UV transform.
+    pub uv_transform: [[f32; 4]; 12],
+    /// rgb mirror reflectivity (Phong environment term).
+    pub mirror: [f32; 4],
 }
 
 /// `Draw` in frame.wgsl.
@@ -97,9 +109,9 @@ mod tests {
         assert_eq!(std::mem::size_of::<GpuLight>(), 7 * 16 + 64);
         assert_eq!(
             std::mem::size_of::<GpuFrame>(),
-            3 * 64 + 3 * 16 + MAX_LIGHTS * 176
+            4 * 64 + 4 * 16 + MAX_LIGHTS * 176
         );
-        assert_eq!(std::mem::size_of::<GpuMaterial>(), 11 * 16);
+        assert_eq!(std::mem::size_of::<GpuMaterial>(), 26 * 16);
         assert_eq!(std::mem::size_of::<GpuDraw>(), 2 * 64 + 16);
     }
 }

@@ -22,14 +22,23 @@ pub const LDR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 /// Which pipeline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(crate) enum PipelineKind {
-    /// Forward lighting in a shading mode, filled or as lines.
-    Forward { mode: PhongMode, wireframe: bool },
+    /// Forward lighting in a shading mode, filled or as lines, opaque or alpha-blended
+    /// (blended: no depth writes).
+    Forward {
+        mode: PhongMode,
+        wireframe: bool,
+        blend: bool,
+    },
     /// Planar projected shadows.
     Planar,
     /// Shadow-map depth.
     ShadowDepth,
     /// Auxiliary outputs.
     Aov,
+    /// The environment as the background.
+    Skybox,
+    /// The benchmarks' floor: depth test and a constant colour.
+    Floor,
 }
 
 /// The formats of the auxiliary outputs: depth, normal, albedo, instance.
@@ -189,6 +198,8 @@ impl LightingPipelines {
             PipelineKind::Planar => (&builtin::PLANAR_SHADOW, "vs_main", Some("fs_main")),
             PipelineKind::ShadowDepth => (&builtin::SHADOW_DEPTH, "vs_main", None),
             PipelineKind::Aov => (&builtin::AOV, "vs_main", Some("fs_main")),
+            PipelineKind::Skybox => (&builtin::SKYBOX, "vs_main", Some("fs_main")),
+            PipelineKind::Floor => (&builtin::FLOOR, "vs_main", Some("fs_main")),
         };
         let vs = entry(module, vs)?;
         let fs = fs.map(|f| entry(module, f)).transpose()?;
@@ -202,7 +213,9 @@ impl LightingPipelines {
         let blended = [(HDR_FORMAT, Blend::Alpha)];
         let aov_targets = AOV_FORMATS.map(|f| (f, Blend::Replace));
         let desc = match kind {
-            PipelineKind::Forward { wireframe, .. } => GraphicsPipelineDesc {
+            PipelineKind::Forward {
+                wireframe, blend, ..
+            } => GraphicsPipelineDesc {
                 name: &name,
                 vertex: vs.stage(),
                 fragment: fs.map(|f| f.stage()),
@@ -215,10 +228,10 @@ impl LightingPipelines {
                 },
                 depth: Some(DepthState {
                     compare: vk::CompareOp::LESS,
-                    write: true,
+                    write: !blend,
                 }),
                 stencil: Some(vk::StencilOpState::default()),
-                color_attachments: &hdr,
+                color_attachments: if blend { &blended } else { &hdr },
                 depth_format: Some(DEPTH_FORMAT),
                 samples: sample_flags(samples),
                 extra_dynamic_states: &FORWARD_DYNAMIC,
@@ -236,6 +249,36 @@ impl LightingPipelines {
                 }),
                 stencil: Some(vk::StencilOpState::default()),
                 color_attachments: &blended,
+                depth_format: Some(DEPTH_FORMAT),
+                samples: sample_flags(samples),
+                extra_dynamic_states: &FORWARD_DYNAMIC,
+                ..Default::default()
+            },
+            PipelineKind::Floor => GraphicsPipelineDesc {
+                name: &name,
+                vertex: vs.stage(),
+                fragment: fs.map(|f| f.stage()),
+                vertex_bindings: &bindings,
+                vertex_attributes: &attributes,
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS,
+                    write: true,
+                }),
+                color_attachments: &hdr,
+                depth_format: Some(DEPTH_FORMAT),
+                samples: sample_flags(samples),
+                ..Default::default()
+            },
+            PipelineKind::Skybox => GraphicsPipelineDesc {
+                name: &name,
+                vertex: vs.stage(),
+                fragment: fs.map(|f| f.stage()),
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS_OR_EQUAL,
+                    write: false,
+                }),
+                stencil: Some(vk::StencilOpState::default()),
+                color_attachments: &hdr,
                 depth_format: Some(DEPTH_FORMAT),
                 samples: sample_flags(samples),
                 extra_dynamic_states: &FORWARD_DYNAMIC,

@@ -231,7 +231,13 @@ pub fn upload_textures(
         stats.gpu_time = start.elapsed();
     }
     let shared: Vec<Arc<Image>> = images.into_iter().map(|(i, _)| Arc::new(i)).collect();
-    let anisotropy = ctx.capabilities().max_anisotropy;
+    // llvmpipe (lavapipe) offers anisotropic filtering, but its implementation blurs even
+    // magnified textures (measured: a 4× magnified one-texel checker spans only 0.33–0.67
+    // with 16× anisotropy, 0–1 without): CPU devices get isotropic trilinear filtering.
+    let anisotropy = ctx
+        .capabilities()
+        .max_anisotropy
+        .filter(|_| ctx.adapter().device_type != ash::vk::PhysicalDeviceType::CPU);
     let out = textures
         .iter()
         .zip(image_of)

@@ -56,8 +56,50 @@ pub fn render(
     width: u32,
     height: u32,
 ) -> Rendered {
-    let scene = GpuScene::upload(ctx, objects).expect("upload");
+    render_textured(ctx, objects, &[], camera, lights, settings, width, height)
+}
+
+/// [`render`] with textures the materials refer to.
+#[allow(clippy::too_many_arguments)]
+pub fn render_textured(
+    ctx: &Context,
+    objects: &[SceneObject<'_>],
+    textures: &[ashlight_scene::Texture],
+    camera: &Camera,
+    lights: &[LightDesc],
+    settings: &LightingSettings,
+    width: u32,
+    height: u32,
+) -> Rendered {
+    render_with(
+        ctx,
+        objects,
+        textures,
+        camera,
+        lights,
+        settings,
+        width,
+        height,
+        |_| {},
+    )
+}
+
+/// [`render_textured`] with a chance to configure the renderer first (an environment).
+#[allow(clippy::too_many_arguments)]
+pub fn render_with(
+    ctx: &Context,
+    objects: &[SceneObject<'_>],
+    textures: &[ashlight_scene::Texture],
+    camera: &Camera,
+    lights: &[LightDesc],
+    settings: &LightingSettings,
+    width: u32,
+    height: u32,
+    configure: impl FnOnce(&mut LightingRenderer),
+) -> Rendered {
+    let scene = GpuScene::upload(ctx, objects, textures).expect("upload");
     let mut renderer = LightingRenderer::new(ctx, 1).expect("renderer");
+    configure(&mut renderer);
     let extent = vk::Extent2D { width, height };
     let prepared = renderer
         .prepare_frame(0, extent, &scene, camera, lights, settings)

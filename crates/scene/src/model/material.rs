@@ -200,6 +200,15 @@ pub struct Material {
     pub phong: PhongParams,
     /// Cook-Torrance parameters.
     pub cook_torrance: CookTorranceParams,
+    /// The course's bump map (textures.md §5): a height texture (red channel, linear) whose
+    /// slopes perturb the normal by Blinn's formula (VI.5). Not a glTF field: set it in code
+    /// or through `extras.ashlight`. A normal texture takes precedence.
+    pub height_texture: Option<TextureRef>,
+    /// Height (in scene units) of a texel value of 1 in [`Material::height_texture`].
+    pub height_scale: f32,
+    /// Mirror reflectivity of the environment map for Phong materials: `k_m · env(r)` is
+    /// added, with `r` the view reflection direction (textures.md §6).
+    pub mirror: Vec3,
 }
 
 impl Default for Material {
@@ -224,6 +233,9 @@ impl Default for Material {
             unlit: false,
             phong: PhongParams::default(),
             cook_torrance: CookTorranceParams::default(),
+            height_texture: None,
+            height_scale: 0.0,
+            mirror: Vec3::ZERO,
         };
         m.derive_lighting_params();
         m

@@ -1,0 +1,306 @@
+//! [`Manifest`]: a suite's TOML file — `goldens` (the folder of golden PNGs, default
+//! `goldens`), `[presets.NAME]` tables of shared settings and `[[test]]` tables — parsed,
+//! merged and checked into [`TestCase`]s, with `file:line` in every error.
+
+use super::compare::Thresholds;
+use super::settings::Settings;
+use super::SuiteError;
+use crate::{builtin, RenderOptions};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+/// The largest width and height a test may render at.
+pub const MAX_SIZE: u32 = 256;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawManifest {
+    goldens: Option<String>,
+    #[serde(default)]
+    presets: BTreeMap<String, Spanned<Settings>>,
+    #[serde(default)]
+    test: Vec<Spanned<Settings>>,
+}
+
+/// Where a test's scene comes from.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum SceneSource {
+    /// A built-in scene (`builtin:NAME`).
+    Builtin(String),
+    /// A glTF file (resolved against the manifest's folder).
+    File(PathBuf),
+}
+
+impl std::fmt::Display for SceneSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SceneSource::Builtin(name) => write!(f, "builtin:{name}"),
+            SceneSource::File(path) => write!(f, "{}", path.display()),
+        }
+    }
+}
+
+/// One test, its preset merged in and checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TestCase {
+    /// Its name.
+    pub name: String,
+    /// Its scene.
+    pub scene: SceneSource,
+    /// Its settings (the preset's merged in).
+    pub settings: Settings,
+    /// What to render.
+    pub options: RenderOptions,
+    /// What to accept.
+    pub thresholds: Thresholds,
+    /// The manifest line its table starts on.
+    pub line: usize,
+}
+
+/// A parsed suite.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Manifest {
+    /// The manifest file.
+    pub path: PathBuf,
+    /// The folder scene paths are relative to.
+    pub dir: PathBuf,
+    /// The folder of golden PNGs (`NAME.png`) and `DRIVER.txt`.
+    pub goldens_dir: PathBuf,
+    /// The tests, in file order.
+    pub tests: Vec<TestCase>,
+}
+
+fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].matches('\n').count() + 1
+}
+
+fn valid_name(name: &str) -> bool {
+    !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+        && !name.starts_with('.')
+}
+
+impl Manifest {
+    /// Reads and parses a manifest file.
+    pub fn load(path: &Path) -> Result<Self, SuiteError> {
+        let text = std::fs::read_to_string(path).map_err(SuiteError::io(path))?;
+        Self::parse(&text, path)
+    }
+
+    /// Parses manifest `text` as if read from `path` (paths resolve against its folder).
+    pub fn parse(text: &str, path: &Path) -> Result<Self, SuiteError> {
+        let error = |line: usize, message: String| SuiteError::Manifest {
+            path: path.to_owned(),
+            line,
+            message,
+        };
+        let raw: RawManifest = toml::from_str(text).map_err(|e| {
+            let line = e.span().map_or(0, |s| line_of(text, s.start));
+            error(line, e.message().trim().to_owned())
+        })?;
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."))
+            .to_owned();
+        for (name, preset) in &raw.presets {
+            let line = line_of(text, preset.span().start);
+            let p = preset.get_ref();
+            if p.name.is_some() || p.scene.is_some() || p.preset.is_some() {
+                return Err(error(
+                    line,
+                    format!(
+                        "preset {name:?}: `name`, `scene` and `preset` belong in [[test]] tables"
+                    ),
+                ));
+            }
+        }
+        let mut tests: Vec<TestCase> = Vec::new();
+        for entry in &raw.test {
+            let line = line_of(text, entry.span().start);
+            let own = entry.get_ref();
+            let name = own
+                .name
+                .clone()
+                .ok_or_else(|| error(line, "a [[test]] needs a `name`".into()))?;
+            let at = |m: String| error(line, format!("test {name:?}: {m}"));
+            if !valid_name(&name) {
+                return Err(at(
+                    "names may hold only letters, digits, '-', '_' and '.'".into()
+                ));
+            }
+            if tests.iter().any(|t| t.name == name) {
+                return Err(at("a test of this name comes earlier".into()));
+            }
+            let settings = match &own.preset {
+                None => own.clone(),
+                Some(p) => {
+                    let preset = raw
+                        .presets
+                        .get(p)
+                        .ok_or_else(|| at(format!("no [presets.{p}] table")))?;
+                    own.over(preset.get_ref())
+                }
+            };
+            let scene = settings
+                .scene
+                .as_deref()
+                .ok_or_else(|| at("needs a `scene` (\"builtin:NAME\" or a glTF path)".into()))?;
+            let scene = match scene.strip_prefix("builtin:") {
+                Some(b) => {
+                    if !builtin::BUILTINS.iter().any(|i| i.name == b) {
+                        let names: Vec<&str> = builtin::BUILTINS.iter().map(|i| i.name).collect();
+                        return Err(at(format!(
+                            "no built-in scene {b:?}; available: {}",
+                            names.join(", ")
+                        )));
+                    }
+                    SceneSource::Builtin(b.to_owned())
+                }
+                None => {
+                    let file = dir.join(scene);
+                    if !file.is_file() {
+                        return Err(at(format!("scene {}: no such file", file.display())));
+                    }
+                    SceneSource::File(file)
+                }
+            };
+            if let Some([w, h]) = settings.size {
+                if w > MAX_SIZE || h > MAX_SIZE {
+                    return Err(at(format!(
+                        "size {w}x{h} exceeds the suite's limit of {MAX_SIZE}x{MAX_SIZE}"
+                    )));
+                }
+            }
+            let options = settings.render_options().map_err(&at)?;
+            let thresholds = settings.thresholds().map_err(&at)?;
+            tests.push(TestCase {
+                name,
+                scene,
+                settings,
+                options,
+                thresholds,
+                line,
+            });
+        }
+        let goldens_dir = dir.join(raw.goldens.as_deref().unwrap_or("goldens"));
+        Ok(Self {
+            path: path.to_owned(),
+            dir,
+            goldens_dir,
+            tests,
+        })
+    }
+
+    /// The tests whose names contain `filter` (all of them for `None`).
+    pub fn selected<'a>(&'a self, filter: Option<&'a str>) -> impl Iterator<Item = &'a TestCase> {
+        self.tests
+            .iter()
+            .filter(move |t| filter.is_none_or(|f| t.name.contains(f)))
+    }
+
+    /// The golden image of `test`.
+    pub fn golden_path(&self, test: &TestCase) -> PathBuf {
+        self.goldens_dir.join(format!("{}.png", test.name))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Manifest, SuiteError> {
+        Manifest::parse(text, Path::new("suite/manifest.toml"))
+    }
+
+    fn message(e: SuiteError) -> (usize, String) {
+        match e {
+            SuiteError::Manifest { line, message, .. } => (line, message),
+            other => panic!("not a manifest error: {other}"),
+        }
+    }
+
+    const GOOD: &str = r#"
+[presets.small]
+size = [64, 48]
+shading = "phong"
+flip_mean = 0.002
+
+[[test]]
+name = "teapot"
+scene = "builtin:teapot-flat"
+preset = "small"
+phong_mode = "gouraud"
+
+[[test]]
+name = "tori-big"
+scene = "builtin:tori"
+size = [256, 256]
+max_abs_diff = 4
+"#;
+
+    #[test]
+    fn presets_merge_into_tests_and_paths_resolve_against_the_manifest() {
+        let m = parse(GOOD).unwrap();
+        assert_eq!(m.goldens_dir, Path::new("suite/goldens"));
+        assert_eq!(m.tests.len(), 2);
+        let t = &m.tests[0];
+        assert_eq!(t.scene, SceneSource::Builtin("teapot-flat".into()));
+        assert_eq!((t.options.width, t.options.height), (64, 48));
+        assert_eq!(t.options.shading, Some(crate::ShadingModel::Phong));
+        assert_eq!(t.options.phong_mode, Some(crate::PhongMode::Gouraud));
+        assert_eq!(t.thresholds.flip_mean, 0.002);
+        assert_eq!(t.line, 7, "the line of its [[test]] header");
+        assert_eq!(m.tests[1].thresholds.max_abs_diff, Some(4));
+        assert_eq!(m.golden_path(t), Path::new("suite/goldens/teapot.png"));
+        assert_eq!(m.selected(Some("tori")).count(), 1);
+        assert_eq!(m.selected(None).count(), 2);
+    }
+
+    #[test]
+    fn unknown_keys_and_bad_values_are_errors_with_their_line() {
+        let (line, msg) = message(
+            parse("[[test]]\nname = \"a\"\nscene = \"builtin:tori\"\nshinyness = 3\n").unwrap_err(),
+        );
+        assert_eq!(line, 4);
+        assert!(msg.contains("unknown field `shinyness`"), "{msg}");
+
+        let (line, msg) = message(
+            parse("[[test]]\nname = \"a\"\nscene = \"builtin:tori\"\nsize = [512, 512]\n")
+                .unwrap_err(),
+        );
+        assert_eq!(line, 1);
+        assert!(msg.contains("exceeds") && msg.contains("256"), "{msg}");
+
+        let (_, msg) =
+            message(parse("[[test]]\nname = \"a\"\nscene = \"builtin:nope\"\n").unwrap_err());
+        assert!(msg.contains("nope"), "{msg}");
+        let (_, msg) =
+            message(parse("[[test]]\nname = \"a\"\nscene = \"missing.glb\"\n").unwrap_err());
+        assert!(msg.contains("no such file"), "{msg}");
+        let (_, msg) = message(
+            parse("[[test]]\nname = \"a\"\nscene = \"builtin:tori\"\npreset = \"p\"\n")
+                .unwrap_err(),
+        );
+        assert!(msg.contains("presets.p"), "{msg}");
+        let (_, msg) =
+            message(parse("[[test]]\nname = \"a/b\"\nscene = \"builtin:tori\"\n").unwrap_err());
+        assert!(msg.contains("names may hold"), "{msg}");
+        let (_, msg) = message(
+            parse("[[test]]\nname = \"a\"\nscene = \"builtin:tori\"\nshading = \"toon\"\n")
+                .unwrap_err(),
+        );
+        assert!(msg.contains("toon"), "{msg}");
+        let dup = "[[test]]\nname = \"a\"\nscene = \"builtin:tori\"\n[[test]]\nname = \"a\"\nscene = \"builtin:tori\"\n";
+        let (line, msg) = message(parse(dup).unwrap_err());
+        assert!(line == 4 && msg.contains("earlier"), "{line} {msg}");
+        let (line, _) = message(parse("[presets.p]\nscene = \"builtin:tori\"\n").unwrap_err());
+        assert_eq!(line, 1);
+        let (line, _) = message(parse("goldens = 3\n").unwrap_err());
+        assert_eq!(line, 1);
+    }
+}

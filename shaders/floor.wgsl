@@ -1,0 +1,21 @@
+// The benchmarks' floor: the same geometry and camera drawn with the most trivial pipeline
+// there is — depth test and a constant colour, nothing else.
+
+#include "frame.wgsl"
+
+struct DrawPush {
+    draw: u32,
+}
+
+var<immediate> push: DrawPush;
+
+@vertex
+fn vs_main(@location(0) position: vec3<f32>) -> @builtin(position) vec4<f32> {
+    let world = draws[push.draw].world_from_local * vec4<f32>(position, 1.0);
+    return frame.clip_from_view * frame.view_from_world * world;
+}
+
+@fragment
+fn fs_main() -> @location(0) vec4<f32> {
+    return vec4<f32>(0.5, 0.5, 0.5, 1.0);
+}
