@@ -6,7 +6,6 @@
 
 #include "frame.wgsl"
 #include "lighting.wgsl"
-#include "shadows.wgsl"
 #include "material_textures.wgsl"
 
 struct DrawPush {
@@ -68,18 +67,6 @@ fn to_view(in: VertexIn) -> ViewVertex {
 
 fn two_sided() -> bool {
     return (frame.settings.y & FLAG_TWO_SIDED) != 0u;
-}
-
-fn visibilities(p: vec3<f32>, n_geom: vec3<f32>) -> array<f32, 16> {
-    var vis: array<f32, 16>;
-    let count = min(frame.settings.z, MAX_LIGHTS);
-    for (var i = 0u; i < MAX_LIGHTS; i = i + 1u) {
-        vis[i] = 1.0;
-        if i < count {
-            vis[i] = shadow_visibility(frame.lights[i], p, n_geom);
-        }
-    }
-    return vis;
 }
 
 // The material with what its textures say at this fragment, for `shade`.
@@ -179,7 +166,7 @@ fn fs_phong(in: FragmentVaryings, @builtin(front_facing) front_facing: bool) -> 
         n = -n;
     }
     let mat = textured_material(mat_in, surface);
-    let s = shade(in.p_view, n, mat, visibilities(in.p_view, geometric));
+    let s = shade(in.p_view, n, mat, geometric);
     return compose(mat, s, surface);
 }
 
@@ -197,7 +184,7 @@ fn fs_flat(in: FragmentVaryings, @builtin(front_facing) front_facing: bool) -> @
         n = -n;
     }
     let mat = textured_material(mat_in, surface);
-    let s = shade(in.p_view, n, mat, visibilities(in.p_view, geometric));
+    let s = shade(in.p_view, n, mat, geometric);
     return compose(mat, s, surface);
 }
 
@@ -213,11 +200,11 @@ fn vs_gouraud(in: VertexIn) -> GouraudVaryings {
     }
     var out: GouraudVaryings;
     out.clip = v.clip;
-    let front = shade(v.p, n, mat, visibilities(v.p, n));
+    let front = shade(v.p, n, mat, n);
     out.front_nonspec = front.nonspec;
     out.front_spec = front.spec;
     if two_sided() {
-        let back = shade(v.p, -n, mat, visibilities(v.p, -n));
+        let back = shade(v.p, -n, mat, -n);
         out.back_nonspec = back.nonspec;
         out.back_spec = back.spec;
     } else {

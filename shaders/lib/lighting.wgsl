@@ -1,9 +1,10 @@
 // The course's lighting models, line by line from spec/lighting.md: Phong (S3.9),
 // Cook-Torrance as the book states it (S4.2-S4.5), and the glTF 2.0 metallic-roughness BRDF.
-// Requires frame.wgsl. Shadow visibility comes from the caller (shadows.wgsl).
+// Shadow visibility V_i comes from shadows.wgsl, evaluated per light inside the loop.
 
 #include "frame.wgsl"
 #include "environment.wgsl"
+#include "shadows.wgsl"
 
 const PI: f32 = 3.14159265358979;
 
@@ -197,8 +198,8 @@ fn gltf_brdf(mat: Material, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> Shaded 
 }
 
 // All lights at view-space point p with unit normal n (already flipped for two-sided
-// lighting); `visibility[i]` is light i's shadow factor V_i.
-fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, visibility: array<f32, 16>) -> Shaded {
+// lighting); shadow lookups use the geometric normal `n_geom` for their normal offset.
+fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, n_geom: vec3<f32>) -> Shaded {
     let v = view_vector(p);
     let model = frame.settings.x;
     var mat = mat_in;
@@ -249,7 +250,11 @@ fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, visibility: array<f32, 16
                 }
             }
         }
-        let vis = visibility[i];
+        // Only lights that can add something are looked up in their shadow map.
+        var vis = 1.0;
+        if ln > 0.0 && s.factor > 0.0 {
+            vis = shadow_visibility(light, p, n_geom);
+        }
         out.nonspec = out.nonspec + s.factor * (a_i + vis * d_i);
         out.spec = out.spec + s.factor * vis * s_i;
     }
