@@ -72,6 +72,8 @@ pub struct RenderScene {
     pub cameras: Vec<SceneCamera>,
     /// Defaults.
     pub preset: Preset,
+    /// An environment the scene brings itself (used when no `--hdri` is given).
+    pub environment: Option<std::sync::Arc<ashlight_graph::textures::EquirectImage>>,
 }
 
 /// The plane `(a, b, c, d)` a primitive lies in after `world`, if it is flat.
@@ -175,6 +177,7 @@ impl RenderScene {
                 camera: None,
                 size: None,
             },
+            environment: None,
         }
     }
 }

@@ -229,7 +229,7 @@ impl Renderer {
         let gpu_scene = GpuScene::upload(&self.ctx, &objects, &scene.textures)?;
         let upload_ms = upload_start.elapsed().as_secs_f64() * 1e3;
 
-        self.configure_environment(options)?;
+        self.configure_environment(scene, options)?;
         let big = vk::Extent2D {
             width: w * factor,
             height: h * factor,
@@ -266,22 +266,40 @@ impl Renderer {
         })
     }
 
-    /// Loads (once per path) and selects the environment of `options.hdri`, or none.
-    fn configure_environment(&mut self, options: &RenderOptions) -> Result<()> {
-        let Some(path) = &options.hdri else {
-            self.lighting.set_environment(None, 0.0, false);
-            return Ok(());
+    /// Selects the environment of `options.hdri`, else the scene's own, else none. Maps are
+    /// loaded once per file (or per scene environment) and then kept.
+    fn configure_environment(
+        &mut self,
+        scene: &RenderScene,
+        options: &RenderOptions,
+    ) -> Result<()> {
+        let (key, source) = match (&options.hdri, &scene.environment) {
+            (Some(path), _) => (path.clone(), None),
+            (None, Some(image)) => (
+                std::path::PathBuf::from(format!("builtin:{}", scene.name)),
+                Some(image.clone()),
+            ),
+            (None, None) => {
+                self.lighting.set_environment(None, 0.0, false);
+                return Ok(());
+            }
         };
-        let maps = match self.environments.get(path) {
+        let maps = match self.environments.get(&key) {
             Some(m) => m.clone(),
             None => {
-                let maps = EnvironmentMaps::load(&self.ctx, path, &EnvironmentOptions::default())
-                    .map_err(|e| Error::Image {
-                    path: path.clone(),
+                let loaded = match &source {
+                    Some(image) => EnvironmentMaps::from_equirect(
+                        &self.ctx,
+                        image,
+                        &EnvironmentOptions::default(),
+                    ),
+                    None => EnvironmentMaps::load(&self.ctx, &key, &EnvironmentOptions::default()),
+                };
+                let maps = std::sync::Arc::new(loaded.map_err(|e| Error::Image {
+                    path: key.clone(),
                     detail: e.to_string(),
-                })?;
-                let maps = std::sync::Arc::new(maps);
-                self.environments.insert(path.clone(), maps.clone());
+                })?);
+                self.environments.insert(key, maps.clone());
                 maps
             }
         };

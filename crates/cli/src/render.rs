@@ -59,11 +59,11 @@ Scenes without lights get the default light rig: a white key light from the uppe
 are framed automatically (azimuth 30°, elevation 20°).
 Output format by extension: .png (8-bit sRGB, straight alpha; --png16 for 16 bits), .exr
 (scene-linear before tone mapping; half floats, --exr-float for 32-bit); -o - writes PNG to stdout.
--o accepts {model} (the input's name) and {n} (its position) for several inputs.")]
+-o accepts {model} (the input's name) and {index} (its position) for several inputs.")]
 pub struct RenderArgs {
     /// glTF 2.0 files (.gltf, .glb).
     inputs: Vec<PathBuf>,
-    /// Output file (.png or .exr), a template with {model}/{n}, or - for PNG on stdout.
+    /// Output file (.png or .exr), a template with {model}/{index}, or - for PNG on stdout.
     #[arg(short, long, default_value = "{model}.png")]
     output: String,
     /// Render a built-in scene (see --list-builtins).
@@ -250,7 +250,7 @@ fn output_path(template: &str, model: &str, n: usize) -> PathBuf {
     PathBuf::from(
         template
             .replace("{model}", model)
-            .replace("{n}", &n.to_string()),
+            .replace("{index}", &n.to_string()),
     )
 }
 
@@ -302,11 +302,11 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     }
     let to_stdout = args.output == "-";
     if jobs.len() > 1
-        && (to_stdout || !(args.output.contains("{model}") || args.output.contains("{n}")))
+        && (to_stdout || !(args.output.contains("{model}") || args.output.contains("{index}")))
     {
         return Err(Failure::new(
             failure::USAGE,
-            "several inputs need an -o template with {model} or {n}",
+            "several inputs need an -o template with {model} or {index}",
         ));
     }
     for job in &jobs {

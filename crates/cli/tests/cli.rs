@@ -240,7 +240,7 @@ fn png_goes_to_stdout_with_dash() {
 #[test]
 fn several_inputs_share_a_device_and_fill_the_template() {
     let dir = tempfile::tempdir().unwrap();
-    let template = dir.path().join("{model}-{n}.png");
+    let template = dir.path().join("{model}-{index}.png");
     let out = ashlight()
         .arg("render")
         .arg(assets().join("Box/Box.glb"))
