@@ -19,7 +19,7 @@
 pub mod bench;
 pub mod builtin;
 pub mod camera;
-mod embed;
+pub mod embed;
 mod error;
 mod options;
 mod output;
