@@ -90,6 +90,10 @@ pub const BUILTINS: &[BuiltinInfo] = &[
         name: "mirror-sphere",
         description: "RS-12: a mirror sphere reflecting a blue room's environment map",
     },
+    BuiltinInfo {
+        name: "cube-grid",
+        description: "benchmark: 10,000 cubes, one draw each, under one shadow-casting light",
+    },
 ];
 
 fn phong_material(ambient: Vec3, diffuse: Vec3, specular: Vec3, shininess: f32) -> Material {
@@ -575,6 +579,53 @@ fn mirror_sphere() -> RenderScene {
     }
 }
 
+/// A 100 × 100 grid of small cubes, each its own object (one draw per pass), for measuring
+/// the CPU cost of recording many draws (`ashlight bench --builtin cube-grid`).
+fn cube_grid() -> RenderScene {
+    const SIDE: usize = 100;
+    let colours = [
+        Vec3::new(0.8, 0.3, 0.2),
+        Vec3::new(0.2, 0.5, 0.8),
+        Vec3::new(0.3, 0.7, 0.3),
+    ];
+    let materials = colours
+        .iter()
+        .map(|c| phong_material(*c * 0.2, *c, Vec3::splat(0.3), 20.0))
+        .collect();
+    let cube = procedural::cube_face_normals(0.7);
+    let half = (SIDE as f32 - 1.0) / 2.0;
+    let objects = (0..SIDE * SIDE)
+        .map(|i| {
+            let (x, z) = ((i % SIDE) as f32 - half, (i / SIDE) as f32 - half);
+            let world = Mat4::from_translation(Vec3::new(x, 0.0, z));
+            object(cube.clone(), world, i % colours.len())
+        })
+        .collect();
+    let mut key = white(LightKind::Directional {
+        direction: Vec3::new(-0.4, -1.0, -0.3).normalize(),
+    });
+    key.casts_shadows = true;
+    RenderScene {
+        name: "cube-grid".into(),
+        objects,
+        materials,
+        textures: vec![],
+        lights: vec![key],
+        cameras: vec![],
+        preset: Preset {
+            settings: phong_settings(PhongMode::Phong),
+            camera: Some(LookAt {
+                eye: Vec3::new(0.0, 90.0, 90.0),
+                target: Vec3::ZERO,
+                up: Vec3::Y,
+                fov_deg: 50.0,
+            }),
+            size: Some((512, 512)),
+        },
+        environment: None,
+    }
+}
+
 /// The built-in scene called `name`.
 pub fn load(name: &str) -> Result<RenderScene> {
     let scene = match name {
@@ -605,6 +656,7 @@ pub fn load(name: &str) -> Result<RenderScene> {
         "torus-textured" => torus_textured(),
         "torus-bump" => torus_bump(),
         "mirror-sphere" => mirror_sphere(),
+        "cube-grid" => cube_grid(),
         _ => {
             return Err(Error::UnknownBuiltin {
                 name: name.into(),
