@@ -250,7 +250,10 @@ fn output_path(template: &str, model: &str, n: usize) -> PathBuf {
     PathBuf::from(
         template
             .replace("{model}", model)
-            .replace("{index}", &n.to_string()),
+            .replace("{index}", &n.to_string())
+            // `{n}` is the same placeholder (clap's help text cannot show it, so it is not
+            // advertised there).
+            .replace("{n}", &n.to_string()),
     )
 }
 
@@ -302,7 +305,10 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     }
     let to_stdout = args.output == "-";
     if jobs.len() > 1
-        && (to_stdout || !(args.output.contains("{model}") || args.output.contains("{index}")))
+        && (to_stdout
+            || !(["{model}", "{index}", "{n}"]
+                .iter()
+                .any(|p| args.output.contains(p))))
     {
         return Err(Failure::new(
             failure::USAGE,

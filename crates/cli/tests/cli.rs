@@ -256,6 +256,21 @@ fn several_inputs_share_a_device_and_fill_the_template() {
     );
     assert!(dir.path().join("Box-0.png").exists());
     assert!(dir.path().join("sphere-1.png").exists());
+    // `{n}` is an alias of `{index}`.
+    let out = ashlight()
+        .arg("render")
+        .arg(assets().join("Box/Box.glb"))
+        .arg(assets().join("sphere/sphere.gltf"))
+        .args(["--size", "32x32", "-o"])
+        .arg(dir.path().join("n{n}.png"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.path().join("n0.png").exists() && dir.path().join("n1.png").exists());
     // Without a template, several inputs are a usage error.
     let out = ashlight()
         .arg("render")
