@@ -28,6 +28,14 @@ pub struct ContextDesc {
     pub validation: bool,
     /// Which physical device to use.
     pub device: DeviceSelector,
+    /// Instance extensions to enable besides ashlight's own, e.g. those a window surface
+    /// needs (`ContextDesc::for_window` with the `window` feature fills them in). Creation
+    /// fails with [`DeviceError::ExtensionMissing`] when one is not available.
+    pub instance_extensions: Vec<&'static CStr>,
+    /// Enable `VK_KHR_swapchain` on the device, for presenting to a window
+    /// ([`DeviceCapabilities::swapchain`]). Creation fails with
+    /// [`DeviceError::ExtensionMissing`] when the device does not have it.
+    pub swapchain: bool,
 }
 
 impl Default for ContextDesc {
@@ -38,6 +46,8 @@ impl Default for ContextDesc {
             application_name: "ashlight".into(),
             validation: debug::validation_from_env(),
             device: DeviceSelector::from_env(),
+            instance_extensions: Vec::new(),
+            swapchain: false,
         }
     }
 }
@@ -88,6 +98,9 @@ pub struct DeviceCapabilities {
     pub max_push_constants_size: u32,
     /// Colour sample counts supported for framebuffers.
     pub framebuffer_color_sample_counts: vk::SampleCountFlags,
+    /// `VK_KHR_swapchain` is enabled (asked for with [`ContextDesc::swapchain`], or enabled
+    /// by the host of an external device).
+    pub swapchain: bool,
 }
 
 /// The handles a context is built on and which of them it owns. Dropping it destroys, in
@@ -230,7 +243,7 @@ fn load_entry() -> Result<ash::Entry> {
 /// Used by `ashlight devices` and by [`Context::new`].
 pub fn enumerate_adapters() -> Result<Vec<AdapterInfo>> {
     let entry = load_entry()?;
-    let instance = create_instance(&entry, "ashlight", false, None)?;
+    let instance = create_instance(&entry, "ashlight", false, None, &[])?;
     // SAFETY: the instance was just created and is destroyed before returning.
     let result = unsafe { adapters_of(&instance) };
     unsafe { instance.destroy_instance(None) };
@@ -242,6 +255,7 @@ fn create_instance(
     application_name: &str,
     validation: bool,
     user_data: Option<*const ValidationCounters>,
+    extra_extensions: &[&'static CStr],
 ) -> Result<ash::Instance> {
     // SAFETY: plain queries on a loaded entry.
     let version = unsafe { entry.try_enumerate_instance_version() }
@@ -283,11 +297,25 @@ fn create_instance(
     } else {
         vec![]
     };
-    let extension_names: Vec<*const c_char> = if want_debug && has_debug_utils {
-        vec![ash::ext::debug_utils::NAME.as_ptr()]
+    let mut enabled: Vec<&CStr> = if want_debug && has_debug_utils {
+        vec![ash::ext::debug_utils::NAME]
     } else {
         vec![]
     };
+    for &name in extra_extensions {
+        if !extensions
+            .iter()
+            .any(|e| e.extension_name_as_c_str() == Ok(name))
+        {
+            return Err(DeviceError::ExtensionMissing {
+                name: name.to_string_lossy().into_owned(),
+            });
+        }
+        if !enabled.contains(&name) {
+            enabled.push(name);
+        }
+    }
+    let extension_names: Vec<*const c_char> = enabled.iter().map(|e| e.as_ptr()).collect();
     let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
     let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
     let mut messenger = user_data.map(debug::messenger_info);
@@ -464,6 +492,7 @@ impl Context {
             &desc.application_name,
             desc.validation,
             Some(user_data.ptr()),
+            &desc.instance_extensions,
         )?;
         let mut handles = Handles {
             entry,
@@ -495,7 +524,14 @@ impl Context {
         );
         // SAFETY: the physical device belongs to the instance and meets the requirements
         // (`choose` only returns devices with nothing missing).
-        let parts = unsafe { create_device(&handles.instance, handles.physical_device, chosen) }?;
+        let parts = unsafe {
+            create_device(
+                &handles.instance,
+                handles.physical_device,
+                chosen,
+                desc.swapchain,
+            )
+        }?;
         Self::assemble(handles, parts)
     }
 
@@ -614,10 +650,16 @@ impl Context {
             tracing::info!("host device without optional feature {name}: not used");
         }
         let push_descriptor = extensions.contains(&ash::khr::push_descriptor::NAME);
+        let swapchain = extensions.contains(&ash::khr::swapchain::NAME);
         // SAFETY: the physical device belongs to the instance.
         let properties = unsafe { instance.get_physical_device_properties(physical_device) };
         let parts = DeviceParts {
-            capabilities: capabilities_of(&properties, &enabled_features, push_descriptor),
+            capabilities: capabilities_of(
+                &properties,
+                &enabled_features,
+                push_descriptor,
+                swapchain,
+            ),
             graphics: QueueInfo {
                 family: queue_family,
                 queue,
@@ -810,6 +852,7 @@ fn capabilities_of(
     properties: &vk::PhysicalDeviceProperties,
     enabled: &DeviceFeatures,
     push_descriptor: bool,
+    swapchain: bool,
 ) -> DeviceCapabilities {
     let limits = &properties.limits;
     DeviceCapabilities {
@@ -821,11 +864,12 @@ fn capabilities_of(
         timestamp_period_ns: limits.timestamp_period,
         max_push_constants_size: limits.max_push_constants_size,
         framebuffer_color_sample_counts: limits.framebuffer_color_sample_counts,
+        swapchain,
     }
 }
 
 /// Creates the logical device with ashlight's required features and the optional ones the
-/// device offers.
+/// device offers, and `VK_KHR_swapchain` when `swapchain` is set.
 ///
 /// # Safety
 /// `physical_device` belongs to `instance` and satisfies `adapter.missing.is_empty()`.
@@ -833,6 +877,7 @@ unsafe fn create_device(
     instance: &ash::Instance,
     physical_device: vk::PhysicalDevice,
     adapter: AdapterInfo,
+    swapchain: bool,
 ) -> Result<DeviceParts> {
     let requirements = Requirements::get();
     let families = instance.get_physical_device_queue_family_properties(physical_device);
@@ -880,6 +925,14 @@ unsafe fn create_device(
     if push_descriptor {
         extensions.push(ash::khr::push_descriptor::NAME.as_ptr());
     }
+    if swapchain {
+        if !has_ext(ash::khr::swapchain::NAME) {
+            return Err(DeviceError::ExtensionMissing {
+                name: "VK_KHR_swapchain".into(),
+            });
+        }
+        extensions.push(ash::khr::swapchain::NAME.as_ptr());
+    }
 
     let enabled =
         requirements.features_to_enable(&DeviceFeatures::supported(instance, physical_device));
@@ -902,7 +955,7 @@ unsafe fn create_device(
     };
     let properties = instance.get_physical_device_properties(physical_device);
     Ok(DeviceParts {
-        capabilities: capabilities_of(&properties, &enabled, push_descriptor),
+        capabilities: capabilities_of(&properties, &enabled, push_descriptor, swapchain),
         graphics: queue(graphics_family),
         transfer: transfer_family.map(queue),
         adapter,

@@ -9,6 +9,8 @@
 //!   resources destroyed only once the GPU is done with them (a timeline semaphore).
 //! - Submission: [`Context::submit_and_wait`] and a [`FrameRing`] of frames in flight.
 //! - Transfers: staging uploads and readback ([`ReadbackImage`]).
+//! - With the `window` feature: a [`Surface`] for a window's raw handles and a [`Swapchain`]
+//!   with frames in flight, recreated on resize, out-of-date and suboptimal.
 //! - The synchronisation table [`Access`] → `(stage, access, layout)` that every barrier is
 //!   derived from.
 //!
@@ -30,6 +32,8 @@ mod requirements;
 mod resources;
 mod selection;
 mod submit;
+#[cfg(feature = "window")]
+mod swapchain;
 pub mod test_host;
 pub mod testing;
 mod transfer;
@@ -55,6 +59,11 @@ pub use resources::{
 };
 pub use selection::{choose, AdapterInfo, DeviceSelector};
 pub use submit::FrameRing;
+#[cfg(feature = "window")]
+pub use swapchain::{
+    choose_extent, choose_format, choose_image_count, choose_present_mode, surface_extensions,
+    Frame, Surface, Swapchain, SwapchainDesc, FRAMES_IN_FLIGHT,
+};
 pub use transfer::ReadbackImage;
 
 pub use ash;
