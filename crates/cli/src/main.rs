@@ -12,6 +12,8 @@ mod inspect;
 mod parse;
 mod render;
 mod test;
+#[cfg(feature = "window")]
+mod view;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -45,6 +47,10 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Run a render-test manifest: render each test, compare it with its golden by FLIP.
     Test(test::TestArgs),
+    /// Show a scene in a window: orbit/pan/zoom with the mouse, L/M/S/W switch lighting
+    /// model, Phong mode, shadows and wireframe (built with the `window` feature).
+    #[cfg(feature = "window")]
+    View(view::ViewArgs),
 }
 
 fn init_logging(verbose: u8, quiet: bool) {
@@ -74,6 +80,8 @@ fn main() -> ExitCode {
         Command::Compare(args) => compare::run(&args),
         Command::Bench(args) => bench::run(&args, started),
         Command::Test(args) => test::run(&args),
+        #[cfg(feature = "window")]
+        Command::View(args) => view::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
