@@ -9,11 +9,13 @@
 //! gives the frame back with `Renderer::frame_finished` once its fence says it finished.
 //!
 //! ```text
-//! host_app [SCENE] [--frames N]
+//! host_app [SCENE] [--frames N [--resizes R]]
 //! ```
 //! SCENE is a built-in scene name (default `teapot-gouraud-specular`) or a `.gltf`/`.glb`
 //! file. `--frames N` exits after N frames with status 0 — or 1 when anything failed or the
 //! validation layer (on in debug builds; `ASHLIGHT_VALIDATION=0|1`) reported a message.
+//! `--resizes R` also resizes the window R times along the way (each resize waits until the
+//! swapchain has the new size) and fails unless the swapchain was recreated for each.
 
 mod error;
 mod host;
@@ -43,6 +45,9 @@ struct Args {
     /// Exit after this many frames (automated mode).
     #[arg(long)]
     frames: Option<u64>,
+    /// With --frames: resize the window this many times along the way.
+    #[arg(long, default_value_t = 0, requires = "frames")]
+    resizes: u32,
     /// The window's initial width.
     #[arg(long, default_value_t = 480)]
     width: u32,
@@ -76,6 +81,7 @@ struct State {
     window: Window,
     needs_recreate: bool,
     frames: u64,
+    recreations: u32,
 }
 
 impl State {
@@ -112,6 +118,7 @@ impl State {
             window,
             needs_recreate: false,
             frames: 0,
+            recreations: 0,
         })
     }
 
@@ -153,6 +160,7 @@ impl State {
         let new = HostSwapchain::new(&self.host, wanted, Some(&mut self.swapchain))?;
         self.swapchain = new;
         self.needs_recreate = false;
+        self.recreations += 1;
         Ok(())
     }
 
@@ -314,6 +322,10 @@ struct App {
     state: Option<State>,
     error: Option<HostError>,
     frames: u64,
+    recreations: u32,
+    /// Resizes requested so far (automated mode), and the size asked for last.
+    resizes: u32,
+    requested: Option<vk::Extent2D>,
 }
 
 impl App {
@@ -339,13 +351,36 @@ impl ApplicationHandler for App {
         };
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
-            WindowEvent::Resized(_) => state.needs_recreate = true,
+            WindowEvent::Resized(size) => {
+                // Already matched when an out-of-date swapchain was recreated first.
+                state.needs_recreate |= (size.width, size.height)
+                    != (state.swapchain.extent.width, state.swapchain.extent.height);
+            }
             WindowEvent::RedrawRequested => {
                 if let Err(e) = state.draw() {
                     return self.fail(event_loop, e);
                 }
                 self.frames = state.frames;
-                if self.args.frames.is_some_and(|n| state.frames >= n) {
+                self.recreations = state.recreations;
+                let Some(n) = self.args.frames else {
+                    return;
+                };
+                // Automated mode: the next resize once the last one reached the swapchain.
+                let landed = self.requested.is_none_or(|r| r == state.swapchain.extent);
+                let due = u64::from(self.resizes + 1) * n / u64::from(self.args.resizes + 1);
+                if landed && self.resizes < self.args.resizes && state.frames >= due {
+                    self.resizes += 1;
+                    let size = PhysicalSize::new(
+                        self.args.width + 16 * self.resizes,
+                        self.args.height + 12 * self.resizes,
+                    );
+                    self.requested = Some(vk::Extent2D {
+                        width: size.width,
+                        height: size.height,
+                    });
+                    let _ = state.window.request_inner_size(size);
+                }
+                if state.frames >= n && self.resizes == self.args.resizes && landed {
                     event_loop.exit();
                 }
             }
@@ -382,6 +417,9 @@ fn main() {
         state: None,
         error: None,
         frames: 0,
+        recreations: 0,
+        resizes: 0,
+        requested: None,
     };
     if let Err(e) = event_loop.run_app(&mut app) {
         app.error
@@ -390,9 +428,16 @@ fn main() {
     app.state = None;
     let messages = host::VALIDATION_MESSAGES.load(Ordering::SeqCst);
     println!(
-        "host_app: presented {} frames; {messages} validation message(s)",
-        app.frames
+        "host_app: presented {} frames, {} resizes, {} swapchain recreations; {messages} \
+         validation message(s)",
+        app.frames, app.resizes, app.recreations
     );
+    if app.recreations < app.args.resizes {
+        app.error.get_or_insert(HostError::Setup(format!(
+            "{} resizes but only {} swapchain recreations",
+            app.args.resizes, app.recreations
+        )));
+    }
     if let Some(e) = app.error {
         eprintln!("host_app: {e}");
         std::process::exit(1);
