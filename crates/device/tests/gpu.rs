@@ -401,3 +401,27 @@ fn adapters_are_listed_without_creating_a_device() {
     assert!(chosen.missing.is_empty());
     assert!(chosen.api_version >= vk::API_VERSION_1_3);
 }
+
+#[test]
+fn extra_instance_extensions_and_the_swapchain_extension_are_enabled_on_request() {
+    let err = Context::new(ContextDesc {
+        instance_extensions: vec![c"VK_KHR_no_such_extension"],
+        ..ContextDesc::for_tests()
+    })
+    .unwrap_err();
+    assert!(
+        matches!(&err, DeviceError::ExtensionMissing { name } if name == "VK_KHR_no_such_extension"),
+        "{err}"
+    );
+    assert!(!ashlight_device::testing::context().capabilities().swapchain);
+    let ctx = Context::new(ContextDesc {
+        instance_extensions: vec![c"VK_KHR_surface"],
+        swapchain: true,
+        ..ContextDesc::for_tests()
+    })
+    .unwrap();
+    assert!(ctx.capabilities().swapchain);
+    let counters = ctx.validation();
+    drop(ctx);
+    counters.assert_clean();
+}
