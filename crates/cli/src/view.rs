@@ -43,6 +43,30 @@ pub struct ViewArgs {
     /// exercise every setting).
     #[arg(long)]
     cycle_keys: bool,
+    /// The present mode; FIFO (vsync) when the surface does not offer the one asked for.
+    #[arg(long, value_enum, default_value_t = PresentMode::Fifo)]
+    present_mode: PresentMode,
+}
+
+/// `--present-mode` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum PresentMode {
+    /// Wait for vertical blank (always available).
+    Fifo,
+    /// Replace the queued image; no tearing.
+    Mailbox,
+    /// Present at once; may tear.
+    Immediate,
+}
+
+impl PresentMode {
+    fn vk(self) -> vk::PresentModeKHR {
+        match self {
+            Self::Fifo => vk::PresentModeKHR::FIFO,
+            Self::Mailbox => vk::PresentModeKHR::MAILBOX,
+            Self::Immediate => vk::PresentModeKHR::IMMEDIATE,
+        }
+    }
 }
 
 /// The keys `--cycle-keys` presses in turn.
@@ -168,7 +192,12 @@ impl Viewer {
         // first (field order of `Viewer`).
         let surface = unsafe { Surface::new(&ctx, display, handle) }?;
         let size = window.inner_size();
-        let swapchain = Swapchain::new(&ctx, surface, SwapchainDesc::new(size.width, size.height))?;
+        let desc = SwapchainDesc {
+            present_mode: args.present_mode.vk(),
+            ..SwapchainDesc::new(size.width, size.height)
+        };
+        let swapchain = Swapchain::new(&ctx, surface, desc)?;
+        tracing::info!(present_mode = ?swapchain.present_mode(), format = ?swapchain.format(), "swapchain");
         let renderer = Renderer::with_context(ctx.clone())?;
         Ok(Self {
             renderer,
