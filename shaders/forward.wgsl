@@ -66,7 +66,7 @@ fn to_view(in: VertexIn) -> ViewVertex {
 }
 
 fn two_sided() -> bool {
-    return (frame.settings.y & FLAG_TWO_SIDED) != 0u;
+    return lighting_flag(FLAG_TWO_SIDED);
 }
 
 // The material with what its textures say at this fragment, for `shade`.
@@ -107,18 +107,18 @@ fn textured_material(mat_in: Material, surface: Surface) -> Material {
 // Cook-Torrance (S3.9 "Textures"); the glTF BRDF already used the textured base colour.
 fn compose(mat: Material, s: Shaded, surface: Surface) -> vec4<f32> {
     var rgb = s.nonspec + s.spec;
-    if frame.settings.x != MODEL_GLTF {
+    if LIGHTING_MODEL != MODEL_GLTF {
         rgb = s.nonspec * surface.texture.rgb + s.spec;
     }
     var alpha = 1.0;
-    if mat.textures.z == ALPHA_BLEND {
+    if MATERIAL_ALPHA_MODE == ALPHA_BLEND {
         alpha = surface.color.a;
     }
     return vec4<f32>(rgb, alpha);
 }
 
 fn alpha_test(mat: Material, surface: Surface) {
-    if mat.textures.z == ALPHA_MASK && surface.color.a < mat.texture_params.x {
+    if MATERIAL_ALPHA_MODE == ALPHA_MASK && surface.color.a < mat.texture_params.x {
         discard;
     }
 }
@@ -154,6 +154,7 @@ fn fs_phong(in: FragmentVaryings, @builtin(front_facing) front_facing: bool) -> 
     let geometric = face_normal(deriv);
     let mat_in = materials[draws[push.draw].material.x];
     let surface = sample_surface(mat_in, in.uv0, in.uv1, in.color, deriv);
+    let ts = sample_normal_map(mat_in, in.uv0, in.uv1, deriv);
     alpha_test(mat_in, surface);
     var n = in.n_view;
     if length(n) < 1e-6 {
@@ -161,7 +162,7 @@ fn fs_phong(in: FragmentVaryings, @builtin(front_facing) front_facing: bool) -> 
     } else {
         n = normalize(n);
     }
-    n = perturbed_normal(mat_in, n, in.tangent, deriv, in.uv0, in.uv1);
+    n = perturbed_normal(mat_in, n, in.tangent, ts, deriv, in.uv0, in.uv1);
     if two_sided() && !front_facing {
         n = -n;
     }

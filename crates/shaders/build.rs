@@ -112,6 +112,18 @@ fn main() {
             .collect::<Vec<_>>()
             .join(", ")
     ));
+    out.push_str("/// The sources of the built-in shaders (`shaders/*.wgsl`), by file name: what\n/// [`crate::Specializable`] compiles again with other pipeline constants.\npub static SOURCES: &[(&str, &str)] = &[");
+    for path in wgsl_files(&root) {
+        out.push_str(&format!(
+            "({:?}, include_str!({:?})),",
+            file_name(&path),
+            path.canonicalize()
+                .unwrap_or(path.clone())
+                .display()
+                .to_string()
+        ));
+    }
+    out.push_str("];\n");
     out.push_str("/// The include-only files of `shaders/lib/`, by name.\npub static LIBRARY: &[(&str, &str)] = &[");
     for (name, _) in &library {
         out.push_str(&format!(

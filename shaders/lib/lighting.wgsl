@@ -3,6 +3,7 @@
 // Shadow visibility V_i comes from shadows.wgsl, evaluated per light inside the loop.
 
 #include "frame.wgsl"
+#include "specialization.wgsl"
 #include "environment.wgsl"
 #include "shadows.wgsl"
 
@@ -26,9 +27,9 @@ struct LightSample {
     factor: f32,
 }
 
-fn sample_light(light: Light, p: vec3<f32>) -> LightSample {
+// `kind` is the light's LIGHT_*.
+fn sample_light(light: Light, kind: u32, p: vec3<f32>) -> LightSample {
     var out: LightSample;
-    let kind = u32(light.position.w);
     if kind == LIGHT_DIRECTIONAL {
         out.l = -normalize(light.direction.xyz);
         out.factor = 1.0;
@@ -66,12 +67,12 @@ struct Shaded {
 }
 
 fn flag(bit: u32) -> f32 {
-    return select(0.0, 1.0, (frame.settings.y & bit) != 0u);
+    return select(0.0, 1.0, lighting_flag(bit));
 }
 
 // The unit vector toward the viewer (S3.1).
 fn view_vector(p: vec3<f32>) -> vec3<f32> {
-    if (frame.settings.y & FLAG_LOCAL_VIEWER) != 0u {
+    if lighting_flag(FLAG_LOCAL_VIEWER) {
         return normalize(-p);
     }
     return vec3<f32>(0.0, 0.0, 1.0);
@@ -80,7 +81,7 @@ fn view_vector(p: vec3<f32>) -> vec3<f32> {
 // Phong's specular factor S_i for one light (S3.9).
 fn phong_specular_factor(l: vec3<f32>, n: vec3<f32>, v: vec3<f32>, ln: f32, f: f32) -> f32 {
     var base = 0.0;
-    if (frame.settings.y & FLAG_HALFWAY) != 0u {
+    if lighting_flag(FLAG_HALFWAY) {
         let hh = l + v;
         if length(hh) >= 1e-6 {
             base = max(dot(normalize(hh), n), 0.0);
@@ -201,7 +202,7 @@ fn gltf_brdf(mat: Material, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> Shaded 
 // lighting); shadow lookups use the geometric normal `n_geom` for their normal offset.
 fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, n_geom: vec3<f32>) -> Shaded {
     let v = view_vector(p);
-    let model = frame.settings.x;
+    let model = LIGHTING_MODEL;
     var mat = mat_in;
     if model == MODEL_COOK_TORRANCE {
         mat.emissive = vec4<f32>(mat.ct_emissive.rgb, mat.emissive.w);
@@ -218,10 +219,10 @@ fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, n_geom: vec3<f32>) -> Sha
     var out: Shaded;
     out.nonspec = flag(FLAG_EMISSIVE) * mat.emissive.rgb + e_a * mat.ambient.rgb * frame.global_ambient.rgb;
     out.spec = vec3<f32>(0.0);
-    let count = min(frame.settings.z, MAX_LIGHTS);
+    let count = min(LIGHT_COUNT, MAX_LIGHTS);
     for (var i = 0u; i < count; i = i + 1u) {
         let light = frame.lights[i];
-        let s = sample_light(light, p);
+        let s = sample_light(light, light_kind(i), p);
         let l = s.l;
         let ln = dot(l, n);
         let a_i = e_a * mat.ambient.rgb * light.ambient.rgb;
@@ -253,14 +254,14 @@ fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, n_geom: vec3<f32>) -> Sha
         // Only lights that can add something are looked up in their shadow map.
         var vis = 1.0;
         if ln > 0.0 && s.factor > 0.0 {
-            vis = shadow_visibility(light, p, n_geom);
+            vis = shadow_visibility(light, light_kind(i), shadow_kind(i), p, n_geom);
         }
         out.nonspec = out.nonspec + s.factor * (a_i + vis * d_i);
         out.spec = out.spec + s.factor * vis * s_i;
     }
     // The environment: a mirror term for Phong (textures.md §6), split-sum image-based
     // lighting for Cook-Torrance and the glTF BRDF.
-    if has_environment() {
+    if HAS_ENVIRONMENT {
         let r_world = view_to_world(2.0 * dot(v, n) * n - v);
         if model == MODEL_PHONG {
             out.spec = out.spec + e_s * mat.mirror.rgb * environment_radiance(r_world);

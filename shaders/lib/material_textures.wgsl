@@ -3,6 +3,7 @@
 // with its sampler; and how a material reads them (texture coordinate set, KHR_texture_transform).
 
 #include "frame.wgsl"
+#include "specialization.wgsl"
 
 @group(0) @binding(6) var base_color_texture: texture_2d<f32>;
 @group(0) @binding(7) var base_color_sampler: sampler;
@@ -18,12 +19,12 @@
 @group(0) @binding(17) var height_sampler: sampler;
 
 fn has_texture(mat: Material, slot: u32) -> bool {
-    return (mat.textures.x & (1u << slot)) != 0u;
+    return (MATERIAL_TEXTURES & (1u << slot)) != 0u;
 }
 
 // The texture coordinates a slot reads: its set, then its KHR_texture_transform.
 fn slot_uv(mat: Material, slot: u32, uv0: vec2<f32>, uv1: vec2<f32>) -> vec2<f32> {
-    let uv = select(uv0, uv1, (mat.textures.y & (1u << slot)) != 0u);
+    let uv = select(uv0, uv1, (MATERIAL_TEXCOORD1 & (1u << slot)) != 0u);
     let r0 = mat.uv_transform[2u * slot];
     let r1 = mat.uv_transform[2u * slot + 1u];
     return vec2<f32>(dot(r0.xyz, vec3<f32>(uv, 1.0)), dot(r1.xyz, vec3<f32>(uv, 1.0)));
@@ -54,7 +55,7 @@ fn derivatives(p: vec3<f32>, uv0: vec2<f32>, uv1: vec2<f32>) -> Derivatives {
 
 // The derivatives of a slot's (transformed) texture coordinates.
 fn slot_uv_derivatives(mat: Material, slot: u32, d: Derivatives) -> mat2x2<f32> {
-    let second = (mat.textures.y & (1u << slot)) != 0u;
+    let second = (MATERIAL_TEXCOORD1 & (1u << slot)) != 0u;
     let dx = select(d.duv0_dx, d.duv1_dx, second);
     let dy = select(d.duv0_dy, d.duv1_dy, second);
     let r0 = mat.uv_transform[2u * slot].xy;
@@ -79,6 +80,8 @@ struct Surface {
 }
 
 // Samples with explicit gradients: implicit ones are undefined outside uniform control flow.
+// (Tried for speed: with implicit ones lavapipe 22.3 picked far too sharp levels in this
+// shader and the textured goldens aliased.)
 fn sample_slot(t: texture_2d<f32>, s: sampler, mat: Material, slot: u32, uv0: vec2<f32>, uv1: vec2<f32>, d: Derivatives) -> vec4<f32> {
     let g = slot_uv_derivatives(mat, slot, d);
     return textureSampleGrad(t, s, slot_uv(mat, slot, uv0, uv1), g[0], g[1]);
@@ -90,7 +93,7 @@ fn sample_surface(mat: Material, uv0: vec2<f32>, uv1: vec2<f32>, vertex_color: v
     if has_texture(mat, TEX_BASE_COLOR) {
         tex = sample_slot(base_color_texture, base_color_sampler, mat, TEX_BASE_COLOR, uv0, uv1, d);
     }
-    if mat.textures.w != 0u {
+    if MATERIAL_VERTEX_COLORS {
         tex = tex * vertex_color;
     }
     out.texture = tex;
@@ -114,15 +117,22 @@ fn sample_surface(mat: Material, uv0: vec2<f32>, uv1: vec2<f32>, vertex_color: v
     return out;
 }
 
+// The normal map's tangent-space normal at a fragment (+z without one).
+fn sample_normal_map(mat: Material, uv0: vec2<f32>, uv1: vec2<f32>, d: Derivatives) -> vec3<f32> {
+    if has_texture(mat, TEX_NORMAL) {
+        let ts = sample_slot(normal_texture, normal_sampler, mat, TEX_NORMAL, uv0, uv1, d).xyz * 2.0 - vec3<f32>(1.0);
+        return vec3<f32>(ts.xy * mat.texture_params.y, ts.z);
+    }
+    return vec3<f32>(0.0, 0.0, 1.0);
+}
+
 // The shading normal after normal or bump mapping (textures.md §5). `n` is the
-// interpolated unit normal, `t` the tangent (w: handedness).
-fn perturbed_normal(mat: Material, n: vec3<f32>, t: vec4<f32>, d: Derivatives, uv0: vec2<f32>, uv1: vec2<f32>) -> vec3<f32> {
+// interpolated unit normal, `t` the tangent (w: handedness), `ts` what sample_normal_map
+// gave.
+fn perturbed_normal(mat: Material, n: vec3<f32>, t: vec4<f32>, ts: vec3<f32>, d: Derivatives, uv0: vec2<f32>, uv1: vec2<f32>) -> vec3<f32> {
     if has_texture(mat, TEX_NORMAL) && length(t.xyz) > 1e-6 {
-        let g = slot_uv_derivatives(mat, TEX_NORMAL, d);
         let tangent = normalize(t.xyz - n * dot(n, t.xyz));
         let bitangent = cross(n, tangent) * select(1.0, -1.0, t.w < 0.0);
-        var ts = textureSampleGrad(normal_texture, normal_sampler, slot_uv(mat, TEX_NORMAL, uv0, uv1), g[0], g[1]).xyz * 2.0 - vec3<f32>(1.0);
-        ts = vec3<f32>(ts.xy * mat.texture_params.y, ts.z);
         return normalize(tangent * ts.x + bitangent * ts.y + n * ts.z);
     }
     if has_texture(mat, TEX_HEIGHT) {

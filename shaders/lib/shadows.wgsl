@@ -4,28 +4,29 @@
 // comparison results. Requires frame.wgsl.
 
 #include "frame.wgsl"
+#include "specialization.wgsl"
 
 @group(0) @binding(3) var shadow_maps: texture_depth_2d_array;
 @group(0) @binding(4) var shadow_cubes: texture_depth_cube_array;
 @group(0) @binding(5) var shadow_sampler: sampler_comparison;
 
 // The world size of one shadow texel at p, for the normal offset.
-fn shadow_texel_size(light: Light, p: vec3<f32>) -> f32 {
-    if u32(light.position.w) == LIGHT_DIRECTIONAL {
+fn shadow_texel_size(light: Light, light_kind: u32, p: vec3<f32>) -> f32 {
+    if light_kind == LIGHT_DIRECTIONAL {
         return light.shadow.w;
     }
     return light.shadow.w * length(light.position.xyz - p);
 }
 
-// V_i for a view-space point p with geometric view-space normal n_geom.
-fn shadow_visibility(light: Light, p: vec3<f32>, n_geom: vec3<f32>) -> f32 {
-    let kind = u32(light.attenuation.w);
+// V_i for a view-space point p with geometric view-space normal n_geom; `light_kind` is
+// the light's LIGHT_*, `kind` its SHADOW_*.
+fn shadow_visibility(light: Light, light_kind: u32, kind: u32, p: vec3<f32>, n_geom: vec3<f32>) -> f32 {
     if kind == SHADOW_NONE {
         return 1.0;
     }
     let layer = i32(light.shadow.x);
     let bias = frame.shadow_params.z;
-    let lookup = p + n_geom * (frame.shadow_params.w * shadow_texel_size(light, p));
+    let lookup = p + n_geom * (frame.shadow_params.w * shadow_texel_size(light, light_kind, p));
     if kind == SHADOW_MAP_2D {
         let c = light.shadow_from_view * vec4<f32>(lookup, 1.0);
         if c.w <= 0.0 {
@@ -37,7 +38,7 @@ fn shadow_visibility(light: Light, p: vec3<f32>, n_geom: vec3<f32>) -> f32 {
             return 1.0;
         }
         let size = frame.shadow_params.x;
-        let r = i32(frame.settings.w);
+        let r = i32(PCF_RADIUS);
         var sum = 0.0;
         var taps = 0.0;
         for (var j = -r; j <= r; j = j + 1) {

@@ -145,12 +145,13 @@ fn expand(
     Ok(())
 }
 
-/// Parses, validates and translates a WGSL module; reflection included.
-pub fn compile(
+/// Parses and validates a WGSL module (includes resolved): naga's IR and its validation
+/// results, `override` constants still open.
+pub fn parse_and_validate(
     name: &str,
     source: &str,
     resolver: &dyn IncludeResolver,
-) -> Result<ShaderModule, ShaderError> {
+) -> Result<(naga::Module, naga::valid::ModuleInfo), ShaderError> {
     let pre = preprocess(name, source, resolver)?;
     let module = naga::front::wgsl::parse_str(&pre.source).map_err(|e| {
         let (file, line, column) = match e.location(&pre.source) {
@@ -180,20 +181,96 @@ pub fn compile(
             }
             None => (name.to_owned(), 0, 0),
         };
-        let mut message = e.as_inner().to_string();
-        let mut cause = std::error::Error::source(e.as_inner());
-        while let Some(c) = cause {
-            message.push_str(": ");
-            message.push_str(&c.to_string());
-            cause = c.source();
-        }
         ShaderError::Validation {
             file,
             line,
             column,
-            message,
+            message: error_chain(e.as_inner()),
         }
     })?;
+    Ok((module, info))
+}
+
+/// An error's message followed by its causes.
+fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut message = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        message.push_str(": ");
+        message.push_str(&c.to_string());
+        cause = c.source();
+    }
+    message
+}
+
+/// Replaces the module's `override` constants by `constants` (name → value; the others keep
+/// their WGSL defaults), keeping only `entry_point` when one is given.
+pub fn resolve_overrides<'m>(
+    name: &str,
+    module: &'m naga::Module,
+    info: &'m naga::valid::ModuleInfo,
+    entry_point: Option<(naga::ShaderStage, &str)>,
+    constants: &[(&str, f64)],
+) -> Result<(Cow<'m, naga::Module>, Cow<'m, naga::valid::ModuleInfo>), ShaderError> {
+    let mut values = naga::back::PipelineConstants::default();
+    for (k, v) in constants {
+        values.insert((*k).to_owned(), *v);
+    }
+    naga::back::pipeline_constants::process_overrides(module, info, entry_point, &values).map_err(
+        |e| ShaderError::Override {
+            file: name.to_owned(),
+            message: error_chain(&e),
+        },
+    )
+}
+
+/// The SPIR-V of one entry point of a validated module, with `constants` for its
+/// `override`s (see [`resolve_overrides`]).
+pub fn entry_point_spirv(
+    name: &str,
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    stage: naga::ShaderStage,
+    entry_point: &str,
+    constants: &[(&str, f64)],
+) -> Result<Vec<u32>, ShaderError> {
+    if !module
+        .entry_points
+        .iter()
+        .any(|e| e.stage == stage && e.name == entry_point)
+    {
+        return Err(ShaderError::Spirv {
+            file: name.to_owned(),
+            entry_point: entry_point.to_owned(),
+            message: format!("the module has no {stage:?} entry point of that name"),
+        });
+    }
+    let (module, info) =
+        resolve_overrides(name, module, info, Some((stage, entry_point)), constants)?;
+    let pipeline = spv::PipelineOptions {
+        shader_stage: stage,
+        entry_point: entry_point.to_owned(),
+    };
+    spv::write_vec(&module, &info, &spirv_options(), Some(&pipeline)).map_err(|e| {
+        ShaderError::Spirv {
+            file: name.to_owned(),
+            entry_point: entry_point.to_owned(),
+            message: e.to_string(),
+        }
+    })
+}
+
+/// Parses, validates and translates a WGSL module; reflection included. `override`
+/// constants take their WGSL defaults (a module whose overrides lack one fails here);
+/// [`crate::Specializable`] gives them other values.
+pub fn compile(
+    name: &str,
+    source: &str,
+    resolver: &dyn IncludeResolver,
+) -> Result<ShaderModule, ShaderError> {
+    let (module, info) = parse_and_validate(name, source, resolver)?;
+    let (module, info) = resolve_overrides(name, &module, &info, None, &[])?;
+    let (module, info) = (module.as_ref(), info.as_ref());
 
     let options = spirv_options();
     let mut entry_points = Vec::with_capacity(module.entry_points.len());
@@ -214,7 +291,7 @@ pub fn compile(
             shader_stage: ep.stage,
             entry_point: ep.name.clone(),
         };
-        let spirv = spv::write_vec(&module, &info, &options, Some(&pipeline)).map_err(|e| {
+        let spirv = spv::write_vec(module, info, &options, Some(&pipeline)).map_err(|e| {
             ShaderError::Spirv {
                 file: name.to_owned(),
                 entry_point: ep.name.clone(),
@@ -233,7 +310,7 @@ pub fn compile(
                 continue;
             }
             let Some(rb) = &var.binding else { continue };
-            if let Some((kind, count)) = binding_kind(&module, var) {
+            if let Some((kind, count)) = binding_kind(module, var) {
                 bindings.push(Binding {
                     group: rb.group,
                     binding: rb.binding,
@@ -253,7 +330,7 @@ pub fn compile(
             });
         }
         let vertex_inputs = if stage == Stage::Vertex {
-            vertex_inputs(&module, &ep.function)
+            vertex_inputs(module, &ep.function)
         } else {
             Vec::new()
         };

@@ -49,6 +49,14 @@ pub enum ShaderError {
         /// naga's message.
         message: String,
     },
+    /// An `override` constant was given a value it cannot take, or one the module lacks.
+    #[error("{file}: pipeline constants: {message}")]
+    Override {
+        /// The module.
+        file: String,
+        /// naga's message.
+        message: String,
+    },
     /// The shader needs more push-constant bytes than the portable limit.
     #[error("{file}: entry point {entry_point:?} uses {size} bytes of push constants; the limit is {limit}")]
     PushConstantsTooLarge {
@@ -81,6 +89,7 @@ impl ShaderError {
             | ShaderError::Validation { file, .. }
             | ShaderError::Include { file, .. }
             | ShaderError::Spirv { file, .. }
+            | ShaderError::Override { file, .. }
             | ShaderError::PushConstantsTooLarge { file, .. } => file,
         }
     }

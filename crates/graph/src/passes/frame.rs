@@ -13,6 +13,7 @@ use super::pipelines::{
 };
 use super::scene::GpuScene;
 use super::settings::LightingSettings;
+use super::specialization::{ForwardConstants, FrameConstants};
 use crate::error::GraphError;
 use crate::executor::PassContext;
 use crate::graph::{Graph, LoadOp, PassKind};
@@ -103,6 +104,8 @@ pub struct PreparedFrame {
     viewport: Option<vk::Rect2D>,
     /// The camera's view matrix (blended draws are sorted by view depth).
     view_from_world: Mat4,
+    /// What the frame fixes in the forward shaders.
+    forward: FrameConstants,
 }
 
 impl PreparedFrame {
@@ -166,6 +169,30 @@ fn blank_image(ctx: &Context, cube: bool) -> Result<ashlight_device::Image, Grap
         crate::textures::TEXTURE_ACCESS,
     )?;
     Ok(image)
+}
+
+/// The forward pipeline of draw `i`: the frame's shading mode and constants, the draw's
+/// material constants, blended or not.
+fn forward_kind(
+    settings: &LightingSettings,
+    frame: FrameConstants,
+    scene: &GpuScene,
+    i: usize,
+) -> PipelineKind {
+    let draw = &scene.draws[i];
+    PipelineKind::Forward {
+        mode: settings.mode,
+        wireframe: settings.wireframe,
+        blend: draw.blended,
+        constants: ForwardConstants {
+            frame,
+            material: scene
+                .material_constants
+                .get(draw.material as usize)
+                .copied()
+                .unwrap_or_default(),
+        },
+    }
 }
 
 fn sample_count(settings: &LightingSettings) -> u32 {
@@ -261,16 +288,6 @@ impl LightingRenderer {
             });
         }
         let samples = sample_count(settings);
-        for blend in [false, true] {
-            if !blend || scene.draws.iter().any(|d| d.blended) {
-                let kind = PipelineKind::Forward {
-                    mode: settings.mode,
-                    wireframe: settings.wireframe,
-                    blend,
-                };
-                self.pipelines.prepare(kind, samples)?;
-            }
-        }
         let view = camera.view_from_world;
         let world_from_view = view.inverse();
         let shadows = &settings.shadows;
@@ -364,6 +381,11 @@ impl LightingRenderer {
         if self.environment.as_ref().is_some_and(|e| e.background) {
             self.pipelines.prepare(PipelineKind::Skybox, samples)?;
         }
+        let forward = FrameConstants::of(&frame);
+        for i in 0..scene.draws.len() {
+            self.pipelines
+                .prepare(forward_kind(settings, forward, scene, i), samples)?;
+        }
         let slot = slot % self.uniforms.len();
         self.uniforms[slot].write(0, bytemuck::bytes_of(&frame))?;
         Ok(PreparedFrame {
@@ -376,6 +398,7 @@ impl LightingRenderer {
             planar_lights,
             viewport: None,
             view_from_world: view,
+            forward,
         })
     }
 
@@ -501,6 +524,7 @@ impl LightingRenderer {
         let planar = frame.planar_lights.clone();
         let viewport = frame.viewport;
         let view_from_world = frame.view_from_world;
+        let forward = frame.forward;
         pass.execute(move |pc| {
             self.record_lighting(
                 pc,
@@ -512,6 +536,7 @@ impl LightingRenderer {
                 &planar,
                 viewport,
                 view_from_world,
+                forward,
             )
         });
         Ok(hdr)
@@ -935,13 +960,9 @@ impl LightingRenderer {
         planar: &[Vec4],
         viewport: Option<vk::Rect2D>,
         view_from_world: Mat4,
+        forward: FrameConstants,
     ) -> Result<(), GraphError> {
         let samples = sample_count(settings);
-        let forward = |blend| PipelineKind::Forward {
-            mode: settings.mode,
-            wireframe: settings.wireframe,
-            blend,
-        };
         let views = (pc.image(maps)?.view, pc.image(cubes)?.view);
         let d = pc.device();
         let bind = |pipeline: &ashlight_device::Pipeline| {
@@ -951,7 +972,8 @@ impl LightingRenderer {
                 set_viewport(pc, rect);
             }
         };
-        bind(self.pipelines.get(forward(false), samples)?);
+        // Each draw binds its material's forward pipeline (when it differs from the last).
+        let mut bound: Option<PipelineKind> = None;
         self.bind_scene(
             pc,
             scene,
@@ -972,74 +994,81 @@ impl LightingRenderer {
             .filter(|&i| !scene.draws[i].blended)
             .collect();
         let mut pushed: Option<[TextureBinding; 6]> = None;
-        let draw_one =
-            |i: usize, pushed: &mut Option<[TextureBinding; 6]>| -> Result<(), GraphError> {
-                let draw = &scene.draws[i];
-                let textures = scene.draw_textures[i];
-                if *pushed != Some(textures) {
-                    self.push_set(
-                        pc,
-                        scene,
-                        vk::PipelineBindPoint::GRAPHICS,
-                        slot,
-                        Some(views),
-                        Some(&textures),
-                    )?;
-                    *pushed = Some(textures);
-                }
-                let receiver = !planar.is_empty() && draw.planar_receiver.is_some();
-                let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
-                // SAFETY: recording inside the lighting pass with a forward pipeline bound; all of
-                // these states are declared dynamic in it.
-                unsafe {
-                    d.cmd_set_cull_mode(
-                        pc.cmd,
-                        if draw.double_sided {
-                            vk::CullModeFlags::NONE
-                        } else {
-                            vk::CullModeFlags::BACK
-                        },
-                    );
-                    d.cmd_set_front_face(
-                        pc.cmd,
-                        if draw.mirrored {
-                            vk::FrontFace::CLOCKWISE
-                        } else {
-                            vk::FrontFace::COUNTER_CLOCKWISE
-                        },
-                    );
-                    // Receivers of planar shadows: pushed back (S2.1 step 1) and marked with
-                    // stencil bit 0x80.
-                    d.cmd_set_depth_bias_enable(pc.cmd, receiver);
-                    d.cmd_set_depth_bias(pc.cmd, 1.0, 0.0, 1.0);
-                    d.cmd_set_stencil_test_enable(pc.cmd, receiver);
-                    d.cmd_set_stencil_op(
-                        pc.cmd,
-                        faces,
-                        vk::StencilOp::KEEP,
-                        vk::StencilOp::REPLACE,
-                        vk::StencilOp::KEEP,
-                        vk::CompareOp::ALWAYS,
-                    );
-                    d.cmd_set_stencil_compare_mask(pc.cmd, faces, 0xff);
-                    d.cmd_set_stencil_write_mask(pc.cmd, faces, 0xff);
-                    d.cmd_set_stencil_reference(pc.cmd, faces, 0x80);
-                }
-                self.push_constants(pc, &(i as u32).to_le_bytes());
-                unsafe {
-                    d.cmd_draw_indexed(
-                        pc.cmd,
-                        draw.index_count,
-                        1,
-                        draw.first_index,
-                        draw.vertex_offset,
-                        0,
-                    )
-                };
-                Ok(())
+        let draw_one = |i: usize,
+                        pushed: &mut Option<[TextureBinding; 6]>,
+                        bound: &mut Option<PipelineKind>|
+         -> Result<(), GraphError> {
+            let draw = &scene.draws[i];
+            let kind = forward_kind(settings, forward, scene, i);
+            if *bound != Some(kind) {
+                bind(self.pipelines.get(kind, samples)?);
+                *bound = Some(kind);
+            }
+            let textures = scene.draw_textures[i];
+            if *pushed != Some(textures) {
+                self.push_set(
+                    pc,
+                    scene,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    slot,
+                    Some(views),
+                    Some(&textures),
+                )?;
+                *pushed = Some(textures);
+            }
+            let receiver = !planar.is_empty() && draw.planar_receiver.is_some();
+            let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
+            // SAFETY: recording inside the lighting pass with a forward pipeline bound; all of
+            // these states are declared dynamic in it.
+            unsafe {
+                d.cmd_set_cull_mode(
+                    pc.cmd,
+                    if draw.double_sided {
+                        vk::CullModeFlags::NONE
+                    } else {
+                        vk::CullModeFlags::BACK
+                    },
+                );
+                d.cmd_set_front_face(
+                    pc.cmd,
+                    if draw.mirrored {
+                        vk::FrontFace::CLOCKWISE
+                    } else {
+                        vk::FrontFace::COUNTER_CLOCKWISE
+                    },
+                );
+                // Receivers of planar shadows: pushed back (S2.1 step 1) and marked with
+                // stencil bit 0x80.
+                d.cmd_set_depth_bias_enable(pc.cmd, receiver);
+                d.cmd_set_depth_bias(pc.cmd, 1.0, 0.0, 1.0);
+                d.cmd_set_stencil_test_enable(pc.cmd, receiver);
+                d.cmd_set_stencil_op(
+                    pc.cmd,
+                    faces,
+                    vk::StencilOp::KEEP,
+                    vk::StencilOp::REPLACE,
+                    vk::StencilOp::KEEP,
+                    vk::CompareOp::ALWAYS,
+                );
+                d.cmd_set_stencil_compare_mask(pc.cmd, faces, 0xff);
+                d.cmd_set_stencil_write_mask(pc.cmd, faces, 0xff);
+                d.cmd_set_stencil_reference(pc.cmd, faces, 0x80);
+            }
+            self.push_constants(pc, &(i as u32).to_le_bytes());
+            unsafe {
+                d.cmd_draw_indexed(
+                    pc.cmd,
+                    draw.index_count,
+                    1,
+                    draw.first_index,
+                    draw.vertex_offset,
+                    0,
+                )
             };
+            Ok(())
+        };
         for &i in &opaque {
-            draw_one(i, &mut pushed)?;
+            draw_one(i, &mut pushed, &mut bound)?;
         }
         if !planar.is_empty() {
             self.record_planar(pc, scene, settings, planar)?;
@@ -1064,11 +1093,11 @@ impl LightingRenderer {
             }
         }
         if !blended.is_empty() {
-            bind(self.pipelines.get(forward(true), samples)?);
-            // The planar pass bound another pipeline: push the set again.
+            // The planar pass bound another pipeline: bind and push the set again.
+            bound = None;
             pushed = None;
             for &i in &blended {
-                draw_one(i, &mut pushed)?;
+                draw_one(i, &mut pushed, &mut bound)?;
             }
         }
         Ok(())

@@ -12,6 +12,7 @@ mod lights;
 mod pipelines;
 mod scene;
 mod settings;
+mod specialization;
 
 pub use frame::{
     AovTargets, Camera, FrameTargets, LightingRenderer, PreparedFrame, TonemapOutput, TonemapParams,

@@ -2,12 +2,13 @@
 
 use super::scene::MeshVertex;
 use super::settings::PhongMode;
+use super::specialization::ForwardConstants;
 use crate::error::GraphError;
 use ash::vk;
 use ashlight_device::{
     Blend, Context, DepthState, GraphicsPipelineDesc, Pipeline, PipelineLayout, SetLayoutDesc,
 };
-use ashlight_shaders::{builtin, EntryPoint, ShaderModule};
+use ashlight_shaders::{builtin, EntryPoint, ShaderModule, Specializable, Stage};
 use std::collections::HashMap;
 
 /// The HDR colour format of the lighting pass.
@@ -23,11 +24,12 @@ pub const LDR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(crate) enum PipelineKind {
     /// Forward lighting in a shading mode, filled or as lines, opaque or alpha-blended
-    /// (blended: no depth writes).
+    /// (blended: no depth writes), compiled for one frame's and material's constants.
     Forward {
         mode: PhongMode,
         wireframe: bool,
         blend: bool,
+        constants: ForwardConstants,
     },
     /// Planar projected shadows.
     Planar,
@@ -75,6 +77,8 @@ pub struct LightingPipelines {
     pub(crate) downsample_layout: PipelineLayout,
     pub(crate) downsample: Pipeline,
     cache: HashMap<(PipelineKind, u32), Pipeline>,
+    /// forward.wgsl as naga IR, parsed on first use, for specialized forward pipelines.
+    forward: std::cell::OnceCell<Specializable>,
 }
 
 fn entry<'m>(module: &'m ShaderModule, name: &str) -> Result<&'m EntryPoint, GraphError> {
@@ -152,6 +156,7 @@ impl LightingPipelines {
             downsample_layout,
             downsample,
             cache: HashMap::new(),
+            forward: std::cell::OnceCell::new(),
         })
     }
 
@@ -173,6 +178,15 @@ impl LightingPipelines {
                 resource: format!("{kind:?}"),
                 detail: "pipeline used before it was prepared".into(),
             })
+    }
+
+    /// forward.wgsl ready to specialize.
+    fn forward_module(&self) -> Result<&Specializable, GraphError> {
+        if let Some(m) = self.forward.get() {
+            return Ok(m);
+        }
+        let module = Specializable::builtin("forward.wgsl")?;
+        Ok(self.forward.get_or_init(|| module))
     }
 
     fn create(&self, kind: PipelineKind, samples: u32) -> Result<Pipeline, GraphError> {
@@ -203,6 +217,34 @@ impl LightingPipelines {
         };
         let vs = entry(module, vs)?;
         let fs = fs.map(|f| entry(module, f)).transpose()?;
+        // Forward shaders: SPIR-V specialized for the pipeline's constants (the built-in
+        // module's reflection still describes their inputs and bindings).
+        let specialized = match kind {
+            PipelineKind::Forward { constants, .. } => {
+                let module = self.forward_module()?;
+                let values = constants.values();
+                let vs_spirv = module.spirv(Stage::Vertex, &vs.name, &values)?;
+                let fs_spirv = fs
+                    .map(|f| module.spirv(Stage::Fragment, &f.name, &values))
+                    .transpose()?;
+                Some((vs_spirv, fs_spirv))
+            }
+            _ => None,
+        };
+        let (vs_stage, fs_stage) = match &specialized {
+            Some((v, f)) => (
+                ashlight_device::ShaderStage {
+                    spirv: v,
+                    entry_point: &vs.name,
+                },
+                fs.zip(f.as_ref())
+                    .map(|(e, spirv)| ashlight_device::ShaderStage {
+                        spirv,
+                        entry_point: &e.name,
+                    }),
+            ),
+            None => (vs.stage(), fs.map(|f| f.stage())),
+        };
         let attributes: Vec<_> = vs
             .vertex_inputs
             .iter()
@@ -217,8 +259,8 @@ impl LightingPipelines {
                 wireframe, blend, ..
             } => GraphicsPipelineDesc {
                 name: &name,
-                vertex: vs.stage(),
-                fragment: fs.map(|f| f.stage()),
+                vertex: vs_stage,
+                fragment: fs_stage,
                 vertex_bindings: &bindings,
                 vertex_attributes: &attributes,
                 polygon_mode: if wireframe {

@@ -2,6 +2,7 @@
 //! buffer of per-draw transforms and one of materials.
 
 use super::gpu_types::{GpuDraw, GpuMaterial};
+use super::specialization::MaterialConstants;
 use crate::error::GraphError;
 use crate::textures::{DefaultTexture, TextureBinding, TextureSet};
 use ash::vk;
@@ -103,6 +104,8 @@ pub struct GpuScene {
     pub(crate) indices: Buffer,
     pub(crate) draw_buffer: Buffer,
     pub(crate) material_buffer: Buffer,
+    /// Per material (as `DrawItem::material` indexes them), the forward shaders' constants.
+    pub(crate) material_constants: Vec<MaterialConstants>,
     /// The draws.
     pub draws: Vec<DrawItem>,
     /// World bounds of everything.
@@ -330,6 +333,7 @@ impl GpuScene {
                 bytemuck::cast_slice(&materials),
                 vk::BufferUsageFlags::STORAGE_BUFFER,
             )?,
+            material_constants: materials.iter().map(MaterialConstants::of).collect(),
             draws,
             bounds,
         })

@@ -1,0 +1,148 @@
+//! The forward pass's pipeline constants (`shaders/lib/specialization.wgsl`): what a frame
+//! and a material fix in the forward shaders, so that each forward pipeline is compiled for
+//! exactly the lighting model, lights, shadows, environment and textures it draws with.
+//!
+//! The uniforms still carry the same values (the AOV and skybox shaders read them); these
+//! constants are what the forward shaders branch on. On lavapipe this halves the cost of the
+//! lighting pass: Mesa folds the constant branches away instead of running every path of the
+//! shader under an execution mask.
+
+use super::gpu_types::{GpuFrame, GpuMaterial, MAX_LIGHTS};
+
+/// What one frame fixes in the forward shaders: the first four from `GpuFrame::settings`,
+/// the light and shadow kinds from `GpuFrame::lights`, the environment from
+/// `GpuFrame::environment`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub(crate) struct FrameConstants {
+    model: u32,
+    flags: u32,
+    light_count: u32,
+    pcf_radius: u32,
+    /// LIGHT_* of light i in bits 2i, 2i + 1.
+    light_kinds: u32,
+    /// SHADOW_* of light i in bits 2i, 2i + 1.
+    shadow_kinds: u32,
+    environment: bool,
+}
+
+impl FrameConstants {
+    /// The constants of a frame's uniforms.
+    pub(crate) fn of(frame: &GpuFrame) -> Self {
+        let light_count = frame.settings[2].min(MAX_LIGHTS as u32);
+        let mut light_kinds = 0;
+        let mut shadow_kinds = 0;
+        for (i, light) in frame.lights.iter().take(light_count as usize).enumerate() {
+            light_kinds |= (light.position[3] as u32 & 3) << (2 * i);
+            shadow_kinds |= (light.attenuation[3] as u32 & 3) << (2 * i);
+        }
+        Self {
+            model: frame.settings[0],
+            flags: frame.settings[1],
+            light_count,
+            pcf_radius: frame.settings[3],
+            light_kinds,
+            shadow_kinds,
+            environment: frame.environment[0] > 0.5,
+        }
+    }
+}
+
+/// What one material fixes in the forward shaders: `GpuMaterial::textures`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub(crate) struct MaterialConstants {
+    textures: u32,
+    texcoord1: u32,
+    alpha_mode: u32,
+    vertex_colors: bool,
+}
+
+impl MaterialConstants {
+    /// The constants of a material's GPU form.
+    pub(crate) fn of(material: &GpuMaterial) -> Self {
+        let [textures, texcoord1, alpha_mode, vertex_colors] = material.textures;
+        Self {
+            textures,
+            texcoord1,
+            alpha_mode,
+            vertex_colors: vertex_colors != 0,
+        }
+    }
+}
+
+/// Every pipeline constant of one forward pipeline.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub(crate) struct ForwardConstants {
+    /// The frame's part.
+    pub frame: FrameConstants,
+    /// The material's part.
+    pub material: MaterialConstants,
+}
+
+impl ForwardConstants {
+    /// The `override` names of specialization.wgsl with their values.
+    pub(crate) fn values(&self) -> [(&'static str, f64); 11] {
+        let (f, m) = (&self.frame, &self.material);
+        let bool_value = |b: bool| if b { 1.0 } else { 0.0 };
+        [
+            ("LIGHTING_MODEL", f.model as f64),
+            ("LIGHTING_FLAGS", f.flags as f64),
+            ("LIGHT_COUNT", f.light_count as f64),
+            ("LIGHT_KINDS", f.light_kinds as f64),
+            ("SHADOW_KINDS", f.shadow_kinds as f64),
+            ("PCF_RADIUS", f.pcf_radius as f64),
+            ("HAS_ENVIRONMENT", bool_value(f.environment)),
+            ("MATERIAL_TEXTURES", m.textures as f64),
+            ("MATERIAL_TEXCOORD1", m.texcoord1 as f64),
+            ("MATERIAL_ALPHA_MODE", m.alpha_mode as f64),
+            ("MATERIAL_VERTEX_COLORS", bool_value(m.vertex_colors)),
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::passes::gpu_types::GpuLight;
+    use bytemuck::Zeroable;
+
+    #[test]
+    fn light_and_shadow_kinds_are_packed_two_bits_per_light() {
+        let mut frame = GpuFrame::zeroed();
+        frame.settings = [2, 0x45, 3, 1];
+        frame.environment = [1.0, 1.0, 5.0, 0.0];
+        let kinds = [(0.0, 1.0), (1.0, 2.0), (2.0, 0.0), (1.0, 2.0)];
+        for (i, (kind, shadow)) in kinds.iter().enumerate() {
+            let mut l = GpuLight::zeroed();
+            l.position[3] = *kind;
+            l.attenuation[3] = *shadow;
+            frame.lights[i] = l;
+        }
+        let c = FrameConstants::of(&frame);
+        // Light 3 is past the count: not part of the key.
+        assert_eq!(c.light_kinds, 0b10_01_00);
+        assert_eq!(c.shadow_kinds, 0b00_10_01);
+        assert_eq!(
+            (c.model, c.flags, c.light_count, c.pcf_radius),
+            (2, 0x45, 3, 1)
+        );
+        assert!(c.environment);
+    }
+
+    #[test]
+    fn every_constant_is_declared_by_the_forward_shader() {
+        let module = ashlight_shaders::Specializable::builtin("forward.wgsl").unwrap();
+        let declared = module.overrides();
+        let values = ForwardConstants::default().values();
+        for (name, _) in values {
+            assert!(
+                declared.contains(&name),
+                "{name} is not an override of forward.wgsl"
+            );
+        }
+        assert_eq!(
+            declared.len(),
+            values.len(),
+            "forward.wgsl declares {declared:?}"
+        );
+    }
+}
