@@ -198,6 +198,54 @@ fn gltf_brdf(mat: Material, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> Shaded 
     return out;
 }
 
+// Light i's ambient, diffuse and specular terms (S3.9, S4.2) added to `acc`, with its
+// attenuation, spot factor and shadow visibility.
+fn add_light(acc: Shaded, i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, mat: Material, n_geom: vec3<f32>) -> Shaded {
+    let model = LIGHTING_MODEL;
+    let e_a = flag(FLAG_AMBIENT);
+    let e_d = flag(FLAG_DIFFUSE);
+    let e_s = flag(FLAG_SPECULAR);
+    var out: Shaded;
+    let light = frame.lights[i];
+    let s = sample_light(light, light_kind(i), p);
+    let l = s.l;
+    let ln = dot(l, n);
+    let a_i = e_a * mat.ambient.rgb * light.ambient.rgb;
+    var d_i = vec3<f32>(0.0);
+    var s_i = vec3<f32>(0.0);
+    if ln > 0.0 {
+        if model == MODEL_GLTF {
+            let b = gltf_brdf(mat, n, l, v);
+            d_i = e_d * b.nonspec * light.diffuse.rgb;
+            s_i = e_s * b.spec * light.specular.rgb;
+        } else {
+            d_i = e_d * mat.diffuse.rgb * light.diffuse.rgb * ln;
+            if model == MODEL_COOK_TORRANCE {
+                let nv = dot(n, v);
+                if nv > 0.0 {
+                    let h = normalize(l + v);
+                    let d = beckmann(dot(n, h), mat.diffuse.w);
+                    let f = cook_torrance_fresnel(mat, dot(l, h));
+                    s_i = e_s * mat.specular_scale.rgb * f * light.specular.rgb * (d * ln * g_over_nv(n, l, v));
+                }
+            } else {
+                let sf = phong_specular_factor(l, n, v, ln, mat.emissive.w);
+                let beta = mat.ambient.w * pow(1.0 - ln, 5.0);
+                let rs = mix(mat.specular.rgb, vec3<f32>(1.0), beta);
+                s_i = e_s * rs * light.specular.rgb * sf;
+            }
+        }
+    }
+    // Only lights that can add something are looked up in their shadow map.
+    var vis = 1.0;
+    if ln > 0.0 && s.factor > 0.0 {
+        vis = shadow_visibility(light, light_kind(i), shadow_kind(i), p, n_geom);
+    }
+    out.nonspec = acc.nonspec + s.factor * (a_i + vis * d_i);
+    out.spec = acc.spec + s.factor * vis * s_i;
+    return out;
+}
+
 // All lights at view-space point p with unit normal n (already flipped for two-sided
 // lighting); shadow lookups use the geometric normal `n_geom` for their normal offset.
 fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, n_geom: vec3<f32>) -> Shaded {
@@ -219,45 +267,8 @@ fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, n_geom: vec3<f32>) -> Sha
     var out: Shaded;
     out.nonspec = flag(FLAG_EMISSIVE) * mat.emissive.rgb + e_a * mat.ambient.rgb * frame.global_ambient.rgb;
     out.spec = vec3<f32>(0.0);
-    let count = min(LIGHT_COUNT, MAX_LIGHTS);
-    for (var i = 0u; i < count; i = i + 1u) {
-        let light = frame.lights[i];
-        let s = sample_light(light, light_kind(i), p);
-        let l = s.l;
-        let ln = dot(l, n);
-        let a_i = e_a * mat.ambient.rgb * light.ambient.rgb;
-        var d_i = vec3<f32>(0.0);
-        var s_i = vec3<f32>(0.0);
-        if ln > 0.0 {
-            if model == MODEL_GLTF {
-                let b = gltf_brdf(mat, n, l, v);
-                d_i = e_d * b.nonspec * light.diffuse.rgb;
-                s_i = e_s * b.spec * light.specular.rgb;
-            } else {
-                d_i = e_d * mat.diffuse.rgb * light.diffuse.rgb * ln;
-                if model == MODEL_COOK_TORRANCE {
-                    let nv = dot(n, v);
-                    if nv > 0.0 {
-                        let h = normalize(l + v);
-                        let d = beckmann(dot(n, h), mat.diffuse.w);
-                        let f = cook_torrance_fresnel(mat, dot(l, h));
-                        s_i = e_s * mat.specular_scale.rgb * f * light.specular.rgb * (d * ln * g_over_nv(n, l, v));
-                    }
-                } else {
-                    let sf = phong_specular_factor(l, n, v, ln, mat.emissive.w);
-                    let beta = mat.ambient.w * pow(1.0 - ln, 5.0);
-                    let rs = mix(mat.specular.rgb, vec3<f32>(1.0), beta);
-                    s_i = e_s * rs * light.specular.rgb * sf;
-                }
-            }
-        }
-        // Only lights that can add something are looked up in their shadow map.
-        var vis = 1.0;
-        if ln > 0.0 && s.factor > 0.0 {
-            vis = shadow_visibility(light, light_kind(i), shadow_kind(i), p, n_geom);
-        }
-        out.nonspec = out.nonspec + s.factor * (a_i + vis * d_i);
-        out.spec = out.spec + s.factor * vis * s_i;
+    for (var i = 0u; i < min(LIGHT_COUNT, MAX_LIGHTS); i = i + 1u) {
+        out = add_light(out, i, p, n, v, mat, n_geom);
     }
     // The environment: a mirror term for Phong (textures.md §6), split-sum image-based
     // lighting for Cook-Torrance and the glTF BRDF.
