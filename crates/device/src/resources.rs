@@ -197,6 +197,10 @@ pub struct ImageDesc {
     pub usage: vk::ImageUsageFlags,
     /// 2D or cube.
     pub kind: ImageKind,
+    /// Views may use another format of the same size class (`R8G8B8A8_UNORM` views of an
+    /// `_SRGB` image, say), with usages only that format supports, such as storage
+    /// (`MUTABLE_FORMAT` and `EXTENDED_USAGE`).
+    pub mutable_format: bool,
 }
 
 impl ImageDesc {
@@ -218,6 +222,7 @@ impl ImageDesc {
             samples: 1,
             usage,
             kind: ImageKind::D2,
+            mutable_format: false,
         }
     }
 
@@ -285,10 +290,16 @@ impl Image {
         }
         let device = ctx.device();
         let info = vk::ImageCreateInfo::default()
-            .flags(match desc.kind {
-                ImageKind::Cube | ImageKind::CubeArray => vk::ImageCreateFlags::CUBE_COMPATIBLE,
-                ImageKind::D2 | ImageKind::D2Array => vk::ImageCreateFlags::empty(),
-            })
+            .flags(
+                match desc.kind {
+                    ImageKind::Cube | ImageKind::CubeArray => vk::ImageCreateFlags::CUBE_COMPATIBLE,
+                    ImageKind::D2 | ImageKind::D2Array => vk::ImageCreateFlags::empty(),
+                } | if desc.mutable_format {
+                    vk::ImageCreateFlags::MUTABLE_FORMAT | vk::ImageCreateFlags::EXTENDED_USAGE
+                } else {
+                    vk::ImageCreateFlags::empty()
+                },
+            )
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
             .extent(vk::Extent3D {
@@ -350,7 +361,14 @@ impl Image {
                 | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
         );
         let view = if viewable {
-            match create_view(ctx, raw, desc.format, view_type, range) {
+            match create_view(
+                ctx,
+                raw,
+                desc.format,
+                view_type,
+                range,
+                own_format_view_usage(desc),
+            ) {
                 Ok(v) => v,
                 Err(e) => {
                     ctx.defer(Garbage::Image(raw, allocation));
@@ -420,12 +438,26 @@ impl Image {
         view_type: vk::ImageViewType,
         range: vk::ImageSubresourceRange,
     ) -> Result<ImageView> {
-        let raw = create_view(&self.ctx, self.raw, self.desc.format, view_type, range)?;
+        let raw = create_view(
+            &self.ctx,
+            self.raw,
+            self.desc.format,
+            view_type,
+            range,
+            own_format_view_usage(&self.desc),
+        )?;
         Ok(ImageView {
             ctx: self.ctx.clone(),
             raw,
         })
     }
+}
+
+/// The usages a view in the image's own format may have: all of the image's, except storage
+/// for a mutable-format image (its storage views use another format of the class).
+fn own_format_view_usage(desc: &ImageDesc) -> Option<vk::ImageUsageFlags> {
+    desc.mutable_format
+        .then(|| desc.usage & !vk::ImageUsageFlags::STORAGE)
 }
 
 fn create_view(
@@ -434,12 +466,17 @@ fn create_view(
     format: vk::Format,
     view_type: vk::ImageViewType,
     range: vk::ImageSubresourceRange,
+    usage: Option<vk::ImageUsageFlags>,
 ) -> Result<vk::ImageView> {
-    let info = vk::ImageViewCreateInfo::default()
+    let mut usage_info = vk::ImageViewUsageCreateInfo::default().usage(usage.unwrap_or_default());
+    let mut info = vk::ImageViewCreateInfo::default()
         .image(image)
         .view_type(view_type)
         .format(format)
         .subresource_range(range);
+    if usage.is_some() {
+        info = info.push_next(&mut usage_info);
+    }
     // SAFETY: `image` is a live image of this device; the view is destroyed before it.
     unsafe { ctx.device().create_image_view(&info, None) }.vk("vkCreateImageView")
 }
@@ -471,7 +508,7 @@ impl ImageView {
         view_type: vk::ImageViewType,
         range: vk::ImageSubresourceRange,
     ) -> Result<Self> {
-        let raw = create_view(ctx, image, format, view_type, range)?;
+        let raw = create_view(ctx, image, format, view_type, range, None)?;
         Ok(Self {
             ctx: ctx.clone(),
             raw,

@@ -241,6 +241,7 @@ impl Executor {
                     samples: info.samples,
                     usage: *usage,
                     kind: info.kind,
+                    mutable_format: false,
                 },
             )?)),
             SlotDesc::Buffer(info, usage) => {

@@ -213,7 +213,8 @@ fn timing_of_a_1024_squared_mip_chain() {
         let (v, stats) = upload_textures(ctx, &[&t]).unwrap();
         assert_eq!(v[0].mip_levels(), 11);
         println!(
-            "1024² sRGB upload + GPU mip chain ({} blits): {:.1} ms",
+            "1024² sRGB upload + GPU mip chain ({} compute dispatches, {} blits): {:.1} ms",
+            stats.mip_dispatches,
             stats.blits,
             stats.gpu_time.as_secs_f64() * 1e3
         );

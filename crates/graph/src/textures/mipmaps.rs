@@ -1,12 +1,30 @@
-//! Mip chains generated on the GPU by `vkCmdBlitImage`, level by level (textures.md §3, §7):
-//! level `k` is a 2:1 linear blit of level `k − 1`, which for even sizes is exactly the 2×2
-//! box average. Blits of `_SRGB` images decode to linear, filter and re-encode, so sRGB
-//! textures are averaged in linear light. Many images are processed together: one barrier
-//! batch per level step for all of them.
+//! Mip chains generated on the GPU, level by level (textures.md §3, §7), in one of two ways:
+//!
+//! - [`cmd_generate_mips_compute`]: 8-bit RGBA textures, by the compute shader
+//!   `shaders/mipmap.wgsl` (the mean of each texel's footprint in the level above, in linear
+//!   light for sRGB). Preferred: lavapipe implements blits by drawing through Mesa's blitter,
+//!   whose shaders it compiles anew in every process (about 0.2 s for FlightHelmet's fifteen
+//!   textures), while a compute pipeline is compiled once and kept in Mesa's shader cache.
+//! - [`cmd_generate_mips`]: any blittable format, by `vkCmdBlitImage`: level `k` is a 2:1
+//!   linear blit of level `k − 1`, which for even sizes is exactly the 2×2 box average. Blits
+//!   of `_SRGB` images decode to linear, filter and re-encode.
+//!
+//! Many images are processed together: one barrier batch per level step for all of them.
 
+use super::compute::{Descriptor, Kernel};
 use super::error::TextureError;
 use ash::vk;
-use ashlight_device::{image_barrier, Access, Context, Image};
+use ashlight_device::{image_barrier, Access, Context, Image, ImageView, ShaderStages};
+use ashlight_shaders::builtin;
+
+/// The format the compute mip generator reads and writes every 8-bit RGBA level through
+/// (sRGB images get views of it: storage images cannot be sRGB).
+pub const COMPUTE_MIP_VIEW_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+
+/// The features [`COMPUTE_MIP_VIEW_FORMAT`] needs for compute mip generation.
+pub const COMPUTE_MIP_FEATURES: vk::FormatFeatureFlags = vk::FormatFeatureFlags::from_raw(
+    vk::FormatFeatureFlags::SAMPLED_IMAGE.as_raw() | vk::FormatFeatureFlags::STORAGE_IMAGE.as_raw(),
+);
 
 /// The format features mip generation by blits needs.
 pub const BLIT_FEATURES: vk::FormatFeatureFlags = vk::FormatFeatureFlags::from_raw(
@@ -166,4 +184,140 @@ pub(crate) fn cmd_generate_mips(
         .collect();
     ctx.cmd_barriers(cmd, &last, &[]);
     blits
+}
+
+/// The compute mip generator's pipeline (`shaders/mipmap.wgsl`), or why there is none: it
+/// needs push descriptors and storage images of [`COMPUTE_MIP_VIEW_FORMAT`].
+pub(crate) fn compute_mip_kernel(ctx: &Context) -> Result<Kernel, TextureError> {
+    check_format_features(
+        ctx,
+        COMPUTE_MIP_VIEW_FORMAT,
+        COMPUTE_MIP_FEATURES,
+        "needed to generate mips by compute",
+    )?;
+    Kernel::new(ctx, &builtin::MIPMAP)
+}
+
+const COMPUTE_READ: Access = Access::SampledRead(ShaderStages::COMPUTE);
+const COMPUTE_WRITE: Access = Access::StorageWrite(ShaderStages::COMPUTE);
+
+/// Per chain, a [`COMPUTE_MIP_VIEW_FORMAT`] view of each level (none for single-level
+/// images), for [`cmd_generate_mips_compute`]. Each image with several levels must be `R8G8B8A8_UNORM` or `R8G8B8A8_SRGB`
+/// (created with `mutable_format`) with SAMPLED and STORAGE usage.
+pub(crate) fn compute_mip_views(
+    ctx: &Context,
+    chains: &[MipChain<'_>],
+) -> Result<Vec<Vec<ImageView>>, TextureError> {
+    let mut views = Vec::with_capacity(chains.len());
+    for c in chains {
+        let n = c.image.desc().mip_levels;
+        if n < 2 {
+            // Nothing is generated for a single-level image.
+            views.push(Vec::new());
+            continue;
+        }
+        let format = c.image.format();
+        if format != vk::Format::R8G8B8A8_UNORM && format != vk::Format::R8G8B8A8_SRGB {
+            return Err(TextureError::UnsupportedFormat {
+                format,
+                missing: "an 8-bit RGBA format (compute mip generation)".into(),
+            });
+        }
+        let per_level = (0..n)
+            .map(|level| {
+                ImageView::of_raw_image(
+                    ctx,
+                    c.image.raw(),
+                    COMPUTE_MIP_VIEW_FORMAT,
+                    vk::ImageViewType::TYPE_2D,
+                    levels(c.image, level, 1),
+                )
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        views.push(per_level);
+    }
+    Ok(views)
+}
+
+/// Records the dispatches and barriers that fill every level of each chain from its level
+/// 0 with `kernel` (from [`compute_mip_kernel`]) through `views` (from
+/// [`compute_mip_views`], alive until the command buffer has completed) and leave every
+/// level ready for `after`. Returns the number of dispatches.
+pub(crate) fn cmd_generate_mips_compute(
+    ctx: &Context,
+    cmd: vk::CommandBuffer,
+    kernel: &Kernel,
+    chains: &[MipChain<'_>],
+    views: &[Vec<ImageView>],
+    after: Access,
+) -> u32 {
+    let count = |c: &MipChain<'_>| c.image.desc().mip_levels;
+    let mut first = Vec::new();
+    for c in chains {
+        let n = count(c);
+        let level0_next = if n > 1 { COMPUTE_READ } else { after };
+        first.extend(image_barrier(
+            c.level0,
+            level0_next,
+            c.image.raw(),
+            levels(c.image, 0, 1),
+        ));
+        if n > 1 {
+            first.extend(image_barrier(
+                Access::Nothing,
+                COMPUTE_WRITE,
+                c.image.raw(),
+                levels(c.image, 1, n - 1),
+            ));
+        }
+    }
+    ctx.cmd_barriers(cmd, &first, &[]);
+    let steps = chains.iter().map(count).max().unwrap_or(1);
+    let mut dispatches = 0;
+    for k in 1..steps {
+        let mut step = Vec::new();
+        for (c, v) in chains.iter().zip(views).filter(|(c, _)| count(c) > k) {
+            let srgb = u32::from(c.image.format() == vk::Format::R8G8B8A8_SRGB);
+            let e = size(c.image, k);
+            // Level k−1 is in SHADER_READ_ONLY_OPTIMAL and level k in GENERAL (the barriers
+            // above and at the previous step).
+            kernel.dispatch(
+                ctx,
+                cmd,
+                &[
+                    Descriptor::Sampled(v[k as usize - 1].raw()),
+                    Descriptor::Storage(v[k as usize].raw()),
+                ],
+                &srgb.to_le_bytes(),
+                [e.x as u32, e.y as u32, 1],
+            );
+            dispatches += 1;
+            let next = if k + 1 == count(c) {
+                after
+            } else {
+                COMPUTE_READ
+            };
+            step.extend(image_barrier(
+                COMPUTE_WRITE,
+                next,
+                c.image.raw(),
+                levels(c.image, k, 1),
+            ));
+        }
+        ctx.cmd_barriers(cmd, &step, &[]);
+    }
+    let last: Vec<_> = chains
+        .iter()
+        .filter(|c| count(c) > 1)
+        .filter_map(|c| {
+            image_barrier(
+                COMPUTE_READ,
+                after,
+                c.image.raw(),
+                levels(c.image, 0, count(c) - 1),
+            )
+        })
+        .collect();
+    ctx.cmd_barriers(cmd, &last, &[]);
+    dispatches
 }

@@ -2,7 +2,8 @@
 //!
 //! - **Textures**: [`upload_textures`] / [`TextureSet`] turn scene textures into
 //!   `R8G8B8A8_SRGB` (sRGB colour) or `R8G8B8A8_UNORM` (linear data) images whose mip chain
-//!   is generated on the GPU by linear blits (sRGB averaged in linear light), with samplers
+//!   is generated on the GPU by a compute shader, or by linear blits where the device cannot
+//!   (sRGB averaged in linear light either way; `mipmaps.rs` says why compute), with samplers
 //!   from the glTF sampler state ([`sampler_desc`]), anisotropic filtering when offered, and
 //!   1×1 [`DefaultTexture`]s for material slots without a texture.
 //! - **Environment**: [`EquirectImage`] loads a Radiance `.hdr`; [`EnvironmentMaps`] converts
