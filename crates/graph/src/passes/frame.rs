@@ -382,10 +382,10 @@ impl LightingRenderer {
             self.pipelines.prepare(PipelineKind::Skybox, samples)?;
         }
         let forward = FrameConstants::of(&frame);
-        for i in 0..scene.draws.len() {
-            self.pipelines
-                .prepare(forward_kind(settings, forward, scene, i), samples)?;
-        }
+        self.pipelines.prepare_all(
+            (0..scene.draws.len()).map(|i| forward_kind(settings, forward, scene, i)),
+            samples,
+        )?;
         let slot = slot % self.uniforms.len();
         self.uniforms[slot].write(0, bytemuck::bytes_of(&frame))?;
         Ok(PreparedFrame {

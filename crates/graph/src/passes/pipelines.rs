@@ -78,7 +78,7 @@ pub struct LightingPipelines {
     pub(crate) downsample: Pipeline,
     cache: HashMap<(PipelineKind, u32), Pipeline>,
     /// forward.wgsl as naga IR, parsed on first use, for specialized forward pipelines.
-    forward: std::cell::OnceCell<Specializable>,
+    forward: std::sync::OnceLock<Specializable>,
 }
 
 fn entry<'m>(module: &'m ShaderModule, name: &str) -> Result<&'m EntryPoint, GraphError> {
@@ -156,7 +156,7 @@ impl LightingPipelines {
             downsample_layout,
             downsample,
             cache: HashMap::new(),
-            forward: std::cell::OnceCell::new(),
+            forward: std::sync::OnceLock::new(),
         })
     }
 
@@ -167,6 +167,79 @@ impl LightingPipelines {
         }
         let pipeline = self.create(kind, samples)?;
         self.cache.insert((kind, samples), pipeline);
+        Ok(())
+    }
+
+    /// Creates every pipeline of `kinds` for `samples` that is not cached yet, several at a
+    /// time: creating a pipeline is mostly the driver compiling its shaders (about 45 ms for a
+    /// forward pipeline on lavapipe), and Vulkan lets threads do that concurrently.
+    pub(crate) fn prepare_all(
+        &mut self,
+        kinds: impl IntoIterator<Item = PipelineKind>,
+        samples: u32,
+    ) -> Result<(), GraphError> {
+        let mut missing: Vec<PipelineKind> = Vec::new();
+        for kind in kinds {
+            if !self.cache.contains_key(&(kind, samples)) && !missing.contains(&kind) {
+                missing.push(kind);
+            }
+        }
+        if missing.len() < 2 {
+            return missing
+                .into_iter()
+                .try_for_each(|kind| self.prepare(kind, samples));
+        }
+        // Parse forward.wgsl once, before the threads need it.
+        if missing
+            .iter()
+            .any(|k| matches!(k, PipelineKind::Forward { .. }))
+        {
+            self.forward_module()?;
+        }
+        let threads = std::thread::available_parallelism()
+            .map_or(2, |n| n.get())
+            .min(missing.len());
+        let this = &*self;
+        let created: Vec<Result<Pipeline, GraphError>> = std::thread::scope(|scope| {
+            let workers: Vec<_> = (0..threads)
+                .map(|t| {
+                    let mine: Vec<PipelineKind> =
+                        missing.iter().copied().skip(t).step_by(threads).collect();
+                    scope.spawn(move || {
+                        mine.into_iter()
+                            .map(|kind| this.create(kind, samples))
+                            .collect::<Vec<_>>()
+                    })
+                })
+                .collect();
+            let mut per_worker: Vec<std::vec::IntoIter<Result<Pipeline, GraphError>>> = workers
+                .into_iter()
+                .map(|w| {
+                    w.join()
+                        .unwrap_or_else(|_| {
+                            vec![Err(GraphError::InvalidResource {
+                                resource: "pipelines".into(),
+                                detail: "a pipeline-creation thread panicked".into(),
+                            })]
+                        })
+                        .into_iter()
+                })
+                .collect();
+            // Back into the order of `missing` (worker t made kinds t, t + threads, ...).
+            (0..missing.len())
+                .map(|i| {
+                    per_worker[i % threads].next().unwrap_or_else(|| {
+                        Err(GraphError::InvalidResource {
+                            resource: "pipelines".into(),
+                            detail: "a pipeline-creation thread stopped early".into(),
+                        })
+                    })
+                })
+                .collect()
+        });
+        for (kind, pipeline) in missing.into_iter().zip(created) {
+            self.cache.insert((kind, samples), pipeline?);
+        }
         Ok(())
     }
 
