@@ -20,6 +20,13 @@ fn safe_pow(x: f32, f: f32) -> f32 {
     return pow(x, f);
 }
 
+// x^5 by multiplication (Schlick's Fresnel): pow() costs an exp2 and a log2 per lane on a
+// software rasterizer.
+fn pow5(x: f32) -> f32 {
+    let x2 = x * x;
+    return x2 * x2 * x;
+}
+
 struct LightSample {
     // Unit vector from the point toward the light.
     l: vec3<f32>,
@@ -152,7 +159,7 @@ fn fresnel_full(c_in: f32, eta: f32) -> f32 {
 fn cook_torrance_fresnel(mat: Material, c: f32) -> vec3<f32> {
     if mat.specular.w > 0.5 {
         let f0 = mat.f0.rgb;
-        return f0 + (vec3<f32>(1.0) - f0) * pow(1.0 - clamp(c, 0.0, 1.0), 5.0);
+        return f0 + (vec3<f32>(1.0) - f0) * pow5(1.0 - clamp(c, 0.0, 1.0));
     }
     return vec3<f32>(
         fresnel_full(c, mat.ior.r),
@@ -184,7 +191,7 @@ fn gltf_brdf(mat: Material, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> Shaded 
     let a2 = alpha * alpha;
     let base = mat.base_color.rgb;
     let f0 = mix(vec3<f32>(0.04), base, metallic);
-    let f = f0 + (vec3<f32>(1.0) - f0) * pow(clamp(1.0 - dot(v, h), 0.0, 1.0), 5.0);
+    let f = f0 + (vec3<f32>(1.0) - f0) * pow5(clamp(1.0 - dot(v, h), 0.0, 1.0));
     let c_diff = base * (1.0 - metallic);
     out.nonspec = (vec3<f32>(1.0) - f) * c_diff / PI * nl;
     let nh = dot(n, h);
@@ -230,7 +237,7 @@ fn add_light(acc: Shaded, i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, mat:
                 }
             } else {
                 let sf = phong_specular_factor(l, n, v, ln, mat.emissive.w);
-                let beta = mat.ambient.w * pow(1.0 - ln, 5.0);
+                let beta = mat.ambient.w * pow5(1.0 - ln);
                 let rs = mix(mat.specular.rgb, vec3<f32>(1.0), beta);
                 s_i = e_s * rs * light.specular.rgb * sf;
             }
