@@ -18,6 +18,32 @@ fn shadow_texel_size(light: Light, light_kind: u32, p: vec3<f32>) -> f32 {
     return light.shadow.w * length(light.position.xyz - p);
 }
 
+// Percentage-closer filtering (S2.2): the mean of the depth comparisons of the
+// (2r + 1)^2 texels around the one containing uv, r = PCF_RADIUS. The texels are fetched
+// four at a time by gathers (each returns the comparisons of a 2x2 block), not one at a
+// time: the same comparisons in about half the texture operations.
+fn pcf_2d(uv: vec2<f32>, layer: i32, depth_ref: f32) -> f32 {
+    let size = frame.shadow_params.x;
+    let r = i32(PCF_RADIUS);
+    let base = floor(uv * size);
+    var sum = 0.0;
+    // Blocks of texel offsets (s, s + 1) x (t, t + 1) from -r; the last block of an odd
+    // width keeps only its first column or row.
+    for (var t = -r; t <= r; t = t + 2) {
+        for (var s = -r; s <= r; s = s + 2) {
+            // The corner shared by the block's four texels: a gather there returns exactly them
+            // (x: (s, t + 1), y: (s + 1, t + 1), z: (s + 1, t), w: (s, t)).
+            let corner = (base + vec2<f32>(f32(s + 1), f32(t + 1))) / size;
+            let g = textureGatherCompare(shadow_maps, shadow_sampler, corner, layer, depth_ref);
+            let right = select(0.0, 1.0, s + 1 <= r);
+            let below = select(0.0, 1.0, t + 1 <= r);
+            sum = sum + g.w + right * g.z + below * g.x + right * below * g.y;
+        }
+    }
+    let width = f32(2 * r + 1);
+    return sum / (width * width);
+}
+
 // V_i for a view-space point p with geometric view-space normal n_geom; `light_kind` is
 // the light's LIGHT_*, `kind` its SHADOW_*.
 fn shadow_visibility(light: Light, light_kind: u32, kind: u32, p: vec3<f32>, n_geom: vec3<f32>) -> f32 {
@@ -37,18 +63,7 @@ fn shadow_visibility(light: Light, light_kind: u32, kind: u32, p: vec3<f32>, n_g
         if any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || q.z > 1.0 {
             return 1.0;
         }
-        let size = frame.shadow_params.x;
-        let r = i32(PCF_RADIUS);
-        var sum = 0.0;
-        var taps = 0.0;
-        for (var j = -r; j <= r; j = j + 1) {
-            for (var i = -r; i <= r; i = i + 1) {
-                let offset = vec2<f32>(f32(i), f32(j)) / size;
-                sum = sum + textureSampleCompareLevel(shadow_maps, shadow_sampler, uv + offset, layer, q.z - bias);
-                taps = taps + 1.0;
-            }
-        }
-        return sum / taps;
+        return pcf_2d(uv, layer, q.z - bias);
     }
     // Cube map: direction in world space, depth of the major axis (S2.2, point lights).
     let rotation = mat3x3<f32>(frame.world_from_view[0].xyz, frame.world_from_view[1].xyz, frame.world_from_view[2].xyz);

@@ -914,3 +914,93 @@ fn back_faces_of_single_sided_materials_are_culled_and_wireframe_draws_edges_onl
         assert!((100..800).contains(&lit), "{lit} wireframe pixels");
     });
 }
+
+#[test]
+fn pcf_kernels_soften_only_shadow_edges_and_keep_lit_and_shadowed_areas_exact() {
+    // Visibility is the mean of (2r + 1)^2 depth comparisons: where every texel of the
+    // kernel agrees (fully lit or fully shadowed) it is exactly 1 or 0 for every radius, so
+    // a kernel that took a wrong texel count or a wrong normalisation would change pixels far
+    // from any shadow edge too. Larger kernels widen the penumbra.
+    with_clean_context(|ctx| {
+        let m = meshes();
+        // Straight down: shadow-map texels are squares on the floor, about 3 pixels wide.
+        let mut light = sun();
+        light.kind = LightKind::Directional {
+            direction: Vec3::NEG_Y,
+        };
+        light.shadows = true;
+        let mut s = setup(phong(20.0, 0.0), vec![light]);
+        s.settings.shadows.techniques = ShadowTechniques {
+            maps: false,
+            planar: false,
+        };
+        let unshadowed = gpu_render(ctx, &m, &s);
+        s.settings.shadows.techniques.maps = true;
+        s.settings.shadows.receiver_bias = 0.001;
+        // A 1024² map: a texel spans about 1.5 pixels of the floor here (measured from the
+        // hard shadow's steps, about 6 pixels with a 256² map).
+        s.settings.shadows.map_size = 1024;
+        let mut renders = Vec::new();
+        for radius in 0..=3 {
+            s.settings.shadows.pcf_radius = radius;
+            renders.push(gpu_render(ctx, &m, &s));
+        }
+        let hard = &renders[0];
+        renders[3].save("pcf_radius_3");
+        // Pixels the hard shadow darkens.
+        let shadowed = |x: u32, y: u32| hard.ldr_at(x, y) != unshadowed.ldr_at(x, y);
+        let near_edge = |x: u32, y: u32, reach: u32| {
+            let (mut inside, mut outside) = (false, false);
+            for yy in y.saturating_sub(reach)..=(y + reach).min(SIZE - 1) {
+                for xx in x.saturating_sub(reach)..=(x + reach).min(SIZE - 1) {
+                    if shadowed(xx, yy) {
+                        inside = true;
+                    } else {
+                        outside = true;
+                    }
+                }
+            }
+            inside && outside
+        };
+        let reference = reference_scene(&s, true);
+        let on_floor = |x: u32, y: u32| {
+            reference
+                .trace_pixel(x, y, SIZE, SIZE)
+                .is_some_and(|p| p.object == 1)
+        };
+        let in_shadow = (0..SIZE)
+            .flat_map(|y| (0..SIZE).map(move |x| (x, y)))
+            .filter(|&(x, y)| shadowed(x, y))
+            .count();
+        assert!(in_shadow > 300, "only {in_shadow} shadowed pixels");
+        let mut previous = 0;
+        for (radius, soft) in renders.iter().enumerate().skip(1) {
+            let differing: Vec<(u32, u32)> = (0..SIZE)
+                .flat_map(|y| (0..SIZE).map(move |x| (x, y)))
+                .filter(|&(x, y)| hard.ldr_at(x, y) != soft.ldr_at(x, y))
+                .collect();
+            // A kernel reaches r texels, under 2r pixels; two more for the edge's own texel.
+            let reach = 2 * radius as u32 + 2;
+            // On the floor (object 1): the sphere's own terminator is a shadow edge too, one
+            // the hard-shadow mask does not show.
+            let far: Vec<_> = differing
+                .iter()
+                .filter(|&&(x, y)| on_floor(x, y) && !near_edge(x, y, reach))
+                .collect();
+            println!(
+                "PCF radius {radius}: {} pixels differ from radius 0, {} of them more than {reach} px from a shadow edge",
+                differing.len(),
+                far.len()
+            );
+            assert!(
+                differing.len() > previous,
+                "radius {radius}: the penumbra must widen"
+            );
+            assert!(
+                far.is_empty(),
+                "radius {radius}: pixels away from edges changed: {far:?}"
+            );
+            previous = differing.len();
+        }
+    });
+}
