@@ -14,6 +14,11 @@ struct DrawPush {
 
 var<immediate> push: DrawPush;
 
+// This draw's material (the same as materials[draws[push.draw].material.x]), bound per draw
+// at its offset in a uniform buffer: read at constant offsets it costs a fraction of an
+// indexed storage-buffer load per fragment on a software rasterizer.
+@group(0) @binding(24) var<uniform> draw_material: Material;
+
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
@@ -152,7 +157,7 @@ fn fs_phong(in: FragmentVaryings, @builtin(front_facing) front_facing: bool) -> 
     // Derivatives first, in uniform control flow.
     let deriv = derivatives(in.p_view, in.uv0, in.uv1);
     let geometric = face_normal(deriv);
-    let mat_in = materials[draws[push.draw].material.x];
+    let mat_in = draw_material;
     let surface = sample_surface(mat_in, in.uv0, in.uv1, in.color, deriv);
     let ts = sample_normal_map(mat_in, in.uv0, in.uv1, deriv);
     alpha_test(mat_in, surface);
@@ -178,7 +183,7 @@ fn fs_flat(in: FragmentVaryings, @builtin(front_facing) front_facing: bool) -> @
     let deriv = derivatives(in.p_view, in.uv0, in.uv1);
     var n = face_normal(deriv);
     let geometric = n;
-    let mat_in = materials[draws[push.draw].material.x];
+    let mat_in = draw_material;
     let surface = sample_surface(mat_in, in.uv0, in.uv1, in.color, deriv);
     alpha_test(mat_in, surface);
     if !two_sided() && !front_facing {
@@ -192,7 +197,7 @@ fn fs_flat(in: FragmentVaryings, @builtin(front_facing) front_facing: bool) -> @
 @vertex
 fn vs_gouraud(in: VertexIn) -> GouraudVaryings {
     let v = to_view(in);
-    let mat = materials[draws[push.draw].material.x];
+    let mat = draw_material;
     var n = v.n;
     if length(n) < 1e-6 {
         n = vec3<f32>(0.0, 0.0, 1.0);
@@ -221,7 +226,7 @@ fn vs_gouraud(in: VertexIn) -> GouraudVaryings {
 @fragment
 fn fs_gouraud(in: GouraudVaryings, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
     let deriv = derivatives(vec3<f32>(0.0), in.uv0, in.uv1);
-    let mat = materials[draws[push.draw].material.x];
+    let mat = draw_material;
     let surface = sample_surface(mat, in.uv0, in.uv1, in.color, deriv);
     alpha_test(mat, surface);
     var s: Shaded;

@@ -96,6 +96,9 @@ pub struct DeviceCapabilities {
     pub timestamp_period_ns: f32,
     /// The device's push-constant limit in bytes.
     pub max_push_constants_size: u32,
+    /// Uniform-buffer descriptor offsets must be multiples of this
+    /// (`minUniformBufferOffsetAlignment`).
+    pub min_uniform_buffer_offset_alignment: u64,
     /// Colour sample counts supported for framebuffers.
     pub framebuffer_color_sample_counts: vk::SampleCountFlags,
     /// `VK_KHR_swapchain` is enabled (asked for with [`ContextDesc::swapchain`], or enabled
@@ -863,6 +866,7 @@ fn capabilities_of(
         wireframe: enabled.fill_mode_non_solid,
         timestamp_period_ns: limits.timestamp_period,
         max_push_constants_size: limits.max_push_constants_size,
+        min_uniform_buffer_offset_alignment: limits.min_uniform_buffer_offset_alignment,
         framebuffer_color_sample_counts: limits.framebuffer_color_sample_counts,
         swapchain,
     }

@@ -2,7 +2,7 @@
 //! lights, cube faces for point lights), forward lighting with planar projected shadows and
 //! optional MSAA resolve, and the tone-map compute pass.
 
-use super::gpu_types::{GpuFrame, GpuLight, MAX_LIGHTS};
+use super::gpu_types::{GpuFrame, GpuLight, GpuMaterial, MAX_LIGHTS};
 use super::lights::{
     directional_shadow, planar_shadow_allowed, planar_shadow_matrix, point_shadow, spot_shadow,
     LightDesc, LightKind,
@@ -169,6 +169,15 @@ fn blank_image(ctx: &Context, cube: bool) -> Result<ashlight_device::Image, Grap
         crate::textures::TEXTURE_ACCESS,
     )?;
     Ok(image)
+}
+
+/// What one forward draw binds in set 0 besides the frame's resources.
+#[derive(Clone, Copy)]
+struct DrawSet<'a> {
+    /// Its material's textures, in slot order.
+    textures: &'a [TextureBinding; 6],
+    /// Its material's index (`draw_material` is bound at its offset).
+    material: u32,
 }
 
 /// The forward pipeline of draw `i`: the frame's shading mode and constants, the draw's
@@ -769,8 +778,10 @@ impl LightingRenderer {
         bind_point: vk::PipelineBindPoint,
         slot: usize,
         shadow_views: Option<(vk::ImageView, vk::ImageView)>,
-        textures: Option<&[TextureBinding; 6]>,
+        draw: Option<DrawSet<'_>>,
     ) -> Result<(), GraphError> {
+        let textures = draw.map(|d| d.textures);
+        let material = draw.map(|d| d.material);
         let push = self
             .ctx
             .push_descriptor()
@@ -790,6 +801,13 @@ impl LightingRenderer {
             buffer(scene.material_buffer.raw()),
             buffer(scene.draw_buffer.raw()),
         );
+        let draw_material = material.map(|m| {
+            [vk::DescriptorBufferInfo {
+                buffer: scene.material_uniforms.raw(),
+                offset: u64::from(m) * scene.material_stride,
+                range: std::mem::size_of::<GpuMaterial>() as u64,
+            }]
+        });
         let image = |view: vk::ImageView, layout| {
             [vk::DescriptorImageInfo {
                 sampler: vk::Sampler::null(),
@@ -830,6 +848,9 @@ impl LightingRenderer {
             write(1, vk::DescriptorType::STORAGE_BUFFER).buffer_info(&materials),
             write(2, vk::DescriptorType::STORAGE_BUFFER).buffer_info(&draws),
         ];
+        if let Some(m) = &draw_material {
+            writes.push(write(24, vk::DescriptorType::UNIFORM_BUFFER).buffer_info(m));
+        }
         if let Some((maps, cubes, s)) = &shadow {
             writes.push(write(3, vk::DescriptorType::SAMPLED_IMAGE).image_info(maps));
             writes.push(write(4, vk::DescriptorType::SAMPLED_IMAGE).image_info(cubes));
@@ -993,9 +1014,10 @@ impl LightingRenderer {
         let opaque: Vec<usize> = (0..scene.draws.len())
             .filter(|&i| !scene.draws[i].blended)
             .collect();
-        let mut pushed: Option<[TextureBinding; 6]> = None;
+        // What the set holds now: the draw's textures and material (pushed when they change).
+        let mut pushed: Option<([TextureBinding; 6], u32)> = None;
         let draw_one = |i: usize,
-                        pushed: &mut Option<[TextureBinding; 6]>,
+                        pushed: &mut Option<([TextureBinding; 6], u32)>,
                         bound: &mut Option<PipelineKind>|
          -> Result<(), GraphError> {
             let draw = &scene.draws[i];
@@ -1005,16 +1027,19 @@ impl LightingRenderer {
                 *bound = Some(kind);
             }
             let textures = scene.draw_textures[i];
-            if *pushed != Some(textures) {
+            if *pushed != Some((textures, draw.material)) {
                 self.push_set(
                     pc,
                     scene,
                     vk::PipelineBindPoint::GRAPHICS,
                     slot,
                     Some(views),
-                    Some(&textures),
+                    Some(DrawSet {
+                        textures: &textures,
+                        material: draw.material,
+                    }),
                 )?;
-                *pushed = Some(textures);
+                *pushed = Some((textures, draw.material));
             }
             let receiver = !planar.is_empty() && draw.planar_receiver.is_some();
             let faces = vk::StencilFaceFlags::FRONT_AND_BACK;

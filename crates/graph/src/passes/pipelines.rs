@@ -65,6 +65,16 @@ const FORWARD_DYNAMIC: [vk::DynamicState; 9] = [
     vk::DynamicState::STENCIL_REFERENCE,
 ];
 
+/// The shaders whose pipelines share `LightingPipelines::scene_layout`.
+const SCENE_SHADERS: [&ShaderModule; 6] = [
+    &builtin::FORWARD,
+    &builtin::SHADOW_DEPTH,
+    &builtin::PLANAR_SHADOW,
+    &builtin::AOV,
+    &builtin::SKYBOX,
+    &builtin::FLOOR,
+];
+
 /// Pipelines and layouts of the lighting passes.
 pub struct LightingPipelines {
     ctx: Context,
@@ -102,23 +112,33 @@ fn sample_flags(samples: u32) -> vk::SampleCountFlags {
 impl LightingPipelines {
     /// The layouts and the tone-map pipeline; scene pipelines are made on first use.
     pub fn new(ctx: &Context) -> Result<Self, GraphError> {
-        // Every scene shader's bindings are a subset of forward.wgsl's; stages widened to
-        // both graphics stages so one layout serves them all.
+        // One layout serves every scene shader: the union of their set-0 bindings, stages
+        // widened to both graphics stages.
         let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
-        let bindings: Vec<_> = builtin::FORWARD
-            .set_layout_bindings(0)
-            .into_iter()
-            .map(|b| b.stage_flags(stages))
-            .collect();
-        let push_size = [
-            &builtin::FORWARD,
-            &builtin::SHADOW_DEPTH,
-            &builtin::PLANAR_SHADOW,
-        ]
-        .iter()
-        .map(|m| m.push_constant_size())
-        .max()
-        .unwrap_or(0);
+        let mut bindings: Vec<vk::DescriptorSetLayoutBinding<'static>> = Vec::new();
+        for module in SCENE_SHADERS {
+            for b in module.set_layout_bindings(0) {
+                match bindings.iter().find(|have| have.binding == b.binding) {
+                    Some(have) if have.descriptor_type != b.descriptor_type => {
+                        return Err(GraphError::InvalidResource {
+                            resource: module.name.to_string(),
+                            detail: format!(
+                                "binding {} is a {:?} here but a {:?} in another scene shader",
+                                b.binding, b.descriptor_type, have.descriptor_type
+                            ),
+                        })
+                    }
+                    Some(_) => {}
+                    None => bindings.push(b.stage_flags(stages)),
+                }
+            }
+        }
+        bindings.sort_by_key(|b| b.binding);
+        let push_size = SCENE_SHADERS
+            .iter()
+            .map(|m| m.push_constant_size())
+            .max()
+            .unwrap_or(0);
         let scene_layout = PipelineLayout::new(
             ctx,
             &[SetLayoutDesc {

@@ -106,6 +106,14 @@ pub struct GpuScene {
     pub(crate) material_buffer: Buffer,
     /// Per material (as `DrawItem::material` indexes them), the forward shaders' constants.
     pub(crate) material_constants: Vec<MaterialConstants>,
+    /// The materials again as a uniform buffer, one every `material_stride` bytes: each
+    /// forward draw binds its own as `draw_material` (forward.wgsl), which the shaders then
+    /// read at constant offsets — on lavapipe far cheaper than indexing the storage buffer
+    /// per fragment.
+    pub(crate) material_uniforms: Buffer,
+    /// Bytes from one material to the next in `material_uniforms` (the size of a material
+    /// rounded up to the device's uniform-buffer offset alignment).
+    pub(crate) material_stride: u64,
     /// The draws.
     pub draws: Vec<DrawItem>,
     /// World bounds of everything.
@@ -310,6 +318,17 @@ impl GpuScene {
         }
         let upload =
             |name: &str, bytes: &[u8], usage| ctx.create_buffer_with_data(name, bytes, usage);
+        let size = std::mem::size_of::<GpuMaterial>() as u64;
+        let align = ctx
+            .capabilities()
+            .min_uniform_buffer_offset_alignment
+            .max(16);
+        let material_stride = size.div_ceil(align) * align;
+        let mut uniform_bytes = vec![0u8; material_stride as usize * materials.len()];
+        for (i, m) in materials.iter().enumerate() {
+            let at = i * material_stride as usize;
+            uniform_bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(m));
+        }
         Ok(Self {
             textures: texture_set,
             draw_textures,
@@ -334,6 +353,12 @@ impl GpuScene {
                 vk::BufferUsageFlags::STORAGE_BUFFER,
             )?,
             material_constants: materials.iter().map(MaterialConstants::of).collect(),
+            material_uniforms: upload(
+                "scene material uniforms",
+                &uniform_bytes,
+                vk::BufferUsageFlags::UNIFORM_BUFFER,
+            )?,
+            material_stride,
             draws,
             bounds,
         })
