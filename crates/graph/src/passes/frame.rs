@@ -945,16 +945,9 @@ impl LightingRenderer {
             d.cmd_set_depth_bias(pc.cmd, bias.0, 0.0, bias.1);
         }
         self.bind_scene(pc, scene, vk::PipelineBindPoint::GRAPHICS, 0, None)?;
-        let mut push = [0u8; 80];
-        push[..64].copy_from_slice(bytemuck::cast_slice(&clip_from_world.to_cols_array()));
-        for (i, draw) in scene
-            .draws
-            .iter()
-            .enumerate()
-            .filter(|(_, d)| d.casts_shadows)
-        {
-            push[64..68].copy_from_slice(&(i as u32).to_le_bytes());
-            self.push_constants(pc, &push);
+        for draw in scene.draws.iter().filter(|d| d.casts_shadows) {
+            let clip_from_local = clip_from_world * draw.world;
+            self.push_constants(pc, bytemuck::cast_slice(&clip_from_local.to_cols_array()));
             unsafe {
                 pc.device().cmd_draw_indexed(
                     pc.cmd,
