@@ -100,90 +100,115 @@ pub(crate) fn cmd_generate_mips(
     chains: &[MipChain<'_>],
     after: Access,
 ) -> u32 {
-    let count = |c: &MipChain<'_>| c.image.desc().mip_levels;
-    // Level 0 becomes a blit source (or final for single-level images); the rest are
-    // discarded and become blit destinations.
-    let mut first = Vec::new();
-    for c in chains {
-        let n = count(c);
-        let level0_next = if n > 1 { Access::TransferRead } else { after };
-        first.extend(image_barrier(
-            c.level0,
-            level0_next,
-            c.image.raw(),
-            levels(c.image, 0, 1),
-        ));
-        if n > 1 {
-            first.extend(image_barrier(
-                Access::Nothing,
-                Access::TransferWrite,
+    let steps = LevelSteps {
+        read: Access::TransferRead,
+        write: Access::TransferWrite,
+    };
+    steps.record(ctx, cmd, chains, after, |i, k| {
+        let c = &chains[i];
+        let layers = c.image.desc().array_layers;
+        let aspect = c.image.full_range().aspect_mask;
+        let subresource = |level| vk::ImageSubresourceLayers {
+            aspect_mask: aspect,
+            mip_level: level,
+            base_array_layer: 0,
+            layer_count: layers,
+        };
+        let blit = vk::ImageBlit::default()
+            .src_subresource(subresource(k - 1))
+            .src_offsets([vk::Offset3D::default(), size(c.image, k - 1)])
+            .dst_subresource(subresource(k))
+            .dst_offsets([vk::Offset3D::default(), size(c.image, k)]);
+        // SAFETY: `cmd` is recording; level k−1 is in TRANSFER_SRC_OPTIMAL and level k in
+        // TRANSFER_DST_OPTIMAL (LevelSteps' barriers); the format supports linear blits
+        // (checked by the callers with `check_blit_support`).
+        unsafe {
+            ctx.device().cmd_blit_image(
+                cmd,
                 c.image.raw(),
-                levels(c.image, 1, n - 1),
-            ));
-        }
-    }
-    ctx.cmd_barriers(cmd, &first, &[]);
-    let steps = chains.iter().map(count).max().unwrap_or(1);
-    let mut blits = 0;
-    for k in 1..steps {
-        let mut step = Vec::new();
-        for c in chains.iter().filter(|c| count(c) > k) {
-            let layers = c.image.desc().array_layers;
-            let aspect = c.image.full_range().aspect_mask;
-            let subresource = |level| vk::ImageSubresourceLayers {
-                aspect_mask: aspect,
-                mip_level: level,
-                base_array_layer: 0,
-                layer_count: layers,
-            };
-            let blit = vk::ImageBlit::default()
-                .src_subresource(subresource(k - 1))
-                .src_offsets([vk::Offset3D::default(), size(c.image, k - 1)])
-                .dst_subresource(subresource(k))
-                .dst_offsets([vk::Offset3D::default(), size(c.image, k)]);
-            // SAFETY: `cmd` is recording; level k−1 is in TRANSFER_SRC_OPTIMAL and level k in
-            // TRANSFER_DST_OPTIMAL (the barriers above and at the previous step); the format
-            // supports linear blits (checked by the callers with `check_blit_support`).
-            unsafe {
-                ctx.device().cmd_blit_image(
-                    cmd,
-                    c.image.raw(),
-                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    c.image.raw(),
-                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                    &[blit],
-                    vk::Filter::LINEAR,
-                )
-            };
-            blits += 1;
-            let next = if k + 1 == count(c) {
-                after
-            } else {
-                Access::TransferRead
-            };
-            step.extend(image_barrier(
-                Access::TransferWrite,
-                next,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
                 c.image.raw(),
-                levels(c.image, k, 1),
-            ));
-        }
-        ctx.cmd_barriers(cmd, &step, &[]);
-    }
-    let last: Vec<_> = chains
-        .iter()
-        .filter(|c| count(c) > 1)
-        .filter_map(|c| {
-            image_barrier(
-                Access::TransferRead,
-                after,
-                c.image.raw(),
-                levels(c.image, 0, count(c) - 1),
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &[blit],
+                vk::Filter::LINEAR,
             )
-        })
-        .collect();
-    ctx.cmd_barriers(cmd, &last, &[]);
-    blits
+        };
+    })
+}
+
+/// The level-by-level schedule both generators share: level 0 becomes readable (`read`)
+/// and the other levels writable (`write`); then, step k = 1, 2, …, level k of every chain
+/// that has one is made from level k − 1 and becomes readable (or, as the last level,
+/// `after`); finally every level read from goes to `after`. One barrier batch per step.
+struct LevelSteps {
+    read: Access,
+    write: Access,
+}
+
+impl LevelSteps {
+    /// Records the schedule, calling `make(i, k)` to record level k of `chains[i]` from its
+    /// level k − 1. Returns how many levels were made.
+    fn record(
+        &self,
+        ctx: &Context,
+        cmd: vk::CommandBuffer,
+        chains: &[MipChain<'_>],
+        after: Access,
+        mut make: impl FnMut(usize, u32),
+    ) -> u32 {
+        let count = |c: &MipChain<'_>| c.image.desc().mip_levels;
+        let mut first = Vec::new();
+        for c in chains {
+            let n = count(c);
+            let level0_next = if n > 1 { self.read } else { after };
+            first.extend(image_barrier(
+                c.level0,
+                level0_next,
+                c.image.raw(),
+                levels(c.image, 0, 1),
+            ));
+            if n > 1 {
+                first.extend(image_barrier(
+                    Access::Nothing,
+                    self.write,
+                    c.image.raw(),
+                    levels(c.image, 1, n - 1),
+                ));
+            }
+        }
+        ctx.cmd_barriers(cmd, &first, &[]);
+        let steps = chains.iter().map(count).max().unwrap_or(1);
+        let mut made = 0;
+        for k in 1..steps {
+            let mut step = Vec::new();
+            for (i, c) in chains.iter().enumerate().filter(|(_, c)| count(c) > k) {
+                make(i, k);
+                made += 1;
+                let next = if k + 1 == count(c) { after } else { self.read };
+                step.extend(image_barrier(
+                    self.write,
+                    next,
+                    c.image.raw(),
+                    levels(c.image, k, 1),
+                ));
+            }
+            ctx.cmd_barriers(cmd, &step, &[]);
+        }
+        let last: Vec<_> = chains
+            .iter()
+            .filter(|c| count(c) > 1)
+            .filter_map(|c| {
+                image_barrier(
+                    self.read,
+                    after,
+                    c.image.raw(),
+                    levels(c.image, 0, count(c) - 1),
+                )
+            })
+            .collect();
+        ctx.cmd_barriers(cmd, &last, &[]);
+        made
+    }
 }
 
 /// The compute mip generator's pipeline (`shaders/mipmap.wgsl`), or why there is none: it
@@ -251,73 +276,30 @@ pub(crate) fn cmd_generate_mips_compute(
     views: &[Vec<ImageView>],
     after: Access,
 ) -> u32 {
-    let count = |c: &MipChain<'_>| c.image.desc().mip_levels;
-    let mut first = Vec::new();
-    for c in chains {
-        let n = count(c);
-        let level0_next = if n > 1 { COMPUTE_READ } else { after };
-        first.extend(image_barrier(
-            c.level0,
-            level0_next,
-            c.image.raw(),
-            levels(c.image, 0, 1),
-        ));
-        if n > 1 {
-            first.extend(image_barrier(
-                Access::Nothing,
-                COMPUTE_WRITE,
-                c.image.raw(),
-                levels(c.image, 1, n - 1),
-            ));
-        }
-    }
-    ctx.cmd_barriers(cmd, &first, &[]);
-    let steps = chains.iter().map(count).max().unwrap_or(1);
-    let mut dispatches = 0;
-    for k in 1..steps {
-        let mut step = Vec::new();
-        for (c, v) in chains.iter().zip(views).filter(|(c, _)| count(c) > k) {
-            let srgb = u32::from(c.image.format() == vk::Format::R8G8B8A8_SRGB);
-            let e = size(c.image, k);
-            // Level k−1 is in SHADER_READ_ONLY_OPTIMAL and level k in GENERAL (the barriers
-            // above and at the previous step).
-            kernel.dispatch(
-                ctx,
-                cmd,
-                &[
-                    Descriptor::Sampled(v[k as usize - 1].raw()),
-                    Descriptor::Storage(v[k as usize].raw()),
-                ],
-                &srgb.to_le_bytes(),
-                [e.x as u32, e.y as u32, 1],
-            );
-            dispatches += 1;
-            let next = if k + 1 == count(c) {
-                after
-            } else {
-                COMPUTE_READ
-            };
-            step.extend(image_barrier(
-                COMPUTE_WRITE,
-                next,
-                c.image.raw(),
-                levels(c.image, k, 1),
-            ));
-        }
-        ctx.cmd_barriers(cmd, &step, &[]);
-    }
-    let last: Vec<_> = chains
-        .iter()
-        .filter(|c| count(c) > 1)
-        .filter_map(|c| {
-            image_barrier(
-                COMPUTE_READ,
-                after,
-                c.image.raw(),
-                levels(c.image, 0, count(c) - 1),
-            )
-        })
-        .collect();
-    ctx.cmd_barriers(cmd, &last, &[]);
-    dispatches
+    let steps = LevelSteps {
+        read: COMPUTE_READ,
+        write: COMPUTE_WRITE,
+    };
+    steps.record(ctx, cmd, chains, after, |i, k| {
+        let c = &chains[i];
+        // compute_mip_views made a view of every level of every multi-level chain.
+        let level = |l: u32| views.get(i).and_then(|v| v.get(l as usize));
+        let (Some(source), Some(target)) = (level(k - 1), level(k)) else {
+            return;
+        };
+        let srgb = u32::from(c.image.format() == vk::Format::R8G8B8A8_SRGB);
+        let e = size(c.image, k);
+        // Level k−1 is in SHADER_READ_ONLY_OPTIMAL and level k in GENERAL (LevelSteps'
+        // barriers).
+        kernel.dispatch(
+            ctx,
+            cmd,
+            &[
+                Descriptor::Sampled(source.raw()),
+                Descriptor::Storage(target.raw()),
+            ],
+            &srgb.to_le_bytes(),
+            [e.x as u32, e.y as u32, 1],
+        );
+    })
 }
