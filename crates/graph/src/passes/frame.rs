@@ -11,7 +11,7 @@ use super::pipelines::{
     LightingPipelines, PipelineKind, AOV_DEPTH_FORMAT, AOV_FORMATS, DEPTH_FORMAT, HDR_FORMAT,
     LDR_FORMAT, SHADOW_FORMAT,
 };
-use super::scene::GpuScene;
+use super::scene::{DrawItem, GpuScene};
 use super::settings::LightingSettings;
 use super::specialization::{ForwardConstants, FrameConstants};
 use crate::error::GraphError;
@@ -169,6 +169,32 @@ fn blank_image(ctx: &Context, cube: bool) -> Result<ashlight_device::Image, Grap
         crate::textures::TEXTURE_ACCESS,
     )?;
     Ok(image)
+}
+
+/// Sets the dynamic cull mode and front face of `draw`: double-sided materials are not
+/// culled; mirroring world matrices make front faces clockwise. The bound pipeline must
+/// declare both states dynamic (the forward and AOV pipelines do).
+fn set_facing(pc: &PassContext<'_>, draw: &DrawItem) {
+    let d = pc.device();
+    // SAFETY: recording inside a pass whose bound pipeline has these dynamic states.
+    unsafe {
+        d.cmd_set_cull_mode(
+            pc.cmd,
+            if draw.double_sided {
+                vk::CullModeFlags::NONE
+            } else {
+                vk::CullModeFlags::BACK
+            },
+        );
+        d.cmd_set_front_face(
+            pc.cmd,
+            if draw.mirrored {
+                vk::FrontFace::CLOCKWISE
+            } else {
+                vk::FrontFace::COUNTER_CLOCKWISE
+            },
+        );
+    }
 }
 
 /// What one forward draw binds in set 0 besides the frame's resources.
@@ -644,24 +670,7 @@ impl LightingRenderer {
             }
             self.bind_scene(pc, scene, vk::PipelineBindPoint::GRAPHICS, slot, None)?;
             for (i, draw) in scene.draws.iter().enumerate() {
-                unsafe {
-                    d.cmd_set_cull_mode(
-                        pc.cmd,
-                        if draw.double_sided {
-                            vk::CullModeFlags::NONE
-                        } else {
-                            vk::CullModeFlags::BACK
-                        },
-                    );
-                    d.cmd_set_front_face(
-                        pc.cmd,
-                        if draw.mirrored {
-                            vk::FrontFace::CLOCKWISE
-                        } else {
-                            vk::FrontFace::COUNTER_CLOCKWISE
-                        },
-                    );
-                }
+                set_facing(pc, draw);
                 self.push_constants(pc, &(i as u32).to_le_bytes());
                 unsafe {
                     d.cmd_draw_indexed(
@@ -1038,23 +1047,8 @@ impl LightingRenderer {
             let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
             // SAFETY: recording inside the lighting pass with a forward pipeline bound; all of
             // these states are declared dynamic in it.
+            set_facing(pc, draw);
             unsafe {
-                d.cmd_set_cull_mode(
-                    pc.cmd,
-                    if draw.double_sided {
-                        vk::CullModeFlags::NONE
-                    } else {
-                        vk::CullModeFlags::BACK
-                    },
-                );
-                d.cmd_set_front_face(
-                    pc.cmd,
-                    if draw.mirrored {
-                        vk::FrontFace::CLOCKWISE
-                    } else {
-                        vk::FrontFace::COUNTER_CLOCKWISE
-                    },
-                );
                 // Receivers of planar shadows: pushed back (S2.1 step 1) and marked with
                 // stencil bit 0x80.
                 d.cmd_set_depth_bias_enable(pc.cmd, receiver);
