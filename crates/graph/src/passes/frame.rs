@@ -197,6 +197,23 @@ fn set_facing(pc: &PassContext<'_>, draw: &DrawItem) {
     }
 }
 
+/// Records `draw`'s indexed triangles (one instance) with whatever is bound.
+fn draw_indexed(pc: &PassContext<'_>, draw: &DrawItem) {
+    // SAFETY: recording inside a graphics pass with a pipeline, the scene's vertex and index
+    // buffers and its set bound; the draw's range lies within those buffers (GpuScene::upload
+    // made both).
+    unsafe {
+        pc.device().cmd_draw_indexed(
+            pc.cmd,
+            draw.index_count,
+            1,
+            draw.first_index,
+            draw.vertex_offset,
+            0,
+        )
+    };
+}
+
 /// What one forward draw binds in set 0 besides the frame's resources.
 #[derive(Clone, Copy)]
 struct DrawSet<'a> {
@@ -615,16 +632,7 @@ impl LightingRenderer {
             self.bind_scene(pc, scene, vk::PipelineBindPoint::GRAPHICS, slot, None)?;
             for (i, draw) in scene.draws.iter().enumerate() {
                 self.push_constants(pc, &(i as u32).to_le_bytes());
-                unsafe {
-                    pc.device().cmd_draw_indexed(
-                        pc.cmd,
-                        draw.index_count,
-                        1,
-                        draw.first_index,
-                        draw.vertex_offset,
-                        0,
-                    )
-                };
+                draw_indexed(pc, draw);
             }
             Ok(())
         });
@@ -672,16 +680,7 @@ impl LightingRenderer {
             for (i, draw) in scene.draws.iter().enumerate() {
                 set_facing(pc, draw);
                 self.push_constants(pc, &(i as u32).to_le_bytes());
-                unsafe {
-                    d.cmd_draw_indexed(
-                        pc.cmd,
-                        draw.index_count,
-                        1,
-                        draw.first_index,
-                        draw.vertex_offset,
-                        0,
-                    )
-                };
+                draw_indexed(pc, draw);
             }
             Ok(())
         });
@@ -957,16 +956,7 @@ impl LightingRenderer {
         for draw in scene.draws.iter().filter(|d| d.casts_shadows) {
             let clip_from_local = clip_from_world * draw.world;
             self.push_constants(pc, bytemuck::cast_slice(&clip_from_local.to_cols_array()));
-            unsafe {
-                pc.device().cmd_draw_indexed(
-                    pc.cmd,
-                    draw.index_count,
-                    1,
-                    draw.first_index,
-                    draw.vertex_offset,
-                    0,
-                )
-            };
+            draw_indexed(pc, draw);
         }
         Ok(())
     }
@@ -1067,16 +1057,7 @@ impl LightingRenderer {
                 d.cmd_set_stencil_reference(pc.cmd, faces, 0x80);
             }
             self.push_constants(pc, &(i as u32).to_le_bytes());
-            unsafe {
-                d.cmd_draw_indexed(
-                    pc.cmd,
-                    draw.index_count,
-                    1,
-                    draw.first_index,
-                    draw.vertex_offset,
-                    0,
-                )
-            };
+            draw_indexed(pc, draw);
             Ok(())
         };
         for &i in &opaque {
@@ -1175,16 +1156,7 @@ impl LightingRenderer {
                     }
                     push[80..84].copy_from_slice(&(i as u32).to_le_bytes());
                     self.push_constants(pc, &push);
-                    unsafe {
-                        d.cmd_draw_indexed(
-                            pc.cmd,
-                            draw.index_count,
-                            1,
-                            draw.first_index,
-                            draw.vertex_offset,
-                            0,
-                        )
-                    };
+                    draw_indexed(pc, draw);
                 }
             }
         }
