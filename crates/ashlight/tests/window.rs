@@ -8,51 +8,20 @@
 //! It needs an X server: `xvfb-run -a cargo test -p ashlight --features window --test window`.
 //! Without `DISPLAY` it fails. `harness = false`: one winit event loop per process.
 
+#[path = "../../device/tests/support/test_window.rs"]
+mod test_window;
+
 use ashlight::device::{
     vk, Access, Buffer, BufferDesc, Context, ContextDesc, Frame, MemoryLocation, Surface,
     Swapchain, SwapchainDesc,
 };
 use ashlight::{HostTarget, RenderOptions, Renderer, Tonemap};
-use std::time::{Duration, Instant};
-use winit::application::ApplicationHandler;
-use winit::dpi::PhysicalSize;
-use winit::event::WindowEvent;
-use winit::event_loop::{ActiveEventLoop, EventLoop};
-use winit::platform::pump_events::EventLoopExtPumpEvents;
-use winit::platform::x11::EventLoopBuilderExtX11;
-use winit::raw_window_handle::{HasDisplayHandle, HasWindowHandle};
-use winit::window::{Window, WindowId};
+use std::time::Duration;
+use test_window::TestWindow;
 
 const FRAMES: u64 = 60;
 const RESIZES: u32 = 10;
 const FRAMES_PER_RESIZE: u64 = 2;
-
-#[derive(Default)]
-struct App {
-    window: Option<Window>,
-    resized: Option<PhysicalSize<u32>>,
-    error: Option<String>,
-}
-
-impl ApplicationHandler for App {
-    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
-        if self.window.is_none() {
-            let attributes = Window::default_attributes()
-                .with_title("ashlight window test")
-                .with_inner_size(PhysicalSize::new(160, 120));
-            match event_loop.create_window(attributes) {
-                Ok(window) => self.window = Some(window),
-                Err(e) => self.error = Some(format!("creating the window failed: {e}")),
-            }
-        }
-    }
-
-    fn window_event(&mut self, _: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
-        if let WindowEvent::Resized(size) = event {
-            self.resized = Some(size);
-        }
-    }
-}
 
 fn srgb8(linear: f32) -> u8 {
     let c = linear.clamp(0.0, 1.0);
@@ -209,31 +178,14 @@ fn check(texels: &[u8], extent: vk::Extent2D, frame: u64) {
 }
 
 fn run() {
-    assert!(
-        std::env::var_os("DISPLAY").is_some(),
-        "the window test needs an X display and DISPLAY is not set: run it under \
-         `xvfb-run -a cargo test -p ashlight --features window --test window`"
+    let mut window = TestWindow::open(
+        "ashlight window test",
+        160,
+        120,
+        "xvfb-run -a cargo test -p ashlight --features window --test window",
     );
-    let mut event_loop = EventLoop::builder()
-        .with_any_thread(true)
-        .build()
-        .unwrap_or_else(|e| panic!("no winit event loop on DISPLAY: {e}"));
-    let mut app = App::default();
-    let start = Instant::now();
-    while app.window.is_none() && app.error.is_none() {
-        assert!(
-            start.elapsed() < Duration::from_secs(10),
-            "no window after 10 s"
-        );
-        let _ = event_loop.pump_app_events(Some(Duration::from_millis(5)), &mut app);
-    }
-    if let Some(e) = &app.error {
-        panic!("{e}");
-    }
-    let window = app.window.as_ref().unwrap();
-    let display = window.display_handle().unwrap().as_raw();
-    let handle = window.window_handle().unwrap().as_raw();
-    let size = window.inner_size();
+    let (display, handle) = window.handles();
+    let (width, height) = window.inner_size();
     let ctx = Context::new(ContextDesc {
         validation: true,
         ..ContextDesc::for_window(display).unwrap()
@@ -244,16 +196,15 @@ fn run() {
     let scene = ashlight::builtin::load("teapot-unlit").unwrap();
     // SAFETY: the window outlives the surface (the swapchain owning it is dropped first).
     let surface = unsafe { Surface::new(&ctx, display, handle) }.unwrap();
-    let mut desc = SwapchainDesc::new(size.width, size.height);
+    let mut desc = SwapchainDesc::new(width, height);
     desc.usage |= vk::ImageUsageFlags::TRANSFER_SRC;
     let mut swapchain = Swapchain::new(&ctx, surface, desc).unwrap();
     let mut readback: Option<Buffer> = None;
     let mut checked = 0u64;
 
-    let mut frame = |app: &mut App, event_loop: &mut EventLoop<()>, swapchain: &mut Swapchain| {
-        let _ = event_loop.pump_app_events(Some(Duration::ZERO), app);
-        if let Some(size) = app.resized.take() {
-            swapchain.resize(size.width, size.height);
+    let mut frame = |window: &mut TestWindow, swapchain: &mut Swapchain| {
+        if let Some((width, height)) = window.pump() {
+            swapchain.resize(width, height);
         }
         let Some(frame) = swapchain.acquire().expect("acquire") else {
             return;
@@ -280,34 +231,25 @@ fn run() {
     };
 
     while swapchain.presented() < FRAMES {
-        frame(&mut app, &mut event_loop, &mut swapchain);
+        frame(&mut window, &mut swapchain);
     }
     let recreations_before = swapchain.recreations();
-    for i in 1..=RESIZES {
-        let wanted = PhysicalSize::new(160 + 16 * i, 120 + 8 * i);
-        let _ = app.window.as_ref().unwrap().request_inner_size(wanted);
-        let wanted = vk::Extent2D {
-            width: wanted.width,
-            height: wanted.height,
-        };
-        let target = swapchain.presented() + FRAMES_PER_RESIZE;
-        let start = Instant::now();
-        while swapchain.presented() < target || swapchain.extent() != wanted {
-            assert!(
-                start.elapsed() < Duration::from_secs(30),
-                "resize {i}: the swapchain is {:?} after 30 s, expected {wanted:?}",
-                swapchain.extent()
-            );
-            frame(&mut app, &mut event_loop, &mut swapchain);
-        }
-    }
+    window.resize_repeatedly(
+        &mut swapchain,
+        RESIZES,
+        |i| (160 + 16 * i, 120 + 8 * i),
+        FRAMES_PER_RESIZE,
+        Duration::from_secs(30),
+        |s| s.presented(),
+        |s| (s.extent().width, s.extent().height),
+        &mut frame,
+    );
     let recreations = swapchain.recreations() - recreations_before;
     let presented = swapchain.presented();
     drop(swapchain);
     drop(readback);
     drop(renderer);
-    app.window = None;
-    let _ = event_loop.pump_app_events(Some(Duration::ZERO), &mut app);
+    window.close();
     drop(ctx);
     println!(
         "ashlight rendered and presented {presented} frames ({checked} checked), {RESIZES} \

@@ -8,54 +8,16 @@
 //! Without `DISPLAY` it fails — it never skips. `harness = false`: winit allows one event loop
 //! per process, so this is a plain `main`.
 
+#[path = "support/test_window.rs"]
+mod test_window;
+
 use ashlight_device::{vk, Context, ContextDesc, Frame, Surface, Swapchain, SwapchainDesc};
-use std::time::{Duration, Instant};
-use winit::application::ApplicationHandler;
-use winit::dpi::PhysicalSize;
-use winit::event::WindowEvent;
-use winit::event_loop::{ActiveEventLoop, EventLoop};
-use winit::platform::pump_events::EventLoopExtPumpEvents;
-use winit::platform::x11::EventLoopBuilderExtX11;
-use winit::raw_window_handle::{HasDisplayHandle, HasWindowHandle};
-use winit::window::{Window, WindowId};
+use std::time::Duration;
+use test_window::TestWindow;
 
 const FRAMES: u64 = 60;
 const RESIZES: u32 = 10;
 const FRAMES_PER_RESIZE: u64 = 3;
-
-/// The window and what its events said.
-#[derive(Default)]
-struct App {
-    window: Option<Window>,
-    resized: Option<PhysicalSize<u32>>,
-    error: Option<String>,
-}
-
-impl ApplicationHandler for App {
-    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
-        if self.window.is_some() {
-            return;
-        }
-        let attributes = Window::default_attributes()
-            .with_title("ashlight window test")
-            .with_inner_size(PhysicalSize::new(320, 240));
-        match event_loop.create_window(attributes) {
-            Ok(window) => self.window = Some(window),
-            Err(e) => self.error = Some(format!("creating the window failed: {e}")),
-        }
-    }
-
-    fn window_event(&mut self, _: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
-        if let WindowEvent::Resized(size) = event {
-            self.resized = Some(size);
-        }
-    }
-}
-
-/// Handles the events that arrived, without blocking.
-fn pump(event_loop: &mut EventLoop<()>, app: &mut App) {
-    let _ = event_loop.pump_app_events(Some(Duration::ZERO), app);
-}
 
 /// Records a clear of the frame's image to `colour`, leaving it ready to present.
 fn record_clear(device: &ashlight_device::ash::Device, frame: &Frame, colour: [f32; 4]) {
@@ -120,15 +82,9 @@ fn record_clear(device: &ashlight_device::ash::Device, frame: &Frame, colour: [f
 }
 
 /// Handles pending events (a resize goes to the swapchain) and draws one frame.
-fn frame(
-    event_loop: &mut EventLoop<()>,
-    app: &mut App,
-    ctx: &Context,
-    swapchain: &mut Swapchain,
-) -> bool {
-    pump(event_loop, app);
-    if let Some(size) = app.resized.take() {
-        swapchain.resize(size.width, size.height);
+fn frame(window: &mut TestWindow, ctx: &Context, swapchain: &mut Swapchain) -> bool {
+    if let Some((width, height)) = window.pump() {
+        swapchain.resize(width, height);
     }
     let Some(frame) = swapchain.acquire().expect("acquire") else {
         return false;
@@ -140,32 +96,14 @@ fn frame(
 }
 
 fn run() {
-    assert!(
-        std::env::var_os("DISPLAY").is_some(),
-        "the window test needs an X display and DISPLAY is not set: run it under \
-         `xvfb-run -a cargo test -p ashlight-device --features window --test window`"
+    let mut window = TestWindow::open(
+        "ashlight window test",
+        320,
+        240,
+        "xvfb-run -a cargo test -p ashlight-device --features window --test window",
     );
-    let mut event_loop = EventLoop::builder()
-        .with_any_thread(true)
-        .build()
-        .unwrap_or_else(|e| panic!("no winit event loop on DISPLAY: {e}"));
-    let mut app = App::default();
-    let start = Instant::now();
-    while app.window.is_none() && app.error.is_none() {
-        assert!(
-            start.elapsed() < Duration::from_secs(10),
-            "no window after 10 s"
-        );
-        pump(&mut event_loop, &mut app);
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    if let Some(e) = &app.error {
-        panic!("{e}");
-    }
-    let window = app.window.as_ref().unwrap();
-    let display = window.display_handle().unwrap().as_raw();
-    let handle = window.window_handle().unwrap().as_raw();
-    let size = window.inner_size();
+    let (display, handle) = window.handles();
+    let (width, height) = window.inner_size();
 
     let desc = ContextDesc {
         validation: true,
@@ -177,10 +115,9 @@ fn run() {
     assert!(ctx.capabilities().swapchain);
     let counters = ctx.validation();
     // SAFETY: the window outlives the surface: the swapchain (which owns the surface) is
-    // dropped before the window.
+    // dropped before the window is closed.
     let surface = unsafe { Surface::new(&ctx, display, handle) }.unwrap();
-    let mut swapchain =
-        Swapchain::new(&ctx, surface, SwapchainDesc::new(size.width, size.height)).unwrap();
+    let mut swapchain = Swapchain::new(&ctx, surface, SwapchainDesc::new(width, height)).unwrap();
     println!(
         "swapchain: {:?} {:?} {}x{}, {} images",
         swapchain.format(),
@@ -200,33 +137,26 @@ fn run() {
     assert_eq!(swapchain.present_mode(), vk::PresentModeKHR::FIFO);
 
     while swapchain.presented() < FRAMES {
-        frame(&mut event_loop, &mut app, &ctx, &mut swapchain);
+        frame(&mut window, &ctx, &mut swapchain);
     }
     let recreations_before = swapchain.recreations();
 
-    for i in 1..=RESIZES {
-        let wanted = PhysicalSize::new(320 + 24 * i, 240 + 16 * i);
-        let _ = app.window.as_ref().unwrap().request_inner_size(wanted);
-        let target = swapchain.presented() + FRAMES_PER_RESIZE;
-        let start = Instant::now();
-        let wanted_extent = vk::Extent2D {
-            width: wanted.width,
-            height: wanted.height,
-        };
-        while swapchain.presented() < target || swapchain.extent() != wanted_extent {
-            assert!(
-                start.elapsed() < Duration::from_secs(20),
-                "resize {i}: the swapchain is {:?} after 20 s, expected {wanted_extent:?}",
-                swapchain.extent()
-            );
-            frame(&mut event_loop, &mut app, &ctx, &mut swapchain);
-        }
-    }
+    window.resize_repeatedly(
+        &mut swapchain,
+        RESIZES,
+        |i| (320 + 24 * i, 240 + 16 * i),
+        FRAMES_PER_RESIZE,
+        Duration::from_secs(20),
+        |s| s.presented(),
+        |s| (s.extent().width, s.extent().height),
+        |w, s| {
+            frame(w, &ctx, s);
+        },
+    );
     let recreations = swapchain.recreations() - recreations_before;
     let presented = swapchain.presented();
     drop(swapchain);
-    app.window = None;
-    pump(&mut event_loop, &mut app);
+    window.close();
     drop(ctx);
     println!(
         "presented {presented} frames, {RESIZES} resizes, {recreations} swapchain recreations; \
