@@ -216,6 +216,7 @@ impl LightingPipelines {
         {
             self.forward_module()?;
         }
+        let start = std::time::Instant::now();
         let threads = std::thread::available_parallelism()
             .map_or(2, |n| n.get())
             .min(missing.len());
@@ -257,9 +258,14 @@ impl LightingPipelines {
                 })
                 .collect()
         });
+        let count = missing.len();
         for (kind, pipeline) in missing.into_iter().zip(created) {
             self.cache.insert((kind, samples), pipeline?);
         }
+        tracing::debug!(
+            "created {count} pipelines on {threads} threads in {:.1} ms",
+            start.elapsed().as_secs_f64() * 1e3
+        );
         Ok(())
     }
 

@@ -269,6 +269,14 @@ pub fn upload_textures(
         })?;
         drop(mip_views);
         stats.gpu_time = start.elapsed();
+        tracing::debug!(
+            "uploaded {} textures as {} images ({} mip dispatches, {} blits) in {:.1} ms",
+            stats.textures,
+            stats.images,
+            stats.mip_dispatches,
+            stats.blits,
+            stats.gpu_time.as_secs_f64() * 1e3
+        );
     }
     let shared: Vec<Arc<Image>> = images.into_iter().map(|(i, _)| Arc::new(i)).collect();
     // llvmpipe (lavapipe) offers anisotropic filtering, but its implementation blurs even
