@@ -214,6 +214,15 @@ fn draw_indexed(pc: &PassContext<'_>, draw: &DrawItem) {
     };
 }
 
+/// Material `m`'s range of the scene's material uniform buffer (`draw_material`).
+fn material_descriptor(scene: &GpuScene, m: u32) -> [vk::DescriptorBufferInfo; 1] {
+    [vk::DescriptorBufferInfo {
+        buffer: scene.material_uniforms.raw(),
+        offset: u64::from(m) * scene.material_stride,
+        range: std::mem::size_of::<GpuMaterial>() as u64,
+    }]
+}
+
 /// What one forward draw binds in set 0 besides the frame's resources.
 #[derive(Clone, Copy)]
 struct DrawSet<'a> {
@@ -790,13 +799,7 @@ impl LightingRenderer {
     ) -> Result<(), GraphError> {
         let textures = draw.map(|d| d.textures);
         let material = draw.map(|d| d.material);
-        let push = self
-            .ctx
-            .push_descriptor()
-            .ok_or_else(|| GraphError::InvalidResource {
-                resource: "device".into(),
-                detail: "VK_KHR_push_descriptor is required by the lighting passes".into(),
-            })?;
+        let push = self.push_descriptor_fns()?;
         let buffer = |b: vk::Buffer| {
             [vk::DescriptorBufferInfo {
                 buffer: b,
@@ -809,13 +812,7 @@ impl LightingRenderer {
             buffer(scene.material_buffer.raw()),
             buffer(scene.draw_buffer.raw()),
         );
-        let draw_material = material.map(|m| {
-            [vk::DescriptorBufferInfo {
-                buffer: scene.material_uniforms.raw(),
-                offset: u64::from(m) * scene.material_stride,
-                range: std::mem::size_of::<GpuMaterial>() as u64,
-            }]
-        });
+        let draw_material = material.map(|m| material_descriptor(scene, m));
         let image = |view: vk::ImageView, layout| {
             [vk::DescriptorImageInfo {
                 sampler: vk::Sampler::null(),
@@ -925,6 +922,45 @@ impl LightingRenderer {
         Ok(())
     }
 
+    /// The push-descriptor functions (every lighting pass pushes its set).
+    fn push_descriptor_fns(&self) -> Result<&ash::khr::push_descriptor::Device, GraphError> {
+        self.ctx
+            .push_descriptor()
+            .ok_or_else(|| GraphError::InvalidResource {
+                resource: "device".into(),
+                detail: "VK_KHR_push_descriptor is required by the lighting passes".into(),
+            })
+    }
+
+    /// Replaces only `draw_material` (binding 24) of the pushed set: the other bindings keep
+    /// what the last `push_set` gave them.
+    fn push_material(
+        &self,
+        pc: &PassContext<'_>,
+        scene: &GpuScene,
+        material: u32,
+    ) -> Result<(), GraphError> {
+        let push = self.push_descriptor_fns()?;
+        let info = material_descriptor(scene, material);
+        let write = vk::WriteDescriptorSet::default()
+            .dst_binding(24)
+            .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+            .buffer_info(&info);
+        // SAFETY: recording inside the lighting pass with a pipeline of `scene_layout` bound
+        // and the rest of the set pushed; the buffer outlives the frame and the range lies in
+        // it (GpuScene::upload made one material every `material_stride` bytes).
+        unsafe {
+            push.cmd_push_descriptor_set(
+                pc.cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.pipelines.scene_layout.raw(),
+                0,
+                &[write],
+            )
+        };
+        Ok(())
+    }
+
     fn push_constants(&self, pc: &PassContext<'_>, bytes: &[u8]) {
         // SAFETY: the range lies within the layout's push-constant range (checked by the
         // validation layer in tests).
@@ -1003,9 +1039,13 @@ impl LightingRenderer {
             .filter(|&i| scene.draws[i].blended)
             .collect();
         blended.sort_by(|&a, &b| view(a).total_cmp(&view(b)));
-        let opaque: Vec<usize> = (0..scene.draws.len())
+        // Opaque draws grouped by material (stably: equal materials keep the scene's order),
+        // so that consecutive draws share their pipeline and pushed descriptors. The depth
+        // test makes their order irrelevant except where equal depths tie.
+        let mut opaque: Vec<usize> = (0..scene.draws.len())
             .filter(|&i| !scene.draws[i].blended)
             .collect();
+        opaque.sort_by_key(|&i| scene.draws[i].material);
         // What the set holds now: the draw's textures and material (pushed when they change).
         let mut pushed: Option<([TextureBinding; 6], u32)> = None;
         let draw_one = |i: usize,
@@ -1019,8 +1059,14 @@ impl LightingRenderer {
                 *bound = Some(kind);
             }
             let textures = scene.draw_textures[i];
-            if *pushed != Some((textures, draw.material)) {
-                self.push_set(
+            match *pushed {
+                Some((t, m)) if t == textures => {
+                    // Push descriptors update incrementally: only the material changed.
+                    if m != draw.material {
+                        self.push_material(pc, scene, draw.material)?;
+                    }
+                }
+                _ => self.push_set(
                     pc,
                     scene,
                     vk::PipelineBindPoint::GRAPHICS,
@@ -1030,9 +1076,9 @@ impl LightingRenderer {
                         textures: &textures,
                         material: draw.material,
                     }),
-                )?;
-                *pushed = Some((textures, draw.material));
+                )?,
             }
+            *pushed = Some((textures, draw.material));
             let receiver = !planar.is_empty() && draw.planar_receiver.is_some();
             let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
             // SAFETY: recording inside the lighting pass with a forward pipeline bound; all of
