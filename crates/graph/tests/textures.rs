@@ -5,7 +5,8 @@
 use ashlight_device::testing::with_clean_context;
 use ashlight_device::{Context, ReadbackImage};
 use ashlight_graph::textures::{
-    upload_textures, DefaultTexture, GpuTexture, TextureSet, TEXTURE_ACCESS,
+    upload_textures, upload_textures_with, DefaultTexture, GpuTexture, MipGeneration, TextureSet,
+    TEXTURE_ACCESS,
 };
 use ashlight_scene::{ColorSpace, ImageData, MipmapFilter, Sampler, Texture};
 use std::sync::Arc;
@@ -26,7 +27,14 @@ fn texture(width: u32, height: u32, pixels: Vec<u8>, color_space: ColorSpace) ->
 }
 
 fn upload_one(ctx: &Context, t: &Texture) -> GpuTexture {
-    let (mut v, _) = upload_textures(ctx, &[t]).expect("upload");
+    upload_one_with(ctx, t, MipGeneration::Auto)
+}
+
+fn upload_one_with(ctx: &Context, t: &Texture, mips: MipGeneration) -> GpuTexture {
+    let (mut v, stats) = upload_textures_with(ctx, &[t], mips).expect("upload");
+    if mips == MipGeneration::Blits {
+        assert_eq!(stats.mip_dispatches, 0, "blits only");
+    }
     v.remove(0)
 }
 
@@ -138,26 +146,66 @@ fn every_mip_level_is_the_box_average_of_the_level_above() {
                 ]
             })
             .collect();
-        for cs in [ColorSpace::Srgb, ColorSpace::Linear] {
-            let t = upload_one(ctx, &texture(n, n, pixels.clone(), cs));
-            assert_eq!(t.mip_levels(), 7);
-            let mut above = texels(&read(ctx, &t, 0));
-            let mut worst = 0;
-            for level in 1..t.mip_levels() {
-                let w = n >> (level - 1);
-                let want = box_down(&above, w, w, cs == ColorSpace::Srgb);
-                let got = texels(&read(ctx, &t, level));
-                assert_eq!(got.len(), want.len());
-                for (i, (g, e)) in got.iter().zip(&want).enumerate() {
-                    for c in 0..4 {
-                        let d = g[c].abs_diff(e[c]);
-                        worst = worst.max(d);
-                        assert!(d <= 1, "{cs:?} level {level} texel {i}: {g:?} vs {e:?}");
+        // Both generators: the compute shader (what Auto picks on lavapipe) and the blit
+        // fallback.
+        for mips in [MipGeneration::Auto, MipGeneration::Blits] {
+            for cs in [ColorSpace::Srgb, ColorSpace::Linear] {
+                let t = upload_one_with(ctx, &texture(n, n, pixels.clone(), cs), mips);
+                assert_eq!(t.mip_levels(), 7);
+                let mut above = texels(&read(ctx, &t, 0));
+                let mut worst = 0;
+                for level in 1..t.mip_levels() {
+                    let w = n >> (level - 1);
+                    let want = box_down(&above, w, w, cs == ColorSpace::Srgb);
+                    let got = texels(&read(ctx, &t, level));
+                    assert_eq!(got.len(), want.len());
+                    for (i, (g, e)) in got.iter().zip(&want).enumerate() {
+                        for c in 0..4 {
+                            let d = g[c].abs_diff(e[c]);
+                            worst = worst.max(d);
+                            assert!(
+                                d <= 1,
+                                "{mips:?} {cs:?} level {level} texel {i}: {g:?} vs {e:?}"
+                            );
+                        }
+                    }
+                    above = got;
+                }
+                println!(
+                    "{mips:?} {cs:?} 64² chain: worst difference from the box average {worst}/255"
+                );
+            }
+        }
+    });
+}
+
+#[test]
+fn odd_sizes_get_a_full_chain_of_in_range_averages() {
+    // 5×3 → 2×1 → 1×1: each texel is the mean of its footprint in the level above, so a
+    // constant texture stays that constant at every level, whichever generator runs.
+    with_clean_context(|ctx| {
+        for mips in [MipGeneration::Auto, MipGeneration::Blits] {
+            let t = upload_one_with(
+                ctx,
+                &texture(5, 3, [90, 160, 30, 255].repeat(15), ColorSpace::Srgb),
+                mips,
+            );
+            assert_eq!(t.mip_levels(), 3);
+            for level in 0..3 {
+                let r = read(ctx, &t, level);
+                assert_eq!(
+                    (r.width, r.height),
+                    ((5 >> level).max(1), (3 >> level).max(1))
+                );
+                for texel in texels(&r) {
+                    for (c, want) in texel.iter().zip([90u8, 160, 30, 255]) {
+                        assert!(
+                            c.abs_diff(want) <= 1,
+                            "{mips:?} level {level}: {texel:?}, expected about [90, 160, 30, 255]"
+                        );
                     }
                 }
-                above = got;
             }
-            println!("{cs:?} 64² chain: worst difference from the box average {worst}/255");
         }
     });
 }
