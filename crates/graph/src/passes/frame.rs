@@ -571,16 +571,11 @@ impl LightingRenderer {
             graph.create_image(ImageInfo::d2("hdr", HDR_FORMAT, w, h).with_samples(samples));
         let depth =
             graph.create_image(ImageInfo::d2("depth", DEPTH_FORMAT, w, h).with_samples(samples));
-        let resolved = (samples > 1)
-            .then(|| graph.create_image(ImageInfo::d2("hdr resolved", HDR_FORMAT, w, h)));
         let mut pass = graph.add_pass("lighting", PassKind::Graphics);
         pass.depth_sampled(maps, ShaderStages::GRAPHICS);
         pass.depth_sampled(cubes, ShaderStages::GRAPHICS);
-        let mut hdr = pass.color_attachment(colour, LoadOp::Clear(settings.background));
+        let hdr = pass.color_attachment(colour, LoadOp::Clear(settings.background));
         pass.depth_attachment(depth, LoadOp::Clear((1.0, 0)));
-        if let Some(r) = resolved {
-            hdr = pass.resolve_attachment(colour, r);
-        }
         let prepared = frame.slot;
         let planar = frame.planar_lights.clone();
         let viewport = frame.viewport;
@@ -600,7 +595,28 @@ impl LightingRenderer {
                 forward,
             )
         });
-        Ok(hdr)
+        if samples == 1 {
+            return Ok(hdr);
+        }
+        // The resolve, as a compute pass (resolve.wgsl says why).
+        let resolved = graph.create_image(ImageInfo::d2("hdr resolved", HDR_FORMAT, w, h));
+        let mut pass = graph.add_pass("resolve", PassKind::Compute);
+        pass.sampled(hdr, ShaderStages::COMPUTE);
+        let resolved = pass.storage_write(resolved, ShaderStages::COMPUTE);
+        pass.execute(move |pc| {
+            let (src, dst) = (pc.image(hdr)?, pc.image(resolved)?);
+            let p = &self.pipelines;
+            self.dispatch_image_pass(
+                pc,
+                &p.resolve,
+                &p.resolve_layout,
+                src.view,
+                dst.view,
+                dst.extent,
+                &[],
+            )
+        });
+        Ok(resolved)
     }
 
     /// Creates the pipeline of [`LightingRenderer::add_floor`] for `samples` samples.
@@ -1261,13 +1277,15 @@ impl LightingRenderer {
                 0,
                 &writes,
             );
-            d.cmd_push_constants(
-                pc.cmd,
-                layout.raw(),
-                vk::ShaderStageFlags::COMPUTE,
-                0,
-                bytemuck::cast_slice(push),
-            );
+            if !push.is_empty() {
+                d.cmd_push_constants(
+                    pc.cmd,
+                    layout.raw(),
+                    vk::ShaderStageFlags::COMPUTE,
+                    0,
+                    bytemuck::cast_slice(push),
+                );
+            }
             d.cmd_dispatch(
                 pc.cmd,
                 extent.width.div_ceil(8),

@@ -86,6 +86,8 @@ pub struct LightingPipelines {
     pub(crate) tonemap_float: Pipeline,
     pub(crate) downsample_layout: PipelineLayout,
     pub(crate) downsample: Pipeline,
+    pub(crate) resolve_layout: PipelineLayout,
+    pub(crate) resolve: Pipeline,
     cache: HashMap<(PipelineKind, u32), Pipeline>,
     /// forward.wgsl as naga IR, parsed on first use, for specialized forward pipelines.
     forward: std::sync::OnceLock<Specializable>,
@@ -166,6 +168,7 @@ impl LightingPipelines {
         let (tonemap_layout, tonemap) = compute(&builtin::TONEMAP, "main")?;
         let (tonemap_float_layout, tonemap_float) = compute(&builtin::TONEMAP, "main_float")?;
         let (downsample_layout, downsample) = compute(&builtin::DOWNSAMPLE, "main")?;
+        let (resolve_layout, resolve) = compute(&builtin::RESOLVE, "main")?;
         Ok(Self {
             ctx: ctx.clone(),
             scene_layout,
@@ -175,6 +178,8 @@ impl LightingPipelines {
             tonemap_float,
             downsample_layout,
             downsample,
+            resolve_layout,
+            resolve,
             cache: HashMap::new(),
             forward: std::sync::OnceLock::new(),
         })
