@@ -226,43 +226,29 @@ impl LightingPipelines {
             .map_or(2, |n| n.get())
             .min(missing.len());
         let this = &*self;
-        let created: Vec<Result<Pipeline, GraphError>> = std::thread::scope(|scope| {
-            let workers: Vec<_> = (0..threads)
-                .map(|t| {
-                    let mine: Vec<PipelineKind> =
-                        missing.iter().copied().skip(t).step_by(threads).collect();
+        // Contiguous chunks, one per thread, so the results come back in `missing`'s order.
+        let chunk = missing.len().div_ceil(threads);
+        let created = std::thread::scope(|scope| {
+            let workers: Vec<_> = missing
+                .chunks(chunk)
+                .map(|kinds| {
                     scope.spawn(move || {
-                        mine.into_iter()
-                            .map(|kind| this.create(kind, samples))
+                        kinds
+                            .iter()
+                            .map(|&kind| this.create(kind, samples))
                             .collect::<Vec<_>>()
                     })
                 })
                 .collect();
-            let mut per_worker: Vec<std::vec::IntoIter<Result<Pipeline, GraphError>>> = workers
-                .into_iter()
-                .map(|w| {
-                    w.join()
-                        .unwrap_or_else(|_| {
-                            vec![Err(GraphError::InvalidResource {
-                                resource: "pipelines".into(),
-                                detail: "a pipeline-creation thread panicked".into(),
-                            })]
-                        })
-                        .into_iter()
-                })
-                .collect();
-            // Back into the order of `missing` (worker t made kinds t, t + threads, ...).
-            (0..missing.len())
-                .map(|i| {
-                    per_worker[i % threads].next().unwrap_or_else(|| {
-                        Err(GraphError::InvalidResource {
-                            resource: "pipelines".into(),
-                            detail: "a pipeline-creation thread stopped early".into(),
-                        })
-                    })
-                })
-                .collect()
-        });
+            let mut created = Vec::with_capacity(missing.len());
+            for worker in workers {
+                created.extend(worker.join().map_err(|_| GraphError::InvalidResource {
+                    resource: "pipelines".into(),
+                    detail: "a pipeline-creation thread panicked".into(),
+                })?);
+            }
+            Ok::<_, GraphError>(created)
+        })?;
         let count = missing.len();
         for (kind, pipeline) in missing.into_iter().zip(created) {
             self.cache.insert((kind, samples), pipeline?);
