@@ -35,7 +35,7 @@ fn vs_main(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> 
 
 @fragment
 fn fs_main(in: Varyings, @builtin(front_facing) front_facing: bool) -> Targets {
-    let mat = materials[draws[push.draw].material.x];
+    let mat = draw_material;
     var n = normalize(in.normal);
     if !front_facing {
         n = -n;

@@ -14,10 +14,6 @@ struct DrawPush {
 
 var<immediate> push: DrawPush;
 
-// This draw's material (the same as materials[draws[push.draw].material.x]), bound per draw
-// at its offset in a uniform buffer: read at constant offsets it costs a fraction of an
-// indexed storage-buffer load per fragment on a software rasterizer.
-@group(0) @binding(24) var<uniform> draw_material: Material;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,

@@ -118,5 +118,9 @@ struct Draw {
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;
-@group(0) @binding(1) var<storage, read> materials: array<Material>;
 @group(0) @binding(2) var<storage, read> draws: array<Draw>;
+
+// The draw's material, bound per draw at its offset in the scene's material uniform buffer
+// (GpuScene::material_uniforms): read at constant offsets it costs a fraction of an indexed
+// storage-buffer load per fragment on a software rasterizer.
+@group(0) @binding(24) var<uniform> draw_material: Material;

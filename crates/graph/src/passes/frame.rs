@@ -214,6 +214,14 @@ fn draw_indexed(pc: &PassContext<'_>, draw: &DrawItem) {
     };
 }
 
+/// Picks an image-to-image compute pipeline and its layout (see `add_image_pass`).
+type ImagePipeline = for<'p> fn(
+    &'p LightingPipelines,
+) -> (
+    &'p ashlight_device::Pipeline,
+    &'p ashlight_device::PipelineLayout,
+);
+
 /// Material `m`'s range of the scene's material uniform buffer (`draw_material`).
 fn material_descriptor(scene: &GpuScene, m: u32) -> [vk::DescriptorBufferInfo; 1] {
     [vk::DescriptorBufferInfo {
@@ -599,24 +607,14 @@ impl LightingRenderer {
             return Ok(hdr);
         }
         // The resolve, as a compute pass (resolve.wgsl says why).
-        let resolved = graph.create_image(ImageInfo::d2("hdr resolved", HDR_FORMAT, w, h));
-        let mut pass = graph.add_pass("resolve", PassKind::Compute);
-        pass.sampled(hdr, ShaderStages::COMPUTE);
-        let resolved = pass.storage_write(resolved, ShaderStages::COMPUTE);
-        pass.execute(move |pc| {
-            let (src, dst) = (pc.image(hdr)?, pc.image(resolved)?);
-            let p = &self.pipelines;
-            self.dispatch_image_pass(
-                pc,
-                &p.resolve,
-                &p.resolve_layout,
-                src.view,
-                dst.view,
-                dst.extent,
-                &[],
-            )
-        });
-        Ok(resolved)
+        Ok(self.add_image_pass(
+            graph,
+            "resolve",
+            hdr,
+            ImageInfo::d2("hdr resolved", HDR_FORMAT, w, h),
+            |p| (&p.resolve, &p.resolve_layout),
+            Vec::new(),
+        ))
     }
 
     /// Creates the pipeline of [`LightingRenderer::add_floor`] for `samples` samples.
@@ -702,7 +700,12 @@ impl LightingRenderer {
                 set_viewport(pc, rect);
             }
             self.bind_scene(pc, scene, vk::PipelineBindPoint::GRAPHICS, slot, None)?;
+            let mut material = None;
             for (i, draw) in scene.draws.iter().enumerate() {
+                if material != Some(draw.material) {
+                    self.push_material(pc, scene, draw.material)?;
+                    material = Some(draw.material);
+                }
                 set_facing(pc, draw);
                 self.push_constants(pc, &(i as u32).to_le_bytes());
                 draw_indexed(pc, draw);
@@ -726,29 +729,38 @@ impl LightingRenderer {
         small: vk::Extent2D,
         factor: u32,
     ) -> Handle<Image> {
-        let out = graph.create_image(ImageInfo::d2(
-            "hdr downsampled",
-            HDR_FORMAT,
-            small.width,
-            small.height,
-        ));
-        let mut pass = graph.add_pass("downsample", PassKind::Compute);
-        pass.sampled(hdr, ShaderStages::COMPUTE);
-        let out = pass.storage_write(out, ShaderStages::COMPUTE);
+        self.add_image_pass(
+            graph,
+            "downsample",
+            hdr,
+            ImageInfo::d2("hdr downsampled", HDR_FORMAT, small.width, small.height),
+            |p| (&p.downsample, &p.downsample_layout),
+            vec![factor.max(1)],
+        )
+    }
+
+    /// Adds a compute pass `name` that reads `source` (sampled, binding 0) and writes a new
+    /// image `target` (storage, binding 1) with the pipeline `select` picks and `push` as
+    /// push constants; returns the written image.
+    fn add_image_pass<'a>(
+        &'a self,
+        graph: &mut Graph<'a>,
+        name: &str,
+        source: Handle<Image>,
+        target: ImageInfo,
+        select: ImagePipeline,
+        push: Vec<u32>,
+    ) -> Handle<Image> {
+        let target = graph.create_image(target);
+        let mut pass = graph.add_pass(name, PassKind::Compute);
+        pass.sampled(source, ShaderStages::COMPUTE);
+        let target = pass.storage_write(target, ShaderStages::COMPUTE);
         pass.execute(move |pc| {
-            let (src, dst) = (pc.image(hdr)?, pc.image(out)?);
-            let p = &self.pipelines;
-            self.dispatch_image_pass(
-                pc,
-                &p.downsample,
-                &p.downsample_layout,
-                src.view,
-                dst.view,
-                dst.extent,
-                &[factor.max(1)],
-            )
+            let (src, dst) = (pc.image(source)?, pc.image(target)?);
+            let (pipeline, layout) = select(&self.pipelines);
+            self.dispatch_image_pass(pc, pipeline, layout, src.view, dst.view, dst.extent, &push)
         });
-        out
+        target
     }
 
     /// Adds the tone-map compute pass: `hdr` (linear) scaled by 2^EV, mapped, clamped and
@@ -764,25 +776,23 @@ impl LightingRenderer {
             TonemapOutput::Unorm8 => LDR_FORMAT,
             TonemapOutput::Float32 => vk::Format::R32G32B32A32_SFLOAT,
         };
-        let ldr = graph.create_image(ImageInfo::d2("ldr", format, extent.width, extent.height));
-        let mut pass = graph.add_pass("tonemap", PassKind::Compute);
-        pass.sampled(hdr, ShaderStages::COMPUTE);
-        let ldr = pass.storage_write(ldr, ShaderStages::COMPUTE);
-        let push = [
+        let select: ImagePipeline = match params.output {
+            TonemapOutput::Unorm8 => |p| (&p.tonemap, &p.tonemap_layout),
+            TonemapOutput::Float32 => |p| (&p.tonemap_float, &p.tonemap_float_layout),
+        };
+        let push = vec![
             params.operator.id(),
             params.exposure_ev.exp2().to_bits(),
             u32::from(params.unpremultiply),
         ];
-        pass.execute(move |pc| {
-            let (src, dst) = (pc.image(hdr)?, pc.image(ldr)?);
-            let p = &self.pipelines;
-            let (pipeline, layout) = match params.output {
-                TonemapOutput::Unorm8 => (&p.tonemap, &p.tonemap_layout),
-                TonemapOutput::Float32 => (&p.tonemap_float, &p.tonemap_float_layout),
-            };
-            self.dispatch_image_pass(pc, pipeline, layout, src.view, dst.view, dst.extent, &push)
-        });
-        ldr
+        self.add_image_pass(
+            graph,
+            "tonemap",
+            hdr,
+            ImageInfo::d2("ldr", format, extent.width, extent.height),
+            select,
+            push,
+        )
     }
 
     /// Binds the scene's vertex and index buffers and pushes set 0: frame uniforms,
@@ -823,9 +833,8 @@ impl LightingRenderer {
                 range: vk::WHOLE_SIZE,
             }]
         };
-        let (frame, materials, draws) = (
+        let (frame, draws) = (
             buffer(self.uniforms[slot].raw()),
-            buffer(scene.material_buffer.raw()),
             buffer(scene.draw_buffer.raw()),
         );
         let draw_material = material.map(|m| material_descriptor(scene, m));
@@ -866,7 +875,6 @@ impl LightingRenderer {
         };
         let mut writes = vec![
             write(0, vk::DescriptorType::UNIFORM_BUFFER).buffer_info(&frame),
-            write(1, vk::DescriptorType::STORAGE_BUFFER).buffer_info(&materials),
             write(2, vk::DescriptorType::STORAGE_BUFFER).buffer_info(&draws),
         ];
         if let Some(m) = &draw_material {
@@ -962,9 +970,9 @@ impl LightingRenderer {
             .dst_binding(24)
             .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
             .buffer_info(&info);
-        // SAFETY: recording inside the lighting pass with a pipeline of `scene_layout` bound
-        // and the rest of the set pushed; the buffer outlives the frame and the range lies in
-        // it (GpuScene::upload made one material every `material_stride` bytes).
+        // SAFETY: recording inside a graphics pass with a pipeline of `scene_layout` bound and
+        // the rest of the set pushed; the buffer outlives the frame and the range lies in it
+        // (GpuScene::upload made one material every `material_stride` bytes).
         unsafe {
             push.cmd_push_descriptor_set(
                 pc.cmd,

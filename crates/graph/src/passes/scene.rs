@@ -103,13 +103,11 @@ pub struct GpuScene {
     pub(crate) vertices: Buffer,
     pub(crate) indices: Buffer,
     pub(crate) draw_buffer: Buffer,
-    pub(crate) material_buffer: Buffer,
     /// Per material (as `DrawItem::material` indexes them), the forward shaders' constants.
     pub(crate) material_constants: Vec<MaterialConstants>,
-    /// The materials again as a uniform buffer, one every `material_stride` bytes: each
-    /// forward draw binds its own as `draw_material` (forward.wgsl), which the shaders then
-    /// read at constant offsets — on lavapipe far cheaper than indexing the storage buffer
-    /// per fragment.
+    /// The materials as a uniform buffer, one every `material_stride` bytes: each draw binds
+    /// its own as `draw_material` (frame.wgsl), which the shaders read at constant offsets —
+    /// on lavapipe far cheaper than indexing a storage buffer per fragment.
     pub(crate) material_uniforms: Buffer,
     /// Bytes from one material to the next in `material_uniforms` (the size of a material
     /// rounded up to the device's uniform-buffer offset alignment).
@@ -345,11 +343,6 @@ impl GpuScene {
             draw_buffer: upload(
                 "scene draws",
                 bytemuck::cast_slice(&gpu_draws),
-                vk::BufferUsageFlags::STORAGE_BUFFER,
-            )?,
-            material_buffer: upload(
-                "scene materials",
-                bytemuck::cast_slice(&materials),
                 vk::BufferUsageFlags::STORAGE_BUFFER,
             )?,
             material_constants: materials.iter().map(MaterialConstants::of).collect(),
