@@ -104,6 +104,10 @@ const TEX_NORMAL: u32 = 2u;
 const TEX_OCCLUSION: u32 = 3u;
 const TEX_EMISSIVE: u32 = 4u;
 const TEX_HEIGHT: u32 = 5u;
+// A bit of `textures.x` besides the slots: the occlusion texture is the metallic-roughness
+// texture (same image, sampler, coordinate set and transform — glTF's packed
+// occlusion-roughness-metalness), so one sample serves both.
+const TEX_OCCLUSION_IN_METALLIC_ROUGHNESS: u32 = 8u;
 
 const ALPHA_OPAQUE: u32 = 0u;
 const ALPHA_MASK: u32 = 1u;
@@ -113,9 +117,13 @@ struct Draw {
     world_from_local: mat4x4<f32>,
     // Inverse transpose of the upper 3x3 of world_from_local (columns 0..2).
     normal_from_local: mat4x4<f32>,
-    // x: material index.
+    // x: material index, y: shading group (GpuScene::shading_groups), z: first index in the
+    // scene's index buffer, w: vertex offset (an i32).
     material: vec4<u32>,
 }
+
+// In the visibility buffer's first word (visibility.wgsl): the sample saw a front face.
+const VISIBILITY_FRONT_FACING: u32 = 0x80000000u;
 
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(0) @binding(2) var<storage, read> draws: array<Draw>;

@@ -100,14 +100,18 @@ fn sample_surface(mat: Material, uv0: vec2<f32>, uv1: vec2<f32>, vertex_color: v
     out.color = mat.base_color * tex;
     out.metallic = mat.ior.w;
     out.roughness = mat.specular_scale.w;
+    var mr = vec4<f32>(1.0);
     if has_texture(mat, TEX_METALLIC_ROUGHNESS) {
-        let mr = sample_slot(metallic_roughness_texture, metallic_roughness_sampler, mat, TEX_METALLIC_ROUGHNESS, uv0, uv1, d);
+        mr = sample_slot(metallic_roughness_texture, metallic_roughness_sampler, mat, TEX_METALLIC_ROUGHNESS, uv0, uv1, d);
         out.roughness = out.roughness * mr.g;
         out.metallic = out.metallic * mr.b;
     }
     out.occlusion = 1.0;
     if has_texture(mat, TEX_OCCLUSION) {
-        let o = sample_slot(occlusion_texture, occlusion_sampler, mat, TEX_OCCLUSION, uv0, uv1, d).r;
+        var o = mr.r;
+        if !has_texture(mat, TEX_OCCLUSION_IN_METALLIC_ROUGHNESS) {
+            o = sample_slot(occlusion_texture, occlusion_sampler, mat, TEX_OCCLUSION, uv0, uv1, d).r;
+        }
         out.occlusion = 1.0 + mat.texture_params.z * (o - 1.0);
     }
     out.emissive = vec3<f32>(1.0);

@@ -94,6 +94,9 @@ pub struct RenderOptions {
     pub height: u32,
     /// MSAA samples: 1 or 4.
     pub msaa: u32,
+    /// With MSAA, shade every sample in the forward pass instead of once per pixel and
+    /// surface from a visibility buffer (the same image up to edge pixels; for comparison).
+    pub forward_msaa: bool,
     /// Supersampling factor (renders N× larger and averages in linear HDR): 1 for none.
     pub ssaa: u32,
     /// Background colour, linear RGBA.
@@ -137,6 +140,7 @@ impl Default for RenderOptions {
             width: 512,
             height: 512,
             msaa: 1,
+            forward_msaa: false,
             ssaa: 1,
             background: [0.05, 0.05, 0.06, 1.0],
             transparent: false,

@@ -78,6 +78,10 @@ pub struct RenderArgs {
     /// Multisample anti-aliasing: 1 or 4 samples.
     #[arg(long, default_value_t = 1)]
     msaa: u32,
+    /// With --msaa 4, shade every sample in a forward pass instead of once per pixel from a
+    /// visibility buffer (same image up to edge pixels; slower on CPU rasterizers)
+    #[arg(long)]
+    forward_msaa: bool,
     /// Supersampling: render N× larger and average (the course's anti-aliasing).
     #[arg(long, default_value_t = 1)]
     ssaa: u32,
@@ -190,6 +194,7 @@ pub(crate) fn options(args: &RenderArgs, scene: &RenderScene) -> RenderOptions {
         width,
         height,
         msaa: args.msaa,
+        forward_msaa: args.forward_msaa,
         ssaa: args.ssaa,
         background: args.background.unwrap_or(defaults.background),
         transparent: args.no_background,
@@ -244,6 +249,11 @@ pub(crate) fn options(args: &RenderArgs, scene: &RenderScene) -> RenderOptions {
         hdri: args.hdri.clone(),
         hdri_intensity: args.hdri_intensity,
     }
+}
+
+/// Milliseconds since `start`.
+fn ms_since(start: Instant) -> f64 {
+    start.elapsed().as_secs_f64() * 1e3
 }
 
 fn output_path(template: &str, model: &str, n: usize) -> PathBuf {
@@ -332,14 +342,22 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     if args.validation {
         desc.validation = true;
     }
+    let ctx_start = Instant::now();
     let ctx = Context::new(desc)?;
+    tracing::debug!("Vulkan context created in {:.1} ms", ms_since(ctx_start));
     let adapter = ctx.adapter().clone();
     let mut renderer = Renderer::with_context(ctx)?;
     let progress =
         (jobs.len() > 1 && !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()))
             .then(|| indicatif::ProgressBar::new(jobs.len() as u64));
     for (n, job) in jobs.iter().enumerate() {
+        let load_start = Instant::now();
         let scene = job.load()?;
+        tracing::debug!(
+            "scene {} loaded in {:.1} ms",
+            scene.name,
+            ms_since(load_start)
+        );
         let options = options(args, &scene);
         let path = output_path(&args.output, &scene.name, n);
         let ext = if to_stdout {
@@ -355,7 +373,8 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
         }
         let render_start = Instant::now();
         let out = renderer.render(&scene, &options, args.png16 && ext == "png")?;
-        let render_ms = render_start.elapsed().as_secs_f64() * 1e3;
+        let render_ms = ms_since(render_start);
+        let write_start = Instant::now();
         if to_stdout {
             let bytes = out.encode_png()?;
             std::io::stdout()
@@ -366,6 +385,7 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
         } else {
             out.write_png(&path)?;
         }
+        tracing::debug!("image written in {:.1} ms", ms_since(write_start));
         if let Some(meta) = &args.meta {
             let json = serde_json::json!({
                 "ashlight_version": env!("CARGO_PKG_VERSION"),

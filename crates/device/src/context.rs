@@ -92,6 +92,8 @@ pub struct DeviceCapabilities {
     pub max_anisotropy: Option<f32>,
     /// `fillModeNonSolid` (wireframe) is enabled.
     pub wireframe: bool,
+    /// `geometryShader` is enabled: fragment shaders may read the primitive index.
+    pub primitive_id: bool,
     /// Nanoseconds per timestamp tick.
     pub timestamp_period_ns: f32,
     /// The device's push-constant limit in bytes.
@@ -99,6 +101,8 @@ pub struct DeviceCapabilities {
     /// Uniform-buffer descriptor offsets must be multiples of this
     /// (`minUniformBufferOffsetAlignment`).
     pub min_uniform_buffer_offset_alignment: u64,
+    /// The largest width or height of a 2D image (`maxImageDimension2D`).
+    pub max_image_dimension_2d: u32,
     /// Colour sample counts supported for framebuffers.
     pub framebuffer_color_sample_counts: vk::SampleCountFlags,
     /// `VK_KHR_swapchain` is enabled (asked for with [`ContextDesc::swapchain`], or enabled
@@ -864,10 +868,12 @@ fn capabilities_of(
             .sampler_anisotropy
             .then_some(limits.max_sampler_anisotropy),
         wireframe: enabled.fill_mode_non_solid,
+        primitive_id: enabled.geometry_shader,
         timestamp_period_ns: limits.timestamp_period,
         max_push_constants_size: limits.max_push_constants_size,
         min_uniform_buffer_offset_alignment: limits.min_uniform_buffer_offset_alignment,
         framebuffer_color_sample_counts: limits.framebuffer_color_sample_counts,
+        max_image_dimension_2d: limits.max_image_dimension2_d,
         swapchain,
     }
 }

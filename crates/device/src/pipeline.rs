@@ -130,6 +130,12 @@ pub enum Blend {
     Premultiplied,
     /// Multiply the destination colour by the source (`dst·src`): darkening passes.
     Multiply,
+    /// Straight alpha for the colour, and the alpha channel keeps the transmittance:
+    /// `src·a + dst·(1−a)`, alpha `dst·(1−a)`. Drawn over (0, 0, 0, 1), layers leave the
+    /// colour they add over black and the fraction of what lies below that shows through.
+    AlphaTransmittance,
+    /// Sum: `src + dst` (accumulating contributions).
+    Add,
 }
 
 impl Blend {
@@ -152,6 +158,13 @@ impl Blend {
                 F::ONE_MINUS_SRC_ALPHA,
             ),
             Blend::Multiply => (F::DST_COLOR, F::ZERO, F::ZERO, F::ONE),
+            Blend::AlphaTransmittance => (
+                F::SRC_ALPHA,
+                F::ONE_MINUS_SRC_ALPHA,
+                F::ZERO,
+                F::ONE_MINUS_SRC_ALPHA,
+            ),
+            Blend::Add => (F::ONE, F::ONE, F::ONE, F::ONE),
         };
         s.blend_enable(true)
             .src_color_blend_factor(src)

@@ -33,11 +33,14 @@ pub struct DeviceFeatures {
     pub depth_bias_clamp: bool,
     /// `shaderStorageImageWriteWithoutFormat`: compute passes writing storage images.
     pub shader_storage_image_write_without_format: bool,
+    /// `geometryShader`: fragment shaders may read the primitive index (the visibility pass
+    /// of deferred multisampled shading).
+    pub geometry_shader: bool,
 }
 
 impl DeviceFeatures {
     /// Every feature, with its Vulkan name, in a fixed order.
-    fn named(&self) -> [(&'static str, bool); 9] {
+    fn named(&self) -> [(&'static str, bool); 10] {
         [
             ("synchronization2", self.synchronization2),
             ("dynamicRendering", self.dynamic_rendering),
@@ -51,6 +54,7 @@ impl DeviceFeatures {
                 "shaderStorageImageWriteWithoutFormat",
                 self.shader_storage_image_write_without_format,
             ),
+            ("geometryShader", self.geometry_shader),
         ]
     }
 
@@ -75,6 +79,7 @@ impl DeviceFeatures {
             depth_clamp: flag(6),
             depth_bias_clamp: flag(7),
             shader_storage_image_write_without_format: flag(8),
+            geometry_shader: flag(9),
         }
     }
 
@@ -100,6 +105,7 @@ impl DeviceFeatures {
             .shader_storage_image_write_without_format(
                 self.shader_storage_image_write_without_format,
             )
+            .geometry_shader(self.geometry_shader)
     }
 
     /// The Vulkan 1.2 features, to chain into `VkDeviceCreateInfo`.
@@ -133,6 +139,7 @@ impl DeviceFeatures {
             shader_storage_image_write_without_format: on(
                 core.shader_storage_image_write_without_format
             ),
+            geometry_shader: on(core.geometry_shader),
         }
     }
 
@@ -216,6 +223,7 @@ impl Requirements {
                 depth_clamp: true,
                 depth_bias_clamp: true,
                 shader_storage_image_write_without_format: true,
+                geometry_shader: true,
                 ..DeviceFeatures::default()
             },
         }

@@ -170,7 +170,11 @@ pub fn parse_and_validate(
     })?;
     let info = Validator::new(
         ValidationFlags::all(),
-        Capabilities::IMMEDIATES | Capabilities::CUBE_ARRAY_TEXTURES,
+        // The primitive index needs `geometryShader` on the device: only visibility.wgsl
+        // reads it, and its pipeline is only made where the feature is enabled.
+        Capabilities::IMMEDIATES
+            | Capabilities::CUBE_ARRAY_TEXTURES
+            | Capabilities::PRIMITIVE_INDEX,
     )
     .validate(&module)
     .map_err(|e| {

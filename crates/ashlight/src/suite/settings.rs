@@ -177,6 +177,7 @@ impl Settings {
             width,
             height,
             msaa: self.msaa.unwrap_or(d.msaa),
+            forward_msaa: d.forward_msaa,
             ssaa: self.ssaa.unwrap_or(d.ssaa),
             background,
             transparent: self.transparent.unwrap_or(d.transparent),

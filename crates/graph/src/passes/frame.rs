@@ -2,6 +2,7 @@
 //! lights, cube faces for point lights), forward lighting with planar projected shadows and
 //! optional MSAA resolve, and the tone-map compute pass.
 
+use super::deferred::deferred_pipelines;
 use super::gpu_types::{GpuFrame, GpuLight, GpuMaterial, MAX_LIGHTS};
 use super::lights::{
     directional_shadow, planar_shadow_allowed, planar_shadow_matrix, point_shadow, spot_shadow,
@@ -92,20 +93,24 @@ struct ShadowJob {
 
 /// Everything `prepare_frame` worked out for `add_passes`.
 pub struct PreparedFrame {
-    slot: usize,
-    extent: vk::Extent2D,
-    settings: LightingSettings,
+    pub(super) slot: usize,
+    pub(super) extent: vk::Extent2D,
+    pub(super) settings: LightingSettings,
     shadow_jobs: Vec<ShadowJob>,
     layers_2d: u32,
     cubes: u32,
     /// Homogeneous vectors of the planar-shadow lights.
     planar_lights: Vec<Vec4>,
     /// A sub-rectangle to render into (letterboxing); `None`: the whole target.
-    viewport: Option<vk::Rect2D>,
+    pub(super) viewport: Option<vk::Rect2D>,
     /// The camera's view matrix (blended draws are sorted by view depth).
-    view_from_world: Mat4,
+    pub(super) view_from_world: Mat4,
+    /// The camera's world → clip matrix.
+    pub(super) clip_from_world: Mat4,
     /// What the frame fixes in the forward shaders.
-    forward: FrameConstants,
+    pub(super) forward: FrameConstants,
+    /// Shaded deferred from a visibility buffer (deferred.rs) rather than forward.
+    pub(super) deferred: bool,
 }
 
 impl PreparedFrame {
@@ -113,6 +118,13 @@ impl PreparedFrame {
     /// differs from the output's is letterboxed, not stretched.
     pub fn set_viewport(&mut self, rect: vk::Rect2D) {
         self.viewport = Some(rect);
+    }
+
+    /// Whether the frame is shaded once per pixel and surface from a visibility buffer
+    /// (multisampled frames the deferred path covers; see `LightingSettings::deferred_msaa`)
+    /// rather than per sample in the forward pass.
+    pub fn deferred(&self) -> bool {
+        self.deferred
     }
 }
 
@@ -128,11 +140,11 @@ pub enum TonemapOutput {
 /// The lighting renderer: pipelines, the shadow sampler, and one frame-uniform buffer per
 /// frame in flight.
 pub struct LightingRenderer {
-    ctx: Context,
-    pipelines: LightingPipelines,
+    pub(super) ctx: Context,
+    pub(super) pipelines: LightingPipelines,
     shadow_sampler: Sampler,
     uniforms: Vec<Buffer>,
-    environment: Option<EnvironmentSetup>,
+    pub(super) environment: Option<EnvironmentSetup>,
     /// Bound when there is no environment: black 1×1 cubes and table.
     blank_cube: ashlight_device::Image,
     blank_lut: ashlight_device::Image,
@@ -140,10 +152,10 @@ pub struct LightingRenderer {
 }
 
 /// The environment a renderer lights with.
-struct EnvironmentSetup {
+pub(super) struct EnvironmentSetup {
     maps: std::sync::Arc<EnvironmentMaps>,
     intensity: f32,
-    background: bool,
+    pub(super) background: bool,
 }
 
 /// A black 1×1 image (a cube when `cube`) in the texture state the passes sample.
@@ -174,7 +186,7 @@ fn blank_image(ctx: &Context, cube: bool) -> Result<ashlight_device::Image, Grap
 /// Sets the dynamic cull mode and front face of `draw`: double-sided materials are not
 /// culled; mirroring world matrices make front faces clockwise. The bound pipeline must
 /// declare both states dynamic (the forward and AOV pipelines do).
-fn set_facing(pc: &PassContext<'_>, draw: &DrawItem) {
+pub(super) fn set_facing(pc: &PassContext<'_>, draw: &DrawItem) {
     let d = pc.device();
     // SAFETY: recording inside a pass whose bound pipeline has these dynamic states.
     unsafe {
@@ -198,7 +210,7 @@ fn set_facing(pc: &PassContext<'_>, draw: &DrawItem) {
 }
 
 /// Records `draw`'s indexed triangles (one instance) with whatever is bound.
-fn draw_indexed(pc: &PassContext<'_>, draw: &DrawItem) {
+pub(super) fn draw_indexed(pc: &PassContext<'_>, draw: &DrawItem) {
     // SAFETY: recording inside a graphics pass with a pipeline, the scene's vertex and index
     // buffers and its set bound; the draw's range lies within those buffers (GpuScene::upload
     // made both).
@@ -233,26 +245,64 @@ fn material_descriptor(scene: &GpuScene, m: u32) -> [vk::DescriptorBufferInfo; 1
 
 /// What one forward draw binds in set 0 besides the frame's resources.
 #[derive(Clone, Copy)]
-struct DrawSet<'a> {
+pub(super) struct DrawSet<'a> {
     /// Its material's textures, in slot order.
-    textures: &'a [TextureBinding; 6],
+    pub(super) textures: &'a [TextureBinding; 6],
     /// Its material's index (`draw_material` is bound at its offset).
-    material: u32,
+    pub(super) material: u32,
+}
+
+/// The blended draws, farthest first (by the view depth of their bounds' centres).
+pub(super) fn blended_back_to_front(scene: &GpuScene, view_from_world: Mat4) -> Vec<usize> {
+    let view = |i: usize| -> f32 {
+        let c = scene.draws[i].bounds.center();
+        (view_from_world * c.extend(1.0)).z
+    };
+    let mut blended: Vec<usize> = (0..scene.draws.len())
+        .filter(|&i| scene.draws[i].blended)
+        .collect();
+    blended.sort_by(|&a, &b| view(a).total_cmp(&view(b)));
+    blended
+}
+
+/// What every forward draw of one pass shares (see `LightingRenderer::draw_forward`).
+pub(super) struct ForwardDraw<'a> {
+    pub(super) scene: &'a GpuScene,
+    pub(super) slot: usize,
+    /// The shadow maps' and cubes' views.
+    pub(super) views: (vk::ImageView, vk::ImageView),
+    pub(super) settings: &'a LightingSettings,
+    pub(super) forward: FrameConstants,
+    pub(super) viewport: Option<vk::Rect2D>,
+    /// Blended into deferred shading's overlay.
+    pub(super) overlay: bool,
+    /// Planar-shadow receivers get their depth bias and stencil mark.
+    pub(super) receivers: bool,
+}
+
+/// What the last forward draw left bound: its pipeline, and the textures and material of
+/// the pushed set.
+#[derive(Default)]
+pub(super) struct ForwardState {
+    bound: Option<PipelineKind>,
+    pushed: Option<([TextureBinding; 6], u32)>,
 }
 
 /// The forward pipeline of draw `i`: the frame's shading mode and constants, the draw's
-/// material constants, blended or not.
-fn forward_kind(
+/// material constants, blended or not (into deferred shading's overlay when `overlay`).
+pub(super) fn forward_kind(
     settings: &LightingSettings,
     frame: FrameConstants,
     scene: &GpuScene,
     i: usize,
+    overlay: bool,
 ) -> PipelineKind {
     let draw = &scene.draws[i];
     PipelineKind::Forward {
         mode: settings.mode,
         wireframe: settings.wireframe,
         blend: draw.blended,
+        overlay: overlay && draw.blended,
         constants: ForwardConstants {
             frame,
             material: scene
@@ -264,7 +314,7 @@ fn forward_kind(
     }
 }
 
-fn sample_count(settings: &LightingSettings) -> u32 {
+pub(super) fn sample_count(settings: &LightingSettings) -> u32 {
     if settings.msaa >= 4 {
         4
     } else {
@@ -451,10 +501,16 @@ impl LightingRenderer {
             self.pipelines.prepare(PipelineKind::Skybox, samples)?;
         }
         let forward = FrameConstants::of(&frame);
-        self.pipelines.prepare_all(
-            (0..scene.draws.len()).map(|i| forward_kind(settings, forward, scene, i)),
-            samples,
-        )?;
+        let deferred = self.deferred_possible(settings, scene, &planar_lights);
+        if deferred {
+            self.pipelines
+                .prepare_all(deferred_pipelines(settings, forward, scene), samples)?;
+        } else {
+            self.pipelines.prepare_all(
+                (0..scene.draws.len()).map(|i| forward_kind(settings, forward, scene, i, false)),
+                samples,
+            )?;
+        }
         let slot = slot % self.uniforms.len();
         self.uniforms[slot].write(0, bytemuck::bytes_of(&frame))?;
         Ok(PreparedFrame {
@@ -467,7 +523,9 @@ impl LightingRenderer {
             planar_lights,
             viewport: None,
             view_from_world: view,
+            clip_from_world: camera.clip_from_view * view,
             forward,
+            deferred,
         })
     }
 
@@ -574,6 +632,9 @@ impl LightingRenderer {
             }
         }
 
+        if frame.deferred {
+            return Ok(self.add_deferred_lighting(graph, frame, scene, maps, cubes));
+        }
         let (w, h) = (frame.extent.width, frame.extent.height);
         let colour =
             graph.create_image(ImageInfo::d2("hdr", HDR_FORMAT, w, h).with_samples(samples));
@@ -797,7 +858,7 @@ impl LightingRenderer {
 
     /// Binds the scene's vertex and index buffers and pushes set 0: frame uniforms,
     /// materials, draws, and (when given) the shadow maps and one draw's textures.
-    fn bind_scene(
+    pub(super) fn bind_scene(
         &self,
         pc: &PassContext<'_>,
         scene: &GpuScene,
@@ -814,7 +875,7 @@ impl LightingRenderer {
         self.push_set(pc, scene, bind_point, slot, shadow_views, None)
     }
 
-    fn push_set(
+    pub(super) fn push_set(
         &self,
         pc: &PassContext<'_>,
         scene: &GpuScene,
@@ -985,7 +1046,7 @@ impl LightingRenderer {
         Ok(())
     }
 
-    fn push_constants(&self, pc: &PassContext<'_>, bytes: &[u8]) {
+    pub(super) fn push_constants(&self, pc: &PassContext<'_>, bytes: &[u8]) {
         // SAFETY: the range lies within the layout's push-constant range (checked by the
         // validation layer in tests).
         unsafe {
@@ -1045,8 +1106,6 @@ impl LightingRenderer {
                 set_viewport(pc, rect);
             }
         };
-        // Each draw binds its material's forward pipeline (when it differs from the last).
-        let mut bound: Option<PipelineKind> = None;
         self.bind_scene(
             pc,
             scene,
@@ -1055,14 +1114,7 @@ impl LightingRenderer {
             Some(views),
         )?;
         // Opaque and masked draws, then planar shadows, then blended draws back to front.
-        let view = |i: usize| -> f32 {
-            let c = scene.draws[i].bounds.center();
-            (view_from_world * c.extend(1.0)).z
-        };
-        let mut blended: Vec<usize> = (0..scene.draws.len())
-            .filter(|&i| scene.draws[i].blended)
-            .collect();
-        blended.sort_by(|&a, &b| view(a).total_cmp(&view(b)));
+        let blended = blended_back_to_front(scene, view_from_world);
         // Opaque draws grouped by material (stably: equal materials keep the scene's order),
         // so that consecutive draws share their pipeline and pushed descriptors. The depth
         // test makes their order irrelevant except where equal depths tie.
@@ -1070,68 +1122,20 @@ impl LightingRenderer {
             .filter(|&i| !scene.draws[i].blended)
             .collect();
         opaque.sort_by_key(|&i| scene.draws[i].material);
-        // What the set holds now: the draw's textures and material (pushed when they change).
-        let mut pushed: Option<([TextureBinding; 6], u32)> = None;
-        let draw_one = |i: usize,
-                        pushed: &mut Option<([TextureBinding; 6], u32)>,
-                        bound: &mut Option<PipelineKind>|
-         -> Result<(), GraphError> {
-            let draw = &scene.draws[i];
-            let kind = forward_kind(settings, forward, scene, i);
-            if *bound != Some(kind) {
-                bind(self.pipelines.get(kind, samples)?);
-                *bound = Some(kind);
-            }
-            let textures = scene.draw_textures[i];
-            match *pushed {
-                Some((t, m)) if t == textures => {
-                    // Push descriptors update incrementally: only the material changed.
-                    if m != draw.material {
-                        self.push_material(pc, scene, draw.material)?;
-                    }
-                }
-                _ => self.push_set(
-                    pc,
-                    scene,
-                    vk::PipelineBindPoint::GRAPHICS,
-                    slot,
-                    Some(views),
-                    Some(DrawSet {
-                        textures: &textures,
-                        material: draw.material,
-                    }),
-                )?,
-            }
-            *pushed = Some((textures, draw.material));
-            let receiver = !planar.is_empty() && draw.planar_receiver.is_some();
-            let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
-            // SAFETY: recording inside the lighting pass with a forward pipeline bound; all of
-            // these states are declared dynamic in it.
-            set_facing(pc, draw);
-            unsafe {
-                // Receivers of planar shadows: pushed back (S2.1 step 1) and marked with
-                // stencil bit 0x80.
-                d.cmd_set_depth_bias_enable(pc.cmd, receiver);
-                d.cmd_set_depth_bias(pc.cmd, 1.0, 0.0, 1.0);
-                d.cmd_set_stencil_test_enable(pc.cmd, receiver);
-                d.cmd_set_stencil_op(
-                    pc.cmd,
-                    faces,
-                    vk::StencilOp::KEEP,
-                    vk::StencilOp::REPLACE,
-                    vk::StencilOp::KEEP,
-                    vk::CompareOp::ALWAYS,
-                );
-                d.cmd_set_stencil_compare_mask(pc.cmd, faces, 0xff);
-                d.cmd_set_stencil_write_mask(pc.cmd, faces, 0xff);
-                d.cmd_set_stencil_reference(pc.cmd, faces, 0x80);
-            }
-            self.push_constants(pc, &(i as u32).to_le_bytes());
-            draw_indexed(pc, draw);
-            Ok(())
+        // Each draw binds its material's forward pipeline (when it differs from the last).
+        let mut state = ForwardState::default();
+        let forward_draw = ForwardDraw {
+            scene,
+            slot,
+            views,
+            settings,
+            forward,
+            viewport,
+            overlay: false,
+            receivers: !planar.is_empty(),
         };
         for &i in &opaque {
-            draw_one(i, &mut pushed, &mut bound)?;
+            self.draw_forward(pc, &forward_draw, i, &mut state)?;
         }
         if !planar.is_empty() {
             self.record_planar(pc, scene, settings, planar)?;
@@ -1155,14 +1159,82 @@ impl LightingRenderer {
                 d.cmd_draw(pc.cmd, 3, 1, 0, 0);
             }
         }
-        if !blended.is_empty() {
-            // The planar pass bound another pipeline: bind and push the set again.
-            bound = None;
-            pushed = None;
-            for &i in &blended {
-                draw_one(i, &mut pushed, &mut bound)?;
-            }
+        // The planar pass bound another pipeline: bind and push the set again.
+        let mut state = ForwardState::default();
+        for &i in &blended {
+            self.draw_forward(pc, &forward_draw, i, &mut state)?;
         }
+        Ok(())
+    }
+
+    /// Records forward draw `i`: binds its pipeline and pushes its textures and material
+    /// when they differ from what `state` says is bound, then sets its dynamic state.
+    pub(super) fn draw_forward(
+        &self,
+        pc: &PassContext<'_>,
+        f: &ForwardDraw<'_>,
+        i: usize,
+        state: &mut ForwardState,
+    ) -> Result<(), GraphError> {
+        let d = pc.device();
+        let scene = f.scene;
+        let draw = &scene.draws[i];
+        let kind = forward_kind(f.settings, f.forward, scene, i, f.overlay);
+        if state.bound != Some(kind) {
+            let pipeline = self.pipelines.get(kind, sample_count(f.settings))?;
+            // SAFETY: recording inside a graphics pass.
+            unsafe { d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw()) };
+            if let Some(rect) = f.viewport {
+                set_viewport(pc, rect);
+            }
+            state.bound = Some(kind);
+        }
+        let textures = scene.draw_textures[i];
+        match state.pushed {
+            Some((t, m)) if t == textures => {
+                // Push descriptors update incrementally: only the material changed.
+                if m != draw.material {
+                    self.push_material(pc, scene, draw.material)?;
+                }
+            }
+            _ => self.push_set(
+                pc,
+                scene,
+                vk::PipelineBindPoint::GRAPHICS,
+                f.slot,
+                Some(f.views),
+                Some(DrawSet {
+                    textures: &textures,
+                    material: draw.material,
+                }),
+            )?,
+        }
+        state.pushed = Some((textures, draw.material));
+        let receiver = f.receivers && draw.planar_receiver.is_some();
+        let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
+        set_facing(pc, draw);
+        // SAFETY: recording inside a graphics pass with a forward pipeline bound; all of
+        // these states are declared dynamic in it.
+        unsafe {
+            // Receivers of planar shadows: pushed back (S2.1 step 1) and marked with
+            // stencil bit 0x80.
+            d.cmd_set_depth_bias_enable(pc.cmd, receiver);
+            d.cmd_set_depth_bias(pc.cmd, 1.0, 0.0, 1.0);
+            d.cmd_set_stencil_test_enable(pc.cmd, receiver);
+            d.cmd_set_stencil_op(
+                pc.cmd,
+                faces,
+                vk::StencilOp::KEEP,
+                vk::StencilOp::REPLACE,
+                vk::StencilOp::KEEP,
+                vk::CompareOp::ALWAYS,
+            );
+            d.cmd_set_stencil_compare_mask(pc.cmd, faces, 0xff);
+            d.cmd_set_stencil_write_mask(pc.cmd, faces, 0xff);
+            d.cmd_set_stencil_reference(pc.cmd, faces, 0x80);
+        }
+        self.push_constants(pc, &(i as u32).to_le_bytes());
+        draw_indexed(pc, draw);
         Ok(())
     }
 
@@ -1333,7 +1405,7 @@ pub struct AovTargets {
 }
 
 /// Restricts rendering to `rect` (letterboxing).
-fn set_viewport(pc: &PassContext<'_>, rect: vk::Rect2D) {
+pub(super) fn set_viewport(pc: &PassContext<'_>, rect: vk::Rect2D) {
     let viewport = vk::Viewport {
         x: rect.offset.x as f32,
         y: rect.offset.y as f32,

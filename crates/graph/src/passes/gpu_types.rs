@@ -96,7 +96,7 @@ pub struct GpuDraw {
     pub world_from_local: [[f32; 4]; 4],
     /// Inverse transpose of the upper 3×3.
     pub normal_from_local: [[f32; 4]; 4],
-    /// x: material index.
+    /// x: material index, y: shading group, z: first index, w: vertex offset (an i32).
     pub material: [u32; 4],
 }
 

@@ -6,6 +6,7 @@
 //! [`LightingRenderer::prepare_frame`] and [`LightingRenderer::add_passes`] into a
 //! [`crate::Graph`].
 
+mod deferred;
 mod frame;
 mod gpu_types;
 mod lights;

@@ -17,6 +17,11 @@ pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
 /// The shadow-map format.
 pub const SHADOW_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+/// The visibility buffer of deferred shading: draw (+ facing) and triangle per sample.
+pub const VISIBILITY_FORMAT: vk::Format = vk::Format::R32G32_UINT;
+/// The depth format of deferred shading: its visibility pass (no stencil: the deferred path
+/// draws no planar shadows) and its per-pixel pass (each pixel's shading-group code).
+pub const DEFERRED_DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 /// The 8-bit output of the tone-map pass.
 pub const LDR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 
@@ -29,8 +34,19 @@ pub(crate) enum PipelineKind {
         mode: PhongMode,
         wireframe: bool,
         blend: bool,
+        /// Blended into deferred shading's overlay (`Blend::AlphaTransmittance`) instead of
+        /// over the opaque colour.
+        overlay: bool,
         constants: ForwardConstants,
     },
+    /// Deferred shading's visibility pass (visibility.wgsl).
+    Visibility,
+    /// Deferred shading's per-pixel classification (deferred.wgsl `fs_classify`), for a
+    /// visibility buffer of the cached sample count.
+    DeferredClassify,
+    /// Deferred shading of one shading group (deferred.wgsl `fs_shade`), compiled for the
+    /// frame's and the group material's constants.
+    DeferredShade { constants: ForwardConstants },
     /// Planar projected shadows.
     Planar,
     /// Shadow-map depth.
@@ -66,8 +82,10 @@ const FORWARD_DYNAMIC: [vk::DynamicState; 9] = [
 ];
 
 /// The shaders whose pipelines share `LightingPipelines::scene_layout`.
-const SCENE_SHADERS: [&ShaderModule; 6] = [
+const SCENE_SHADERS: [&ShaderModule; 8] = [
     &builtin::FORWARD,
+    &builtin::VISIBILITY,
+    &builtin::DEFERRED,
     &builtin::SHADOW_DEPTH,
     &builtin::PLANAR_SHADOW,
     &builtin::AOV,
@@ -91,6 +109,18 @@ pub struct LightingPipelines {
     cache: HashMap<(PipelineKind, u32), Pipeline>,
     /// forward.wgsl as naga IR, parsed on first use, for specialized forward pipelines.
     forward: std::sync::OnceLock<Specializable>,
+    /// deferred.wgsl as naga IR, parsed on first use.
+    deferred: std::sync::OnceLock<Specializable>,
+}
+
+/// A rough rank of how long lavapipe takes to create a pipeline of `kind` (for scheduling
+/// `prepare_all`'s threads): the lighting fragment shaders dominate.
+fn creation_cost(kind: &PipelineKind) -> u32 {
+    match kind {
+        PipelineKind::DeferredShade { .. } => 3,
+        PipelineKind::Forward { .. } => 2,
+        _ => 1,
+    }
 }
 
 fn entry<'m>(module: &'m ShaderModule, name: &str) -> Result<&'m EntryPoint, GraphError> {
@@ -182,6 +212,7 @@ impl LightingPipelines {
             resolve,
             cache: HashMap::new(),
             forward: std::sync::OnceLock::new(),
+            deferred: std::sync::OnceLock::new(),
         })
     }
 
@@ -214,33 +245,52 @@ impl LightingPipelines {
                 .into_iter()
                 .try_for_each(|kind| self.prepare(kind, samples));
         }
-        // Parse forward.wgsl once, before the threads need it.
+        // Parse the specialized modules once, before the threads need them.
         if missing
             .iter()
             .any(|k| matches!(k, PipelineKind::Forward { .. }))
         {
             self.forward_module()?;
         }
+        if missing.iter().any(|k| {
+            matches!(
+                k,
+                PipelineKind::DeferredClassify | PipelineKind::DeferredShade { .. }
+            )
+        }) {
+            self.deferred_module()?;
+        }
         let start = std::time::Instant::now();
         let threads = std::thread::available_parallelism()
             .map_or(2, |n| n.get())
             .min(missing.len());
-        let this = &*self;
-        // Contiguous chunks, one per thread, so the results come back in `missing`'s order.
-        let chunk = missing.len().div_ceil(threads);
+        // The costliest first (the big fragment shaders take lavapipe tens of milliseconds,
+        // the small ones one or two), each thread taking the next one left: the longest
+        // creations then run side by side.
+        missing.sort_by_key(|k| std::cmp::Reverse(creation_cost(k)));
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let (this, missing_ref, next) = (&*self, &missing, &next);
         let created = std::thread::scope(|scope| {
-            let workers: Vec<_> = missing
-                .chunks(chunk)
-                .map(|kinds| {
+            let workers: Vec<_> = (0..threads)
+                .map(|_| {
                     scope.spawn(move || {
-                        kinds
-                            .iter()
-                            .map(|&kind| this.create(kind, samples))
-                            .collect::<Vec<_>>()
+                        let mut made = Vec::new();
+                        loop {
+                            let n = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                            let Some(&kind) = missing_ref.get(n) else {
+                                return made;
+                            };
+                            let start = std::time::Instant::now();
+                            made.push((kind, this.create(kind, samples)));
+                            tracing::trace!(
+                                "pipeline {kind:?} x{samples} in {:.1} ms",
+                                start.elapsed().as_secs_f64() * 1e3
+                            );
+                        }
                     })
                 })
                 .collect();
-            let mut created = Vec::with_capacity(missing.len());
+            let mut created = Vec::with_capacity(missing_ref.len());
             for worker in workers {
                 created.extend(worker.join().map_err(|_| GraphError::InvalidResource {
                     resource: "pipelines".into(),
@@ -250,7 +300,7 @@ impl LightingPipelines {
             Ok::<_, GraphError>(created)
         })?;
         let count = missing.len();
-        for (kind, pipeline) in missing.into_iter().zip(created) {
+        for (kind, pipeline) in created {
             self.cache.insert((kind, samples), pipeline?);
         }
         tracing::debug!(
@@ -279,6 +329,15 @@ impl LightingPipelines {
         Ok(self.forward.get_or_init(|| module))
     }
 
+    /// deferred.wgsl ready to specialize.
+    fn deferred_module(&self) -> Result<&Specializable, GraphError> {
+        if let Some(m) = self.deferred.get() {
+            return Ok(m);
+        }
+        let module = Specializable::builtin("deferred.wgsl")?;
+        Ok(self.deferred.get_or_init(|| module))
+    }
+
     fn create(&self, kind: PipelineKind, samples: u32) -> Result<Pipeline, GraphError> {
         let bindings = [vk::VertexInputBindingDescription {
             binding: 0,
@@ -304,15 +363,34 @@ impl LightingPipelines {
             PipelineKind::Aov => (&builtin::AOV, "vs_main", Some("fs_main")),
             PipelineKind::Skybox => (&builtin::SKYBOX, "vs_main", Some("fs_main")),
             PipelineKind::Floor => (&builtin::FLOOR, "vs_main", Some("fs_main")),
+            PipelineKind::Visibility => (&builtin::VISIBILITY, "vs_main", Some("fs_main")),
+            PipelineKind::DeferredClassify => {
+                (&builtin::DEFERRED, "vs_fullscreen", Some("fs_classify"))
+            }
+            PipelineKind::DeferredShade { .. } => {
+                (&builtin::DEFERRED, "vs_fullscreen", Some("fs_shade"))
+            }
         };
         let vs = entry(module, vs)?;
         let fs = fs.map(|f| entry(module, f)).transpose()?;
         // Forward shaders: SPIR-V specialized for the pipeline's constants (the built-in
         // module's reflection still describes their inputs and bindings).
         let specialized = match kind {
-            PipelineKind::Forward { constants, .. } => {
-                let module = self.forward_module()?;
-                let values = constants.values();
+            PipelineKind::Forward { constants, .. } | PipelineKind::DeferredShade { constants } => {
+                let (module, values) = if let PipelineKind::Forward { .. } = kind {
+                    (self.forward_module()?, constants.values().to_vec())
+                } else {
+                    (self.deferred_module()?, constants.deferred_values(samples))
+                };
+                let vs_spirv = module.spirv(Stage::Vertex, &vs.name, &values)?;
+                let fs_spirv = fs
+                    .map(|f| module.spirv(Stage::Fragment, &f.name, &values))
+                    .transpose()?;
+                Some((vs_spirv, fs_spirv))
+            }
+            PipelineKind::DeferredClassify => {
+                let module = self.deferred_module()?;
+                let values = ForwardConstants::default().deferred_values(samples);
                 let vs_spirv = module.spirv(Stage::Vertex, &vs.name, &values)?;
                 let fs_spirv = fs
                     .map(|f| module.spirv(Stage::Fragment, &f.name, &values))
@@ -343,10 +421,16 @@ impl LightingPipelines {
         let name = format!("{kind:?} x{samples}");
         let hdr = [(HDR_FORMAT, Blend::Replace)];
         let blended = [(HDR_FORMAT, Blend::Alpha)];
+        let overlaid = [(HDR_FORMAT, Blend::AlphaTransmittance)];
+        let added = [(HDR_FORMAT, Blend::Add)];
+        let visibility = [(VISIBILITY_FORMAT, Blend::Replace)];
         let aov_targets = AOV_FORMATS.map(|f| (f, Blend::Replace));
         let desc = match kind {
             PipelineKind::Forward {
-                wireframe, blend, ..
+                wireframe,
+                blend,
+                overlay,
+                ..
             } => GraphicsPipelineDesc {
                 name: &name,
                 vertex: vs_stage,
@@ -363,8 +447,16 @@ impl LightingPipelines {
                     write: !blend,
                 }),
                 stencil: Some(vk::StencilOpState::default()),
-                color_attachments: if blend { &blended } else { &hdr },
-                depth_format: Some(DEPTH_FORMAT),
+                color_attachments: match (blend, overlay) {
+                    (false, _) => &hdr,
+                    (true, false) => &blended,
+                    (true, true) => &overlaid,
+                },
+                depth_format: Some(if overlay {
+                    DEFERRED_DEPTH_FORMAT
+                } else {
+                    DEPTH_FORMAT
+                }),
                 samples: sample_flags(samples),
                 extra_dynamic_states: &FORWARD_DYNAMIC,
                 ..Default::default()
@@ -399,6 +491,47 @@ impl LightingPipelines {
                 color_attachments: &hdr,
                 depth_format: Some(DEPTH_FORMAT),
                 samples: sample_flags(samples),
+                ..Default::default()
+            },
+            PipelineKind::Visibility => GraphicsPipelineDesc {
+                name: &name,
+                vertex: vs.stage(),
+                fragment: fs.map(|f| f.stage()),
+                vertex_bindings: &bindings,
+                vertex_attributes: &attributes,
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS,
+                    write: true,
+                }),
+                color_attachments: &visibility,
+                depth_format: Some(DEFERRED_DEPTH_FORMAT),
+                samples: sample_flags(samples),
+                extra_dynamic_states: &[vk::DynamicState::CULL_MODE, vk::DynamicState::FRONT_FACE],
+                ..Default::default()
+            },
+            // The per-pixel passes of deferred shading: one sample, the group code as depth.
+            PipelineKind::DeferredClassify => GraphicsPipelineDesc {
+                name: &name,
+                vertex: vs_stage,
+                fragment: fs_stage,
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::ALWAYS,
+                    write: true,
+                }),
+                color_attachments: &hdr,
+                depth_format: Some(DEFERRED_DEPTH_FORMAT),
+                ..Default::default()
+            },
+            PipelineKind::DeferredShade { .. } => GraphicsPipelineDesc {
+                name: &name,
+                vertex: vs_stage,
+                fragment: fs_stage,
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::EQUAL,
+                    write: false,
+                }),
+                color_attachments: &added,
+                depth_format: Some(DEFERRED_DEPTH_FORMAT),
                 ..Default::default()
             },
             PipelineKind::Skybox => GraphicsPipelineDesc {

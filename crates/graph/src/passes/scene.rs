@@ -78,6 +78,8 @@ pub struct DrawItem {
     pub bounds: Aabb,
     /// Blended (alpha mode BLEND): drawn after opaque geometry, back to front.
     pub blended: bool,
+    /// Its shading group (index into the scene's (material, textures) pairs).
+    pub group: u32,
 }
 
 /// One object to upload: a primitive, where it is, how it looks.
@@ -112,10 +114,138 @@ pub struct GpuScene {
     /// Bytes from one material to the next in `material_uniforms` (the size of a material
     /// rounded up to the device's uniform-buffer offset alignment).
     pub(crate) material_stride: u64,
+    /// The geometry as deferred shading reads it; `None` where that path is unavailable.
+    pub(crate) deferred: Option<DeferredGeometry>,
+    /// The distinct (material, textures) pairs of the draws, in order of first use; each
+    /// draw's is `GpuDraw::material[1]`. Deferred shading lights one group per pass.
+    pub(crate) shading_groups: Vec<ShadingGroup>,
     /// The draws.
     pub draws: Vec<DrawItem>,
     /// World bounds of everything.
     pub bounds: Aabb,
+}
+
+/// The scene's geometry as textures for deferred shading (deferred.wgsl, bindings 27–29):
+/// texel fetches are what lavapipe reads fastest from a fragment shader.
+pub(crate) struct DeferredGeometry {
+    /// Per vertex, `VERTEX_TEXELS` RGBA32F texels: position, normal, uv0, uv1, tangent,
+    /// colour, packed in that order.
+    pub(crate) vertices: ashlight_device::Image,
+    /// Per triangle, one RGBA32UI texel: its corners' vertex indices (offset included).
+    pub(crate) triangles: ashlight_device::Image,
+    /// Per draw, `DRAW_TEXELS` RGBA32F texels: world_from_local's columns, the first three
+    /// of normal_from_local, then (shading group, first triangle, 0, 0).
+    pub(crate) draws: ashlight_device::Image,
+}
+
+/// Texels per row of the geometry textures (`GEOMETRY_ROW` in deferred.wgsl).
+const GEOMETRY_ROW: usize = 4096;
+/// Texels per vertex and per draw (`VERTEX_TEXELS`, `DRAW_TEXELS`).
+const VERTEX_TEXELS: usize = 5;
+const DRAW_TEXELS: usize = 8;
+
+impl DeferredGeometry {
+    /// Uploads the geometry textures; `None` when they would exceed the device's image
+    /// size, or hold a triangle or group index a float cannot carry exactly (2^24).
+    fn upload(
+        ctx: &Context,
+        vertices: &[MeshVertex],
+        indices: &[u32],
+        draws: &[DrawItem],
+        gpu_draws: &[GpuDraw],
+    ) -> Result<Option<Self>, GraphError> {
+        let triangles = indices.len() / 3;
+        let max_rows = ctx.capabilities().max_image_dimension_2d as usize;
+        let rows = |texels: usize| texels.div_ceil(GEOMETRY_ROW).max(1);
+        if triangles >= 1 << 24
+            || [
+                vertices.len() * VERTEX_TEXELS,
+                triangles,
+                draws.len() * DRAW_TEXELS,
+            ]
+            .iter()
+            .any(|&t| rows(t) > max_rows)
+        {
+            return Ok(None);
+        }
+        let mut vertex_texels: Vec<[f32; 4]> = Vec::with_capacity(vertices.len() * VERTEX_TEXELS);
+        for v in vertices {
+            let (p, n, t, c) = (v.position, v.normal, v.tangent, v.color);
+            vertex_texels.extend([
+                [p[0], p[1], p[2], n[0]],
+                [n[1], n[2], v.uv0[0], v.uv0[1]],
+                [v.uv1[0], v.uv1[1], t[0], t[1]],
+                [t[2], t[3], c[0], c[1]],
+                [c[2], c[3], 0.0, 0.0],
+            ]);
+        }
+        let mut triangle_texels: Vec<[u32; 4]> = Vec::with_capacity(triangles);
+        for draw in draws {
+            let first = draw.first_index as usize;
+            let corners = &indices[first..first + draw.index_count as usize];
+            for t in corners.chunks_exact(3) {
+                let at = |k: usize| (t[k] as i64 + draw.vertex_offset as i64) as u32;
+                triangle_texels.push([at(0), at(1), at(2), 0]);
+            }
+        }
+        let mut draw_texels: Vec<[f32; 4]> = Vec::with_capacity(draws.len() * DRAW_TEXELS);
+        for (draw, gpu) in draws.iter().zip(gpu_draws) {
+            draw_texels.extend(gpu.world_from_local);
+            draw_texels.extend(&gpu.normal_from_local[..3]);
+            draw_texels.push([draw.group as f32, (draw.first_index / 3) as f32, 0.0, 0.0]);
+        }
+        let image = |name: &str, format: vk::Format, texels: &[u8], count: usize| {
+            let height = rows(count) as u32;
+            let width = if height == 1 {
+                count.max(1)
+            } else {
+                GEOMETRY_ROW
+            } as u32;
+            let image = ashlight_device::Image::new(
+                ctx,
+                &ashlight_device::ImageDesc::d2(
+                    name,
+                    format,
+                    width,
+                    height,
+                    vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
+                ),
+            )?;
+            let mut bytes = texels.to_vec();
+            bytes.resize(width as usize * height as usize * 16, 0);
+            ctx.upload_image(&image, &bytes, crate::textures::TEXTURE_ACCESS)?;
+            Ok::<_, GraphError>(image)
+        };
+        Ok(Some(Self {
+            vertices: image(
+                "deferred vertices",
+                vk::Format::R32G32B32A32_SFLOAT,
+                bytemuck::cast_slice(&vertex_texels),
+                vertex_texels.len(),
+            )?,
+            triangles: image(
+                "deferred triangles",
+                vk::Format::R32G32B32A32_UINT,
+                bytemuck::cast_slice(&triangle_texels),
+                triangle_texels.len(),
+            )?,
+            draws: image(
+                "deferred draws",
+                vk::Format::R32G32B32A32_SFLOAT,
+                bytemuck::cast_slice(&draw_texels),
+                draw_texels.len(),
+            )?,
+        }))
+    }
+}
+
+/// What one deferred shading pass binds: a material and the textures of its slots.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ShadingGroup {
+    /// Index into the scene's materials.
+    pub material: u32,
+    /// The (view, sampler) of each texture slot.
+    pub textures: [TextureBinding; 6],
 }
 
 /// The GPU form of a material (both lighting models' parameters; the frame picks one).
@@ -152,7 +282,12 @@ pub fn gpu_material(m: &Material) -> GpuMaterial {
                 .iter()
                 .enumerate()
                 .filter(|(_, r)| r.is_some())
-                .fold(0, |bits, (i, _)| bits | 1 << i),
+                .fold(0, |bits, (i, _)| bits | 1 << i)
+                | if occlusion_in_metallic_roughness(m) {
+                    1 << OCCLUSION_IN_METALLIC_ROUGHNESS_BIT
+                } else {
+                    0
+                },
             slots
                 .iter()
                 .enumerate()
@@ -187,6 +322,18 @@ pub fn gpu_material(m: &Material) -> GpuMaterial {
         },
         mirror: m.mirror.extend(0.0).to_array(),
     }
+}
+
+/// The bit of `GpuMaterial::textures[0]` (besides the slots' bits) that says the occlusion
+/// texture is the metallic-roughness texture (`TEX_OCCLUSION_IN_METALLIC_ROUGHNESS` in
+/// frame.wgsl).
+pub const OCCLUSION_IN_METALLIC_ROUGHNESS_BIT: u32 = 8;
+
+/// Whether the occlusion and metallic-roughness textures are one and the same reference
+/// (image, sampler, coordinate set and transform): glTF's packed occlusion-roughness-metalness
+/// texture, which the shaders then sample once for both.
+pub fn occlusion_in_metallic_roughness(m: &Material) -> bool {
+    m.occlusion_texture.is_some() && m.occlusion_texture == m.metallic_roughness_texture
 }
 
 /// A material's texture references in slot order (base colour, metallic-roughness, normal,
@@ -254,6 +401,7 @@ impl GpuScene {
         let mut draws = Vec::new();
         let mut gpu_draws = Vec::new();
         let mut materials: Vec<GpuMaterial> = Vec::new();
+        let mut shading_groups: Vec<ShadingGroup> = Vec::new();
         let mut bounds = Aabb::EMPTY;
         for o in objects {
             let prim = o.primitive;
@@ -283,15 +431,31 @@ impl GpuScene {
                 }
             } as u32;
             let normal = Mat3::from_mat4(o.world).inverse().transpose();
+            let slots = texture_slots(o.material);
+            let textures: [TextureBinding; 6] =
+                std::array::from_fn(|i| texture_set.binding(slots[i], SLOT_DEFAULTS[i]));
+            let group = ShadingGroup {
+                material: material_index,
+                textures,
+            };
+            let group_index = match shading_groups.iter().position(|g| *g == group) {
+                Some(i) => i,
+                None => {
+                    shading_groups.push(group);
+                    shading_groups.len() - 1
+                }
+            } as u32;
             gpu_draws.push(GpuDraw {
                 world_from_local: o.world.to_cols_array_2d(),
                 normal_from_local: Mat4::from_mat3(normal).to_cols_array_2d(),
-                material: [material_index, 0, 0, 0],
+                material: [
+                    material_index,
+                    group_index,
+                    first_index,
+                    vertex_offset as u32,
+                ],
             });
-            let slots = texture_slots(o.material);
-            draw_textures.push(std::array::from_fn(|i| {
-                texture_set.binding(slots[i], SLOT_DEFAULTS[i])
-            }));
+            draw_textures.push(textures);
             let world_bounds = prim.bounds.transformed(&o.world);
             bounds = bounds.union(world_bounds);
             draws.push(DrawItem {
@@ -306,6 +470,7 @@ impl GpuScene {
                 planar_receiver: o.planar_receiver,
                 bounds: world_bounds,
                 blended: o.material.alpha_mode == AlphaMode::Blend,
+                group: group_index,
             });
         }
         if vertices.is_empty() || indices.is_empty() {
@@ -327,7 +492,13 @@ impl GpuScene {
             let at = i * material_stride as usize;
             uniform_bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(m));
         }
+        let deferred = if ctx.capabilities().primitive_id {
+            DeferredGeometry::upload(ctx, &vertices, &indices, &draws, &gpu_draws)?
+        } else {
+            None
+        };
         Ok(Self {
+            deferred,
             textures: texture_set,
             draw_textures,
             vertices: upload(
@@ -352,8 +523,44 @@ impl GpuScene {
                 vk::BufferUsageFlags::UNIFORM_BUFFER,
             )?,
             material_stride,
+            shading_groups,
             draws,
             bounds,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn reference(texture: usize) -> Option<TextureRef> {
+        Some(TextureRef {
+            texture,
+            tex_coord: 0,
+            transform: None,
+        })
+    }
+
+    #[test]
+    fn a_packed_occlusion_roughness_metalness_texture_is_sampled_once() {
+        let bit = 1 << OCCLUSION_IN_METALLIC_ROUGHNESS_BIT;
+        let mut m = Material {
+            metallic_roughness_texture: reference(1),
+            occlusion_texture: reference(1),
+            ..Material::default()
+        };
+        assert_eq!(gpu_material(&m).textures[0] & bit, bit);
+        // Another image, another coordinate set, or no metallic-roughness texture: two samples.
+        m.occlusion_texture = reference(2);
+        assert_eq!(gpu_material(&m).textures[0] & bit, 0);
+        m.occlusion_texture = Some(TextureRef {
+            tex_coord: 1,
+            ..reference(1).unwrap()
+        });
+        assert_eq!(gpu_material(&m).textures[0] & bit, 0);
+        m.occlusion_texture = reference(1);
+        m.metallic_roughness_texture = None;
+        assert_eq!(gpu_material(&m).textures[0] & bit, 0);
     }
 }

@@ -137,6 +137,10 @@ pub struct LightingSettings {
     pub exposure_ev: f32,
     /// Background (clear) colour of the HDR target, linear RGBA.
     pub background: [f32; 4],
+    /// With MSAA, shade once per pixel and surface from a visibility buffer where the frame
+    /// allows it (deferred.wgsl says when and why) instead of per sample in a forward pass.
+    /// The two give the same image up to rounding; `false` forces the forward pass.
+    pub deferred_msaa: bool,
 }
 
 impl Default for LightingSettings {
@@ -155,6 +159,7 @@ impl Default for LightingSettings {
             tonemap: Tonemap::default(),
             exposure_ev: 0.0,
             background: [0.0, 0.0, 0.0, 1.0],
+            deferred_msaa: true,
         }
     }
 }

@@ -57,6 +57,11 @@ pub(crate) struct MaterialConstants {
 }
 
 impl MaterialConstants {
+    /// Alpha mode MASK (the fragment shader discards).
+    pub(crate) fn alpha_masked(&self) -> bool {
+        self.alpha_mode == 1
+    }
+
     /// The constants of a material's GPU form.
     pub(crate) fn of(material: &GpuMaterial) -> Self {
         let [textures, texcoord1, alpha_mode, vertex_colors] = material.textures;
@@ -96,6 +101,13 @@ impl ForwardConstants {
             ("MATERIAL_ALPHA_MODE", m.alpha_mode as f64),
             ("MATERIAL_VERTEX_COLORS", bool_value(m.vertex_colors)),
         ]
+    }
+
+    /// The values of deferred.wgsl: these and the visibility buffer's sample count.
+    pub(crate) fn deferred_values(&self, samples: u32) -> Vec<(&'static str, f64)> {
+        let mut values = self.values().to_vec();
+        values.push(("VISIBILITY_SAMPLES", samples as f64));
+        values
     }
 }
 

@@ -18,6 +18,8 @@ pub struct Rendered {
     pub hdr: Vec<[f32; 4]>,
     /// Tone-mapped sRGB RGBA8.
     pub ldr: Vec<[u8; 4]>,
+    /// The frame took the deferred (visibility-buffer) path.
+    pub deferred: bool,
 }
 
 impl Rendered {
@@ -97,13 +99,36 @@ pub fn render_with(
     height: u32,
     configure: impl FnOnce(&mut LightingRenderer),
 ) -> Rendered {
+    render_in_viewport(
+        ctx, objects, textures, camera, lights, settings, width, height, configure, None,
+    )
+}
+
+/// [`render_with`] into `viewport` only (letterboxing) when given.
+#[allow(clippy::too_many_arguments)]
+pub fn render_in_viewport(
+    ctx: &Context,
+    objects: &[SceneObject<'_>],
+    textures: &[ashlight_scene::Texture],
+    camera: &Camera,
+    lights: &[LightDesc],
+    settings: &LightingSettings,
+    width: u32,
+    height: u32,
+    configure: impl FnOnce(&mut LightingRenderer),
+    viewport: Option<vk::Rect2D>,
+) -> Rendered {
     let scene = GpuScene::upload(ctx, objects, textures).expect("upload");
     let mut renderer = LightingRenderer::new(ctx, 1).expect("renderer");
     configure(&mut renderer);
     let extent = vk::Extent2D { width, height };
-    let prepared = renderer
+    let mut prepared = renderer
         .prepare_frame(0, extent, &scene, camera, lights, settings)
         .expect("prepare");
+    if let Some(rect) = viewport {
+        prepared.set_viewport(rect);
+    }
+    let deferred = prepared.deferred();
     let mut ring = FrameRing::new(ctx, 1).expect("ring");
     let mut executor = Executor::new(ctx, 1);
     let cmd = ring.begin().expect("begin");
@@ -131,6 +156,7 @@ pub fn render_with(
         height,
         hdr: Vec::with_capacity((width * height) as usize),
         ldr: Vec::with_capacity((width * height) as usize),
+        deferred,
     };
     for y in 0..height {
         for x in 0..width {

@@ -1,0 +1,488 @@
+//! Deferred multisampled shading from a visibility buffer: with MSAA, lavapipe runs fragment
+//! shaders once per sample, so the lit frame is drawn as (deferred.wgsl has the details)
+//!
+//! 1. `visibility` (multisampled): per sample, which draw and triangle is nearest;
+//! 2. `overlay` (multisampled): the blended draws through the forward pipelines, over the
+//!    visibility pass's depth, into a colour-and-transmittance image;
+//! 3. `deferred shading` (one sample): a classification triangle, then per shading group
+//!    two full-screen triangles that light each pixel once per distinct draw it shows.
+//!
+//! The result is the resolved HDR image the forward path's resolve pass would give, up to
+//! rounding. Frames this path does not cover (see [`LightingRenderer::deferred_possible`])
+//! take the forward path.
+
+use super::frame::{
+    blended_back_to_front, draw_indexed, forward_kind, sample_count, set_facing, set_viewport,
+    DrawSet, ForwardDraw, ForwardState, LightingRenderer, PreparedFrame,
+};
+use super::pipelines::{PipelineKind, DEFERRED_DEPTH_FORMAT, HDR_FORMAT, VISIBILITY_FORMAT};
+use super::scene::GpuScene;
+use super::settings::{LightingSettings, PhongMode};
+use super::specialization::{ForwardConstants, FrameConstants};
+use crate::error::GraphError;
+use crate::executor::PassContext;
+use crate::graph::{Graph, LoadOp, PassKind};
+use crate::handle::{Handle, Image};
+use crate::resource::ImageInfo;
+use ash::vk;
+use ashlight_device::ShaderStages;
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec2, Vec3, Vec4};
+
+/// The depth code of a pixel whose samples show several shading groups (`MIXED_DEPTH`).
+const MIXED_DEPTH: f32 = 0.75;
+
+/// The depth code of shading group `g` (`group_depth` in deferred.wgsl: exact in f32).
+fn group_depth(g: u32) -> f32 {
+    (g + 1) as f32 * (1.0 / 131072.0)
+}
+
+/// `DeferredPush` in deferred.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct DeferredPush {
+    group: u32,
+    depth: f32,
+    pad: [u32; 2],
+    background: [f32; 4],
+    /// x, y, width, height of the viewport in framebuffer pixels.
+    viewport: [f32; 4],
+}
+
+/// The pixels of `viewport` that the draws `draws` can cover: the projection of their
+/// bounding boxes, one pixel wider on each side; all of `viewport` when a box reaches
+/// behind the eye.
+fn screen_rect(
+    scene: &GpuScene,
+    draws: impl Iterator<Item = usize>,
+    clip_from_world: Mat4,
+    viewport: vk::Rect2D,
+) -> vk::Rect2D {
+    let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+    for i in draws {
+        let b = &scene.draws[i].bounds;
+        for k in 0..8 {
+            let corner = Vec3::new(
+                if k & 1 == 0 { b.min.x } else { b.max.x },
+                if k & 2 == 0 { b.min.y } else { b.max.y },
+                if k & 4 == 0 { b.min.z } else { b.max.z },
+            );
+            let clip = clip_from_world * corner.extend(1.0);
+            if clip.w <= 1e-6 {
+                return viewport;
+            }
+            let ndc = clip.truncate().truncate() / clip.w;
+            lo = lo.min(ndc);
+            hi = hi.max(ndc);
+        }
+    }
+    if lo.x > hi.x {
+        return vk::Rect2D::default();
+    }
+    let origin = Vec2::new(viewport.offset.x as f32, viewport.offset.y as f32);
+    let size = Vec2::new(viewport.extent.width as f32, viewport.extent.height as f32);
+    let to_pixels = |ndc: Vec2| origin + (ndc * 0.5 + Vec2::splat(0.5)) * size;
+    let start = (to_pixels(lo) - Vec2::ONE).max(origin).floor();
+    let end = (to_pixels(hi) + Vec2::ONE).min(origin + size).ceil();
+    if end.x <= start.x || end.y <= start.y {
+        return vk::Rect2D::default();
+    }
+    vk::Rect2D {
+        offset: vk::Offset2D {
+            x: start.x as i32,
+            y: start.y as i32,
+        },
+        extent: vk::Extent2D {
+            width: (end.x - start.x) as u32,
+            height: (end.y - start.y) as u32,
+        },
+    }
+}
+
+/// Restricts the following draws to `rect` (the viewport stays).
+fn set_scissor(pc: &PassContext<'_>, rect: vk::Rect2D) {
+    // SAFETY: recording inside a graphics pass whose pipeline has a dynamic scissor.
+    unsafe { pc.device().cmd_set_scissor(pc.cmd, 0, &[rect]) };
+}
+
+/// The shading groups the opaque draws use, ascending.
+fn opaque_groups(scene: &GpuScene) -> Vec<u32> {
+    let mut groups: Vec<u32> = scene
+        .draws
+        .iter()
+        .filter(|d| !d.blended)
+        .map(|d| d.group)
+        .collect();
+    groups.sort_unstable();
+    groups.dedup();
+    groups
+}
+
+/// The pipeline of shading group `g`'s pass.
+fn shade_kind(scene: &GpuScene, frame: FrameConstants, g: u32) -> PipelineKind {
+    let material = scene.shading_groups[g as usize].material;
+    PipelineKind::DeferredShade {
+        constants: ForwardConstants {
+            frame,
+            material: scene
+                .material_constants
+                .get(material as usize)
+                .copied()
+                .unwrap_or_default(),
+        },
+    }
+}
+
+/// Every pipeline a deferred frame of `scene` binds.
+pub(super) fn deferred_pipelines(
+    settings: &LightingSettings,
+    frame: FrameConstants,
+    scene: &GpuScene,
+) -> Vec<PipelineKind> {
+    let mut kinds = vec![PipelineKind::Visibility, PipelineKind::DeferredClassify];
+    kinds.extend(
+        opaque_groups(scene)
+            .into_iter()
+            .map(|g| shade_kind(scene, frame, g)),
+    );
+    kinds.extend(
+        (0..scene.draws.len())
+            .filter(|&i| scene.draws[i].blended)
+            .map(|i| forward_kind(settings, frame, scene, i, true)),
+    );
+    kinds
+}
+
+impl LightingRenderer {
+    /// Whether a frame with `settings` of `scene` takes the deferred path: MSAA, Phong
+    /// shading of filled triangles, no alpha-masked material (the visibility pass does not
+    /// test alpha), no planar shadows and no environment background (both are drawn into
+    /// the forward pass's multisampled colour), and a device that exposes the primitive
+    /// index to fragment shaders.
+    pub(super) fn deferred_possible(
+        &self,
+        settings: &LightingSettings,
+        scene: &GpuScene,
+        planar_lights: &[Vec4],
+    ) -> bool {
+        let masked = scene.draws.iter().any(|d| {
+            !d.blended
+                && scene
+                    .material_constants
+                    .get(d.material as usize)
+                    .is_some_and(|m| m.alpha_masked())
+        });
+        settings.deferred_msaa
+            && sample_count(settings) > 1
+            && self.ctx.capabilities().primitive_id
+            && settings.mode == PhongMode::Phong
+            && !settings.wireframe
+            && planar_lights.is_empty()
+            && !self.environment.as_ref().is_some_and(|e| e.background)
+            && !masked
+            && scene.shading_groups.len() < 1 << 16
+            && scene.deferred.is_some()
+    }
+
+    /// Adds the visibility, overlay and deferred shading passes; returns the resolved HDR
+    /// image.
+    pub(super) fn add_deferred_lighting<'a>(
+        &'a self,
+        graph: &mut Graph<'a>,
+        frame: &PreparedFrame,
+        scene: &'a GpuScene,
+        maps: Handle<Image>,
+        cubes: Handle<Image>,
+    ) -> Handle<Image> {
+        let settings = frame.settings;
+        let samples = sample_count(&settings);
+        let (w, h) = (frame.extent.width, frame.extent.height);
+        let (slot, viewport, forward) = (frame.slot, frame.viewport, frame.forward);
+        let view_from_world = frame.view_from_world;
+
+        let visibility = graph.create_image(
+            ImageInfo::d2("visibility", VISIBILITY_FORMAT, w, h).with_samples(samples),
+        );
+        let depth = graph.create_image(
+            ImageInfo::d2("visibility depth", DEFERRED_DEPTH_FORMAT, w, h).with_samples(samples),
+        );
+        let mut pass = graph.add_pass("visibility", PassKind::Graphics);
+        let visibility = pass.color_attachment(visibility, LoadOp::Clear([0.0; 4]));
+        let depth = pass.depth_attachment(depth, LoadOp::Clear((1.0, 0)));
+        pass.execute(move |pc| self.record_visibility(pc, scene, slot, samples, viewport));
+
+        let overlay =
+            graph.create_image(ImageInfo::d2("overlay", HDR_FORMAT, w, h).with_samples(samples));
+        let mut pass = graph.add_pass("overlay", PassKind::Graphics);
+        pass.depth_sampled(maps, ShaderStages::GRAPHICS);
+        pass.depth_sampled(cubes, ShaderStages::GRAPHICS);
+        let overlay = pass.color_attachment(overlay, LoadOp::Clear([0.0, 0.0, 0.0, 1.0]));
+        pass.depth_read_only(depth);
+        pass.execute(move |pc| {
+            let views = (pc.image(maps)?.view, pc.image(cubes)?.view);
+            self.bind_scene(
+                pc,
+                scene,
+                vk::PipelineBindPoint::GRAPHICS,
+                slot,
+                Some(views),
+            )?;
+            let draw = ForwardDraw {
+                scene,
+                slot,
+                views,
+                settings: &settings,
+                forward,
+                viewport,
+                overlay: true,
+                receivers: false,
+            };
+            let mut state = ForwardState::default();
+            for i in blended_back_to_front(scene, view_from_world) {
+                self.draw_forward(pc, &draw, i, &mut state)?;
+            }
+            Ok(())
+        });
+
+        let hdr = graph.create_image(ImageInfo::d2("hdr resolved", HDR_FORMAT, w, h));
+        let codes =
+            graph.create_image(ImageInfo::d2("shading groups", DEFERRED_DEPTH_FORMAT, w, h));
+        let mut pass = graph.add_pass("deferred shading", PassKind::Graphics);
+        pass.sampled(visibility, ShaderStages::GRAPHICS);
+        pass.sampled(overlay, ShaderStages::GRAPHICS);
+        pass.depth_sampled(depth, ShaderStages::GRAPHICS);
+        pass.depth_sampled(maps, ShaderStages::GRAPHICS);
+        pass.depth_sampled(cubes, ShaderStages::GRAPHICS);
+        let hdr = pass.color_attachment(hdr, LoadOp::Clear(settings.background));
+        pass.depth_attachment(codes, LoadOp::Clear((1.0, 0)));
+        let extent = frame.extent;
+        let clip_from_world = frame.clip_from_world;
+        pass.execute(move |pc| {
+            let inputs = DeferredInputs {
+                shadow_views: (pc.image(maps)?.view, pc.image(cubes)?.view),
+                visibility: pc.image(visibility)?.view,
+                overlay: pc.image(overlay)?.view,
+                depth: pc.image(depth)?.view,
+            };
+            let rect = viewport.unwrap_or(vk::Rect2D {
+                offset: vk::Offset2D::default(),
+                extent,
+            });
+            let frame = DeferredFrame {
+                slot,
+                samples,
+                settings: &settings,
+                forward,
+                viewport: rect,
+                clip_from_world,
+            };
+            self.record_deferred_shading(pc, scene, &frame, inputs)
+        });
+        hdr
+    }
+
+    fn record_visibility(
+        &self,
+        pc: &PassContext<'_>,
+        scene: &GpuScene,
+        slot: usize,
+        samples: u32,
+        viewport: Option<vk::Rect2D>,
+    ) -> Result<(), GraphError> {
+        let pipeline = self.pipelines.get(PipelineKind::Visibility, samples)?;
+        // SAFETY: recording inside the visibility pass.
+        unsafe {
+            pc.device()
+                .cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw())
+        };
+        if let Some(rect) = viewport {
+            set_viewport(pc, rect);
+        }
+        self.bind_scene(pc, scene, vk::PipelineBindPoint::GRAPHICS, slot, None)?;
+        for (i, draw) in scene.draws.iter().enumerate().filter(|(_, d)| !d.blended) {
+            set_facing(pc, draw);
+            self.push_constants(pc, &(i as u32).to_le_bytes());
+            draw_indexed(pc, draw);
+        }
+        Ok(())
+    }
+
+    fn record_deferred_shading(
+        &self,
+        pc: &PassContext<'_>,
+        scene: &GpuScene,
+        frame: &DeferredFrame<'_>,
+        inputs: DeferredInputs,
+    ) -> Result<(), GraphError> {
+        let d = pc.device();
+        let (slot, samples, rect) = (frame.slot, frame.samples, frame.viewport);
+        let bind = |kind: PipelineKind| -> Result<(), GraphError> {
+            let pipeline = self.pipelines.get(kind, samples)?;
+            // SAFETY: recording inside the deferred shading pass.
+            unsafe { d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw()) };
+            set_viewport(pc, rect);
+            Ok(())
+        };
+        let mut push = DeferredPush {
+            group: 0,
+            depth: 0.0,
+            pad: [0; 2],
+            background: frame.settings.background,
+            viewport: [
+                rect.offset.x as f32,
+                rect.offset.y as f32,
+                rect.extent.width as f32,
+                rect.extent.height as f32,
+            ],
+        };
+        let triangle = |push: &DeferredPush| {
+            self.push_constants(pc, bytemuck::bytes_of(push));
+            // SAFETY: recording inside the deferred shading pass with a full-screen pipeline
+            // bound (three vertices from the vertex index, no vertex buffers).
+            unsafe { d.cmd_draw(pc.cmd, 3, 1, 0, 0) };
+        };
+        // Each triangle only where its draws can be: the classification where any draw is,
+        // a group's where its draws are.
+        let all = screen_rect(scene, 0..scene.draws.len(), frame.clip_from_world, rect);
+        bind(PipelineKind::DeferredClassify)?;
+        set_scissor(pc, all);
+        self.bind_scene(
+            pc,
+            scene,
+            vk::PipelineBindPoint::GRAPHICS,
+            slot,
+            Some(inputs.shadow_views),
+        )?;
+        self.push_deferred_inputs(pc, scene, &inputs)?;
+        triangle(&push);
+        let mut bound = None;
+        for g in opaque_groups(scene) {
+            let kind = shade_kind(scene, frame.forward, g);
+            if bound != Some(kind) {
+                bind(kind)?;
+                bound = Some(kind);
+            }
+            let draws = (0..scene.draws.len())
+                .filter(|&i| !scene.draws[i].blended && scene.draws[i].group == g);
+            set_scissor(pc, screen_rect(scene, draws, frame.clip_from_world, rect));
+            let group = &scene.shading_groups[g as usize];
+            self.push_set(
+                pc,
+                scene,
+                vk::PipelineBindPoint::GRAPHICS,
+                slot,
+                Some(inputs.shadow_views),
+                Some(DrawSet {
+                    textures: &group.textures,
+                    material: group.material,
+                }),
+            )?;
+            push.group = g;
+            for depth in [group_depth(g), MIXED_DEPTH] {
+                push.depth = depth;
+                triangle(&push);
+            }
+        }
+        Ok(())
+    }
+
+    /// Pushes deferred shading's own bindings (25–30 of deferred.wgsl); the rest of the set
+    /// keeps what was pushed before.
+    fn push_deferred_inputs(
+        &self,
+        pc: &PassContext<'_>,
+        scene: &GpuScene,
+        inputs: &DeferredInputs,
+    ) -> Result<(), GraphError> {
+        let push = self
+            .ctx
+            .push_descriptor()
+            .ok_or_else(|| GraphError::InvalidResource {
+                resource: "device".into(),
+                detail: "VK_KHR_push_descriptor is required by the lighting passes".into(),
+            })?;
+        let image_in = |view: vk::ImageView, layout: vk::ImageLayout| {
+            [vk::DescriptorImageInfo {
+                sampler: vk::Sampler::null(),
+                image_view: view,
+                image_layout: layout,
+            }]
+        };
+        let image = |view| image_in(view, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
+        let depth = image_in(
+            inputs.depth,
+            vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
+        );
+        let (visibility, overlay) = (image(inputs.visibility), image(inputs.overlay));
+        let geometry = scene
+            .deferred
+            .as_ref()
+            .ok_or_else(|| GraphError::InvalidResource {
+                resource: "scene".into(),
+                detail: "deferred shading of a scene without its geometry textures".into(),
+            })?;
+        let [vertices, triangles, draws] =
+            [&geometry.vertices, &geometry.triangles, &geometry.draws].map(|i| image(i.view()));
+        let write = |binding: u32, kind: vk::DescriptorType| {
+            vk::WriteDescriptorSet::default()
+                .dst_binding(binding)
+                .descriptor_type(kind)
+        };
+        let writes = [
+            write(25, vk::DescriptorType::SAMPLED_IMAGE).image_info(&visibility),
+            write(26, vk::DescriptorType::SAMPLED_IMAGE).image_info(&overlay),
+            write(27, vk::DescriptorType::SAMPLED_IMAGE).image_info(&vertices),
+            write(28, vk::DescriptorType::SAMPLED_IMAGE).image_info(&triangles),
+            write(29, vk::DescriptorType::SAMPLED_IMAGE).image_info(&draws),
+            write(30, vk::DescriptorType::SAMPLED_IMAGE).image_info(&depth),
+        ];
+        // SAFETY: recording inside the deferred shading pass with a pipeline of
+        // `scene_layout` bound; the views are the pass's sampled images and the scene's
+        // geometry textures, all alive until the frame completes.
+        unsafe {
+            push.cmd_push_descriptor_set(
+                pc.cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.pipelines.scene_layout.raw(),
+                0,
+                &writes,
+            )
+        };
+        Ok(())
+    }
+}
+
+/// What recording the deferred shading pass needs of the frame.
+struct DeferredFrame<'a> {
+    slot: usize,
+    samples: u32,
+    settings: &'a LightingSettings,
+    forward: FrameConstants,
+    /// The viewport (the whole target unless letterboxed).
+    viewport: vk::Rect2D,
+    clip_from_world: Mat4,
+}
+
+/// The views deferred shading reads.
+struct DeferredInputs {
+    shadow_views: (vk::ImageView, vk::ImageView),
+    visibility: vk::ImageView,
+    overlay: vk::ImageView,
+    depth: vk::ImageView,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn group_codes_are_distinct_exact_and_below_the_mixed_code() {
+        let codes: Vec<f32> = [0, 1, 2, 1000, 65534].map(group_depth).to_vec();
+        for w in codes.windows(2) {
+            assert!(w[0] < w[1]);
+        }
+        assert!(*codes.last().unwrap() < MIXED_DEPTH);
+        // Exact: the product's f64 value is the same number.
+        assert_eq!(group_depth(1000) as f64, 1001.0 / 131072.0);
+    }
+}

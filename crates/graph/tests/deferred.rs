@@ -1,0 +1,383 @@
+//! Deferred multisampled shading (the visibility-buffer path of 4× MSAA) against the
+//! forward pass it replaces, on lavapipe with validation on: the same lit, textured,
+//! shadowed, self-occluding, blended and letterboxed scenes rendered both ways must agree
+//! everywhere but at a few edge pixels; frames the path does not cover fall back to forward.
+
+mod common;
+
+use ash::vk;
+use ashlight_device::testing::with_clean_context;
+use ashlight_device::Context;
+use ashlight_graph::passes::{
+    Camera, LightDesc, LightKind, LightingSettings, PhongMode, SceneObject, ShadingModel,
+    ShadowTechniques,
+};
+use ashlight_scene::{
+    procedural, AlphaMode, ColorSpace, Filter, ImageData, Material, MipmapFilter, Primitive,
+    Sampler, Texture, TextureRef, Wrap,
+};
+use common::Rendered;
+use glam::{Mat4, Vec3, Vec4};
+use std::sync::Arc;
+
+const SIZE: u32 = 128;
+
+/// How two renderings of one scene differ.
+#[derive(Debug)]
+struct Difference {
+    /// Mean absolute difference of the linear HDR colour (RGB) over all pixels.
+    mean_hdr: f32,
+    /// Pixels whose 8-bit colour differs by more than 2/255 in some channel.
+    over_2: usize,
+    /// The largest 8-bit difference.
+    worst: u8,
+}
+
+fn difference(a: &Rendered, b: &Rendered) -> Difference {
+    let mut sum = 0.0;
+    let (mut over_2, mut worst) = (0, 0u8);
+    for (pa, pb) in a.hdr.iter().zip(&b.hdr) {
+        sum += (0..3).map(|c| (pa[c] - pb[c]).abs()).sum::<f32>() / 3.0;
+    }
+    for (pa, pb) in a.ldr.iter().zip(&b.ldr) {
+        let d = (0..4).map(|c| pa[c].abs_diff(pb[c])).max().unwrap_or(0);
+        worst = worst.max(d);
+        if d > 2 {
+            over_2 += 1;
+        }
+    }
+    Difference {
+        mean_hdr: sum / a.hdr.len() as f32,
+        over_2,
+        worst,
+    }
+}
+
+/// Renders the scene with 4× MSAA both ways; returns (deferred, forward).
+fn both_ways(
+    ctx: &Context,
+    objects: &[SceneObject<'_>],
+    textures: &[Texture],
+    camera: &Camera,
+    lights: &[LightDesc],
+    settings: &LightingSettings,
+    viewport: Option<vk::Rect2D>,
+) -> (Rendered, Rendered) {
+    let mut s = *settings;
+    s.msaa = 4;
+    let render = |s: &LightingSettings| {
+        common::render_in_viewport(
+            ctx,
+            objects,
+            textures,
+            camera,
+            lights,
+            s,
+            SIZE,
+            SIZE,
+            |_| {},
+            viewport,
+        )
+    };
+    s.deferred_msaa = true;
+    let deferred = render(&s);
+    s.deferred_msaa = false;
+    let forward = render(&s);
+    assert!(deferred.deferred, "the frame should take the deferred path");
+    assert!(!forward.deferred);
+    (deferred, forward)
+}
+
+/// Asserts the two agree but at edge pixels: at most `max_pixels` differ by more than
+/// 2/255, none by more than 100/255, and the mean HDR difference stays below `max_mean`.
+fn assert_agree(
+    name: &str,
+    deferred: &Rendered,
+    forward: &Rendered,
+    max_pixels: usize,
+    max_mean: f32,
+) {
+    deferred.save(&format!("deferred-{name}"));
+    forward.save(&format!("forward-{name}"));
+    let d = difference(deferred, forward);
+    println!("{name}: {d:?}");
+    assert!(
+        d.over_2 <= max_pixels && d.worst <= 100 && d.mean_hdr <= max_mean,
+        "{name}: deferred and forward differ: {d:?}"
+    );
+}
+
+/// A checkerboard of `cells`×`cells` squares of 8×8 texels, sRGB, mipmapped and filtered.
+fn checker(cells: u32) -> Texture {
+    let size = cells * 8;
+    let pixels = (0..size * size)
+        .flat_map(|i| {
+            let (x, y) = (i % size / 8, i / size / 8);
+            if (x + y) % 2 == 0 {
+                [230u8, 200, 60, 255]
+            } else {
+                [40, 90, 200, 255]
+            }
+        })
+        .collect();
+    Texture {
+        name: None,
+        image_index: 0,
+        image: Arc::new(ImageData {
+            name: None,
+            width: size,
+            height: size,
+            pixels,
+        }),
+        sampler: Sampler {
+            mag_filter: Filter::Linear,
+            min_filter: Filter::Linear,
+            mipmap_filter: MipmapFilter::Linear,
+            wrap_s: Wrap::Repeat,
+            wrap_t: Wrap::Repeat,
+        },
+        color_space: ColorSpace::Srgb,
+    }
+}
+
+fn phong(diffuse: Vec3, shininess: f32) -> Material {
+    let mut m = Material::default();
+    m.phong.ambient = diffuse * 0.2;
+    m.phong.diffuse = diffuse;
+    m.phong.specular = Vec3::splat(0.5);
+    m.phong.shininess = shininess;
+    m
+}
+
+fn object<'a>(primitive: &'a Primitive, world: Mat4, material: &'a Material) -> SceneObject<'a> {
+    SceneObject {
+        primitive,
+        world,
+        material,
+        casts_shadows: true,
+        planar_receiver: None,
+    }
+}
+
+fn camera() -> Camera {
+    Camera::perspective(
+        Vec3::new(0.5, 2.5, 4.5),
+        Vec3::new(0.0, 0.3, 0.0),
+        Vec3::Y,
+        0.8,
+        1.0,
+        0.1,
+        50.0,
+    )
+}
+
+fn lights() -> Vec<LightDesc> {
+    let mut sun = LightDesc::new(
+        LightKind::Directional {
+            direction: Vec3::new(-0.4, -1.0, -0.3),
+        },
+        Vec3::splat(0.8),
+    );
+    sun.casts_shadows = true;
+    let bulb = LightDesc::new(
+        LightKind::Point {
+            position: Vec3::new(1.5, 2.0, 1.5),
+        },
+        Vec3::new(0.5, 0.4, 0.3),
+    );
+    vec![sun, bulb]
+}
+
+#[test]
+fn lit_textured_shadowed_and_self_occluding_surfaces_match_the_forward_pass() {
+    with_clean_context(|ctx| {
+        let floor = procedural::plane(6.0, 6.0, 1);
+        let sphere = procedural::sphere(0.6, 48, 24);
+        // Seen from above at an angle, a torus hides part of itself behind itself: one draw
+        // whose samples see two surfaces at different depths.
+        let torus = procedural::torus(0.7, 0.25, 48, 24);
+        let mut checkered = phong(Vec3::splat(0.8), 10.0);
+        checkered.base_color_texture = Some(TextureRef {
+            texture: 0,
+            tex_coord: 0,
+            transform: None,
+        });
+        let red = phong(Vec3::new(0.8, 0.2, 0.15), 40.0);
+        let mut green = phong(Vec3::new(0.2, 0.7, 0.3), 20.0);
+        green.double_sided = true;
+        let objects = [
+            object(&floor, Mat4::IDENTITY, &checkered),
+            object(
+                &sphere,
+                Mat4::from_translation(Vec3::new(-0.9, 0.6, 0.3)),
+                &red,
+            ),
+            object(
+                &torus,
+                Mat4::from_translation(Vec3::new(0.8, 0.45, 0.0)) * Mat4::from_rotation_x(0.9),
+                &green,
+            ),
+        ];
+        for model in [ShadingModel::Phong, ShadingModel::CookTorrance] {
+            let settings = LightingSettings {
+                model,
+                ..LightingSettings::default()
+            };
+            let (deferred, forward) = both_ways(
+                ctx,
+                &objects,
+                &[checker(8)],
+                &camera(),
+                &lights(),
+                &settings,
+                None,
+            );
+            assert_agree(&format!("lit-{model:?}"), &deferred, &forward, 200, 1e-3);
+        }
+    });
+}
+
+#[test]
+fn blended_draws_over_deferred_surfaces_match_the_forward_pass() {
+    with_clean_context(|ctx| {
+        let floor = procedural::plane(6.0, 6.0, 1);
+        let sphere = procedural::sphere(0.6, 48, 24);
+        let pane = procedural::plane(1.6, 1.6, 1);
+        let grey = phong(Vec3::splat(0.6), 10.0);
+        let red = phong(Vec3::new(0.8, 0.2, 0.15), 40.0);
+        let glass = |colour: Vec3, alpha: f32| {
+            let mut m = phong(colour, 60.0);
+            m.base_color_factor = Vec4::new(1.0, 1.0, 1.0, alpha);
+            m.alpha_mode = AlphaMode::Blend;
+            m.double_sided = true;
+            m
+        };
+        let (blue, yellow) = (
+            glass(Vec3::new(0.1, 0.3, 0.9), 0.5),
+            glass(Vec3::new(0.9, 0.8, 0.1), 0.3),
+        );
+        // Two panes standing up, one behind the other and partly behind the sphere; both
+        // reach over the background.
+        let upright = |x: f32, z: f32| {
+            Mat4::from_translation(Vec3::new(x, 0.8, z)) * Mat4::from_rotation_x(1.4)
+        };
+        let objects = [
+            object(&floor, Mat4::IDENTITY, &grey),
+            object(
+                &sphere,
+                Mat4::from_translation(Vec3::new(0.3, 0.6, 0.6)),
+                &red,
+            ),
+            object(&pane, upright(-0.3, 0.2), &blue),
+            object(&pane, upright(0.4, -0.6), &yellow),
+        ];
+        // A transparent background: the alpha channel must compose the same way too.
+        let settings = LightingSettings {
+            background: [0.1, 0.1, 0.15, 0.0],
+            ..LightingSettings::default()
+        };
+        let (deferred, forward) =
+            both_ways(ctx, &objects, &[], &camera(), &lights(), &settings, None);
+        assert_agree("blended", &deferred, &forward, 40, 2e-4);
+    });
+}
+
+#[test]
+fn many_draws_of_one_material_and_a_letterbox_match_the_forward_pass() {
+    with_clean_context(|ctx| {
+        // Touching cubes of one material: one shading group, pixels whose samples see two
+        // of its draws, and a second group meeting them at mixed pixels.
+        let cube = procedural::cube_face_normals(0.5);
+        let sphere = procedural::sphere(0.4, 32, 16);
+        let white = phong(Vec3::splat(0.7), 30.0);
+        let red = phong(Vec3::new(0.8, 0.2, 0.15), 40.0);
+        let floor = procedural::plane(6.0, 6.0, 1);
+        let mut objects = vec![object(&floor, Mat4::IDENTITY, &red)];
+        for i in 0..4 {
+            for j in 0..4 {
+                let at = Vec3::new(
+                    i as f32 * 0.5 - 0.75,
+                    0.25 + 0.1 * ((i + j) % 2) as f32,
+                    j as f32 * 0.5 - 0.75,
+                );
+                objects.push(object(&cube, Mat4::from_translation(at), &white));
+            }
+        }
+        objects.push(object(
+            &sphere,
+            Mat4::from_translation(Vec3::new(0.0, 0.9, 0.0)),
+            &red,
+        ));
+        let settings = LightingSettings::default();
+        let (deferred, forward) =
+            both_ways(ctx, &objects, &[], &camera(), &lights(), &settings, None);
+        assert_agree("cubes", &deferred, &forward, 40, 2e-4);
+        // Letterboxed into the middle 96×64 pixels: the rest keeps the background.
+        let rect = vk::Rect2D {
+            offset: vk::Offset2D { x: 16, y: 32 },
+            extent: vk::Extent2D {
+                width: 96,
+                height: 64,
+            },
+        };
+        let (deferred, forward) = both_ways(
+            ctx,
+            &objects,
+            &[],
+            &camera(),
+            &lights(),
+            &settings,
+            Some(rect),
+        );
+        assert_agree("letterbox", &deferred, &forward, 40, 2e-4);
+        assert_eq!(deferred.ldr_at(4, 4), forward.ldr_at(4, 4));
+    });
+}
+
+#[test]
+fn frames_the_deferred_path_does_not_cover_take_the_forward_pass() {
+    with_clean_context(|ctx| {
+        let floor = procedural::plane(6.0, 6.0, 1);
+        let grey = phong(Vec3::splat(0.6), 10.0);
+        let mut masked = grey.clone();
+        masked.alpha_mode = AlphaMode::Mask { cutoff: 0.5 };
+        let opaque = [object(&floor, Mat4::IDENTITY, &grey)];
+        let cut = [object(&floor, Mat4::IDENTITY, &masked)];
+        let render = |objects: &[SceneObject<'_>], settings: LightingSettings| {
+            common::render(ctx, objects, &camera(), &lights(), &settings, 32, 32).deferred
+        };
+        let msaa = LightingSettings {
+            msaa: 4,
+            ..LightingSettings::default()
+        };
+        assert!(render(&opaque, msaa), "eligible");
+        assert!(!render(&opaque, LightingSettings::default()), "one sample");
+        assert!(!render(&cut, msaa), "alpha mask");
+        for settings in [
+            LightingSettings {
+                wireframe: true,
+                ..msaa
+            },
+            LightingSettings {
+                mode: PhongMode::Gouraud,
+                ..msaa
+            },
+            LightingSettings {
+                deferred_msaa: false,
+                ..msaa
+            },
+        ] {
+            assert!(!render(&opaque, settings), "{settings:?}");
+        }
+        let mut planar = msaa;
+        planar.shadows.techniques = ShadowTechniques {
+            maps: false,
+            planar: true,
+        };
+        let receiver = [SceneObject {
+            planar_receiver: Some(Vec4::new(0.0, 1.0, 0.0, 0.0)),
+            ..object(&floor, Mat4::IDENTITY, &grey)
+        }];
+        assert!(!render(&receiver, planar), "planar shadows");
+    });
+}

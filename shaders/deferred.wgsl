@@ -1,0 +1,312 @@
+// Deferred multisampled shading from a visibility buffer (Burns & Hunt 2013).
+//
+// Why: lavapipe runs a fragment shader once per *sample* under multisampling and skips no
+// occluded fragment, so forward shading at 4× MSAA costs four to five times the lighting of
+// every fragment drawn. Here the multisampled pass (visibility.wgsl) only records which
+// triangle each sample sees; lighting then runs once per pixel and surface, in a pass
+// without multisampling where the depth test does skip work:
+//
+// 1. `fs_classify` (full-screen) writes, per pixel, the shading group of its samples as a
+//    depth code (`group_depth`; MIXED_DEPTH when the samples see several groups) and the
+//    part of the pixel's colour that needs no lighting: blended draws and the background.
+// 2. Per shading group, two full-screen triangles at the group's code and at MIXED_DEPTH
+//    with depth test EQUAL run `fs_shade` only where that group is visible. It rebuilds the
+//    attributes of each distinct draw among the pixel's samples at the pixel centre — where
+//    a multisampled forward pass evaluates them — with their screen-space derivatives, runs
+//    the forward pass's own shading (surface.wgsl) and adds the result, weighted by the
+//    samples it covers, to the pixel (additive blending).
+//
+// Samples of one draw share one shading (of the triangle its first sample sees), as in any
+// deferred renderer; blended draws were drawn over the multisampled depth by the forward
+// pipelines into `overlay`: rgb the blended colour over black, a the transmittance left for
+// what lies below. So a sample's final colour is overlay.rgb + overlay.a · opaque colour.
+
+#include "frame.wgsl"
+#include "lighting.wgsl"
+#include "material_textures.wgsl"
+#include "surface.wgsl"
+
+struct DeferredPush {
+    // The shading group `fs_shade` lights.
+    group: u32,
+    // The depth of the full-screen triangle.
+    depth: f32,
+    pad0: u32,
+    pad1: u32,
+    // The colour of samples that see nothing (the lighting pass's clear colour).
+    background: vec4<f32>,
+    // The viewport: x, y, width, height in framebuffer pixels.
+    viewport: vec4<f32>,
+}
+
+var<immediate> push: DeferredPush;
+
+// Samples per pixel of the visibility buffer.
+override VISIBILITY_SAMPLES: u32 = 4u;
+const MAX_SAMPLES: u32 = 8u;
+
+// Where in the pixel the samples of 4× MSAA lie (Vulkan's standard sample locations).
+const SAMPLE_POSITIONS_4: array<vec2<f32>, 4> = array<vec2<f32>, 4>(
+    vec2<f32>(0.375, 0.125),
+    vec2<f32>(0.875, 0.375),
+    vec2<f32>(0.125, 0.625),
+    vec2<f32>(0.625, 0.875),
+);
+
+// Sample s's offset from the pixel centre (the centre itself for other sample counts: the
+// depth comparison then has only its one-pixel tolerance).
+fn sample_offset(s: u32) -> vec2<f32> {
+    if VISIBILITY_SAMPLES == 4u {
+        return SAMPLE_POSITIONS_4[min(s, 3u)] - vec2<f32>(0.5);
+    }
+    return vec2<f32>(0.0);
+}
+
+// The depth code of a pixel whose samples see several shading groups.
+const MIXED_DEPTH: f32 = 0.75;
+
+@group(0) @binding(25) var visibility: texture_multisampled_2d<u32>;
+@group(0) @binding(26) var overlay: texture_multisampled_2d<f32>;
+// The visibility pass's depth.
+@group(0) @binding(30) var visibility_depth: texture_depth_multisampled_2d;
+// The scene's geometry as textures (GpuScene's DeferredGeometry): lavapipe fetches texels
+// with vector gathers but loads storage buffers lane by lane, component by component.
+// Vertices: VERTEX_TEXELS texels each (position, normal, uv0, uv1, tangent, colour in
+// order); triangles: their three vertex indices (vertex offset included); draws:
+// DRAW_TEXELS texels each (world_from_local's four columns, normal_from_local's first
+// three, then the shading group and the first triangle as floats). Texel i lies at (i mod GEOMETRY_ROW, i / GEOMETRY_ROW).
+@group(0) @binding(27) var vertex_texels: texture_2d<f32>;
+@group(0) @binding(28) var triangle_texels: texture_2d<u32>;
+@group(0) @binding(29) var draw_texels: texture_2d<f32>;
+
+const GEOMETRY_ROW: u32 = 4096u;
+const VERTEX_TEXELS: u32 = 5u;
+const DRAW_TEXELS: u32 = 8u;
+
+fn geometry_texel(i: u32) -> vec2<i32> {
+    return vec2<i32>(i32(i % GEOMETRY_ROW), i32(i / GEOMETRY_ROW));
+}
+
+// The depth code of shading group g: exact in f32 for every g below 2^16, below MIXED_DEPTH.
+fn group_depth(g: u32) -> f32 {
+    return f32(g + 1u) * (1.0 / 131072.0);
+}
+
+fn sees_something(id: vec2<u32>) -> bool {
+    return (id.x & ~VISIBILITY_FRONT_FACING) != 0u;
+}
+
+// The draw a sample sees (0 for none: callers check `sees_something`).
+fn draw_of(id: vec2<u32>) -> u32 {
+    return max(id.x & ~VISIBILITY_FRONT_FACING, 1u) - 1u;
+}
+
+fn group_of(id: vec2<u32>) -> u32 {
+    return u32(textureLoad(draw_texels, geometry_texel(DRAW_TEXELS * draw_of(id) + 7u), 0).x);
+}
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    return vec4<f32>(uv * 2.0 - vec2<f32>(1.0), push.depth, 1.0);
+}
+
+struct Classified {
+    @location(0) color: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+}
+
+@fragment
+fn fs_classify(@builtin(position) position: vec4<f32>) -> Classified {
+    let px = vec2<i32>(position.xy);
+    var out: Classified;
+    out.color = vec4<f32>(0.0);
+    out.depth = 1.0;
+    var first_group = 0u;
+    var seen = false;
+    for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
+        let id = textureLoad(visibility, px, i32(s)).xy;
+        let over = textureLoad(overlay, px, i32(s));
+        // What needs no lighting: the blended colour, and the background seen through it.
+        out.color += vec4<f32>(over.rgb, 1.0 - over.a);
+        if sees_something(id) {
+            let g = group_of(id);
+            if !seen {
+                first_group = g;
+                out.depth = group_depth(g);
+            } else if g != first_group {
+                out.depth = MIXED_DEPTH;
+            }
+            seen = true;
+        } else {
+            out.color += over.a * push.background;
+        }
+    }
+    out.color *= 1.0 / f32(VISIBILITY_SAMPLES);
+    return out;
+}
+
+fn load_vertex(index: u32) -> VertexIn {
+    let b = VERTEX_TEXELS * index;
+    let t0 = textureLoad(vertex_texels, geometry_texel(b), 0);
+    let t1 = textureLoad(vertex_texels, geometry_texel(b + 1u), 0);
+    let t2 = textureLoad(vertex_texels, geometry_texel(b + 2u), 0);
+    let t3 = textureLoad(vertex_texels, geometry_texel(b + 3u), 0);
+    let t4 = textureLoad(vertex_texels, geometry_texel(b + 4u), 0);
+    var v: VertexIn;
+    v.position = t0.xyz;
+    v.normal = vec3<f32>(t0.w, t1.xy);
+    v.uv0 = t1.zw;
+    v.uv1 = t2.xy;
+    v.tangent = vec4<f32>(t2.zw, t3.xy);
+    v.color = vec4<f32>(t3.zw, t4.xy);
+    return v;
+}
+
+fn draw_column(draw: u32, column: u32) -> vec4<f32> {
+    return textureLoad(draw_texels, geometry_texel(DRAW_TEXELS * draw + column), 0);
+}
+
+// The vertex indices of the triangle `id` names: the draw's first triangle (draw texel 7's
+// y, exact as a float below 2^24) plus the visibility buffer's primitive index.
+fn triangle_corners(id: vec2<u32>) -> vec3<u32> {
+    let first_triangle = u32(draw_column(draw_of(id), 7u).y);
+    return textureLoad(triangle_texels, geometry_texel(first_triangle + id.y), 0).xyz;
+}
+
+// Whether two triangles share a corner (neighbours in one connected, smoothly shaded
+// region: a hard edge or a separate fold has vertices of its own).
+fn share_a_corner(a: vec3<u32>, b: vec3<u32>) -> bool {
+    return any(a == b.xxx) || any(a == b.yyy) || any(a == b.zzz);
+}
+
+// Perspective-correct barycentric weights of the point of the triangle (clip-space corners
+// c0, c1, c2) that projects to `ndc`: the weights b with Σ b = 1 whose interpolated clip
+// position c satisfies c.xy = ndc · c.w. Valid for corners behind the eye too.
+fn barycentrics(c0: vec4<f32>, c1: vec4<f32>, c2: vec4<f32>, ndc: vec2<f32>) -> vec3<f32> {
+    let ex = vec3<f32>(c0.x - ndc.x * c0.w, c1.x - ndc.x * c1.w, c2.x - ndc.x * c2.w);
+    let ey = vec3<f32>(c0.y - ndc.y * c0.w, c1.y - ndc.y * c1.w, c2.y - ndc.y * c2.w);
+    let b = cross(ex, ey);
+    let sum = b.x + b.y + b.z;
+    return b / select(sum, 1.0, sum == 0.0);
+}
+
+fn mix3(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>, w: vec3<f32>) -> vec3<f32> {
+    return a * w.x + b * w.y + c * w.z;
+}
+
+fn mix2(a: vec2<f32>, b: vec2<f32>, c: vec2<f32>, w: vec3<f32>) -> vec2<f32> {
+    return a * w.x + b * w.y + c * w.z;
+}
+
+fn mix4(a: vec4<f32>, b: vec4<f32>, c: vec4<f32>, w: vec3<f32>) -> vec4<f32> {
+    return a * w.x + b * w.y + c * w.z;
+}
+
+// A triangle the visibility buffer names, rebuilt at a pixel centre.
+struct Visible {
+    // The attributes there, as the forward pass interpolates them at the pixel centre.
+    point: SurfacePoint,
+    deriv: Derivatives,
+    front: bool,
+    // The triangle's depth at the centre and its change per pixel in x and y.
+    depth: vec3<f32>,
+    // Its corners' vertex indices.
+    corners: vec3<u32>,
+}
+
+fn depth_of(c0: vec4<f32>, c1: vec4<f32>, c2: vec4<f32>, b: vec3<f32>) -> f32 {
+    let c = c0 * b.x + c1 * b.y + c2 * b.z;
+    return c.z / c.w;
+}
+
+// Rebuilds triangle `id` at the pixel centre `xy` (framebuffer coordinates).
+fn reconstruct(id: vec2<u32>, xy: vec2<f32>) -> Visible {
+    let draw = draw_of(id);
+    let corners = triangle_corners(id);
+    let world_from_local = mat4x4<f32>(draw_column(draw, 0u), draw_column(draw, 1u), draw_column(draw, 2u), draw_column(draw, 3u));
+    let normal_from_local = mat4x4<f32>(draw_column(draw, 4u), draw_column(draw, 5u), draw_column(draw, 6u), vec4<f32>(0.0, 0.0, 0.0, 1.0));
+    var v: array<VertexIn, 3>;
+    var w: array<ViewVertex, 3>;
+    for (var i = 0u; i < 3u; i++) {
+        v[i] = load_vertex(corners[i]);
+        w[i] = to_view_with(v[i], world_from_local, normal_from_local);
+    }
+    // The centre and its right and lower neighbours, for derivatives as the rasterizer
+    // takes them (differences of neighbouring pixels).
+    let to_ndc = vec2<f32>(2.0) / push.viewport.zw;
+    let ndc = (xy - push.viewport.xy) * to_ndc - vec2<f32>(1.0);
+    let b = barycentrics(w[0].clip, w[1].clip, w[2].clip, ndc);
+    let bx = barycentrics(w[0].clip, w[1].clip, w[2].clip, ndc + vec2<f32>(to_ndc.x, 0.0));
+    let by = barycentrics(w[0].clip, w[1].clip, w[2].clip, ndc + vec2<f32>(0.0, to_ndc.y));
+    var point: SurfacePoint;
+    point.p_view = mix3(w[0].p, w[1].p, w[2].p, b);
+    point.n_view = mix3(w[0].n, w[1].n, w[2].n, b);
+    point.uv0 = mix2(v[0].uv0, v[1].uv0, v[2].uv0, b);
+    point.uv1 = mix2(v[0].uv1, v[1].uv1, v[2].uv1, b);
+    point.tangent = mix4(w[0].t, w[1].t, w[2].t, b);
+    point.color = mix4(v[0].color, v[1].color, v[2].color, b);
+    var deriv: Derivatives;
+    deriv.dp_dx = mix3(w[0].p, w[1].p, w[2].p, bx) - point.p_view;
+    deriv.dp_dy = mix3(w[0].p, w[1].p, w[2].p, by) - point.p_view;
+    deriv.duv0_dx = mix2(v[0].uv0, v[1].uv0, v[2].uv0, bx) - point.uv0;
+    deriv.duv0_dy = mix2(v[0].uv0, v[1].uv0, v[2].uv0, by) - point.uv0;
+    deriv.duv1_dx = mix2(v[0].uv1, v[1].uv1, v[2].uv1, bx) - point.uv1;
+    deriv.duv1_dy = mix2(v[0].uv1, v[1].uv1, v[2].uv1, by) - point.uv1;
+    let z = depth_of(w[0].clip, w[1].clip, w[2].clip, b);
+    let zx = depth_of(w[0].clip, w[1].clip, w[2].clip, bx);
+    let zy = depth_of(w[0].clip, w[1].clip, w[2].clip, by);
+    return Visible(point, deriv, (id.x & VISIBILITY_FRONT_FACING) != 0u, vec3<f32>(z, zx - z, zy - z), corners);
+}
+
+@fragment
+fn fs_shade(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let px = vec2<i32>(position.xy);
+    var ids: array<vec2<u32>, MAX_SAMPLES>;
+    var depths: array<f32, MAX_SAMPLES>;
+    var corners: array<vec3<u32>, MAX_SAMPLES>;
+    var transmittance: array<f32, MAX_SAMPLES>;
+    // Samples of this group not shaded yet.
+    var todo = 0u;
+    for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
+        ids[s] = textureLoad(visibility, px, i32(s)).xy;
+        depths[s] = textureLoad(visibility_depth, px, i32(s));
+        corners[s] = triangle_corners(ids[s]);
+        transmittance[s] = textureLoad(overlay, px, i32(s)).a;
+        if sees_something(ids[s]) && group_of(ids[s]) == push.group {
+            todo |= 1u << s;
+        }
+    }
+    var sum = vec4<f32>(0.0);
+    // One shading per surface: the triangle of the first sample left, for every sample of
+    // its draw on a triangle that shares a corner with it and whose depth continues its
+    // plane (neighbours on one smooth surface); a hard edge or a fold of the same mesh in
+    // front of or behind it gets its own trip. A
+    // do-while, so that a lane with nothing left costs no extra trip (lavapipe runs a loop
+    // body until every lane has left it).
+    loop {
+        let first = firstTrailingBit(max(todo, 1u));
+        let id = ids[first];
+        let visible = reconstruct(id, position.xy);
+        let slope = visible.depth.yz;
+        let tolerance = abs(slope.x) + abs(slope.y) + 1e-6;
+        var weight = 0.0;
+        var covered = 0u;
+        for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
+            let plane = visible.depth.x + dot(slope, sample_offset(s));
+            let neighbour = share_a_corner(corners[s], visible.corners) && abs(plane - depths[s]) <= tolerance;
+            let same_surface = ids[s].y == id.y || neighbour;
+            if (todo & (1u << s)) != 0u && draw_of(ids[s]) == draw_of(id) && same_surface {
+                covered |= 1u << s;
+                weight += transmittance[s];
+            }
+        }
+        todo &= ~covered;
+        let colour = shade_surface_point(visible.point, visible.deriv, visible.front);
+        sum += select(vec4<f32>(0.0), colour * weight, covered != 0u);
+        continuing {
+            break if todo == 0u;
+        }
+    }
+    return sum * (1.0 / f32(VISIBILITY_SAMPLES));
+}
