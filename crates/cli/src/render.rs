@@ -185,6 +185,14 @@ impl Job {
             Job::Builtin(name) => builtin::load(name),
         }
     }
+
+    /// [`Job::load`], logging how long it took.
+    fn timed_load(&self) -> Result<RenderScene, ashlight::Error> {
+        let start = Instant::now();
+        let scene = self.load()?;
+        tracing::debug!("scene {} loaded in {:.1} ms", scene.name, ms_since(start));
+        Ok(scene)
+    }
 }
 
 pub(crate) fn options(args: &RenderArgs, scene: &RenderScene) -> RenderOptions {
@@ -342,22 +350,34 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     if args.validation {
         desc.validation = true;
     }
-    let ctx_start = Instant::now();
-    let ctx = Context::new(desc)?;
-    tracing::debug!("Vulkan context created in {:.1} ms", ms_since(ctx_start));
+    // The first scene loads (its images decode on the other cores) while the Vulkan context
+    // is created: both take tens of milliseconds.
+    let (ctx, first) = std::thread::scope(|scope| {
+        let loader = scope.spawn(|| jobs[0].timed_load());
+        let ctx_start = Instant::now();
+        let ctx = Context::new(desc);
+        tracing::debug!("Vulkan context created in {:.1} ms", ms_since(ctx_start));
+        let first = match loader.join() {
+            Ok(loaded) => loaded.map_err(Failure::from),
+            Err(_) => Err(Failure::new(
+                failure::OTHER,
+                "the scene-loading thread panicked",
+            )),
+        };
+        (ctx, first)
+    });
+    let ctx = ctx?;
+    let mut first = Some(first?);
     let adapter = ctx.adapter().clone();
     let mut renderer = Renderer::with_context(ctx)?;
     let progress =
         (jobs.len() > 1 && !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()))
             .then(|| indicatif::ProgressBar::new(jobs.len() as u64));
     for (n, job) in jobs.iter().enumerate() {
-        let load_start = Instant::now();
-        let scene = job.load()?;
-        tracing::debug!(
-            "scene {} loaded in {:.1} ms",
-            scene.name,
-            ms_since(load_start)
-        );
+        let scene = match first.take() {
+            Some(scene) => scene,
+            None => job.timed_load()?,
+        };
         let options = options(args, &scene);
         let path = output_path(&args.output, &scene.name, n);
         let ext = if to_stdout {

@@ -1,4 +1,5 @@
-//! Command submission: one-shot [`Context::submit_and_wait`], plain [`Context::submit`]
+//! Command submission: one-shot [`Context::submit_and_wait`] and
+//! [`Context::submit_recorded`], plain [`Context::submit`]
 //! signalling the context's timeline semaphore, and a [`FrameRing`] of frames in flight.
 
 use crate::context::Context;
@@ -125,15 +126,28 @@ impl Context {
         &self,
         record: impl FnOnce(vk::CommandBuffer) -> Result<()>,
     ) -> Result<()> {
+        let value = self.submit_recorded(record)?;
+        self.wait_for(value)
+    }
+
+    /// Records commands with `record` and submits them without waiting; returns the timeline
+    /// value that marks their completion. Later submissions on the queue run after them (a
+    /// barrier at the end of `record` makes their writes visible there). What the commands
+    /// use must outlive them: ashlight's resources do, since dropping one defers its
+    /// destruction until the GPU has finished.
+    pub fn submit_recorded(
+        &self,
+        record: impl FnOnce(vk::CommandBuffer) -> Result<()>,
+    ) -> Result<u64> {
         let pb = PoolAndBuffer::new(self, true)?;
         let result = (|| {
             pb.begin(self)?;
             record(pb.cmd)?;
             // SAFETY: the buffer is recording.
             unsafe { self.device().end_command_buffer(pb.cmd) }.vk("vkEndCommandBuffer")?;
-            let value = self.submit(pb.cmd, &[], &[])?;
-            self.wait_for(value)
+            self.submit(pb.cmd, &[], &[])
         })();
+        // Destroyed once the submission (or, on failure, everything before it) has finished.
         self.defer(Garbage::CommandPool(pb.pool));
         result
     }

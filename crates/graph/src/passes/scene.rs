@@ -10,6 +10,7 @@ use ashlight_device::{Buffer, Context};
 use ashlight_scene::{Aabb, AlphaMode, Material, Primitive, Scene, Texture, TextureRef};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec4};
+use std::collections::HashMap;
 
 /// The interleaved vertex every lighting shader reads (locations 0 to 5).
 #[repr(C)]
@@ -390,18 +391,18 @@ impl GpuScene {
         objects: &[SceneObject<'_>],
         textures: &[Texture],
     ) -> Result<Self, GraphError> {
-        let texture_set =
-            TextureSet::from_textures(ctx, textures).map_err(|e| GraphError::InvalidResource {
-                resource: "textures".into(),
-                detail: e.to_string(),
-            })?;
-        let mut draw_textures = Vec::with_capacity(objects.len());
+        // Per draw, the texture index of each slot (a binding once the textures are up).
+        let mut draw_slots: Vec<[Option<usize>; 6]> = Vec::with_capacity(objects.len());
         let mut vertices: Vec<MeshVertex> = Vec::new();
         let mut indices: Vec<u32> = Vec::new();
         let mut draws = Vec::new();
         let mut gpu_draws = Vec::new();
         let mut materials: Vec<GpuMaterial> = Vec::new();
-        let mut shading_groups: Vec<ShadingGroup> = Vec::new();
+        let mut material_of: HashMap<Vec<u8>, u32> = HashMap::new();
+        // A group is a material with the textures of its slots (equal materials have equal
+        // texture coordinate sets and transforms, so the texture indices settle the rest).
+        let mut groups: Vec<(u32, [Option<usize>; 6])> = Vec::new();
+        let mut group_of: HashMap<(u32, [Option<usize>; 6]), u32> = HashMap::new();
         let mut bounds = Aabb::EMPTY;
         for o in objects {
             let prim = o.primitive;
@@ -423,28 +424,18 @@ impl GpuScene {
             indices.extend(prim.triangles().iter().flatten());
             let index_count = indices.len() as u32 - first_index;
             let material = gpu_material(o.material);
-            let material_index = match materials.iter().position(|m| *m == material) {
-                Some(i) => i,
-                None => {
+            let material_index = *material_of
+                .entry(bytemuck::bytes_of(&material).to_vec())
+                .or_insert_with(|| {
                     materials.push(material);
-                    materials.len() - 1
-                }
-            } as u32;
+                    materials.len() as u32 - 1
+                });
             let normal = Mat3::from_mat4(o.world).inverse().transpose();
-            let slots = texture_slots(o.material);
-            let textures: [TextureBinding; 6] =
-                std::array::from_fn(|i| texture_set.binding(slots[i], SLOT_DEFAULTS[i]));
-            let group = ShadingGroup {
-                material: material_index,
-                textures,
-            };
-            let group_index = match shading_groups.iter().position(|g| *g == group) {
-                Some(i) => i,
-                None => {
-                    shading_groups.push(group);
-                    shading_groups.len() - 1
-                }
-            } as u32;
+            let slots = texture_slots(o.material).map(|r| r.map(|r| r.texture));
+            let group_index = *group_of.entry((material_index, slots)).or_insert_with(|| {
+                groups.push((material_index, slots));
+                groups.len() as u32 - 1
+            });
             gpu_draws.push(GpuDraw {
                 world_from_local: o.world.to_cols_array_2d(),
                 normal_from_local: Mat4::from_mat3(normal).to_cols_array_2d(),
@@ -455,7 +446,7 @@ impl GpuScene {
                     vertex_offset as u32,
                 ],
             });
-            draw_textures.push(textures);
+            draw_slots.push(slots);
             let world_bounds = prim.bounds.transformed(&o.world);
             bounds = bounds.union(world_bounds);
             draws.push(DrawItem {
@@ -492,36 +483,67 @@ impl GpuScene {
             let at = i * material_stride as usize;
             uniform_bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(m));
         }
+        let (vertex_buffer, index_buffer) = (
+            upload(
+                "scene vertices",
+                bytemuck::cast_slice(&vertices),
+                vk::BufferUsageFlags::VERTEX_BUFFER,
+            )?,
+            upload(
+                "scene indices",
+                bytemuck::cast_slice(&indices),
+                vk::BufferUsageFlags::INDEX_BUFFER,
+            )?,
+        );
+        let draw_buffer = upload(
+            "scene draws",
+            bytemuck::cast_slice(&gpu_draws),
+            vk::BufferUsageFlags::STORAGE_BUFFER,
+        )?;
+        let material_uniforms = upload(
+            "scene material uniforms",
+            &uniform_bytes,
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+        )?;
         let deferred = if ctx.capabilities().primitive_id {
             DeferredGeometry::upload(ctx, &vertices, &indices, &draws, &gpu_draws)?
         } else {
             None
         };
+        // Textures last: their copies and mip generation are submitted without waiting, so
+        // they run while the caller prepares pipelines (no later upload here waits for them).
+        let texture_set =
+            TextureSet::from_textures(ctx, textures).map_err(|e| GraphError::InvalidResource {
+                resource: "textures".into(),
+                detail: e.to_string(),
+            })?;
+        let bindings = |slots: &[Option<usize>; 6]| -> [TextureBinding; 6] {
+            std::array::from_fn(|i| {
+                let reference = slots[i].map(|texture| TextureRef {
+                    texture,
+                    tex_coord: 0,
+                    transform: None,
+                });
+                texture_set.binding(reference.as_ref(), SLOT_DEFAULTS[i])
+            })
+        };
+        let draw_textures = draw_slots.iter().map(bindings).collect();
+        let shading_groups = groups
+            .iter()
+            .map(|(material, slots)| ShadingGroup {
+                material: *material,
+                textures: bindings(slots),
+            })
+            .collect();
         Ok(Self {
             deferred,
             textures: texture_set,
             draw_textures,
-            vertices: upload(
-                "scene vertices",
-                bytemuck::cast_slice(&vertices),
-                vk::BufferUsageFlags::VERTEX_BUFFER,
-            )?,
-            indices: upload(
-                "scene indices",
-                bytemuck::cast_slice(&indices),
-                vk::BufferUsageFlags::INDEX_BUFFER,
-            )?,
-            draw_buffer: upload(
-                "scene draws",
-                bytemuck::cast_slice(&gpu_draws),
-                vk::BufferUsageFlags::STORAGE_BUFFER,
-            )?,
+            vertices: vertex_buffer,
+            indices: index_buffer,
+            draw_buffer,
             material_constants: materials.iter().map(MaterialConstants::of).collect(),
-            material_uniforms: upload(
-                "scene material uniforms",
-                &uniform_bytes,
-                vk::BufferUsageFlags::UNIFORM_BUFFER,
-            )?,
+            material_uniforms,
             material_stride,
             shading_groups,
             draws,

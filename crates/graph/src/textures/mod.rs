@@ -43,6 +43,6 @@ pub use params::{EnvironmentParams, MAX_ENVIRONMENT_SIZE};
 pub use sampler::{sampler_desc, uses_mipmaps, MAX_ANISOTROPY};
 pub use set::{DefaultTexture, TextureSet};
 pub use upload::{
-    texture_format, upload_textures, upload_textures_with, GpuTexture, MipGeneration,
-    TextureBinding, UploadStats, TEXTURE_ACCESS,
+    texture_format, upload_textures, upload_textures_submitted, upload_textures_with, GpuTexture,
+    MipGeneration, TextureBinding, UploadStats, TEXTURE_ACCESS,
 };

@@ -2,7 +2,7 @@
 //! 1×1 default textures for material slots without a texture.
 
 use super::error::TextureError;
-use super::upload::{upload_textures, GpuTexture, TextureBinding, UploadStats};
+use super::upload::{upload_textures_submitted, GpuTexture, TextureBinding, UploadStats};
 use ashlight_device::Context;
 use ashlight_scene::{ColorSpace, ImageData, Sampler, Scene, Texture, TextureRef};
 use std::sync::Arc;
@@ -66,11 +66,13 @@ impl TextureSet {
         Self::from_textures(ctx, &scene.textures)
     }
 
-    /// Uploads `textures` (indexed as given) and the default textures.
+    /// Uploads `textures` (indexed as given) and the default textures. The copies and mip
+    /// generation are submitted, not waited for ([`upload_textures_submitted`]): later
+    /// submissions on the queue see finished textures.
     pub fn from_textures(ctx: &Context, textures: &[Texture]) -> Result<Self, TextureError> {
         let defaults: Vec<Texture> = DefaultTexture::ALL.iter().map(|d| d.texture()).collect();
         let all: Vec<&Texture> = textures.iter().chain(&defaults).collect();
-        let (mut uploaded, stats) = upload_textures(ctx, &all)?;
+        let (mut uploaded, stats) = upload_textures_submitted(ctx, &all)?;
         let defaults = uploaded.split_off(textures.len());
         Ok(Self {
             textures: uploaded,

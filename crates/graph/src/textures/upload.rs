@@ -94,7 +94,8 @@ pub struct UploadStats {
     pub blits: u32,
     /// Compute dispatches recorded for mip generation (0 when blits generated them).
     pub mip_dispatches: u32,
-    /// Wall time of the submission (copies and mip generation), waiting included.
+    /// Wall time of the submission (copies and mip generation), waiting included; zero for
+    /// [`upload_textures_submitted`], which does not wait.
     pub gpu_time: Duration,
 }
 
@@ -161,6 +162,33 @@ pub fn upload_textures_with(
     ctx: &Context,
     textures: &[&Texture],
     mips: MipGeneration,
+) -> Result<(Vec<GpuTexture>, UploadStats), TextureError> {
+    upload(ctx, textures, mips, Completion::Wait)
+}
+
+/// [`upload_textures`] without waiting for the copies and mip generation: they run on the
+/// GPU (on lavapipe, on its own threads) while the caller goes on, and every later
+/// submission on the queue sees the finished textures. `UploadStats::gpu_time` is then
+/// zero.
+pub fn upload_textures_submitted(
+    ctx: &Context,
+    textures: &[&Texture],
+) -> Result<(Vec<GpuTexture>, UploadStats), TextureError> {
+    upload(ctx, textures, MipGeneration::Auto, Completion::Submit)
+}
+
+/// Whether an upload waits for the GPU.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Completion {
+    Wait,
+    Submit,
+}
+
+fn upload(
+    ctx: &Context,
+    textures: &[&Texture],
+    mips: MipGeneration,
+    completion: Completion,
 ) -> Result<(Vec<GpuTexture>, UploadStats), TextureError> {
     // SAFETY: the physical device belongs to the context's live instance.
     let max_dim = unsafe {
@@ -259,7 +287,7 @@ pub fn upload_textures_with(
             None => Vec::new(),
         };
         let start = Instant::now();
-        ctx.submit_and_wait(|cmd| {
+        let value = ctx.submit_recorded(|cmd| {
             let level0 = |image: &Image| vk::ImageSubresourceRange {
                 level_count: 1,
                 ..image.full_range()
@@ -294,15 +322,22 @@ pub fn upload_textures_with(
             }
             Ok(())
         })?;
+        // The views (and the staging buffer) are destroyed once the GPU is done with them.
         drop(mip_views);
-        stats.gpu_time = start.elapsed();
+        let waited = if completion == Completion::Wait {
+            ctx.wait_for(value)?;
+            stats.gpu_time = start.elapsed();
+            "in"
+        } else {
+            "submitted, not waited for, after"
+        };
         tracing::debug!(
-            "uploaded {} textures as {} images ({} mip dispatches, {} blits) in {:.1} ms",
+            "uploaded {} textures as {} images ({} mip dispatches, {} blits) {waited} {:.1} ms",
             stats.textures,
             stats.images,
             stats.mip_dispatches,
             stats.blits,
-            stats.gpu_time.as_secs_f64() * 1e3
+            start.elapsed().as_secs_f64() * 1e3
         );
     }
     let shared: Vec<Arc<Image>> = images.into_iter().map(|(i, _)| Arc::new(i)).collect();
