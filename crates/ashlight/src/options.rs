@@ -1,7 +1,7 @@
 //! [`RenderOptions`]: everything a render can be asked to do, with the defaults a user of a
 //! command-line renderer expects.
 
-use ashlight_graph::passes::{PhongMode, ShadingModel, Tonemap};
+use ashlight_graph::passes::{MsaaShading, PhongMode, ShadingModel, Tonemap};
 use glam::Vec3;
 
 /// Which shadow techniques to use.
@@ -94,9 +94,9 @@ pub struct RenderOptions {
     pub height: u32,
     /// MSAA samples: 1 or 4.
     pub msaa: u32,
-    /// With MSAA, shade every sample in the forward pass instead of once per pixel and
-    /// surface from a visibility buffer (the same image up to edge pixels; for comparison).
-    pub forward_msaa: bool,
+    /// How multisampled frames are shaded (forward per sample, or deferred once per pixel;
+    /// the same image but at a few edge pixels).
+    pub msaa_shading: MsaaShading,
     /// Supersampling factor (renders N× larger and averages in linear HDR): 1 for none.
     pub ssaa: u32,
     /// Background colour, linear RGBA.
@@ -140,7 +140,7 @@ impl Default for RenderOptions {
             width: 512,
             height: 512,
             msaa: 1,
-            forward_msaa: false,
+            msaa_shading: MsaaShading::Auto,
             ssaa: 1,
             background: [0.05, 0.05, 0.06, 1.0],
             transparent: false,

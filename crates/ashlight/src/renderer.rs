@@ -120,7 +120,7 @@ pub fn effective_settings(scene: &RenderScene, options: &RenderOptions) -> Light
         s.global_ambient = a;
     }
     s.msaa = options.msaa;
-    s.deferred_msaa = !options.forward_msaa;
+    s.msaa_shading = options.msaa_shading;
     s.tonemap = options.tonemap;
     s.exposure_ev = options.exposure;
     s.background = if options.transparent {

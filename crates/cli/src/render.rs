@@ -35,6 +35,13 @@ enum Shadows {
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
+enum MsaaShadingArg {
+    Auto,
+    Deferred,
+    Forward,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
 enum ToneMapping {
     None,
     Reinhard,
@@ -78,10 +85,10 @@ pub struct RenderArgs {
     /// Multisample anti-aliasing: 1 or 4 samples.
     #[arg(long, default_value_t = 1)]
     msaa: u32,
-    /// With --msaa 4, shade every sample in a forward pass instead of once per pixel from a
-    /// visibility buffer (same image up to edge pixels; slower on CPU rasterizers)
-    #[arg(long)]
-    forward_msaa: bool,
+    /// With --msaa 4: shade every sample in the forward pass, or once per pixel from a
+    /// visibility buffer (deferred); auto picks deferred for heavily textured scenes
+    #[arg(long, value_enum, default_value_t = MsaaShadingArg::Auto)]
+    msaa_shading: MsaaShadingArg,
     /// Supersampling: render N× larger and average (the course's anti-aliasing).
     #[arg(long, default_value_t = 1)]
     ssaa: u32,
@@ -202,7 +209,11 @@ pub(crate) fn options(args: &RenderArgs, scene: &RenderScene) -> RenderOptions {
         width,
         height,
         msaa: args.msaa,
-        forward_msaa: args.forward_msaa,
+        msaa_shading: match args.msaa_shading {
+            MsaaShadingArg::Auto => ashlight::MsaaShading::Auto,
+            MsaaShadingArg::Deferred => ashlight::MsaaShading::Deferred,
+            MsaaShadingArg::Forward => ashlight::MsaaShading::Forward,
+        },
         ssaa: args.ssaa,
         background: args.background.unwrap_or(defaults.background),
         transparent: args.no_background,

@@ -9,8 +9,8 @@ use ash::vk;
 use ashlight_device::testing::with_clean_context;
 use ashlight_device::Context;
 use ashlight_graph::passes::{
-    Camera, LightDesc, LightKind, LightingSettings, PhongMode, SceneObject, ShadingModel,
-    ShadowTechniques,
+    Camera, LightDesc, LightKind, LightingSettings, MsaaShading, PhongMode, SceneObject,
+    ShadingModel, ShadowTechniques,
 };
 use ashlight_scene::{
     procedural, AlphaMode, ColorSpace, Filter, ImageData, Material, MipmapFilter, Primitive,
@@ -79,9 +79,9 @@ fn both_ways(
             viewport,
         )
     };
-    s.deferred_msaa = true;
+    s.msaa_shading = MsaaShading::Deferred;
     let deferred = render(&s);
-    s.deferred_msaa = false;
+    s.msaa_shading = MsaaShading::Forward;
     let forward = render(&s);
     assert!(deferred.deferred, "the frame should take the deferred path");
     assert!(!forward.deferred);
@@ -348,9 +348,39 @@ fn frames_the_deferred_path_does_not_cover_take_the_forward_pass() {
         };
         let msaa = LightingSettings {
             msaa: 4,
+            msaa_shading: MsaaShading::Deferred,
             ..LightingSettings::default()
         };
         assert!(render(&opaque, msaa), "eligible");
+        // Auto: an untextured floor is cheaper forward.
+        let auto = LightingSettings {
+            msaa_shading: MsaaShading::Auto,
+            ..msaa
+        };
+        assert!(!render(&opaque, auto), "auto, untextured");
+        // Auto with three texture samples per fragment (colour, metallic-roughness, normal):
+        // deferred.
+        let reference = Some(TextureRef {
+            texture: 0,
+            tex_coord: 0,
+            transform: None,
+        });
+        let mut textured = grey.clone();
+        textured.base_color_texture = reference;
+        textured.metallic_roughness_texture = reference;
+        textured.normal_texture = reference;
+        let heavy = [object(&floor, Mat4::IDENTITY, &textured)];
+        let rendered = common::render_textured(
+            ctx,
+            &heavy,
+            &[checker(2)],
+            &camera(),
+            &lights(),
+            &auto,
+            32,
+            32,
+        );
+        assert!(rendered.deferred, "auto, three textures");
         assert!(!render(&opaque, LightingSettings::default()), "one sample");
         assert!(!render(&cut, msaa), "alpha mask");
         for settings in [
@@ -363,7 +393,7 @@ fn frames_the_deferred_path_does_not_cover_take_the_forward_pass() {
                 ..msaa
             },
             LightingSettings {
-                deferred_msaa: false,
+                msaa_shading: MsaaShading::Forward,
                 ..msaa
             },
         ] {

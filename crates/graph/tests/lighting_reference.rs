@@ -9,8 +9,8 @@ mod common;
 use ashlight_device::testing::with_clean_context;
 use ashlight_device::Context;
 use ashlight_graph::passes::{
-    Camera, LightDesc, LightKind, LightingSettings, PhongMode, ShadingModel, ShadowTechniques,
-    SpecularForm, Tonemap,
+    Camera, LightDesc, LightKind, LightingSettings, MsaaShading, PhongMode, ShadingModel,
+    ShadowTechniques, SpecularForm, Tonemap,
 };
 use ashlight_reference::prelude as r;
 use ashlight_reference::tonemap::{FinalPass, OutputEncoding, ToneMap};
@@ -833,6 +833,10 @@ fn msaa_resolves_edges_and_keeps_interiors() {
         let m = meshes();
         let mut s = setup(phong(20.0, 0.0), vec![bulb()]);
         s.settings.msaa = 4;
+        // Both ways of shading a multisampled frame match the reference inside surfaces.
+        s.settings.msaa_shading = MsaaShading::Deferred;
+        check("msaa4_deferred", ctx, &m, &s);
+        s.settings.msaa_shading = MsaaShading::Forward;
         let c = check("msaa4", ctx, &m, &s);
         s.settings.msaa = 1;
         let single = gpu_render(ctx, &m, &s);

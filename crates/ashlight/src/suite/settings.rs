@@ -3,12 +3,26 @@
 //! place where manifest keys meet render options.
 
 use super::compare::Thresholds;
-use crate::{CameraOptions, PhongMode, RenderOptions, ShadingModel, ShadowMode, Tonemap, UpAxis};
+use crate::{
+    CameraOptions, MsaaShading, PhongMode, RenderOptions, ShadingModel, ShadowMode, Tonemap, UpAxis,
+};
 use glam::Vec3;
 use serde::Deserialize;
 
 /// The output size when neither a test nor its preset gives one.
 pub const DEFAULT_SIZE: [u32; 2] = [128, 128];
+
+/// `msaa_shading = "auto" | "deferred" | "forward"`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MsaaShadingKey {
+    /// Deferred for heavily textured scenes (the default).
+    Auto,
+    /// Deferred wherever the frame allows it.
+    Deferred,
+    /// Always forward.
+    Forward,
+}
 
 /// `shading = "phong" | "cook-torrance" | "gltf"`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
@@ -89,6 +103,8 @@ pub struct Settings {
     pub pcf: Option<u32>,
     /// MSAA samples, 1 or 4.
     pub msaa: Option<u32>,
+    /// How multisampled frames are shaded (default auto).
+    pub msaa_shading: Option<MsaaShadingKey>,
     /// Supersampling factor.
     pub ssaa: Option<u32>,
     /// Background, linear `[r, g, b]` or `[r, g, b, a]`.
@@ -144,7 +160,7 @@ impl Settings {
     pub fn over(&self, base: &Settings) -> Settings {
         merge_fields!(self, base;
             name, scene, preset, size, shading, phong_mode, wireframe, shadows,
-            shadow_map_size, pcf, msaa, ssaa, background, transparent, camera_index,
+            shadow_map_size, pcf, msaa, msaa_shading, ssaa, background, transparent, camera_index,
             camera_position, camera_target, up, fov, orthographic, azimuth, elevation,
             light_scale, ambient, tonemap, exposure, flip_mean, flip_percentile, percentile,
             max_abs_diff, max_failing_fraction, pixel_tolerance,
@@ -177,7 +193,12 @@ impl Settings {
             width,
             height,
             msaa: self.msaa.unwrap_or(d.msaa),
-            forward_msaa: d.forward_msaa,
+            msaa_shading: match self.msaa_shading {
+                None => d.msaa_shading,
+                Some(MsaaShadingKey::Auto) => MsaaShading::Auto,
+                Some(MsaaShadingKey::Deferred) => MsaaShading::Deferred,
+                Some(MsaaShadingKey::Forward) => MsaaShading::Forward,
+            },
             ssaa: self.ssaa.unwrap_or(d.ssaa),
             background,
             transparent: self.transparent.unwrap_or(d.transparent),

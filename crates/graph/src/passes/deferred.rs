@@ -17,7 +17,7 @@ use super::frame::{
 };
 use super::pipelines::{PipelineKind, DEFERRED_DEPTH_FORMAT, HDR_FORMAT, VISIBILITY_FORMAT};
 use super::scene::GpuScene;
-use super::settings::{LightingSettings, PhongMode};
+use super::settings::{LightingSettings, MsaaShading, PhongMode, DEFERRED_MIN_TEXTURE_SAMPLES};
 use super::specialization::{ForwardConstants, FrameConstants};
 use crate::error::GraphError;
 use crate::executor::PassContext;
@@ -105,6 +105,26 @@ fn set_scissor(pc: &PassContext<'_>, rect: vk::Rect2D) {
     unsafe { pc.device().cmd_set_scissor(pc.cmd, 0, &[rect]) };
 }
 
+/// The texture samples per fragment of the opaque draws' materials, averaged over their
+/// triangles.
+fn mean_texture_samples(scene: &GpuScene) -> f32 {
+    let (mut samples, mut triangles) = (0.0, 0.0);
+    for d in scene.draws.iter().filter(|d| !d.blended) {
+        let t = (d.index_count / 3) as f32;
+        let per_fragment = scene
+            .material_constants
+            .get(d.material as usize)
+            .map_or(0, |m| m.texture_samples());
+        samples += t * per_fragment as f32;
+        triangles += t;
+    }
+    if triangles > 0.0 {
+        samples / triangles
+    } else {
+        0.0
+    }
+}
+
 /// The shading groups the opaque draws use, ascending.
 fn opaque_groups(scene: &GpuScene) -> Vec<u32> {
     let mut groups: Vec<u32> = scene
@@ -154,7 +174,8 @@ pub(super) fn deferred_pipelines(
 }
 
 impl LightingRenderer {
-    /// Whether a frame with `settings` of `scene` takes the deferred path: MSAA, Phong
+    /// Whether a frame with `settings` of `scene` takes the deferred path: asked for (see
+    /// [`MsaaShading`]), MSAA, Phong
     /// shading of filled triangles, no alpha-masked material (the visibility pass does not
     /// test alpha), no planar shadows and no environment background (both are drawn into
     /// the forward pass's multisampled colour), and a device that exposes the primitive
@@ -172,7 +193,12 @@ impl LightingRenderer {
                     .get(d.material as usize)
                     .is_some_and(|m| m.alpha_masked())
         });
-        settings.deferred_msaa
+        let wanted = match settings.msaa_shading {
+            MsaaShading::Forward => false,
+            MsaaShading::Deferred => true,
+            MsaaShading::Auto => mean_texture_samples(scene) >= DEFERRED_MIN_TEXTURE_SAMPLES,
+        };
+        wanted
             && sample_count(settings) > 1
             && self.ctx.capabilities().primitive_id
             && settings.mode == PhongMode::Phong

@@ -121,7 +121,7 @@ impl PreparedFrame {
     }
 
     /// Whether the frame is shaded once per pixel and surface from a visibility buffer
-    /// (multisampled frames the deferred path covers; see `LightingSettings::deferred_msaa`)
+    /// (multisampled frames the deferred path covers; see `LightingSettings::msaa_shading`)
     /// rather than per sample in the forward pass.
     pub fn deferred(&self) -> bool {
         self.deferred

@@ -28,6 +28,6 @@ pub use pipelines::{
 };
 pub use scene::{gpu_material, DrawItem, GpuScene, MeshVertex, SceneObject};
 pub use settings::{
-    LightingSettings, PhongMode, ShadingModel, ShadowSettings, ShadowTechniques, SpecularForm,
-    Tonemap,
+    LightingSettings, MsaaShading, PhongMode, ShadingModel, ShadowSettings, ShadowTechniques,
+    SpecularForm, Tonemap, DEFERRED_MIN_TEXTURE_SAMPLES,
 };

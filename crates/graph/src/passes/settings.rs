@@ -137,11 +137,32 @@ pub struct LightingSettings {
     pub exposure_ev: f32,
     /// Background (clear) colour of the HDR target, linear RGBA.
     pub background: [f32; 4],
-    /// With MSAA, shade once per pixel and surface from a visibility buffer where the frame
-    /// allows it (deferred.wgsl says when and why) instead of per sample in a forward pass.
-    /// The two give the same image up to rounding; `false` forces the forward pass.
-    pub deferred_msaa: bool,
+    /// How a multisampled frame is shaded: per sample in the forward pass, or once per pixel
+    /// and surface from a visibility buffer (deferred.wgsl says how and why).
+    pub msaa_shading: MsaaShading,
 }
+
+/// How a multisampled frame is shaded. Both give the same image but at a few edge pixels.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum MsaaShading {
+    /// Deferred where it pays: when the opaque geometry's fragment shader samples, on average
+    /// over its triangles, at least [`DEFERRED_MIN_TEXTURE_SAMPLES`] material textures. The
+    /// deferred path adds a fixed cost per pixel (rebuilding the surface) and saves the
+    /// fragment shader's cost on three of every four samples; on lavapipe that cost is
+    /// mostly texture sampling.
+    #[default]
+    Auto,
+    /// Deferred whenever the frame allows it.
+    Deferred,
+    /// Always the forward pass.
+    Forward,
+}
+
+/// The average texture samples per fragment from which [`MsaaShading::Auto`] shades deferred.
+/// Measured at 1280×720 with 4× MSAA and a shadow map on lavapipe: FlightHelmet (3 samples:
+/// colour, occlusion-roughness-metalness, normal) 0.15 s per frame deferred against 0.27 s
+/// forward; Fox (1) 0.056 s against 0.039 s; the untextured Cornell box 0.10 s against 0.06 s.
+pub const DEFERRED_MIN_TEXTURE_SAMPLES: f32 = 3.0;
 
 impl Default for LightingSettings {
     fn default() -> Self {
@@ -159,7 +180,7 @@ impl Default for LightingSettings {
             tonemap: Tonemap::default(),
             exposure_ev: 0.0,
             background: [0.0, 0.0, 0.0, 1.0],
-            deferred_msaa: true,
+            msaa_shading: MsaaShading::Auto,
         }
     }
 }

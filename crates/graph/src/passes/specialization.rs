@@ -62,6 +62,14 @@ impl MaterialConstants {
         self.alpha_mode == 1
     }
 
+    /// How many textures the forward fragment shader samples for this material (a packed
+    /// occlusion-roughness-metalness texture counts once).
+    pub(crate) fn texture_samples(&self) -> u32 {
+        let slots = (self.textures & 0x3f).count_ones();
+        let shared = 1 << super::scene::OCCLUSION_IN_METALLIC_ROUGHNESS_BIT;
+        slots - u32::from(self.textures & shared != 0)
+    }
+
     /// The constants of a material's GPU form.
     pub(crate) fn of(material: &GpuMaterial) -> Self {
         let [textures, texcoord1, alpha_mode, vertex_colors] = material.textures;
