@@ -11,15 +11,17 @@
 //    part of the pixel's colour that needs no lighting: blended draws and the background.
 // 2. Per shading group, two full-screen triangles at the group's code and at MIXED_DEPTH
 //    with depth test EQUAL run `fs_shade` only where that group is visible. It rebuilds the
-//    attributes of each distinct draw among the pixel's samples at the pixel centre — where
-//    a multisampled forward pass evaluates them — with their screen-space derivatives, runs
+//    attributes of each surface among the pixel's samples at the pixel centre — where a
+//    multisampled forward pass evaluates them — with their screen-space derivatives, runs
 //    the forward pass's own shading (surface.wgsl) and adds the result, weighted by the
 //    samples it covers, to the pixel (additive blending).
 //
-// Samples of one draw share one shading (of the triangle its first sample sees), as in any
-// deferred renderer; blended draws were drawn over the multisampled depth by the forward
-// pipelines into `overlay`: rgb the blended colour over black, a the transmittance left for
-// what lies below. So a sample's final colour is overlay.rgb + overlay.a · opaque colour.
+// A surface is a triangle and the samples of neighbouring triangles of its draw (sharing a
+// corner, continuing its depth plane): one shading serves a smooth mesh's samples, while a
+// hard edge or a fold of the same mesh gets its own. Blended draws were drawn over the
+// multisampled depth by the forward pipelines into `overlay`: rgb the blended colour over
+// black, a the transmittance left for what lies below. So a sample's final colour is
+// overlay.rgb + overlay.a · opaque colour.
 
 #include "frame.wgsl"
 #include "lighting.wgsl"
@@ -74,7 +76,8 @@ const MIXED_DEPTH: f32 = 0.75;
 // Vertices: VERTEX_TEXELS texels each (position, normal, uv0, uv1, tangent, colour in
 // order); triangles: their three vertex indices (vertex offset included); draws:
 // DRAW_TEXELS texels each (world_from_local's four columns, normal_from_local's first
-// three, then the shading group and the first triangle as floats). Texel i lies at (i mod GEOMETRY_ROW, i / GEOMETRY_ROW).
+// three, then the shading group and the first triangle as floats). Texel i lies at
+// (i mod GEOMETRY_ROW, i / GEOMETRY_ROW).
 @group(0) @binding(27) var vertex_texels: texture_2d<f32>;
 @group(0) @binding(28) var triangle_texels: texture_2d<u32>;
 @group(0) @binding(29) var draw_texels: texture_2d<f32>;
@@ -224,8 +227,18 @@ fn depth_of(c0: vec4<f32>, c1: vec4<f32>, c2: vec4<f32>, b: vec3<f32>) -> f32 {
 fn reconstruct(id: vec2<u32>, xy: vec2<f32>) -> Visible {
     let draw = draw_of(id);
     let corners = triangle_corners(id);
-    let world_from_local = mat4x4<f32>(draw_column(draw, 0u), draw_column(draw, 1u), draw_column(draw, 2u), draw_column(draw, 3u));
-    let normal_from_local = mat4x4<f32>(draw_column(draw, 4u), draw_column(draw, 5u), draw_column(draw, 6u), vec4<f32>(0.0, 0.0, 0.0, 1.0));
+    let world_from_local = mat4x4<f32>(
+        draw_column(draw, 0u),
+        draw_column(draw, 1u),
+        draw_column(draw, 2u),
+        draw_column(draw, 3u),
+    );
+    let normal_from_local = mat4x4<f32>(
+        draw_column(draw, 4u),
+        draw_column(draw, 5u),
+        draw_column(draw, 6u),
+        vec4<f32>(0.0, 0.0, 0.0, 1.0),
+    );
     var v: array<VertexIn, 3>;
     var w: array<ViewVertex, 3>;
     for (var i = 0u; i < 3u; i++) {
@@ -256,7 +269,8 @@ fn reconstruct(id: vec2<u32>, xy: vec2<f32>) -> Visible {
     let z = depth_of(w[0].clip, w[1].clip, w[2].clip, b);
     let zx = depth_of(w[0].clip, w[1].clip, w[2].clip, bx);
     let zy = depth_of(w[0].clip, w[1].clip, w[2].clip, by);
-    return Visible(point, deriv, (id.x & VISIBILITY_FRONT_FACING) != 0u, vec3<f32>(z, zx - z, zy - z), corners);
+    let front = (id.x & VISIBILITY_FRONT_FACING) != 0u;
+    return Visible(point, deriv, front, vec3<f32>(z, zx - z, zy - z), corners);
 }
 
 @fragment
@@ -281,9 +295,8 @@ fn fs_shade(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     // One shading per surface: the triangle of the first sample left, for every sample of
     // its draw on a triangle that shares a corner with it and whose depth continues its
     // plane (neighbours on one smooth surface); a hard edge or a fold of the same mesh in
-    // front of or behind it gets its own trip. A
-    // do-while, so that a lane with nothing left costs no extra trip (lavapipe runs a loop
-    // body until every lane has left it).
+    // front of or behind it gets its own trip. A do-while, so that a lane with nothing
+    // left costs no extra trip (lavapipe runs a loop body until every lane has left it).
     loop {
         let first = firstTrailingBit(max(todo, 1u));
         let id = ids[first];
@@ -294,7 +307,8 @@ fn fs_shade(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
         var covered = 0u;
         for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
             let plane = visible.depth.x + dot(slope, sample_offset(s));
-            let neighbour = share_a_corner(corners[s], visible.corners) && abs(plane - depths[s]) <= tolerance;
+            let continues = abs(plane - depths[s]) <= tolerance;
+            let neighbour = share_a_corner(corners[s], visible.corners) && continues;
             let same_surface = ids[s].y == id.y || neighbour;
             if (todo & (1u << s)) != 0u && draw_of(ids[s]) == draw_of(id) && same_surface {
                 covered |= 1u << s;

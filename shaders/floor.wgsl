@@ -11,8 +11,7 @@ var<immediate> push: DrawPush;
 
 @vertex
 fn vs_main(@location(0) position: vec3<f32>) -> @builtin(position) vec4<f32> {
-    let world = draws[push.draw].world_from_local * vec4<f32>(position, 1.0);
-    return frame.clip_from_view * frame.view_from_world * world;
+    return clip_position(push.draw, position);
 }
 
 @fragment

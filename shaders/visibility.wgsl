@@ -15,10 +15,8 @@ var<immediate> push: DrawPush;
 
 @vertex
 fn vs_main(@location(0) position: vec3<f32>) -> @builtin(position) vec4<f32> {
-    // The same products in the same order as the forward pass (surface.wgsl's to_view), so
-    // that the depths the blended draws test against are the forward pass's.
-    let world = draws[push.draw].world_from_local * vec4<f32>(position, 1.0);
-    return frame.clip_from_view * (frame.view_from_world * world);
+    // The forward pass's depths: the blended draws test against them.
+    return clip_position(push.draw, position);
 }
 
 // x: draw index + 1 (0: nothing drawn), with VISIBILITY_FRONT_FACING; y: triangle index

@@ -132,3 +132,10 @@ const VISIBILITY_FRONT_FACING: u32 = 0x80000000u;
 // (GpuScene::material_uniforms): read at constant offsets it costs a fraction of an indexed
 // storage-buffer load per fragment on a software rasterizer.
 @group(0) @binding(24) var<uniform> draw_material: Material;
+
+// The clip-space position of draw `draw`'s local point `p`, with the products in the order
+// the forward pass takes them (surface.wgsl's to_view), so that every pass agrees on depth.
+fn clip_position(draw: u32, p: vec3<f32>) -> vec4<f32> {
+    let world = draws[draw].world_from_local * vec4<f32>(p, 1.0);
+    return frame.clip_from_view * (frame.view_from_world * world);
+}

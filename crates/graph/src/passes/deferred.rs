@@ -5,10 +5,10 @@
 //! 2. `overlay` (multisampled): the blended draws through the forward pipelines, over the
 //!    visibility pass's depth, into a colour-and-transmittance image;
 //! 3. `deferred shading` (one sample): a classification triangle, then per shading group
-//!    two full-screen triangles that light each pixel once per distinct draw it shows.
+//!    two full-screen triangles that light each pixel once per surface it shows.
 //!
-//! The result is the resolved HDR image the forward path's resolve pass would give, up to
-//! rounding. Frames this path does not cover (see [`LightingRenderer::deferred_possible`])
+//! The result is the resolved HDR image the forward path's resolve pass would give, but at
+//! a few edge pixels. Frames this path does not cover (see [`LightingRenderer::deferred_possible`])
 //! take the forward path.
 
 use super::frame::{
