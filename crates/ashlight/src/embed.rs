@@ -29,7 +29,9 @@
 //! [`Context::lock_queue`] around its own `vkQueueSubmit2`/`vkQueuePresentKHR`. Every
 //! ashlight submission signals ashlight's own timeline semaphore, which the host never needs
 //! to touch. The renderer keeps one frame in flight: each rendering call first waits (on the
-//! CPU) for ashlight's previous submission.
+//! CPU) for ashlight's previous submission. Texture uploads are submitted without waiting
+//! for them: the frame's commands, recorded into the host's command buffer and submitted to
+//! that same queue, come after them in submission order and see the finished textures.
 //!
 //! ashlight never creates a window, surface or swapchain for the host; it binds descriptors
 //! with push descriptors (no descriptor pools) and allocates memory with its own internal
