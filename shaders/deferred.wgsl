@@ -239,36 +239,38 @@ fn reconstruct(id: vec2<u32>, xy: vec2<f32>) -> Visible {
         draw_column(draw, 6u),
         vec4<f32>(0.0, 0.0, 0.0, 1.0),
     );
-    var v: array<VertexIn, 3>;
-    var w: array<ViewVertex, 3>;
-    for (var i = 0u; i < 3u; i++) {
-        v[i] = load_vertex(corners[i]);
-        w[i] = to_view_with(v[i], world_from_local, normal_from_local);
-    }
+    // The three corners spelled out rather than in indexed local arrays: lavapipe creates
+    // the pipeline about 15% faster (median of 6, 95 against 110 ms).
+    let v0 = load_vertex(corners.x);
+    let v1 = load_vertex(corners.y);
+    let v2 = load_vertex(corners.z);
+    let w0 = to_view_with(v0, world_from_local, normal_from_local);
+    let w1 = to_view_with(v1, world_from_local, normal_from_local);
+    let w2 = to_view_with(v2, world_from_local, normal_from_local);
     // The centre and its right and lower neighbours, for derivatives as the rasterizer
     // takes them (differences of neighbouring pixels).
     let to_ndc = vec2<f32>(2.0) / push.viewport.zw;
     let ndc = (xy - push.viewport.xy) * to_ndc - vec2<f32>(1.0);
-    let b = barycentrics(w[0].clip, w[1].clip, w[2].clip, ndc);
-    let bx = barycentrics(w[0].clip, w[1].clip, w[2].clip, ndc + vec2<f32>(to_ndc.x, 0.0));
-    let by = barycentrics(w[0].clip, w[1].clip, w[2].clip, ndc + vec2<f32>(0.0, to_ndc.y));
+    let b = barycentrics(w0.clip, w1.clip, w2.clip, ndc);
+    let bx = barycentrics(w0.clip, w1.clip, w2.clip, ndc + vec2<f32>(to_ndc.x, 0.0));
+    let by = barycentrics(w0.clip, w1.clip, w2.clip, ndc + vec2<f32>(0.0, to_ndc.y));
     var point: SurfacePoint;
-    point.p_view = mix3(w[0].p, w[1].p, w[2].p, b);
-    point.n_view = mix3(w[0].n, w[1].n, w[2].n, b);
-    point.uv0 = mix2(v[0].uv0, v[1].uv0, v[2].uv0, b);
-    point.uv1 = mix2(v[0].uv1, v[1].uv1, v[2].uv1, b);
-    point.tangent = mix4(w[0].t, w[1].t, w[2].t, b);
-    point.color = mix4(v[0].color, v[1].color, v[2].color, b);
+    point.p_view = mix3(w0.p, w1.p, w2.p, b);
+    point.n_view = mix3(w0.n, w1.n, w2.n, b);
+    point.uv0 = mix2(v0.uv0, v1.uv0, v2.uv0, b);
+    point.uv1 = mix2(v0.uv1, v1.uv1, v2.uv1, b);
+    point.tangent = mix4(w0.t, w1.t, w2.t, b);
+    point.color = mix4(v0.color, v1.color, v2.color, b);
     var deriv: Derivatives;
-    deriv.dp_dx = mix3(w[0].p, w[1].p, w[2].p, bx) - point.p_view;
-    deriv.dp_dy = mix3(w[0].p, w[1].p, w[2].p, by) - point.p_view;
-    deriv.duv0_dx = mix2(v[0].uv0, v[1].uv0, v[2].uv0, bx) - point.uv0;
-    deriv.duv0_dy = mix2(v[0].uv0, v[1].uv0, v[2].uv0, by) - point.uv0;
-    deriv.duv1_dx = mix2(v[0].uv1, v[1].uv1, v[2].uv1, bx) - point.uv1;
-    deriv.duv1_dy = mix2(v[0].uv1, v[1].uv1, v[2].uv1, by) - point.uv1;
-    let z = depth_of(w[0].clip, w[1].clip, w[2].clip, b);
-    let zx = depth_of(w[0].clip, w[1].clip, w[2].clip, bx);
-    let zy = depth_of(w[0].clip, w[1].clip, w[2].clip, by);
+    deriv.dp_dx = mix3(w0.p, w1.p, w2.p, bx) - point.p_view;
+    deriv.dp_dy = mix3(w0.p, w1.p, w2.p, by) - point.p_view;
+    deriv.duv0_dx = mix2(v0.uv0, v1.uv0, v2.uv0, bx) - point.uv0;
+    deriv.duv0_dy = mix2(v0.uv0, v1.uv0, v2.uv0, by) - point.uv0;
+    deriv.duv1_dx = mix2(v0.uv1, v1.uv1, v2.uv1, bx) - point.uv1;
+    deriv.duv1_dy = mix2(v0.uv1, v1.uv1, v2.uv1, by) - point.uv1;
+    let z = depth_of(w0.clip, w1.clip, w2.clip, b);
+    let zx = depth_of(w0.clip, w1.clip, w2.clip, bx);
+    let zy = depth_of(w0.clip, w1.clip, w2.clip, by);
     let front = (id.x & VISIBILITY_FRONT_FACING) != 0u;
     return Visible(point, deriv, front, vec3<f32>(z, zx - z, zy - z), corners);
 }
