@@ -45,6 +45,9 @@ var<immediate> push: DeferredPush;
 
 // Samples per pixel of the visibility buffer.
 override VISIBILITY_SAMPLES: u32 = 4u;
+// Whether the frame has blended draws: without, no overlay pass runs and `overlay` is a
+// blank stand-in that is never read.
+override HAS_OVERLAY: bool = true;
 const MAX_SAMPLES: u32 = 8u;
 
 // Where in the pixel the samples of 4× MSAA lie (Vulkan's standard sample locations).
@@ -95,6 +98,14 @@ fn group_depth(g: u32) -> f32 {
     return f32(g + 1u) * (1.0 / 131072.0);
 }
 
+// What the blended draws left at sample s of pixel px: colour over black, transmittance.
+fn overlay_at(px: vec2<i32>, s: u32) -> vec4<f32> {
+    if HAS_OVERLAY {
+        return textureLoad(overlay, px, i32(s));
+    }
+    return vec4<f32>(0.0, 0.0, 0.0, 1.0);
+}
+
 fn sees_something(id: vec2<u32>) -> bool {
     return (id.x & ~VISIBILITY_FRONT_FACING) != 0u;
 }
@@ -129,7 +140,7 @@ fn fs_classify(@builtin(position) position: vec4<f32>) -> Classified {
     var seen = false;
     for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
         let id = textureLoad(visibility, px, i32(s)).xy;
-        let over = textureLoad(overlay, px, i32(s));
+        let over = overlay_at(px, s);
         // What needs no lighting: the blended colour, and the background seen through it.
         out.color += vec4<f32>(over.rgb, 1.0 - over.a);
         if sees_something(id) {
@@ -288,7 +299,7 @@ fn fs_shade(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
         ids[s] = textureLoad(visibility, px, i32(s)).xy;
         depths[s] = textureLoad(visibility_depth, px, i32(s));
         corners[s] = triangle_corners(ids[s]);
-        transmittance[s] = textureLoad(overlay, px, i32(s)).a;
+        transmittance[s] = overlay_at(px, s).a;
         if sees_something(ids[s]) && group_of(ids[s]) == push.group {
             todo |= 1u << s;
         }

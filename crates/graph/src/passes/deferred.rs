@@ -2,8 +2,9 @@
 //! shaders once per sample, so the lit frame is drawn as (deferred.wgsl has the details)
 //!
 //! 1. `visibility` (multisampled): per sample, which draw and triangle is nearest;
-//! 2. `overlay` (multisampled): the blended draws through the forward pipelines, over the
-//!    visibility pass's depth, into a colour-and-transmittance image;
+//! 2. `overlay` (multisampled, only with blended draws): the blended draws through the
+//!    forward pipelines, over the visibility pass's depth, into a colour-and-transmittance
+//!    image;
 //! 3. `deferred shading` (one sample): a classification triangle, then per shading group
 //!    two full-screen triangles that light each pixel once per surface it shows.
 //!
@@ -138,10 +139,16 @@ fn opaque_groups(scene: &GpuScene) -> Vec<u32> {
     groups
 }
 
+/// Whether the frame has blended draws, composed through the overlay.
+fn has_overlay(scene: &GpuScene) -> bool {
+    scene.draws.iter().any(|d| d.blended)
+}
+
 /// The pipeline of shading group `g`'s pass.
 fn shade_kind(scene: &GpuScene, frame: FrameConstants, g: u32) -> PipelineKind {
     let material = scene.shading_groups[g as usize].material;
     PipelineKind::DeferredShade {
+        overlay: has_overlay(scene),
         constants: ForwardConstants {
             frame,
             material: scene
@@ -159,7 +166,12 @@ pub(super) fn deferred_pipelines(
     frame: FrameConstants,
     scene: &GpuScene,
 ) -> Vec<PipelineKind> {
-    let mut kinds = vec![PipelineKind::Visibility, PipelineKind::DeferredClassify];
+    let mut kinds = vec![
+        PipelineKind::Visibility,
+        PipelineKind::DeferredClassify {
+            overlay: has_overlay(scene),
+        },
+    ];
     kinds.extend(
         opaque_groups(scene)
             .into_iter()
@@ -224,7 +236,6 @@ impl LightingRenderer {
         let samples = sample_count(&settings);
         let (w, h) = (frame.extent.width, frame.extent.height);
         let (slot, viewport, forward) = (frame.slot, frame.viewport, frame.forward);
-        let view_from_world = frame.view_from_world;
 
         let visibility = graph.create_image(
             ImageInfo::d2("visibility", VISIBILITY_FORMAT, w, h).with_samples(samples),
@@ -237,6 +248,70 @@ impl LightingRenderer {
         let depth = pass.depth_attachment(depth, LoadOp::Clear((1.0, 0)));
         pass.execute(move |pc| self.record_visibility(pc, scene, slot, samples, viewport));
 
+        // Without blended draws the shaders never read the overlay (HAS_OVERLAY): a blank
+        // stand-in is bound instead and no overlay pass runs.
+        let overlay = has_overlay(scene)
+            .then(|| self.add_overlay(graph, frame, scene, maps, cubes, depth, samples));
+
+        let hdr = graph.create_image(ImageInfo::d2("hdr resolved", HDR_FORMAT, w, h));
+        let codes =
+            graph.create_image(ImageInfo::d2("shading groups", DEFERRED_DEPTH_FORMAT, w, h));
+        let mut pass = graph.add_pass("deferred shading", PassKind::Graphics);
+        pass.sampled(visibility, ShaderStages::GRAPHICS);
+        if let Some(overlay) = overlay {
+            pass.sampled(overlay, ShaderStages::GRAPHICS);
+        }
+        pass.depth_sampled(depth, ShaderStages::GRAPHICS);
+        pass.depth_sampled(maps, ShaderStages::GRAPHICS);
+        pass.depth_sampled(cubes, ShaderStages::GRAPHICS);
+        let hdr = pass.color_attachment(hdr, LoadOp::Clear(settings.background));
+        pass.depth_attachment(codes, LoadOp::Clear((1.0, 0)));
+        let extent = frame.extent;
+        let clip_from_world = frame.clip_from_world;
+        pass.execute(move |pc| {
+            let inputs = DeferredInputs {
+                shadow_views: (pc.image(maps)?.view, pc.image(cubes)?.view),
+                visibility: pc.image(visibility)?.view,
+                overlay: match overlay {
+                    Some(overlay) => pc.image(overlay)?.view,
+                    None => self.blank_overlay_view()?,
+                },
+                depth: pc.image(depth)?.view,
+            };
+            let rect = viewport.unwrap_or(vk::Rect2D {
+                offset: vk::Offset2D::default(),
+                extent,
+            });
+            let frame = DeferredFrame {
+                slot,
+                samples,
+                settings: &settings,
+                forward,
+                viewport: rect,
+                clip_from_world,
+            };
+            self.record_deferred_shading(pc, scene, &frame, inputs)
+        });
+        hdr
+    }
+
+    /// The overlay pass: the blended draws, back to front, through the forward pipelines over
+    /// the visibility pass's depth, into colour over black and transmittance.
+    #[allow(clippy::too_many_arguments)]
+    fn add_overlay<'a>(
+        &'a self,
+        graph: &mut Graph<'a>,
+        frame: &PreparedFrame,
+        scene: &'a GpuScene,
+        maps: Handle<Image>,
+        cubes: Handle<Image>,
+        depth: Handle<Image>,
+        samples: u32,
+    ) -> Handle<Image> {
+        let settings = frame.settings;
+        let (w, h) = (frame.extent.width, frame.extent.height);
+        let (slot, viewport, forward) = (frame.slot, frame.viewport, frame.forward);
+        let view_from_world = frame.view_from_world;
         let overlay =
             graph.create_image(ImageInfo::d2("overlay", HDR_FORMAT, w, h).with_samples(samples));
         let mut pass = graph.add_pass("overlay", PassKind::Graphics);
@@ -270,41 +345,7 @@ impl LightingRenderer {
             Ok(())
         });
 
-        let hdr = graph.create_image(ImageInfo::d2("hdr resolved", HDR_FORMAT, w, h));
-        let codes =
-            graph.create_image(ImageInfo::d2("shading groups", DEFERRED_DEPTH_FORMAT, w, h));
-        let mut pass = graph.add_pass("deferred shading", PassKind::Graphics);
-        pass.sampled(visibility, ShaderStages::GRAPHICS);
-        pass.sampled(overlay, ShaderStages::GRAPHICS);
-        pass.depth_sampled(depth, ShaderStages::GRAPHICS);
-        pass.depth_sampled(maps, ShaderStages::GRAPHICS);
-        pass.depth_sampled(cubes, ShaderStages::GRAPHICS);
-        let hdr = pass.color_attachment(hdr, LoadOp::Clear(settings.background));
-        pass.depth_attachment(codes, LoadOp::Clear((1.0, 0)));
-        let extent = frame.extent;
-        let clip_from_world = frame.clip_from_world;
-        pass.execute(move |pc| {
-            let inputs = DeferredInputs {
-                shadow_views: (pc.image(maps)?.view, pc.image(cubes)?.view),
-                visibility: pc.image(visibility)?.view,
-                overlay: pc.image(overlay)?.view,
-                depth: pc.image(depth)?.view,
-            };
-            let rect = viewport.unwrap_or(vk::Rect2D {
-                offset: vk::Offset2D::default(),
-                extent,
-            });
-            let frame = DeferredFrame {
-                slot,
-                samples,
-                settings: &settings,
-                forward,
-                viewport: rect,
-                clip_from_world,
-            };
-            self.record_deferred_shading(pc, scene, &frame, inputs)
-        });
-        hdr
+        overlay
     }
 
     fn record_visibility(
@@ -370,7 +411,9 @@ impl LightingRenderer {
         // Each triangle only where its draws can be: the classification where any draw is,
         // a group's where its draws are.
         let all = screen_rect(scene, 0..scene.draws.len(), frame.clip_from_world, rect);
-        bind(PipelineKind::DeferredClassify)?;
+        bind(PipelineKind::DeferredClassify {
+            overlay: has_overlay(scene),
+        })?;
         set_scissor(pc, all);
         self.bind_scene(
             pc,
@@ -410,6 +453,51 @@ impl LightingRenderer {
             }
         }
         Ok(())
+    }
+
+    /// Makes the blank overlay a frame of `scene` without blended draws binds (once).
+    pub(super) fn prepare_blank_overlay(
+        &mut self,
+        scene: &GpuScene,
+        samples: u32,
+    ) -> Result<(), GraphError> {
+        if has_overlay(scene) || self.blank_overlay.is_some() {
+            return Ok(());
+        }
+        let image = ashlight_device::Image::new(
+            &self.ctx,
+            &ashlight_device::ImageDesc {
+                samples,
+                ..ashlight_device::ImageDesc::d2(
+                    "blank overlay",
+                    HDR_FORMAT,
+                    1,
+                    1,
+                    vk::ImageUsageFlags::SAMPLED,
+                )
+            },
+        )?;
+        self.ctx.submit_and_wait(|cmd| {
+            self.ctx.cmd_image_transition(
+                cmd,
+                &image,
+                ashlight_device::Access::Nothing,
+                crate::textures::TEXTURE_ACCESS,
+            );
+            Ok(())
+        })?;
+        self.blank_overlay = Some(image);
+        Ok(())
+    }
+
+    fn blank_overlay_view(&self) -> Result<vk::ImageView, GraphError> {
+        self.blank_overlay
+            .as_ref()
+            .map(|i| i.view())
+            .ok_or_else(|| GraphError::InvalidResource {
+                resource: "blank overlay".into(),
+                detail: "deferred frame recorded before prepare_frame made it".into(),
+            })
     }
 
     /// Pushes deferred shading's own bindings (25–30 of deferred.wgsl); the rest of the set

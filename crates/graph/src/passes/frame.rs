@@ -148,6 +148,9 @@ pub struct LightingRenderer {
     /// Bound when there is no environment: black 1×1 cubes and table.
     blank_cube: ashlight_device::Image,
     blank_lut: ashlight_device::Image,
+    /// Bound as deferred shading's overlay in frames without blended draws (never read);
+    /// made by the first such frame.
+    pub(super) blank_overlay: Option<ashlight_device::Image>,
     blank_sampler: Sampler,
 }
 
@@ -359,6 +362,7 @@ impl LightingRenderer {
             environment: None,
             blank_cube: blank_image(ctx, true)?,
             blank_lut: blank_image(ctx, false)?,
+            blank_overlay: None,
             blank_sampler: Sampler::new(
                 ctx,
                 &SamplerDesc {
@@ -503,6 +507,7 @@ impl LightingRenderer {
         let forward = FrameConstants::of(&frame);
         let deferred = self.deferred_possible(settings, scene, &planar_lights);
         if deferred {
+            self.prepare_blank_overlay(scene, samples)?;
             self.pipelines
                 .prepare_all(deferred_pipelines(settings, forward, scene), samples)?;
         } else {

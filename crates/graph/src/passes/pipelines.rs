@@ -42,11 +42,14 @@ pub(crate) enum PipelineKind {
     /// Deferred shading's visibility pass (visibility.wgsl).
     Visibility,
     /// Deferred shading's per-pixel classification (deferred.wgsl `fs_classify`), for a
-    /// visibility buffer of the cached sample count.
-    DeferredClassify,
+    /// visibility buffer of the cached sample count; `overlay`: the frame has blended draws.
+    DeferredClassify { overlay: bool },
     /// Deferred shading of one shading group (deferred.wgsl `fs_shade`), compiled for the
     /// frame's and the group material's constants.
-    DeferredShade { constants: ForwardConstants },
+    DeferredShade {
+        constants: ForwardConstants,
+        overlay: bool,
+    },
     /// Planar projected shadows.
     Planar,
     /// Shadow-map depth.
@@ -255,7 +258,7 @@ impl LightingPipelines {
         if missing.iter().any(|k| {
             matches!(
                 k,
-                PipelineKind::DeferredClassify | PipelineKind::DeferredShade { .. }
+                PipelineKind::DeferredClassify { .. } | PipelineKind::DeferredShade { .. }
             )
         }) {
             self.deferred_module()?;
@@ -364,7 +367,7 @@ impl LightingPipelines {
             PipelineKind::Skybox => (&builtin::SKYBOX, "vs_main", Some("fs_main")),
             PipelineKind::Floor => (&builtin::FLOOR, "vs_main", Some("fs_main")),
             PipelineKind::Visibility => (&builtin::VISIBILITY, "vs_main", Some("fs_main")),
-            PipelineKind::DeferredClassify => {
+            PipelineKind::DeferredClassify { .. } => {
                 (&builtin::DEFERRED, "vs_fullscreen", Some("fs_classify"))
             }
             PipelineKind::DeferredShade { .. } => {
@@ -375,29 +378,29 @@ impl LightingPipelines {
         let fs = fs.map(|f| entry(module, f)).transpose()?;
         // Forward shaders: SPIR-V specialized for the pipeline's constants (the built-in
         // module's reflection still describes their inputs and bindings).
-        let specialized = match kind {
-            PipelineKind::Forward { constants, .. } | PipelineKind::DeferredShade { constants } => {
-                let (module, values) = if let PipelineKind::Forward { .. } = kind {
-                    (self.forward_module()?, constants.values().to_vec())
-                } else {
-                    (self.deferred_module()?, constants.deferred_values(samples))
-                };
-                let vs_spirv = module.spirv(Stage::Vertex, &vs.name, &values)?;
-                let fs_spirv = fs
-                    .map(|f| module.spirv(Stage::Fragment, &f.name, &values))
-                    .transpose()?;
-                Some((vs_spirv, fs_spirv))
+        let specialization = match kind {
+            PipelineKind::Forward { constants, .. } => {
+                Some((self.forward_module()?, constants.values().to_vec()))
             }
-            PipelineKind::DeferredClassify => {
-                let module = self.deferred_module()?;
-                let values = ForwardConstants::default().deferred_values(samples);
-                let vs_spirv = module.spirv(Stage::Vertex, &vs.name, &values)?;
-                let fs_spirv = fs
-                    .map(|f| module.spirv(Stage::Fragment, &f.name, &values))
-                    .transpose()?;
-                Some((vs_spirv, fs_spirv))
-            }
+            PipelineKind::DeferredShade { constants, overlay } => Some((
+                self.deferred_module()?,
+                constants.deferred_values(samples, overlay),
+            )),
+            PipelineKind::DeferredClassify { overlay } => Some((
+                self.deferred_module()?,
+                ForwardConstants::default().deferred_values(samples, overlay),
+            )),
             _ => None,
+        };
+        let specialized = match specialization {
+            Some((module, values)) => {
+                let vs_spirv = module.spirv(Stage::Vertex, &vs.name, &values)?;
+                let fs_spirv = fs
+                    .map(|f| module.spirv(Stage::Fragment, &f.name, &values))
+                    .transpose()?;
+                Some((vs_spirv, fs_spirv))
+            }
+            None => None,
         };
         let (vs_stage, fs_stage) = match &specialized {
             Some((v, f)) => (
@@ -510,7 +513,7 @@ impl LightingPipelines {
                 ..Default::default()
             },
             // The per-pixel passes of deferred shading: one sample, the group code as depth.
-            PipelineKind::DeferredClassify => GraphicsPipelineDesc {
+            PipelineKind::DeferredClassify { .. } => GraphicsPipelineDesc {
                 name: &name,
                 vertex: vs_stage,
                 fragment: fs_stage,

@@ -159,9 +159,10 @@ pub enum MsaaShading {
 }
 
 /// The average texture samples per fragment from which [`MsaaShading::Auto`] shades deferred.
-/// Measured at 1280×720 with 4× MSAA and a shadow map on lavapipe: FlightHelmet (3 samples:
-/// colour, occlusion-roughness-metalness, normal) 0.15 s per frame deferred against 0.27 s
-/// forward; Fox (1) 0.056 s against 0.039 s; the untextured Cornell box 0.10 s against 0.06 s.
+/// Measured at 1280×720 with 4× MSAA and a shadow map on lavapipe, per frame: FlightHelmet
+/// (3 samples: colour, occlusion-roughness-metalness, normal) 0.12–0.16 s deferred against
+/// 0.19–0.23 s forward; Fox (1) the same either way (0.04–0.05 s), so forward, which creates
+/// one pipeline less; the untextured Cornell box 0.070 s against 0.046 s.
 pub const DEFERRED_MIN_TEXTURE_SAMPLES: f32 = 3.0;
 
 impl Default for LightingSettings {
