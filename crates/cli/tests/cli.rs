@@ -196,6 +196,52 @@ fn aov_depth_equals_the_analytic_depth_of_the_wall() {
 }
 
 #[test]
+fn msaa_shading_picks_the_deferred_or_the_forward_passes() {
+    let dir = tempfile::tempdir().unwrap();
+    let passes = |shading: &str| -> Vec<String> {
+        let meta = dir.path().join(format!("{shading}.json"));
+        let out = ashlight()
+            .args([
+                "render",
+                "--builtin",
+                "tori",
+                "--size",
+                "64x64",
+                "--msaa",
+                "4",
+            ])
+            .args(["--msaa-shading", shading, "--meta"])
+            .arg(&meta)
+            .arg("-o")
+            .arg(dir.path().join(format!("{shading}.png")))
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&meta).unwrap()).unwrap();
+        m["timings_ms"]["passes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["name"].as_str().unwrap().to_owned())
+            .collect()
+    };
+    let deferred = passes("deferred");
+    assert!(
+        deferred.iter().any(|p| p == "visibility") && !deferred.iter().any(|p| p == "lighting"),
+        "{deferred:?}"
+    );
+    let forward = passes("forward");
+    assert!(
+        forward.iter().any(|p| p == "lighting") && !forward.iter().any(|p| p == "visibility"),
+        "{forward:?}"
+    );
+}
+
+#[test]
 fn transparent_background_has_alpha_zero_where_nothing_is_drawn() {
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("t.png");
