@@ -227,7 +227,8 @@ impl Renderer {
                 planar_receiver: o.planar_receiver,
             })
             .collect();
-        let gpu_scene = GpuScene::upload(&self.ctx, &objects, &scene.textures)?;
+        let gpu_scene =
+            GpuScene::upload_for(&self.ctx, &objects, &scene.textures, Some(&settings))?;
         let upload_ms = upload_start.elapsed().as_secs_f64() * 1e3;
 
         self.configure_environment(scene, options)?;

@@ -126,17 +126,13 @@ fn mean_texture_samples(scene: &GpuScene) -> f32 {
     }
 }
 
-/// The shading groups the opaque draws use, ascending.
-fn opaque_groups(scene: &GpuScene) -> Vec<u32> {
-    let mut groups: Vec<u32> = scene
-        .draws
-        .iter()
-        .filter(|d| !d.blended)
-        .map(|d| d.group)
-        .collect();
-    groups.sort_unstable();
-    groups.dedup();
-    groups
+/// The shading groups the opaque draws use, ascending, each with its opaque draws.
+fn opaque_draws_by_group(scene: &GpuScene) -> Vec<(u32, Vec<usize>)> {
+    let mut groups: std::collections::BTreeMap<u32, Vec<usize>> = Default::default();
+    for (i, d) in scene.draws.iter().enumerate().filter(|(_, d)| !d.blended) {
+        groups.entry(d.group).or_default().push(i);
+    }
+    groups.into_iter().collect()
 }
 
 /// Whether the frame has blended draws, composed through the overlay.
@@ -144,11 +140,11 @@ fn has_overlay(scene: &GpuScene) -> bool {
     scene.draws.iter().any(|d| d.blended)
 }
 
-/// The pipeline of shading group `g`'s pass.
-fn shade_kind(scene: &GpuScene, frame: FrameConstants, g: u32) -> PipelineKind {
+/// The pipeline of shading group `g`'s pass (`overlay`: the frame has blended draws).
+fn shade_kind(scene: &GpuScene, frame: FrameConstants, g: u32, overlay: bool) -> PipelineKind {
     let material = scene.shading_groups[g as usize].material;
     PipelineKind::DeferredShade {
-        overlay: has_overlay(scene),
+        overlay,
         constants: ForwardConstants {
             frame,
             material: scene
@@ -166,16 +162,15 @@ pub(super) fn deferred_pipelines(
     frame: FrameConstants,
     scene: &GpuScene,
 ) -> Vec<PipelineKind> {
+    let overlay = has_overlay(scene);
     let mut kinds = vec![
         PipelineKind::Visibility,
-        PipelineKind::DeferredClassify {
-            overlay: has_overlay(scene),
-        },
+        PipelineKind::DeferredClassify { overlay },
     ];
     kinds.extend(
-        opaque_groups(scene)
+        opaque_draws_by_group(scene)
             .into_iter()
-            .map(|g| shade_kind(scene, frame, g)),
+            .map(|(g, _)| shade_kind(scene, frame, g, overlay)),
     );
     kinds.extend(
         (0..scene.draws.len())
@@ -411,9 +406,8 @@ impl LightingRenderer {
         // Each triangle only where its draws can be: the classification where any draw is,
         // a group's where its draws are.
         let all = screen_rect(scene, 0..scene.draws.len(), frame.clip_from_world, rect);
-        bind(PipelineKind::DeferredClassify {
-            overlay: has_overlay(scene),
-        })?;
+        let overlay = has_overlay(scene);
+        bind(PipelineKind::DeferredClassify { overlay })?;
         set_scissor(pc, all);
         self.bind_scene(
             pc,
@@ -425,15 +419,14 @@ impl LightingRenderer {
         self.push_deferred_inputs(pc, scene, &inputs)?;
         triangle(&push);
         let mut bound = None;
-        for g in opaque_groups(scene) {
-            let kind = shade_kind(scene, frame.forward, g);
+        for (g, draws) in opaque_draws_by_group(scene) {
+            let kind = shade_kind(scene, frame.forward, g, overlay);
             if bound != Some(kind) {
                 bind(kind)?;
                 bound = Some(kind);
             }
-            let draws = (0..scene.draws.len())
-                .filter(|&i| !scene.draws[i].blended && scene.draws[i].group == g);
-            set_scissor(pc, screen_rect(scene, draws, frame.clip_from_world, rect));
+            let area = screen_rect(scene, draws.into_iter(), frame.clip_from_world, rect);
+            set_scissor(pc, area);
             let group = &scene.shading_groups[g as usize];
             self.push_set(
                 pc,
@@ -508,13 +501,7 @@ impl LightingRenderer {
         scene: &GpuScene,
         inputs: &DeferredInputs,
     ) -> Result<(), GraphError> {
-        let push = self
-            .ctx
-            .push_descriptor()
-            .ok_or_else(|| GraphError::InvalidResource {
-                resource: "device".into(),
-                detail: "VK_KHR_push_descriptor is required by the lighting passes".into(),
-            })?;
+        let push = self.push_descriptor_fns()?;
         let image_in = |view: vk::ImageView, layout: vk::ImageLayout| {
             [vk::DescriptorImageInfo {
                 sampler: vk::Sampler::null(),

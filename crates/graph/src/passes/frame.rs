@@ -1013,7 +1013,9 @@ impl LightingRenderer {
     }
 
     /// The push-descriptor functions (every lighting pass pushes its set).
-    fn push_descriptor_fns(&self) -> Result<&ash::khr::push_descriptor::Device, GraphError> {
+    pub(super) fn push_descriptor_fns(
+        &self,
+    ) -> Result<&ash::khr::push_descriptor::Device, GraphError> {
         self.ctx
             .push_descriptor()
             .ok_or_else(|| GraphError::InvalidResource {

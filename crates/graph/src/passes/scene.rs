@@ -2,6 +2,7 @@
 //! buffer of per-draw transforms and one of materials.
 
 use super::gpu_types::{GpuDraw, GpuMaterial};
+use super::settings::{LightingSettings, MsaaShading};
 use super::specialization::MaterialConstants;
 use crate::error::GraphError;
 use crate::textures::{DefaultTexture, TextureBinding, TextureSet};
@@ -385,12 +386,26 @@ impl GpuScene {
     }
 
     /// Uploads the given objects and the textures their materials refer to (indices into
-    /// `textures`, as in [`Scene::textures`]).
+    /// `textures`, as in [`Scene::textures`]), ready for frames of any settings.
     pub fn upload(
         ctx: &Context,
         objects: &[SceneObject<'_>],
         textures: &[Texture],
     ) -> Result<Self, GraphError> {
+        Self::upload_for(ctx, objects, textures, None)
+    }
+
+    /// [`GpuScene::upload`] for frames with `settings` only (`None`: any): the geometry
+    /// textures of deferred MSAA shading (about 10 ms of work for FlightHelmet) are made only
+    /// when such frames can take that path.
+    pub fn upload_for(
+        ctx: &Context,
+        objects: &[SceneObject<'_>],
+        textures: &[Texture],
+        settings: Option<&LightingSettings>,
+    ) -> Result<Self, GraphError> {
+        let may_defer =
+            settings.is_none_or(|s| s.msaa > 1 && s.msaa_shading != MsaaShading::Forward);
         // Per draw, the texture index of each slot (a binding once the textures are up).
         let mut draw_slots: Vec<[Option<usize>; 6]> = Vec::with_capacity(objects.len());
         let mut vertices: Vec<MeshVertex> = Vec::new();
@@ -505,8 +520,14 @@ impl GpuScene {
             &uniform_bytes,
             vk::BufferUsageFlags::UNIFORM_BUFFER,
         )?;
-        let deferred = if ctx.capabilities().primitive_id {
-            DeferredGeometry::upload(ctx, &vertices, &indices, &draws, &gpu_draws)?
+        let deferred = if may_defer && ctx.capabilities().primitive_id {
+            let start = std::time::Instant::now();
+            let geometry = DeferredGeometry::upload(ctx, &vertices, &indices, &draws, &gpu_draws)?;
+            tracing::debug!(
+                "geometry textures for deferred shading uploaded in {:.1} ms",
+                start.elapsed().as_secs_f64() * 1e3
+            );
+            geometry
         } else {
             None
         };
