@@ -10,7 +10,7 @@
 //! ```no_run
 //! let mut renderer = ashlight::Renderer::new()?;
 //! let scene = ashlight::builtin::load(ashlight::builtin::DEFAULT)?;
-//! let out = renderer.render(&scene, &ashlight::RenderOptions::default(), false)?;
+//! let out = renderer.render(&scene, &ashlight::RenderOptions::default(), ashlight::Readback::Ldr8)?;
 //! out.write_png(std::path::Path::new("teapot.png"))?;
 //! # Ok::<(), ashlight::Error>(())
 //! ```
@@ -30,7 +30,7 @@ pub mod suite;
 pub use embed::{FrameToken, HostTarget};
 pub use error::{Error, Result};
 pub use options::{Aov, CameraOptions, RenderOptions, ShadowMode, UpAxis};
-pub use output::{sibling, write_atomically, AovImage, RenderOutput, Timings};
+pub use output::{sibling, write_atomically, AovImage, Readback, RenderOutput, Timings};
 pub use render_scene::{default_light_rig, LookAt, Object, Preset, RenderScene, SceneCamera};
 pub use renderer::{camera_meta, effective_settings, Renderer};
 

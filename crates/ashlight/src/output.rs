@@ -31,6 +31,20 @@ pub struct Timings {
     pub gpu_wait_ms: f64,
 }
 
+/// Which images [`crate::Renderer::render`] reads back from the GPU: each costs a copy and
+/// a conversion of the whole frame, so a render reads only what its output needs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Readback {
+    /// The tone-mapped 8-bit image ([`RenderOutput::ldr8`]): 8-bit PNG output.
+    #[default]
+    Ldr8,
+    /// The tone-mapped 16-bit image ([`RenderOutput::ldr16`]): 16-bit PNG output.
+    Ldr16,
+    /// The 8-bit image and the linear HDR one ([`RenderOutput::hdr`]): EXR output and
+    /// analysis of scene-linear values.
+    Hdr,
+}
+
 /// A rendered image and what came with it.
 #[derive(Clone, Debug)]
 pub struct RenderOutput {
@@ -38,8 +52,9 @@ pub struct RenderOutput {
     pub width: u32,
     /// Height.
     pub height: u32,
-    /// Linear HDR RGBA before tone mapping (alpha premultiplied).
-    pub hdr: Vec<[f32; 4]>,
+    /// Linear HDR RGBA before tone mapping (alpha premultiplied), when read back
+    /// ([`Readback::Hdr`]).
+    pub hdr: Option<Vec<[f32; 4]>>,
     /// Tone-mapped sRGB RGBA with straight alpha, 8 bits.
     pub ldr8: Option<Vec<[u8; 4]>>,
     /// The same with 16 bits.
@@ -95,19 +110,21 @@ impl RenderOutput {
             let mut encoder = png::Encoder::new(&mut bytes, self.width, self.height);
             encoder.set_color(png::ColorType::Rgba);
             encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-            let data: Vec<u8> = if let Some(d) = &self.ldr16 {
+            let sixteen: Vec<u8>;
+            let data: &[u8] = if let Some(d) = &self.ldr16 {
                 encoder.set_depth(png::BitDepth::Sixteen);
-                d.iter().flatten().flat_map(|v| v.to_be_bytes()).collect()
+                sixteen = d.iter().flatten().flat_map(|v| v.to_be_bytes()).collect();
+                &sixteen
             } else if let Some(d) = &self.ldr8 {
                 encoder.set_depth(png::BitDepth::Eight);
-                d.iter().flatten().copied().collect()
+                d.as_flattened()
             } else {
                 return Err(Error::InvalidOption(
                     "the render kept no 8- or 16-bit image".into(),
                 ));
             };
             let mut writer = encoder.write_header().map_err(err)?;
-            writer.write_image_data(&data).map_err(err)?;
+            writer.write_image_data(data).map_err(err)?;
         }
         Ok(bytes)
     }
@@ -141,9 +158,12 @@ impl RenderOutput {
     /// `float32`) and every AOV as extra channels (`Z`; `N.X`, `N.Y`, `N.Z`; `albedo.R`...;
     /// `instance`).
     pub fn write_exr(&self, path: &Path, float32: bool) -> Result<()> {
+        let hdr = self.hdr.as_ref().ok_or_else(|| {
+            Error::InvalidOption("the render kept no HDR image (Readback::Hdr)".into())
+        })?;
         let colour = AovImage {
             channels: 4,
-            data: self.hdr.iter().flatten().copied().collect(),
+            data: hdr.as_flattened().to_vec(),
         };
         let mut channels: Vec<(&str, &AovImage, usize)> = vec![
             ("R", &colour, 0),

@@ -5,7 +5,7 @@
 use crate::camera::{self, ResolvedCamera};
 use crate::embed::RecordedFrame;
 use crate::options::{Aov, RenderOptions, ShadowMode};
-use crate::output::{AovImage, RenderOutput, Timings};
+use crate::output::{AovImage, Readback, RenderOutput, Timings};
 use crate::render_scene::{default_light_rig, RenderScene};
 use crate::{Error, Result};
 use ash::vk;
@@ -310,13 +310,12 @@ impl Renderer {
         Ok(())
     }
 
-    /// Renders `scene`. With `sixteen_bit`, the output holds a 16-bit image instead of the
-    /// 8-bit one.
+    /// Renders `scene` and reads back the images `readback` names.
     pub fn render(
         &mut self,
         scene: &RenderScene,
         options: &RenderOptions,
-        sixteen_bit: bool,
+        readback: Readback,
     ) -> Result<RenderOutput> {
         self.begin_frame()?;
         let setup = self.setup_frame(scene, options)?;
@@ -356,13 +355,17 @@ impl Renderer {
         let compile_start = Instant::now();
         let cmd = self.ring.begin()?;
         let mut graph = Graph::new();
+        let sixteen_bit = readback == Readback::Ldr16;
         let output = if sixteen_bit {
             TonemapOutput::Float32
         } else {
             TonemapOutput::Unorm8
         };
         let (hdr, ldr) = add_colour(&self.lighting, &mut graph, &setup, output)?;
-        graph.export(hdr, Access::TransferRead);
+        let read_hdr = readback == Readback::Hdr;
+        if read_hdr {
+            graph.export(hdr, Access::TransferRead);
+        }
         graph.export(ldr, Access::TransferRead);
         let aov_targets = if let Some(aov_frame) = &aov_frame {
             let t = self.lighting.add_aovs(&mut graph, aov_frame, gpu_scene)?;
@@ -387,7 +390,7 @@ impl Renderer {
                 .ok_or_else(|| Error::InvalidOption("an output image was not exported".into()))?;
             Ok(self.ctx.read_image(&image, Access::TransferRead, 0, 0)?)
         };
-        let hdr_image = read(hdr)?;
+        let hdr_image = read_hdr.then(|| read(hdr)).transpose()?;
         let ldr_image = read(ldr)?;
         let mut aovs = BTreeMap::new();
         if let Some(t) = aov_targets {
@@ -415,38 +418,19 @@ impl Renderer {
             .into_iter()
             .map(|t| (t.name, t.gpu_ns.map(|n| n * 1e-6), t.cpu_record_ns * 1e-6))
             .collect();
-        let pixels = |f: &dyn Fn(u32, u32) -> [f32; 4]| -> Vec<[f32; 4]> {
-            (0..h)
-                .flat_map(|y| (0..w).map(move |x| (x, y)))
-                .map(|(x, y)| f(x, y))
-                .collect()
-        };
-        let hdr_pixels = pixels(&|x, y| hdr_image.rgba_f32(x, y));
         let (ldr8, ldr16) = if sixteen_bit {
-            let p = pixels(&|x, y| ldr_image.rgba_f32(x, y));
-            (
-                None,
-                Some(
-                    p.iter()
-                        .map(|c| c.map(|v| (v.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16))
-                        .collect(),
-                ),
-            )
+            let texels = ldr_image.rgba_f32_texels();
+            let quantized = texels
+                .iter()
+                .map(|c| c.map(|v| (v.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16));
+            (None, Some(quantized.collect()))
         } else {
-            (
-                Some(
-                    (0..h)
-                        .flat_map(|y| (0..w).map(move |x| (x, y)))
-                        .map(|(x, y)| ldr_image.rgba8(x, y))
-                        .collect(),
-                ),
-                None,
-            )
+            (Some(ldr_image.rgba8_texels()), None)
         };
         Ok(RenderOutput {
             width: w,
             height: h,
-            hdr: hdr_pixels,
+            hdr: hdr_image.map(|image| image.rgba_f32_texels()),
             ldr8,
             ldr16,
             aovs,

@@ -115,7 +115,15 @@ fn a_host_renders_into_its_own_images_in_both_modes_and_keeps_its_device() {
     let ashlight_messages = renderer.context().validation();
 
     // What ashlight renders to memory on the same device: the reference for both modes.
-    let reference = renderer.render(&scene, &options(), false).unwrap();
+    let reference = renderer
+        .render(&scene, &options(), ashlight::Readback::Ldr8)
+        .unwrap();
+    // Only what was asked for is read back; an EXR needs the HDR image and says so.
+    assert!(reference.hdr.is_none() && reference.ldr16.is_none());
+    let exr = std::env::temp_dir().join(format!("ashlight-no-hdr-{}.exr", std::process::id()));
+    let refused = reference.write_exr(&exr, false).unwrap_err().to_string();
+    assert!(refused.contains("no HDR image"), "{refused}");
+    assert!(!exr.exists());
     let reference = reference.ldr8.unwrap();
     check_teapot(&reference, "Renderer::render");
 
@@ -130,7 +138,7 @@ fn a_host_renders_into_its_own_images_in_both_modes_and_keeps_its_device() {
     let busy = unsafe { renderer.submit_into(&scene, &options(), &t, &[], &[]) };
     assert!(matches!(busy, Err(Error::FrameInFlight)), "{busy:?}");
     assert!(matches!(
-        renderer.render(&scene, &options(), false),
+        renderer.render(&scene, &options(), ashlight::Readback::Ldr8),
         Err(Error::FrameInFlight)
     ));
     host.submit_and_wait(cmd, &[], &[]).unwrap();

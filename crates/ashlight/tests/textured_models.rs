@@ -1,7 +1,7 @@
 //! The real textured models render with all their textures (lavapipe, validation on):
 //! FlightHelmet (base colour, normal, occlusion-roughness-metal maps) and Fox (base colour).
 
-use ashlight::{load_scene, RenderOptions, Renderer};
+use ashlight::{load_scene, Readback, RenderOptions, Renderer};
 use ashlight_device::{Context, ContextDesc};
 use std::path::Path;
 
@@ -11,14 +11,14 @@ fn assets() -> std::path::PathBuf {
 
 /// (coverage fraction, mean linear RGB of covered pixels).
 fn stats(out: &ashlight::RenderOutput, background: [f32; 4]) -> (f32, [f32; 3]) {
-    let covered: Vec<&[f32; 4]> = out
-        .hdr
+    let hdr = out.hdr.as_ref().expect("the HDR image was read back");
+    let covered: Vec<&[f32; 4]> = hdr
         .iter()
         .filter(|p| (0..3).any(|c| (p[c] - background[c]).abs() > 1e-3))
         .collect();
     let n = covered.len().max(1) as f32;
     let mean = [0, 1, 2].map(|c| covered.iter().map(|p| p[c]).sum::<f32>() / n);
-    (covered.len() as f32 / out.hdr.len() as f32, mean)
+    (covered.len() as f32 / hdr.len() as f32, mean)
 }
 
 #[test]
@@ -57,7 +57,7 @@ fn flight_helmet_and_fox_render_with_every_texture() {
                 );
             }
         }
-        let textured = renderer.render(&scene, &options, false).unwrap();
+        let textured = renderer.render(&scene, &options, Readback::Hdr).unwrap();
         let (coverage, mean) = stats(&textured, options.background);
         println!("{file}: coverage {coverage:.3}, mean {mean:?}");
         assert!(coverage > min_coverage, "{file}: coverage {coverage}");
@@ -75,15 +75,15 @@ fn flight_helmet_and_fox_render_with_every_texture() {
             m.occlusion_texture = None;
             m.emissive_texture = None;
         }
-        let untextured = renderer.render(&plain, &options, false).unwrap();
-        let differing = textured
-            .hdr
+        let untextured = renderer.render(&plain, &options, Readback::Hdr).unwrap();
+        let (textured_hdr, untextured_hdr) = (textured.hdr.unwrap(), untextured.hdr.unwrap());
+        let differing = textured_hdr
             .iter()
-            .zip(&untextured.hdr)
+            .zip(&untextured_hdr)
             .filter(|(a, b)| (0..3).any(|c| (a[c] - b[c]).abs() > 0.02))
             .count();
         assert!(
-            differing as f32 > 0.5 * coverage * textured.hdr.len() as f32,
+            differing as f32 > 0.5 * coverage * textured_hdr.len() as f32,
             "{file}: textures change only {differing} pixels"
         );
         // No magenta anywhere (the classic missing-texture colour).

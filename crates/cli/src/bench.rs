@@ -28,7 +28,7 @@ pub fn run(args: &BenchArgs, started: Instant) -> Result<(), Failure> {
     let adapter = ctx.adapter().clone();
     let mut renderer = Renderer::with_context(ctx)?;
     // End to end: process start to a written image (PNG encoded in memory).
-    let out = renderer.render(&scene, &options, false)?;
+    let out = renderer.render(&scene, &options, ashlight::Readback::Ldr8)?;
     let _png = out.encode_png()?;
     let end_to_end_ms = started.elapsed().as_secs_f64() * 1e3;
     let report = bench::run(&mut renderer, &scene, &options, args.frames)?;

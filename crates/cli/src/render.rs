@@ -3,8 +3,8 @@
 use crate::failure::{self, Failure};
 use crate::parse;
 use ashlight::{
-    builtin, camera_meta, Aov, CameraOptions, RenderOptions, RenderScene, Renderer, ShadowMode,
-    UpAxis,
+    builtin, camera_meta, Aov, CameraOptions, Readback, RenderOptions, RenderScene, Renderer,
+    ShadowMode, UpAxis,
 };
 use ashlight_device::{Context, ContextDesc, DeviceSelector};
 use clap::{Args, ValueEnum};
@@ -403,7 +403,12 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
             ));
         }
         let render_start = Instant::now();
-        let out = renderer.render(&scene, &options, args.png16 && ext == "png")?;
+        let readback = match ext.as_str() {
+            "exr" => Readback::Hdr,
+            _ if args.png16 => Readback::Ldr16,
+            _ => Readback::Ldr8,
+        };
+        let out = renderer.render(&scene, &options, readback)?;
         let render_ms = ms_since(render_start);
         let write_start = Instant::now();
         if to_stdout {

@@ -121,6 +121,17 @@ impl Buffer {
         self.usage
     }
 
+    /// Whether the host can write the buffer's memory and the device sees those writes
+    /// without a flush (mapped and `HOST_COHERENT`): device-local memory is that on a
+    /// unified-memory device such as lavapipe or an integrated GPU.
+    pub fn is_host_coherent(&self) -> bool {
+        self.allocation.as_ref().is_some_and(|a| {
+            a.mapped_ptr().is_some()
+                && a.memory_properties()
+                    .contains(vk::MemoryPropertyFlags::HOST_COHERENT)
+        })
+    }
+
     /// The mapped memory of a host-visible buffer.
     pub fn mapped(&self) -> Option<&[u8]> {
         let a = self.allocation.as_ref()?;

@@ -37,11 +37,7 @@ impl ReadbackImage {
 
     /// The rows without padding: `height × width × bytes_per_texel` bytes.
     pub fn tight(&self) -> Vec<u8> {
-        let row = (self.width * self.bytes_per_texel) as usize;
-        (0..self.height as usize)
-            .flat_map(|y| &self.data[y * self.row_pitch..y * self.row_pitch + row])
-            .copied()
-            .collect()
+        self.rows().flatten().copied().collect()
     }
 
     /// An 8-bit RGBA texel (`R8G8B8A8_*` or `B8G8R8A8_*`, returned as RGBA).
@@ -51,6 +47,39 @@ impl ReadbackImage {
             vk::Format::B8G8R8A8_UNORM | vk::Format::B8G8R8A8_SRGB => [t[2], t[1], t[0], t[3]],
             _ => [t[0], t[1], t[2], t[3]],
         }
+    }
+
+    /// Every texel as [`ReadbackImage::rgba8`] would return it, rows top first.
+    pub fn rgba8_texels(&self) -> Vec<[u8; 4]> {
+        let bgra = matches!(
+            self.format,
+            vk::Format::B8G8R8A8_UNORM | vk::Format::B8G8R8A8_SRGB
+        );
+        let mut texels = Vec::with_capacity((self.width * self.height) as usize);
+        for row in self.rows() {
+            texels.extend(row.chunks_exact(self.bytes_per_texel as usize).map(|t| {
+                if bgra {
+                    [t[2], t[1], t[0], t[3]]
+                } else {
+                    [t[0], t[1], t[2], t[3]]
+                }
+            }));
+        }
+        texels
+    }
+
+    /// Every texel as [`ReadbackImage::rgba_f32`] would return it, rows top first.
+    pub fn rgba_f32_texels(&self) -> Vec<[f32; 4]> {
+        (0..self.height)
+            .flat_map(|y| (0..self.width).map(move |x| (x, y)))
+            .map(|(x, y)| self.rgba_f32(x, y))
+            .collect()
+    }
+
+    /// The texel rows without their padding, top first.
+    fn rows(&self) -> impl Iterator<Item = &[u8]> {
+        let row = (self.width * self.bytes_per_texel) as usize;
+        (0..self.height as usize).map(move |y| &self.data[y * self.row_pitch..][..row])
     }
 
     /// A texel as four floats: half and single floats as stored, 8-bit formats as raw
@@ -112,15 +141,16 @@ impl Context {
         Ok(staging)
     }
 
-    /// Creates a device-local buffer holding `data` (usage gets `TRANSFER_DST` added), and
-    /// waits for the copy.
+    /// Creates a device-local buffer holding `data` (usage gets `TRANSFER_DST` added). Where
+    /// the host can write device-local memory coherently (unified memory) the data goes
+    /// straight in; otherwise through a staging buffer and a copy that this waits for.
     pub fn create_buffer_with_data(
         &self,
         name: &str,
         data: &[u8],
         usage: vk::BufferUsageFlags,
     ) -> Result<Buffer> {
-        let buffer = Buffer::new(
+        let mut buffer = Buffer::new(
             self,
             &BufferDesc {
                 name,
@@ -129,6 +159,11 @@ impl Context {
                 location: MemoryLocation::GpuOnly,
             },
         )?;
+        if buffer.is_host_coherent() {
+            // Host writes made before a submission are visible to its commands.
+            buffer.write(0, data)?;
+            return Ok(buffer);
+        }
         let staging = self.staging_with("staging", data)?;
         self.submit_and_wait(|cmd| {
             let region = vk::BufferCopy::default().size(data.len() as u64);
@@ -143,48 +178,85 @@ impl Context {
     }
 
     /// Uploads tightly packed texels of mip level 0, every layer one after the other, and
-    /// leaves the image ready for `after` (its other levels are transitioned too).
+    /// leaves the image ready for `after` (its other levels are transitioned too); waits.
     pub fn upload_image(&self, image: &Image, data: &[u8], after: Access) -> Result<()> {
-        let desc = image.desc();
-        let info = copyable(desc.format)?;
-        let expected = desc.width as u64
-            * desc.height as u64
-            * info.bytes_per_texel as u64
-            * desc.array_layers as u64;
-        if data.len() as u64 != expected {
-            return Err(DeviceError::InvalidArgument(format!(
-                "image {:?} needs {expected} bytes of texels, got {}",
-                desc.name,
-                data.len()
-            )));
+        let value = self.upload_images_submitted(&[(image, data)], after)?;
+        self.wait_for(value)
+    }
+
+    /// [`Context::upload_image`] for several images at once, through one staging buffer and
+    /// one submission that this does not wait for: returns its timeline value (later
+    /// submissions on the queue see the images ready for `after`).
+    pub fn upload_images_submitted(
+        &self,
+        images: &[(&Image, &[u8])],
+        after: Access,
+    ) -> Result<u64> {
+        let mut offsets = Vec::with_capacity(images.len());
+        let mut total = 0usize;
+        for (image, data) in images {
+            let desc = image.desc();
+            let info = copyable(desc.format)?;
+            let expected = desc.width as u64
+                * desc.height as u64
+                * info.bytes_per_texel as u64
+                * desc.array_layers as u64;
+            if data.len() as u64 != expected {
+                return Err(DeviceError::InvalidArgument(format!(
+                    "image {:?} needs {expected} bytes of texels, got {}",
+                    desc.name,
+                    data.len()
+                )));
+            }
+            // Buffer offsets of image copies must be multiples of the texel size and of 4.
+            let align = (info.bytes_per_texel as usize).max(4).next_power_of_two();
+            let offset = total.div_ceil(align) * align;
+            offsets.push(offset);
+            total = offset + data.len();
         }
-        let staging = self.staging_with("staging", data)?;
-        self.submit_and_wait(|cmd| {
-            self.cmd_image_transition(cmd, image, Access::Nothing, Access::TransferWrite);
-            let region = vk::BufferImageCopy::default()
-                .image_subresource(vk::ImageSubresourceLayers {
-                    aspect_mask: copy_aspect(desc.format),
-                    mip_level: 0,
-                    base_array_layer: 0,
-                    layer_count: desc.array_layers,
-                })
-                .image_extent(vk::Extent3D {
-                    width: desc.width,
-                    height: desc.height,
-                    depth: 1,
-                });
-            // SAFETY: the image is in TRANSFER_DST_OPTIMAL; the staging buffer holds exactly
-            // the region's texels.
-            unsafe {
-                self.device().cmd_copy_buffer_to_image(
-                    cmd,
-                    staging.raw(),
-                    image.raw(),
-                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                    &[region],
-                )
-            };
-            self.cmd_image_transition(cmd, image, Access::TransferWrite, after);
+        let mut staging = Buffer::new(
+            self,
+            &BufferDesc {
+                name: "image staging",
+                size: total.max(4) as u64,
+                usage: vk::BufferUsageFlags::TRANSFER_SRC,
+                location: MemoryLocation::CpuToGpu,
+            },
+        )?;
+        for ((_, data), &offset) in images.iter().zip(&offsets) {
+            staging.write(offset as u64, data)?;
+        }
+        // The staging buffer is dropped at the end: its destruction waits for the submission.
+        self.submit_recorded(|cmd| {
+            for ((image, _), &offset) in images.iter().zip(&offsets) {
+                let desc = image.desc();
+                self.cmd_image_transition(cmd, image, Access::Nothing, Access::TransferWrite);
+                let region = vk::BufferImageCopy::default()
+                    .buffer_offset(offset as u64)
+                    .image_subresource(vk::ImageSubresourceLayers {
+                        aspect_mask: copy_aspect(desc.format),
+                        mip_level: 0,
+                        base_array_layer: 0,
+                        layer_count: desc.array_layers,
+                    })
+                    .image_extent(vk::Extent3D {
+                        width: desc.width,
+                        height: desc.height,
+                        depth: 1,
+                    });
+                // SAFETY: the image is in TRANSFER_DST_OPTIMAL; the staging buffer holds the
+                // region's texels at `offset`.
+                unsafe {
+                    self.device().cmd_copy_buffer_to_image(
+                        cmd,
+                        staging.raw(),
+                        image.raw(),
+                        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                        &[region],
+                    )
+                };
+                self.cmd_image_transition(cmd, image, Access::TransferWrite, after);
+            }
             Ok(())
         })
     }

@@ -156,8 +156,47 @@ fn upload_then_read_back_round_trips_images_and_buffers() {
             words
         );
 
+        // lavapipe's device-local memory is host-coherent: the data went straight in.
+        assert!(buffer.is_host_coherent());
+
         let wrong = ctx.upload_image(&image, &texels[..10], Access::TransferWrite);
         assert!(matches!(wrong, Err(DeviceError::InvalidArgument(_))));
+    });
+}
+
+#[test]
+fn images_uploaded_in_one_submission_round_trip() {
+    with_clean_context(|ctx| {
+        let sampled = Access::SampledRead(ashlight_device::ShaderStages::FRAGMENT);
+        let image = |name: &str, format, width| {
+            Image::new(
+                ctx,
+                &ImageDesc::d2(name, format, width, 3, COPY | vk::ImageUsageFlags::SAMPLED),
+            )
+            .unwrap()
+        };
+        // 5×3 RGBA8 texels end at byte 60: the float image after them must start aligned.
+        let bytes = image("bytes", vk::Format::R8G8B8A8_UNORM, 5);
+        let floats = image("floats", vk::Format::R32G32B32A32_SFLOAT, 7);
+        let byte_texels: Vec<u8> = (0..5 * 3 * 4).map(|i| (i * 11 % 253) as u8).collect();
+        let float_texels: Vec<u8> = (0..7 * 3 * 4)
+            .flat_map(|i| (i as f32 * 0.25 - 3.0).to_le_bytes())
+            .collect();
+        let value = ctx
+            .upload_images_submitted(&[(&bytes, &byte_texels), (&floats, &float_texels)], sampled)
+            .unwrap();
+        ctx.wait_for(value).unwrap();
+        assert_eq!(
+            ctx.read_image(&bytes, sampled, 0, 0).unwrap().tight(),
+            byte_texels
+        );
+        assert_eq!(
+            ctx.read_image(&floats, sampled, 0, 0).unwrap().tight(),
+            float_texels
+        );
+
+        let short = ctx.upload_images_submitted(&[(&bytes, &byte_texels[..8])], sampled);
+        assert!(matches!(short, Err(DeviceError::InvalidArgument(_))));
     });
 }
 

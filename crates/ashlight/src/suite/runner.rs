@@ -99,14 +99,18 @@ impl Runner {
         test: &TestCase,
         scene: &RenderScene,
     ) -> crate::Result<(Rgba8Image, Vec<u8>)> {
-        let out = self.renderer.render(scene, &test.options, false)?;
+        let out = self
+            .renderer
+            .render(scene, &test.options, crate::Readback::Ldr8)?;
         Ok((Rgba8Image::from_output(&out), out.encode_png()?))
     }
 
     fn render_cached(&mut self, test: &TestCase) -> crate::Result<(Rgba8Image, Vec<u8>)> {
         self.cached_scene(&test.scene)?;
         let scene = &self.scenes[&test.scene];
-        let out = self.renderer.render(scene, &test.options, false)?;
+        let out = self
+            .renderer
+            .render(scene, &test.options, crate::Readback::Ldr8)?;
         Ok((Rgba8Image::from_output(&out), out.encode_png()?))
     }
 

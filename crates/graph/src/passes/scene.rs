@@ -196,14 +196,16 @@ impl DeferredGeometry {
             draw_texels.extend(&gpu.normal_from_local[..3]);
             draw_texels.push([draw.group as f32, (draw.first_index / 3) as f32, 0.0, 0.0]);
         }
-        let image = |name: &str, format: vk::Format, texels: &[u8], count: usize| {
-            let height = rows(count) as u32;
+        // Images of whole rows, the last one padded (the texel vectors with it).
+        let image = |name: &str, format: vk::Format, count: &mut usize| {
+            let height = rows(*count) as u32;
             let width = if height == 1 {
-                count.max(1)
+                (*count).max(1)
             } else {
                 GEOMETRY_ROW
             } as u32;
-            let image = ashlight_device::Image::new(
+            *count = width as usize * height as usize;
+            ashlight_device::Image::new(
                 ctx,
                 &ashlight_device::ImageDesc::d2(
                     name,
@@ -212,32 +214,43 @@ impl DeferredGeometry {
                     height,
                     vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
                 ),
-            )?;
-            let mut bytes = texels.to_vec();
-            bytes.resize(width as usize * height as usize * 16, 0);
-            ctx.upload_image(&image, &bytes, crate::textures::TEXTURE_ACCESS)?;
-            Ok::<_, GraphError>(image)
+            )
         };
-        Ok(Some(Self {
+        let (mut vertex_count, mut triangle_count, mut draw_count) = (
+            vertex_texels.len(),
+            triangle_texels.len(),
+            draw_texels.len(),
+        );
+        let geometry = Self {
             vertices: image(
                 "deferred vertices",
                 vk::Format::R32G32B32A32_SFLOAT,
-                bytemuck::cast_slice(&vertex_texels),
-                vertex_texels.len(),
+                &mut vertex_count,
             )?,
             triangles: image(
                 "deferred triangles",
                 vk::Format::R32G32B32A32_UINT,
-                bytemuck::cast_slice(&triangle_texels),
-                triangle_texels.len(),
+                &mut triangle_count,
             )?,
             draws: image(
                 "deferred draws",
                 vk::Format::R32G32B32A32_SFLOAT,
-                bytemuck::cast_slice(&draw_texels),
-                draw_texels.len(),
+                &mut draw_count,
             )?,
-        }))
+        };
+        vertex_texels.resize(vertex_count, [0.0; 4]);
+        triangle_texels.resize(triangle_count, [0; 4]);
+        draw_texels.resize(draw_count, [0.0; 4]);
+        // Not waited for: the frame's submission comes after it on the queue.
+        ctx.upload_images_submitted(
+            &[
+                (&geometry.vertices, bytemuck::cast_slice(&vertex_texels)),
+                (&geometry.triangles, bytemuck::cast_slice(&triangle_texels)),
+                (&geometry.draws, bytemuck::cast_slice(&draw_texels)),
+            ],
+            crate::textures::TEXTURE_ACCESS,
+        )?;
+        Ok(Some(geometry))
     }
 }
 
@@ -524,7 +537,7 @@ impl GpuScene {
             let start = std::time::Instant::now();
             let geometry = DeferredGeometry::upload(ctx, &vertices, &indices, &draws, &gpu_draws)?;
             tracing::debug!(
-                "geometry textures for deferred shading uploaded in {:.1} ms",
+                "geometry textures for deferred shading made and submitted in {:.1} ms",
                 start.elapsed().as_secs_f64() * 1e3
             );
             geometry
