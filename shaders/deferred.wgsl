@@ -77,17 +77,17 @@ const MIXED_DEPTH: f32 = 0.75;
 // The scene's geometry as textures (GpuScene's DeferredGeometry): lavapipe fetches texels
 // with vector gathers but loads storage buffers lane by lane, component by component.
 // Vertices: VERTEX_TEXELS texels each (position, normal, uv0, uv1, tangent, colour in
-// order); triangles: their three vertex indices (vertex offset included); draws:
-// DRAW_TEXELS texels each (world_from_local's four columns, normal_from_local's first
-// three, then the shading group and the first triangle as floats). Texel i lies at
-// (i mod GEOMETRY_ROW, i / GEOMETRY_ROW).
+// order); triangles, scene-wide: their three vertex indices (vertex offset included) and
+// (draw << 16) | shading group; draws: DRAW_TEXELS texels each (world_from_local's four
+// columns, normal_from_local's first three). Texel i lies at (i mod GEOMETRY_ROW,
+// i / GEOMETRY_ROW).
 @group(0) @binding(27) var vertex_texels: texture_2d<f32>;
 @group(0) @binding(28) var triangle_texels: texture_2d<u32>;
 @group(0) @binding(29) var draw_texels: texture_2d<f32>;
 
 const GEOMETRY_ROW: u32 = 4096u;
 const VERTEX_TEXELS: u32 = 5u;
-const DRAW_TEXELS: u32 = 8u;
+const DRAW_TEXELS: u32 = 7u;
 
 fn geometry_texel(i: u32) -> vec2<i32> {
     return vec2<i32>(i32(i % GEOMETRY_ROW), i32(i / GEOMETRY_ROW));
@@ -106,17 +106,32 @@ fn overlay_at(px: vec2<i32>, s: u32) -> vec4<f32> {
     return vec4<f32>(0.0, 0.0, 0.0, 1.0);
 }
 
-fn sees_something(id: vec2<u32>) -> bool {
-    return (id.x & ~VISIBILITY_FRONT_FACING) != 0u;
+// What sample s of pixel px sees: 0 for nothing, else the scene-wide triangle index + 1
+// with VISIBILITY_FRONT_FACING (visibility.wgsl).
+fn visibility_at(px: vec2<i32>, s: u32) -> u32 {
+    return textureLoad(visibility, px, i32(s)).x;
 }
 
-// The draw a sample sees (0 for none: callers check `sees_something`).
-fn draw_of(id: vec2<u32>) -> u32 {
-    return max(id.x & ~VISIBILITY_FRONT_FACING, 1u) - 1u;
+fn sees_something(id: u32) -> bool {
+    return (id & ~VISIBILITY_FRONT_FACING) != 0u;
 }
 
-fn group_of(id: vec2<u32>) -> u32 {
-    return u32(textureLoad(draw_texels, geometry_texel(DRAW_TEXELS * draw_of(id) + 7u), 0).x);
+// The triangle a sample sees (0 for none: callers check `sees_something`).
+fn triangle_of(id: u32) -> u32 {
+    return max(id & ~VISIBILITY_FRONT_FACING, 1u) - 1u;
+}
+
+// The triangle's texel: its corners' vertex indices, then (draw << 16) | shading group.
+fn triangle_texel(id: u32) -> vec4<u32> {
+    return textureLoad(triangle_texels, geometry_texel(triangle_of(id)), 0);
+}
+
+fn draw_of(triangle: vec4<u32>) -> u32 {
+    return triangle.w >> 16u;
+}
+
+fn group_of(triangle: vec4<u32>) -> u32 {
+    return triangle.w & 0xffffu;
 }
 
 @vertex
@@ -139,12 +154,12 @@ fn fs_classify(@builtin(position) position: vec4<f32>) -> Classified {
     var first_group = 0u;
     var seen = false;
     for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
-        let id = textureLoad(visibility, px, i32(s)).xy;
+        let id = visibility_at(px, s);
         let over = overlay_at(px, s);
         // What needs no lighting: the blended colour, and the background seen through it.
         out.color += vec4<f32>(over.rgb, 1.0 - over.a);
         if sees_something(id) {
-            let g = group_of(id);
+            let g = group_of(triangle_texel(id));
             if !seen {
                 first_group = g;
                 out.depth = group_depth(g);
@@ -181,15 +196,9 @@ fn draw_column(draw: u32, column: u32) -> vec4<f32> {
     return textureLoad(draw_texels, geometry_texel(DRAW_TEXELS * draw + column), 0);
 }
 
-// The vertex indices of the triangle `id` names: the draw's first triangle (draw texel 7's
-// y, exact as a float below 2^24) plus the visibility buffer's primitive index.
-fn triangle_corners(id: vec2<u32>) -> vec3<u32> {
-    let first_triangle = u32(draw_column(draw_of(id), 7u).y);
-    return textureLoad(triangle_texels, geometry_texel(first_triangle + id.y), 0).xyz;
-}
-
 // Whether two triangles share a corner (neighbours in one connected, smoothly shaded
-// region: a hard edge or a separate fold has vertices of its own).
+// region: a hard edge or a separate fold has vertices of its own). Corners are scene-wide
+// vertex indices and every draw has vertices of its own, so such triangles are of one draw.
 fn share_a_corner(a: vec3<u32>, b: vec3<u32>) -> bool {
     return any(a == b.xxx) || any(a == b.yyy) || any(a == b.zzz);
 }
@@ -234,10 +243,11 @@ fn depth_of(c0: vec4<f32>, c1: vec4<f32>, c2: vec4<f32>, b: vec3<f32>) -> f32 {
     return c.z / c.w;
 }
 
-// Rebuilds triangle `id` at the pixel centre `xy` (framebuffer coordinates).
-fn reconstruct(id: vec2<u32>, xy: vec2<f32>) -> Visible {
-    let draw = draw_of(id);
-    let corners = triangle_corners(id);
+// Rebuilds the triangle visibility `id` names (its texel `triangle`) at the pixel centre
+// `xy` (framebuffer coordinates).
+fn reconstruct(id: u32, triangle: vec4<u32>, xy: vec2<f32>) -> Visible {
+    let draw = draw_of(triangle);
+    let corners = triangle.xyz;
     let world_from_local = mat4x4<f32>(
         draw_column(draw, 0u),
         draw_column(draw, 1u),
@@ -282,38 +292,38 @@ fn reconstruct(id: vec2<u32>, xy: vec2<f32>) -> Visible {
     let z = depth_of(w0.clip, w1.clip, w2.clip, b);
     let zx = depth_of(w0.clip, w1.clip, w2.clip, bx);
     let zy = depth_of(w0.clip, w1.clip, w2.clip, by);
-    let front = (id.x & VISIBILITY_FRONT_FACING) != 0u;
+    let front = (id & VISIBILITY_FRONT_FACING) != 0u;
     return Visible(point, deriv, front, vec3<f32>(z, zx - z, zy - z), corners);
 }
 
 @fragment
 fn fs_shade(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let px = vec2<i32>(position.xy);
-    var ids: array<vec2<u32>, MAX_SAMPLES>;
+    var ids: array<u32, MAX_SAMPLES>;
     var depths: array<f32, MAX_SAMPLES>;
-    var corners: array<vec3<u32>, MAX_SAMPLES>;
+    var triangles: array<vec4<u32>, MAX_SAMPLES>;
     var transmittance: array<f32, MAX_SAMPLES>;
     // Samples of this group not shaded yet.
     var todo = 0u;
     for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
-        ids[s] = textureLoad(visibility, px, i32(s)).xy;
+        ids[s] = visibility_at(px, s);
         depths[s] = textureLoad(visibility_depth, px, i32(s));
-        corners[s] = triangle_corners(ids[s]);
+        triangles[s] = triangle_texel(ids[s]);
         transmittance[s] = overlay_at(px, s).a;
-        if sees_something(ids[s]) && group_of(ids[s]) == push.group {
+        if sees_something(ids[s]) && group_of(triangles[s]) == push.group {
             todo |= 1u << s;
         }
     }
     var sum = vec4<f32>(0.0);
-    // One shading per surface: the triangle of the first sample left, for every sample of
-    // its draw on a triangle that shares a corner with it and whose depth continues its
-    // plane (neighbours on one smooth surface); a hard edge or a fold of the same mesh in
-    // front of or behind it gets its own trip. A do-while, so that a lane with nothing
+    // One shading per surface: the triangle of the first sample left, for every sample on
+    // it or on a triangle that shares a corner with it and whose depth continues its plane
+    // (neighbours on one smooth surface of the draw); a hard edge or a fold of the same mesh
+    // in front of or behind it gets its own trip. A do-while, so that a lane with nothing
     // left costs no extra trip (lavapipe runs a loop body until every lane has left it).
     loop {
         let first = firstTrailingBit(max(todo, 1u));
         let id = ids[first];
-        let visible = reconstruct(id, position.xy);
+        let visible = reconstruct(id, triangles[first], position.xy);
         let slope = visible.depth.yz;
         let tolerance = abs(slope.x) + abs(slope.y) + 1e-6;
         var weight = 0.0;
@@ -321,9 +331,9 @@ fn fs_shade(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
         for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
             let plane = visible.depth.x + dot(slope, sample_offset(s));
             let continues = abs(plane - depths[s]) <= tolerance;
-            let neighbour = share_a_corner(corners[s], visible.corners) && continues;
-            let same_surface = ids[s].y == id.y || neighbour;
-            if (todo & (1u << s)) != 0u && draw_of(ids[s]) == draw_of(id) && same_surface {
+            let neighbour = share_a_corner(triangles[s].xyz, visible.corners) && continues;
+            let same_surface = triangle_of(ids[s]) == triangle_of(id) || neighbour;
+            if (todo & (1u << s)) != 0u && same_surface {
                 covered |= 1u << s;
                 weight += transmittance[s];
             }

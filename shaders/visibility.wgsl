@@ -9,6 +9,8 @@ enable primitive_index;
 
 struct DrawPush {
     draw: u32,
+    // The scene-wide index of the draw's first triangle.
+    first_triangle: u32,
 }
 
 var<immediate> push: DrawPush;
@@ -19,10 +21,10 @@ fn vs_main(@location(0) position: vec3<f32>) -> @builtin(position) vec4<f32> {
     return clip_position(push.draw, position);
 }
 
-// x: draw index + 1 (0: nothing drawn), with VISIBILITY_FRONT_FACING; y: triangle index
-// within the draw.
+// The scene-wide triangle index + 1 (0: nothing drawn), with VISIBILITY_FRONT_FACING: the
+// deferred shading reads the draw from the triangle (GpuScene's DeferredGeometry).
 @fragment
-fn fs_main(@builtin(primitive_index) triangle: u32, @builtin(front_facing) front_facing: bool) -> @location(0) vec2<u32> {
+fn fs_main(@builtin(primitive_index) triangle: u32, @builtin(front_facing) front_facing: bool) -> @location(0) u32 {
     let front = select(0u, VISIBILITY_FRONT_FACING, front_facing);
-    return vec2<u32>((push.draw + 1u) | front, triangle);
+    return (push.first_triangle + triangle + 1u) | front;
 }

@@ -122,7 +122,7 @@ struct Draw {
     material: vec4<u32>,
 }
 
-// In the visibility buffer's first word (visibility.wgsl): the sample saw a front face.
+// In the visibility buffer (visibility.wgsl): the sample saw a front face.
 const VISIBILITY_FRONT_FACING: u32 = 0x80000000u;
 
 @group(0) @binding(0) var<uniform> frame: Frame;

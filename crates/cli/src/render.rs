@@ -362,12 +362,14 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
         desc.validation = true;
     }
     // The first scene loads (its images decode on the other cores) while the Vulkan context
-    // is created: both take tens of milliseconds.
-    let (ctx, first) = std::thread::scope(|scope| {
+    // and the renderer are created: both take tens of milliseconds.
+    let (renderer, first) = std::thread::scope(|scope| {
         let loader = scope.spawn(|| jobs[0].timed_load());
         let ctx_start = Instant::now();
-        let ctx = Context::new(desc);
-        tracing::debug!("Vulkan context created in {:.1} ms", ms_since(ctx_start));
+        let renderer = Context::new(desc).map_err(Failure::from).and_then(|ctx| {
+            tracing::debug!("Vulkan context created in {:.1} ms", ms_since(ctx_start));
+            Renderer::with_context(ctx).map_err(Failure::from)
+        });
         let first = match loader.join() {
             Ok(loaded) => loaded.map_err(Failure::from),
             Err(_) => Err(Failure::new(
@@ -375,12 +377,11 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
                 "the scene-loading thread panicked",
             )),
         };
-        (ctx, first)
+        (renderer, first)
     });
-    let ctx = ctx?;
+    let mut renderer = renderer?;
     let mut first = Some(first?);
-    let adapter = ctx.adapter().clone();
-    let mut renderer = Renderer::with_context(ctx)?;
+    let adapter = renderer.context().adapter().clone();
     let progress =
         (jobs.len() > 1 && !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()))
             .then(|| indicatif::ProgressBar::new(jobs.len() as u64));

@@ -363,7 +363,9 @@ impl LightingRenderer {
         self.bind_scene(pc, scene, vk::PipelineBindPoint::GRAPHICS, slot, None)?;
         for (i, draw) in scene.draws.iter().enumerate().filter(|(_, d)| !d.blended) {
             set_facing(pc, draw);
-            self.push_constants(pc, &(i as u32).to_le_bytes());
+            // `DrawPush` in visibility.wgsl: the draw and its first scene-wide triangle.
+            let push = [i as u32, draw.first_index / 3];
+            self.push_constants(pc, bytemuck::bytes_of(&push));
             draw_indexed(pc, draw);
         }
         Ok(())

@@ -18,7 +18,7 @@ pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
 /// The shadow-map format.
 pub const SHADOW_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 /// The visibility buffer of deferred shading: draw (+ facing) and triangle per sample.
-pub const VISIBILITY_FORMAT: vk::Format = vk::Format::R32G32_UINT;
+pub const VISIBILITY_FORMAT: vk::Format = vk::Format::R32_UINT;
 /// The depth format of deferred shading: its visibility pass (no stencil: the deferred path
 /// draws no planar shadows) and its per-pixel pass (each pixel's shading-group code).
 pub const DEFERRED_DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;

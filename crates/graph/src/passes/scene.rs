@@ -133,10 +133,11 @@ pub(crate) struct DeferredGeometry {
     /// Per vertex, `VERTEX_TEXELS` RGBA32F texels: position, normal, uv0, uv1, tangent,
     /// colour, packed in that order.
     pub(crate) vertices: ashlight_device::Image,
-    /// Per triangle, one RGBA32UI texel: its corners' vertex indices (offset included).
+    /// Per triangle of the scene, one RGBA32UI texel: its corners' vertex indices (offset
+    /// included) and (draw << 16) | shading group.
     pub(crate) triangles: ashlight_device::Image,
-    /// Per draw, `DRAW_TEXELS` RGBA32F texels: world_from_local's columns, the first three
-    /// of normal_from_local, then (shading group, first triangle, 0, 0).
+    /// Per draw, `DRAW_TEXELS` RGBA32F texels: world_from_local's columns, then the first
+    /// three of normal_from_local.
     pub(crate) draws: ashlight_device::Image,
 }
 
@@ -144,11 +145,12 @@ pub(crate) struct DeferredGeometry {
 const GEOMETRY_ROW: usize = 4096;
 /// Texels per vertex and per draw (`VERTEX_TEXELS`, `DRAW_TEXELS`).
 const VERTEX_TEXELS: usize = 5;
-const DRAW_TEXELS: usize = 8;
+const DRAW_TEXELS: usize = 7;
 
 impl DeferredGeometry {
     /// Uploads the geometry textures; `None` when they would exceed the device's image
-    /// size, or hold a triangle or group index a float cannot carry exactly (2^24).
+    /// size, or the scene has 2^24 triangles, 2^16 draws or 2^16 shading groups or more
+    /// (the visibility buffer's and the triangle texels' packing).
     fn upload(
         ctx: &Context,
         vertices: &[MeshVertex],
@@ -159,7 +161,10 @@ impl DeferredGeometry {
         let triangles = indices.len() / 3;
         let max_rows = ctx.capabilities().max_image_dimension_2d as usize;
         let rows = |texels: usize| texels.div_ceil(GEOMETRY_ROW).max(1);
+        let groups = draws.iter().map(|d| d.group + 1).max().unwrap_or(0);
         if triangles >= 1 << 24
+            || draws.len() > 1 << 16
+            || groups > 1 << 16
             || [
                 vertices.len() * VERTEX_TEXELS,
                 triangles,
@@ -182,19 +187,19 @@ impl DeferredGeometry {
             ]);
         }
         let mut triangle_texels: Vec<[u32; 4]> = Vec::with_capacity(triangles);
-        for draw in draws {
+        for (i, draw) in draws.iter().enumerate() {
             let first = draw.first_index as usize;
             let corners = &indices[first..first + draw.index_count as usize];
+            let draw_and_group = (i as u32) << 16 | draw.group;
             for t in corners.chunks_exact(3) {
                 let at = |k: usize| (t[k] as i64 + draw.vertex_offset as i64) as u32;
-                triangle_texels.push([at(0), at(1), at(2), 0]);
+                triangle_texels.push([at(0), at(1), at(2), draw_and_group]);
             }
         }
         let mut draw_texels: Vec<[f32; 4]> = Vec::with_capacity(draws.len() * DRAW_TEXELS);
-        for (draw, gpu) in draws.iter().zip(gpu_draws) {
+        for gpu in gpu_draws {
             draw_texels.extend(gpu.world_from_local);
             draw_texels.extend(&gpu.normal_from_local[..3]);
-            draw_texels.push([draw.group as f32, (draw.first_index / 3) as f32, 0.0, 0.0]);
         }
         // Images of whole rows, the last one padded (the texel vectors with it).
         let image = |name: &str, format: vk::Format, count: &mut usize| {
