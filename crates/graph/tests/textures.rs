@@ -1,6 +1,7 @@
-//! Texture upload on lavapipe (validation on): GPU mip chains in the right colour space
-//! (textures.md §3: sRGB averaged in linear light), every level the box average of the one
-//! above, the texture set's defaults, and the timing of a 1024² chain.
+//! Texture upload on lavapipe (validation on): mip chains of every generator (host, compute,
+//! blits) in the right colour space (textures.md §3: sRGB averaged in linear light), every
+//! level the box average of the one above, the texture set's defaults, and the timing of a
+//! 1024² chain.
 
 use ashlight_device::testing::with_clean_context;
 use ashlight_device::{Context, ReadbackImage};
@@ -32,11 +33,28 @@ fn upload_one(ctx: &Context, t: &Texture) -> GpuTexture {
 
 fn upload_one_with(ctx: &Context, t: &Texture, mips: MipGeneration) -> GpuTexture {
     let (mut v, stats) = upload_textures_with(ctx, &[t], mips).expect("upload");
-    if mips == MipGeneration::Blits {
-        assert_eq!(stats.mip_dispatches, 0, "blits only");
-    }
+    let levels = v[0].mip_levels() - 1;
+    // Each generator made every level, and no other generator ran.
+    let made = match mips {
+        // lavapipe is a CPU device: Auto makes the mips on the host.
+        MipGeneration::Auto | MipGeneration::Host => (levels, 0, 0),
+        MipGeneration::Compute => (0, levels, 0),
+        MipGeneration::Blits => (0, 0, levels),
+    };
+    assert_eq!(
+        (stats.host_levels, stats.mip_dispatches, stats.blits),
+        made,
+        "{mips:?}: levels made on the host, by dispatches, by blits"
+    );
     v.remove(0)
 }
+
+const GENERATORS: [MipGeneration; 4] = [
+    MipGeneration::Auto,
+    MipGeneration::Host,
+    MipGeneration::Compute,
+    MipGeneration::Blits,
+];
 
 fn read(ctx: &Context, t: &GpuTexture, level: u32) -> ReadbackImage {
     ctx.read_image(t.image(), TEXTURE_ACCESS, level, 0)
@@ -146,9 +164,9 @@ fn every_mip_level_is_the_box_average_of_the_level_above() {
                 ]
             })
             .collect();
-        // Both generators: the compute shader (what Auto picks on lavapipe) and the blit
-        // fallback.
-        for mips in [MipGeneration::Auto, MipGeneration::Blits] {
+        // Every generator: on the host (what Auto picks on lavapipe), the compute shader and
+        // the blit fallback.
+        for mips in GENERATORS {
             for cs in [ColorSpace::Srgb, ColorSpace::Linear] {
                 let t = upload_one_with(ctx, &texture(n, n, pixels.clone(), cs), mips);
                 assert_eq!(t.mip_levels(), 7);
@@ -184,7 +202,7 @@ fn odd_sizes_get_a_full_chain_of_in_range_averages() {
     // 5×3 → 2×1 → 1×1: each texel is the mean of its footprint in the level above, so a
     // constant texture stays that constant at every level, whichever generator runs.
     with_clean_context(|ctx| {
-        for mips in [MipGeneration::Auto, MipGeneration::Blits] {
+        for mips in GENERATORS {
             let t = upload_one_with(
                 ctx,
                 &texture(5, 3, [90, 160, 30, 255].repeat(15), ColorSpace::Srgb),
@@ -258,12 +276,16 @@ fn timing_of_a_1024_squared_mip_chain() {
         let n = 1024u32;
         let pixels: Vec<u8> = (0..n * n * 4).map(|i| (i % 251) as u8).collect();
         let t = texture(n, n, pixels, ColorSpace::Srgb);
+        let start = std::time::Instant::now();
         let (v, stats) = upload_textures(ctx, &[&t]).unwrap();
         assert_eq!(v[0].mip_levels(), 11);
         println!(
-            "1024² sRGB upload + GPU mip chain ({} compute dispatches, {} blits): {:.1} ms",
+            "1024² sRGB upload + mip chain ({} levels from the host, {} compute dispatches, \
+             {} blits): {:.1} ms, {:.1} ms of it waiting for the GPU",
+            stats.host_levels,
             stats.mip_dispatches,
             stats.blits,
+            start.elapsed().as_secs_f64() * 1e3,
             stats.gpu_time.as_secs_f64() * 1e3
         );
     });

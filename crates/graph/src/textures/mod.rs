@@ -23,6 +23,7 @@ mod environment;
 mod equirect;
 mod error;
 mod hash;
+mod host_mips;
 mod mipmaps;
 mod params;
 mod sampler;
