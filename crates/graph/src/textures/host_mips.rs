@@ -102,7 +102,7 @@ fn footprints(above: u32, size: u32) -> Vec<(usize, usize)> {
     (0..size)
         .map(|i| {
             let first = i * above / size;
-            let last = (((i + 1) * above + size - 1) / size).min(above) - 1;
+            let last = ((i + 1) * above).div_ceil(size).min(above) - 1;
             (first as usize, last as usize)
         })
         .collect()
