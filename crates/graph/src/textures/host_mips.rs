@@ -91,9 +91,23 @@ fn unorm8(v: u8) -> f32 {
 }
 
 /// The UNORM8 value a shader stores for `x`: scaled, rounded to nearest, ties to even (as
-/// the GPU's conversion does, so that host and compute chains agree).
+/// the GPU's conversion does, so that host and compute chains agree). Adding and taking
+/// away 1.5 · 2^23 rounds a float below 2^22 that way in one step.
 fn to_unorm8(x: f32) -> u8 {
-    (x.clamp(0.0, 1.0) * 255.0).round_ties_even() as u8
+    const ROUND: f32 = 12_582_912.0;
+    ((x.clamp(0.0, 1.0) * 255.0 + ROUND) - ROUND) as u8
+}
+
+/// Per channel, the value a shader reads for each 8-bit value: decoded from sRGB for the
+/// colour channels of sRGB textures, UNORM otherwise.
+fn read_tables(srgb: bool) -> &'static [[f32; 256]; 4] {
+    static TABLES: OnceLock<[[[f32; 256]; 4]; 2]> = OnceLock::new();
+    let tables = TABLES.get_or_init(|| {
+        let unorm: [f32; 256] = std::array::from_fn(|v| unorm8(v as u8));
+        let decode = SrgbTables::get().decode;
+        [[unorm; 4], [decode, decode, decode, unorm]]
+    });
+    &tables[usize::from(srgb)]
 }
 
 /// Per texel of a level `size` wide (along one axis), the first and last texel of the level
@@ -108,35 +122,52 @@ fn footprints(above: u32, size: u32) -> Vec<(usize, usize)> {
         .collect()
 }
 
-/// One level of an RGBA8 image from the level above it (`w × h`, tightly packed).
+/// One level of an RGBA8 image from the level above it (`w × h`, tightly packed). The sums
+/// run in the compute shader's order (rows, then texels of a row), so the floats agree.
 fn next_level(above: &[u8], w: u32, h: u32, srgb: bool) -> Vec<u8> {
     let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
-    let (xs, ys) = (footprints(w, nw), footprints(h, nh));
-    let tables = SrgbTables::get();
+    let read = read_tables(srgb);
+    let encoding = SrgbTables::get();
+    let store = |c: usize, mean: f32| {
+        if srgb && c < 3 {
+            encoding.encode(mean)
+        } else {
+            to_unorm8(mean)
+        }
+    };
+    let row = w as usize * 4;
     let mut out = Vec::with_capacity(nw as usize * nh as usize * 4);
+    if w % 2 == 0 && h % 2 == 0 {
+        // Every footprint is a 2×2 block.
+        for pair in above.chunks_exact(2 * row) {
+            let (upper, lower) = pair.split_at(row);
+            for (a, b) in upper.chunks_exact(8).zip(lower.chunks_exact(8)) {
+                for c in 0..4 {
+                    let t = &read[c];
+                    let sum = t[a[c] as usize]
+                        + t[a[4 + c] as usize]
+                        + t[b[c] as usize]
+                        + t[b[4 + c] as usize];
+                    out.push(store(c, sum / 4.0));
+                }
+            }
+        }
+        return out;
+    }
+    let (xs, ys) = (footprints(w, nw), footprints(h, nh));
     for &(y0, y1) in &ys {
         for &(x0, x1) in &xs {
             let mut sums = [0.0f32; 4];
             for y in y0..=y1 {
-                let row = &above[y * w as usize * 4..];
-                for texel in row[x0 * 4..(x1 + 1) * 4].chunks_exact(4) {
-                    for (c, (sum, &v)) in sums.iter_mut().zip(texel).enumerate() {
-                        *sum += if srgb && c < 3 {
-                            tables.decode[v as usize]
-                        } else {
-                            unorm8(v)
-                        };
+                for texel in above[y * row + x0 * 4..y * row + (x1 + 1) * 4].chunks_exact(4) {
+                    for (c, sum) in sums.iter_mut().enumerate() {
+                        *sum += read[c][texel[c] as usize];
                     }
                 }
             }
             let count = ((x1 - x0 + 1) * (y1 - y0 + 1)) as f32;
             for (c, sum) in sums.into_iter().enumerate() {
-                let mean = sum / count;
-                out.push(if srgb && c < 3 {
-                    tables.encode(mean)
-                } else {
-                    to_unorm8(mean)
-                });
+                out.push(store(c, sum / count));
             }
         }
     }
