@@ -137,7 +137,7 @@ fn next_level(above: &[u8], w: u32, h: u32, srgb: bool) -> Vec<u8> {
     };
     let row = w as usize * 4;
     let mut out = Vec::with_capacity(nw as usize * nh as usize * 4);
-    if w % 2 == 0 && h % 2 == 0 {
+    if w.is_multiple_of(2) && h.is_multiple_of(2) {
         // Every footprint is a 2×2 block.
         for pair in above.chunks_exact(2 * row) {
             let (upper, lower) = pair.split_at(row);
