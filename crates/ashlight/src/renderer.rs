@@ -215,7 +215,6 @@ impl Renderer {
             lights.truncate(ashlight_graph::passes::MAX_LIGHTS);
         }
 
-        let upload_start = Instant::now();
         let objects: Vec<SceneObject<'_>> = scene
             .objects
             .iter()
@@ -227,18 +226,39 @@ impl Renderer {
                 planar_receiver: o.planar_receiver,
             })
             .collect();
-        let gpu_scene =
-            GpuScene::upload_for(&self.ctx, &objects, &scene.textures, Some(&settings))?;
-        let upload_ms = upload_start.elapsed().as_secs_f64() * 1e3;
-
+        let pending = GpuScene::prepare(&self.ctx, &objects, Some(&settings))?;
         self.configure_environment(scene, options)?;
         let big = vk::Extent2D {
             width: w * factor,
             height: h * factor,
         };
-        let mut prepared =
-            self.lighting
-                .prepare_frame(0, big, &gpu_scene, &camera.camera, &lights, &settings)?;
+        // The upload (buffers, geometry textures, texture mips and copies) runs on its own
+        // thread while this one creates the frame's pipelines: both take tens of
+        // milliseconds, and pipeline creation leaves cores idle once only the longest
+        // compile is left.
+        let (ctx, lighting) = (&self.ctx, &mut self.lighting);
+        let (prepared, uploaded) = std::thread::scope(|threads| {
+            let upload = threads.spawn(|| {
+                let start = Instant::now();
+                let gpu_scene = pending.upload(ctx, &scene.textures);
+                (gpu_scene, start.elapsed().as_secs_f64() * 1e3)
+            });
+            let prepared = lighting.prepare_frame(
+                0,
+                big,
+                pending.layout(),
+                &camera.camera,
+                &lights,
+                &settings,
+            );
+            let uploaded = upload
+                .join()
+                .map_err(|_| Error::InvalidOption("the scene-upload thread panicked".into()));
+            (prepared, uploaded)
+        });
+        let (gpu_scene, upload_ms) = uploaded?;
+        let gpu_scene = gpu_scene?;
+        let mut prepared = prepared?;
         let v = camera.viewport;
         if v.extent.width != w || v.extent.height != h {
             prepared.set_viewport(vk::Rect2D {

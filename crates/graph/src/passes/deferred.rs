@@ -17,7 +17,7 @@ use super::frame::{
     DrawSet, ForwardDraw, ForwardState, LightingRenderer, PreparedFrame,
 };
 use super::pipelines::{PipelineKind, DEFERRED_DEPTH_FORMAT, HDR_FORMAT, VISIBILITY_FORMAT};
-use super::scene::GpuScene;
+use super::scene::{GpuScene, SceneLayout};
 use super::settings::{LightingSettings, MsaaShading, PhongMode, DEFERRED_MIN_TEXTURE_SAMPLES};
 use super::specialization::{ForwardConstants, FrameConstants};
 use crate::error::GraphError;
@@ -108,7 +108,7 @@ fn set_scissor(pc: &PassContext<'_>, rect: vk::Rect2D) {
 
 /// The texture samples per fragment of the opaque draws' materials, averaged over their
 /// triangles.
-fn mean_texture_samples(scene: &GpuScene) -> f32 {
+fn mean_texture_samples(scene: &SceneLayout) -> f32 {
     let (mut samples, mut triangles) = (0.0, 0.0);
     for d in scene.draws.iter().filter(|d| !d.blended) {
         let t = (d.index_count / 3) as f32;
@@ -127,7 +127,7 @@ fn mean_texture_samples(scene: &GpuScene) -> f32 {
 }
 
 /// The shading groups the opaque draws use, ascending, each with its opaque draws.
-fn opaque_draws_by_group(scene: &GpuScene) -> Vec<(u32, Vec<usize>)> {
+fn opaque_draws_by_group(scene: &SceneLayout) -> Vec<(u32, Vec<usize>)> {
     let mut groups: std::collections::BTreeMap<u32, Vec<usize>> = Default::default();
     for (i, d) in scene.draws.iter().enumerate().filter(|(_, d)| !d.blended) {
         groups.entry(d.group).or_default().push(i);
@@ -136,13 +136,13 @@ fn opaque_draws_by_group(scene: &GpuScene) -> Vec<(u32, Vec<usize>)> {
 }
 
 /// Whether the frame has blended draws, composed through the overlay.
-fn has_overlay(scene: &GpuScene) -> bool {
+fn has_overlay(scene: &SceneLayout) -> bool {
     scene.draws.iter().any(|d| d.blended)
 }
 
 /// The pipeline of shading group `g`'s pass (`overlay`: the frame has blended draws).
-fn shade_kind(scene: &GpuScene, frame: FrameConstants, g: u32, overlay: bool) -> PipelineKind {
-    let material = scene.shading_groups[g as usize].material;
+fn shade_kind(scene: &SceneLayout, frame: FrameConstants, g: u32, overlay: bool) -> PipelineKind {
+    let material = scene.group_materials[g as usize];
     PipelineKind::DeferredShade {
         overlay,
         constants: ForwardConstants {
@@ -160,7 +160,7 @@ fn shade_kind(scene: &GpuScene, frame: FrameConstants, g: u32, overlay: bool) ->
 pub(super) fn deferred_pipelines(
     settings: &LightingSettings,
     frame: FrameConstants,
-    scene: &GpuScene,
+    scene: &SceneLayout,
 ) -> Vec<PipelineKind> {
     let overlay = has_overlay(scene);
     let mut kinds = vec![
@@ -190,7 +190,7 @@ impl LightingRenderer {
     pub(super) fn deferred_possible(
         &self,
         settings: &LightingSettings,
-        scene: &GpuScene,
+        scene: &SceneLayout,
         planar_lights: &[Vec4],
     ) -> bool {
         let masked = scene.draws.iter().any(|d| {
@@ -213,8 +213,8 @@ impl LightingRenderer {
             && planar_lights.is_empty()
             && !self.environment.as_ref().is_some_and(|e| e.background)
             && !masked
-            && scene.shading_groups.len() < 1 << 16
-            && scene.deferred.is_some()
+            && scene.group_materials.len() < 1 << 16
+            && scene.deferred_geometry
     }
 
     /// Adds the visibility, overlay and deferred shading passes; returns the resolved HDR
@@ -453,7 +453,7 @@ impl LightingRenderer {
     /// Makes the blank overlay a frame of `scene` without blended draws binds (once).
     pub(super) fn prepare_blank_overlay(
         &mut self,
-        scene: &GpuScene,
+        scene: &SceneLayout,
         samples: u32,
     ) -> Result<(), GraphError> {
         if has_overlay(scene) || self.blank_overlay.is_some() {

@@ -12,7 +12,7 @@ use super::pipelines::{
     LightingPipelines, PipelineKind, AOV_DEPTH_FORMAT, AOV_FORMATS, DEPTH_FORMAT, HDR_FORMAT,
     LDR_FORMAT, SHADOW_FORMAT,
 };
-use super::scene::{DrawItem, GpuScene};
+use super::scene::{DrawItem, GpuScene, SceneLayout};
 use super::settings::LightingSettings;
 use super::specialization::{ForwardConstants, FrameConstants};
 use crate::error::GraphError;
@@ -296,7 +296,7 @@ pub(super) struct ForwardState {
 pub(super) fn forward_kind(
     settings: &LightingSettings,
     frame: FrameConstants,
-    scene: &GpuScene,
+    scene: &SceneLayout,
     i: usize,
     overlay: bool,
 ) -> PipelineKind {
@@ -391,12 +391,13 @@ impl LightingRenderer {
 
     /// Works out the frame on the CPU (lights in view space, shadow cameras), writes frame
     /// slot `slot`'s uniforms (its previous frame must have finished) and creates the
-    /// pipelines the settings need.
+    /// pipelines the settings need. It needs only the scene's layout (a [`GpuScene`]
+    /// dereferences to one), so it can run while [`super::PendingScene::upload`] does.
     pub fn prepare_frame(
         &mut self,
         slot: usize,
         extent: vk::Extent2D,
-        scene: &GpuScene,
+        scene: &SceneLayout,
         camera: &Camera,
         lights: &[LightDesc],
         settings: &LightingSettings,

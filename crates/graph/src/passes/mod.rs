@@ -26,7 +26,9 @@ pub use lights::{
 pub use pipelines::{
     AOV_DEPTH_FORMAT, AOV_FORMATS, DEPTH_FORMAT, HDR_FORMAT, LDR_FORMAT, SHADOW_FORMAT,
 };
-pub use scene::{gpu_material, DrawItem, GpuScene, MeshVertex, SceneObject};
+pub use scene::{
+    gpu_material, DrawItem, GpuScene, MeshVertex, PendingScene, SceneLayout, SceneObject,
+};
 pub use settings::{
     LightingSettings, MsaaShading, PhongMode, ShadingModel, ShadowSettings, ShadowTechniques,
     SpecularForm, Tonemap, DEFERRED_MIN_TEXTURE_SAMPLES,

@@ -12,6 +12,7 @@ use ashlight_scene::{Aabb, AlphaMode, Material, Primitive, Scene, Texture, Textu
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec4};
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// The interleaved vertex every lighting shader reads (locations 0 to 5).
 #[repr(C)]
@@ -99,16 +100,33 @@ pub struct SceneObject<'a> {
     pub planar_receiver: Option<Vec4>,
 }
 
+/// What the lighting passes choose their pipelines by, known before anything is uploaded:
+/// the draws, their materials' constants, the shading groups' materials, the bounds, and
+/// whether the geometry textures of deferred shading are made. A [`GpuScene`] dereferences to
+/// its layout.
+#[derive(Debug)]
+pub struct SceneLayout {
+    /// The draws.
+    pub draws: Vec<DrawItem>,
+    /// World bounds of everything.
+    pub bounds: Aabb,
+    /// Per material (as `DrawItem::material` indexes them), the forward shaders' constants.
+    pub(crate) material_constants: Vec<MaterialConstants>,
+    /// Per shading group (`DrawItem::group`), its material.
+    pub(crate) group_materials: Vec<u32>,
+    /// Whether the upload makes the geometry textures deferred shading reads.
+    pub(crate) deferred_geometry: bool,
+}
+
 /// The scene's geometry, draws and materials on the GPU.
 pub struct GpuScene {
+    pub(crate) layout: Arc<SceneLayout>,
     pub(crate) textures: TextureSet,
     /// Per draw, the (view, sampler) of each texture slot.
     pub(crate) draw_textures: Vec<[TextureBinding; 6]>,
     pub(crate) vertices: Buffer,
     pub(crate) indices: Buffer,
     pub(crate) draw_buffer: Buffer,
-    /// Per material (as `DrawItem::material` indexes them), the forward shaders' constants.
-    pub(crate) material_constants: Vec<MaterialConstants>,
     /// The materials as a uniform buffer, one every `material_stride` bytes: each draw binds
     /// its own as `draw_material` (frame.wgsl), which the shaders read at constant offsets —
     /// on lavapipe far cheaper than indexing a storage buffer per fragment.
@@ -121,10 +139,29 @@ pub struct GpuScene {
     /// The distinct (material, textures) pairs of the draws, in order of first use; each
     /// draw's is `GpuDraw::material[1]`. Deferred shading lights one group per pass.
     pub(crate) shading_groups: Vec<ShadingGroup>,
-    /// The draws.
-    pub draws: Vec<DrawItem>,
-    /// World bounds of everything.
-    pub bounds: Aabb,
+}
+
+impl std::ops::Deref for GpuScene {
+    type Target = SceneLayout;
+
+    fn deref(&self) -> &SceneLayout {
+        &self.layout
+    }
+}
+
+/// A scene gathered on the CPU and not uploaded yet ([`GpuScene::prepare`]): its
+/// [`SceneLayout`] is final, so pipelines can be made from it while [`PendingScene::upload`]
+/// runs on another thread.
+pub struct PendingScene {
+    layout: Arc<SceneLayout>,
+    vertices: Vec<MeshVertex>,
+    indices: Vec<u32>,
+    gpu_draws: Vec<GpuDraw>,
+    materials: Vec<GpuMaterial>,
+    /// Per draw, the texture index of each slot (a binding once the textures are up).
+    draw_slots: Vec<[Option<usize>; 6]>,
+    /// Per shading group, its material and the texture index of each slot.
+    groups: Vec<(u32, [Option<usize>; 6])>,
 }
 
 /// The scene's geometry as textures for deferred shading (deferred.wgsl, bindings 27–29):
@@ -147,34 +184,35 @@ const GEOMETRY_ROW: usize = 4096;
 const VERTEX_TEXELS: usize = 5;
 const DRAW_TEXELS: usize = 7;
 
+/// Rows of the geometry textures holding `texels` texels.
+fn geometry_rows(texels: usize) -> usize {
+    texels.div_ceil(GEOMETRY_ROW).max(1)
+}
+
 impl DeferredGeometry {
-    /// Uploads the geometry textures; `None` when they would exceed the device's image
-    /// size, or the scene has 2^24 triangles, 2^16 draws or 2^16 shading groups or more
-    /// (the visibility buffer's and the triangle texels' packing).
+    /// Whether the geometry textures of `vertices` vertices, `triangles` triangles, `draws`
+    /// draws and `groups` shading groups fit: within the device's image size, and below 2^24
+    /// triangles, 2^16 draws and 2^16 groups (the visibility buffer's and the triangle
+    /// texels' packing).
+    fn fits(ctx: &Context, vertices: usize, triangles: usize, draws: usize, groups: usize) -> bool {
+        let max_rows = ctx.capabilities().max_image_dimension_2d as usize;
+        triangles < 1 << 24
+            && draws <= 1 << 16
+            && groups <= 1 << 16
+            && [vertices * VERTEX_TEXELS, triangles, draws * DRAW_TEXELS]
+                .iter()
+                .all(|&t| geometry_rows(t) <= max_rows)
+    }
+
+    /// Uploads the geometry textures (which [`DeferredGeometry::fits`] allows).
     fn upload(
         ctx: &Context,
         vertices: &[MeshVertex],
         indices: &[u32],
         draws: &[DrawItem],
         gpu_draws: &[GpuDraw],
-    ) -> Result<Option<Self>, GraphError> {
+    ) -> Result<Self, GraphError> {
         let triangles = indices.len() / 3;
-        let max_rows = ctx.capabilities().max_image_dimension_2d as usize;
-        let rows = |texels: usize| texels.div_ceil(GEOMETRY_ROW).max(1);
-        let groups = draws.iter().map(|d| d.group + 1).max().unwrap_or(0);
-        if triangles >= 1 << 24
-            || draws.len() > 1 << 16
-            || groups > 1 << 16
-            || [
-                vertices.len() * VERTEX_TEXELS,
-                triangles,
-                draws.len() * DRAW_TEXELS,
-            ]
-            .iter()
-            .any(|&t| rows(t) > max_rows)
-        {
-            return Ok(None);
-        }
         let mut vertex_texels: Vec<[f32; 4]> = Vec::with_capacity(vertices.len() * VERTEX_TEXELS);
         for v in vertices {
             let (p, n, t, c) = (v.position, v.normal, v.tangent, v.color);
@@ -203,7 +241,7 @@ impl DeferredGeometry {
         }
         // Images of whole rows, the last one padded (the texel vectors with it).
         let image = |name: &str, format: vk::Format, count: &mut usize| {
-            let height = rows(*count) as u32;
+            let height = geometry_rows(*count) as u32;
             let width = if height == 1 {
                 (*count).max(1)
             } else {
@@ -255,7 +293,7 @@ impl DeferredGeometry {
             ],
             crate::textures::TEXTURE_ACCESS,
         )?;
-        Ok(Some(geometry))
+        Ok(geometry)
     }
 }
 
@@ -422,9 +460,18 @@ impl GpuScene {
         textures: &[Texture],
         settings: Option<&LightingSettings>,
     ) -> Result<Self, GraphError> {
+        Self::prepare(ctx, objects, settings)?.upload(ctx, textures)
+    }
+
+    /// The CPU half of [`GpuScene::upload_for`]: gathers the objects into one vertex and one
+    /// index list, the draws, materials and shading groups.
+    pub fn prepare(
+        ctx: &Context,
+        objects: &[SceneObject<'_>],
+        settings: Option<&LightingSettings>,
+    ) -> Result<PendingScene, GraphError> {
         let may_defer =
             settings.is_none_or(|s| s.msaa > 1 && s.msaa_shading != MsaaShading::Forward);
-        // Per draw, the texture index of each slot (a binding once the textures are up).
         let mut draw_slots: Vec<[Option<usize>; 6]> = Vec::with_capacity(objects.len());
         let mut vertices: Vec<MeshVertex> = Vec::new();
         let mut indices: Vec<u32> = Vec::new();
@@ -503,6 +550,44 @@ impl GpuScene {
                 detail: "the scene has no triangles to draw".into(),
             });
         }
+        let deferred_geometry = may_defer
+            && ctx.capabilities().primitive_id
+            && DeferredGeometry::fits(
+                ctx,
+                vertices.len(),
+                indices.len() / 3,
+                draws.len(),
+                groups.len(),
+            );
+        let layout = SceneLayout {
+            draws,
+            bounds,
+            material_constants: materials.iter().map(MaterialConstants::of).collect(),
+            group_materials: groups.iter().map(|(material, _)| *material).collect(),
+            deferred_geometry,
+        };
+        Ok(PendingScene {
+            layout: Arc::new(layout),
+            vertices,
+            indices,
+            gpu_draws,
+            materials,
+            draw_slots,
+            groups,
+        })
+    }
+}
+
+impl PendingScene {
+    /// The draws, materials and groups pipelines are chosen by.
+    pub fn layout(&self) -> &SceneLayout {
+        &self.layout
+    }
+
+    /// Uploads the geometry, draws and materials, and the textures the materials refer to
+    /// (indices into `textures`, as in [`Scene::textures`]). Texture copies are submitted
+    /// last and not waited for (later submissions on the queue see them done).
+    pub fn upload(&self, ctx: &Context, textures: &[Texture]) -> Result<GpuScene, GraphError> {
         let upload =
             |name: &str, bytes: &[u8], usage| ctx.create_buffer_with_data(name, bytes, usage);
         let size = std::mem::size_of::<GpuMaterial>() as u64;
@@ -511,26 +596,24 @@ impl GpuScene {
             .min_uniform_buffer_offset_alignment
             .max(16);
         let material_stride = size.div_ceil(align) * align;
-        let mut uniform_bytes = vec![0u8; material_stride as usize * materials.len()];
-        for (i, m) in materials.iter().enumerate() {
+        let mut uniform_bytes = vec![0u8; material_stride as usize * self.materials.len()];
+        for (i, m) in self.materials.iter().enumerate() {
             let at = i * material_stride as usize;
             uniform_bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(m));
         }
-        let (vertex_buffer, index_buffer) = (
-            upload(
-                "scene vertices",
-                bytemuck::cast_slice(&vertices),
-                vk::BufferUsageFlags::VERTEX_BUFFER,
-            )?,
-            upload(
-                "scene indices",
-                bytemuck::cast_slice(&indices),
-                vk::BufferUsageFlags::INDEX_BUFFER,
-            )?,
-        );
+        let vertex_buffer = upload(
+            "scene vertices",
+            bytemuck::cast_slice(&self.vertices),
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+        )?;
+        let index_buffer = upload(
+            "scene indices",
+            bytemuck::cast_slice(&self.indices),
+            vk::BufferUsageFlags::INDEX_BUFFER,
+        )?;
         let draw_buffer = upload(
             "scene draws",
-            bytemuck::cast_slice(&gpu_draws),
+            bytemuck::cast_slice(&self.gpu_draws),
             vk::BufferUsageFlags::STORAGE_BUFFER,
         )?;
         let material_uniforms = upload(
@@ -538,19 +621,25 @@ impl GpuScene {
             &uniform_bytes,
             vk::BufferUsageFlags::UNIFORM_BUFFER,
         )?;
-        let deferred = if may_defer && ctx.capabilities().primitive_id {
+        let deferred = if self.layout.deferred_geometry {
             let start = std::time::Instant::now();
-            let geometry = DeferredGeometry::upload(ctx, &vertices, &indices, &draws, &gpu_draws)?;
+            let geometry = DeferredGeometry::upload(
+                ctx,
+                &self.vertices,
+                &self.indices,
+                &self.layout.draws,
+                &self.gpu_draws,
+            )?;
             tracing::debug!(
                 "geometry textures for deferred shading made and submitted in {:.1} ms",
                 start.elapsed().as_secs_f64() * 1e3
             );
-            geometry
+            Some(geometry)
         } else {
             None
         };
-        // Textures last: their copies and mip generation are submitted without waiting, so
-        // they run while the caller prepares pipelines (no later upload here waits for them).
+        // Textures last: their copies are submitted without waiting, so they run while the
+        // caller goes on (no later upload here waits for them).
         let texture_set =
             TextureSet::from_textures(ctx, textures).map_err(|e| GraphError::InvalidResource {
                 resource: "textures".into(),
@@ -566,27 +655,26 @@ impl GpuScene {
                 texture_set.binding(reference.as_ref(), SLOT_DEFAULTS[i])
             })
         };
-        let draw_textures = draw_slots.iter().map(bindings).collect();
-        let shading_groups = groups
+        let draw_textures = self.draw_slots.iter().map(bindings).collect();
+        let shading_groups = self
+            .groups
             .iter()
             .map(|(material, slots)| ShadingGroup {
                 material: *material,
                 textures: bindings(slots),
             })
             .collect();
-        Ok(Self {
+        Ok(GpuScene {
+            layout: self.layout.clone(),
             deferred,
             textures: texture_set,
             draw_textures,
             vertices: vertex_buffer,
             indices: index_buffer,
             draw_buffer,
-            material_constants: materials.iter().map(MaterialConstants::of).collect(),
             material_uniforms,
             material_stride,
             shading_groups,
-            draws,
-            bounds,
         })
     }
 }
