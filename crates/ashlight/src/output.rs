@@ -108,6 +108,9 @@ impl RenderOutput {
         };
         {
             let mut encoder = png::Encoder::new(&mut bytes, self.width, self.height);
+            // fdeflate's fastest mode: about 3 ms for 1280×720, where the default (Balanced) takes
+            // tens; files come out some 5% larger.
+            encoder.set_compression(png::Compression::Fastest);
             encoder.set_color(png::ColorType::Rgba);
             encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
             let sixteen: Vec<u8>;
@@ -245,6 +248,9 @@ fn aov_png(width: u32, height: u32, name: &str, aov: &AovImage) -> Result<Vec<u8
     };
     {
         let mut encoder = png::Encoder::new(&mut bytes, width, height);
+        // fdeflate's fastest mode: about 3 ms for 1280×720, where the default (Balanced) takes
+        // tens; files come out some 5% larger.
+        encoder.set_compression(png::Compression::Fastest);
         let data: Vec<u8> = if aov.channels == 1 {
             encoder.set_color(png::ColorType::Grayscale);
             encoder.set_depth(png::BitDepth::Sixteen);

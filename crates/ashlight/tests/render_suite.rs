@@ -4,7 +4,7 @@
 //! bless behaviour.
 
 use ashlight::device::{Context, ContextDesc};
-use ashlight::suite::{DriverRecord, Manifest, Outcome, RunConfig, Runner, TestCase};
+use ashlight::suite::{DriverRecord, Manifest, Outcome, Rgba8Image, RunConfig, Runner, TestCase};
 use std::path::{Path, PathBuf};
 
 /// Set in the child process of the determinism test: where it writes its PNG.
@@ -113,12 +113,14 @@ fn renders_are_byte_identical_twice_in_one_process_and_in_another() {
     let third = std::fs::read(&child_png).unwrap();
     assert!(first == third, "a render in a second process differs");
 
-    // On the driver the goldens were made with, the golden has the very same bytes.
+    // On the driver the goldens were made with, the golden has the very same pixels (its
+    // bytes depend on the PNG encoder's version and settings too).
     if DriverRecord::read(&manifest.goldens_dir).unwrap() == Some(runner.driver()) {
         if let Ok(golden) = std::fs::read(manifest.golden_path(test)) {
+            let pixels = |png: &[u8]| Rgba8Image::decode_png(png, Path::new("png")).unwrap();
             assert!(
-                golden == first,
-                "the render differs from its golden's bytes"
+                pixels(&golden) == pixels(&first),
+                "the render differs from its golden's pixels"
             );
         }
     }

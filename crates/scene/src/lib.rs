@@ -95,6 +95,7 @@
 
 mod error;
 mod gltf_import;
+pub mod image_decode;
 mod model;
 pub mod normals;
 mod options;

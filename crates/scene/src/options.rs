@@ -19,7 +19,8 @@ pub struct LoadOptions {
     pub normal_weighting: NormalWeighting,
     /// Generate MikkTSpace tangents for normal-mapped primitives that have none (default on).
     pub generate_tangents: bool,
-    /// Decode several images at once on the rayon thread pool (default on).
+    /// Decode several images at once, and beside the meshes, on the rayon thread pool
+    /// (default on).
     pub parallel_images: bool,
     /// The largest accepted image width or height in pixels (default 16384).
     pub max_image_dimension: u32,

@@ -45,33 +45,19 @@ impl Rgba8Image {
 
     /// Decodes a PNG; `path` is only used in error messages.
     pub fn decode_png(bytes: &[u8], path: &Path) -> Result<Self, SuiteError> {
-        let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
-        decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
-        let mut reader = decoder.read_info().map_err(|e| png_error(path, e))?;
-        let mut buf = vec![0; reader.output_buffer_size()];
-        let info = reader
-            .next_frame(&mut buf)
-            .map_err(|e| png_error(path, e))?;
-        buf.truncate(info.buffer_size());
-        let pixels = match info.color_type {
-            png::ColorType::Rgba => buf,
-            png::ColorType::Rgb => buf
-                .chunks_exact(3)
-                .flat_map(|c| [c[0], c[1], c[2], 255])
-                .collect(),
-            png::ColorType::GrayscaleAlpha => buf
-                .chunks_exact(2)
-                .flat_map(|c| [c[0], c[0], c[0], c[1]])
-                .collect(),
-            png::ColorType::Grayscale => buf.iter().flat_map(|&g| [g, g, g, 255]).collect(),
-            png::ColorType::Indexed => {
-                return Err(png_error(path, "indexed PNG was not expanded"));
-            }
+        if !bytes.starts_with(b"\x89PNG") {
+            return Err(png_error(path, "not a PNG file"));
+        }
+        let limits = ashlight_scene::image_decode::DecodeLimits {
+            max_dimension: 1 << 14,
+            max_bytes: 1 << 30,
         };
+        let image = ashlight_scene::image_decode::decode_rgba8(bytes, limits)
+            .map_err(|e| png_error(path, e))?;
         Ok(Self {
-            width: info.width,
-            height: info.height,
-            pixels,
+            width: image.width,
+            height: image.height,
+            pixels: image.pixels,
         })
     }
 
@@ -96,6 +82,8 @@ pub fn encode_rgb_png(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>, Su
     let err = |e: png::EncodingError| png_error(Path::new("<png>"), e);
     {
         let mut encoder = png::Encoder::new(&mut bytes, width, height);
+        // fdeflate: a few milliseconds for 1280×720 where the default takes tens.
+        encoder.set_compression(png::Compression::Fast);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
         let mut writer = encoder.write_header().map_err(err)?;

@@ -102,9 +102,30 @@ fn import(
     };
     let nodes = nodes::load_nodes(&doc, &mut ctx)?;
     let roots = nodes::scene_roots(&doc, &nodes, &ctx)?;
-    let images = images::load_images(&doc, &buffers, &ctx)?;
     let mut usage = vec![None; doc.textures().len()];
     let materials = materials::load_materials(&doc, &mut usage, &mut ctx)?;
+    // The images decode on the other workers while this one reads the meshes (and makes
+    // their tangents): both take milliseconds to tens of them.
+    let image_ctx = Ctx {
+        file: ctx.file.clone(),
+        base_dir: ctx.base_dir.clone(),
+        options: ctx.options.clone(),
+        warnings: Vec::new(),
+    };
+    let load_images = || images::load_images(&doc, &buffers, &image_ctx);
+    let load_meshes = |ctx: &mut Ctx| -> Result<_, SceneError> {
+        let mut meshes = meshes::load_meshes(&doc, &reader, ctx)?;
+        if ctx.options.generate_tangents {
+            add_tangents(&mut meshes, &materials, ctx);
+        }
+        Ok(meshes)
+    };
+    let (images, meshes) = if ctx.options.parallel_images {
+        rayon::join(load_images, || load_meshes(&mut ctx))
+    } else {
+        (load_images(), load_meshes(&mut ctx))
+    };
+    let (images, meshes) = (images?, meshes?);
     let textures = doc
         .textures()
         .map(|t| {
@@ -118,10 +139,6 @@ fn import(
             }
         })
         .collect();
-    let mut meshes = meshes::load_meshes(&doc, &reader, &mut ctx)?;
-    if ctx.options.generate_tangents {
-        add_tangents(&mut meshes, &materials, &mut ctx);
-    }
     let skins = animation::load_skins(&doc, &reader)?;
     let animations = animation::load_animations(&doc, &reader)?;
 
