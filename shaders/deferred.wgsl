@@ -33,8 +33,9 @@ struct DeferredPush {
     group: u32,
     // The depth of the full-screen triangle.
     depth: f32,
-    pad0: u32,
-    pad1: u32,
+    // Where the overlay's region starts in the framebuffer (the overlay holds only the
+    // pixels blended draws can reach).
+    overlay_origin: vec2<i32>,
     // The colour of samples that see nothing (the lighting pass's clear colour).
     background: vec4<f32>,
     // The viewport: x, y, width, height in framebuffer pixels.
@@ -98,12 +99,18 @@ fn group_depth(g: u32) -> f32 {
     return f32(g + 1u) * (1.0 / 131072.0);
 }
 
-// What the blended draws left at sample s of pixel px: colour over black, transmittance.
+// What the blended draws left at sample s of pixel px: colour over black, transmittance
+// (nothing and all of it outside the overlay's region).
 fn overlay_at(px: vec2<i32>, s: u32) -> vec4<f32> {
+    let nothing = vec4<f32>(0.0, 0.0, 0.0, 1.0);
     if HAS_OVERLAY {
-        return textureLoad(overlay, px, i32(s));
+        let size = vec2<i32>(textureDimensions(overlay));
+        let q = px - push.overlay_origin;
+        let inside = all(q >= vec2<i32>(0)) && all(q < size);
+        let texel = textureLoad(overlay, clamp(q, vec2<i32>(0), size - vec2<i32>(1)), i32(s));
+        return select(nothing, texel, inside);
     }
-    return vec4<f32>(0.0, 0.0, 0.0, 1.0);
+    return nothing;
 }
 
 // What sample s of pixel px sees: 0 for nothing, else the scene-wide triangle index + 1

@@ -44,7 +44,8 @@ fn group_depth(g: u32) -> f32 {
 struct DeferredPush {
     group: u32,
     depth: f32,
-    pad: [u32; 2],
+    /// Where the overlay's region starts in the framebuffer.
+    overlay_origin: [i32; 2],
     background: [f32; 4],
     /// x, y, width, height of the viewport in framebuffer pixels.
     viewport: [f32; 4],
@@ -96,6 +97,20 @@ fn screen_rect(
         extent: vk::Extent2D {
             width: (end.x - start.x) as u32,
             height: (end.y - start.y) as u32,
+        },
+    }
+}
+
+/// The pixels of `viewport` the blended draws of `scene` can cover, at least one (the
+/// overlay's images are this big).
+fn overlay_region(scene: &GpuScene, clip_from_world: Mat4, viewport: vk::Rect2D) -> vk::Rect2D {
+    let blended = (0..scene.draws.len()).filter(|&i| scene.draws[i].blended);
+    let rect = screen_rect(scene, blended, clip_from_world, viewport);
+    vk::Rect2D {
+        offset: rect.offset,
+        extent: vk::Extent2D {
+            width: rect.extent.width.max(1),
+            height: rect.extent.height.max(1),
         },
     }
 }
@@ -244,9 +259,15 @@ impl LightingRenderer {
         pass.execute(move |pc| self.record_visibility(pc, scene, slot, samples, viewport));
 
         // Without blended draws the shaders never read the overlay (HAS_OVERLAY): a blank
-        // stand-in is bound instead and no overlay pass runs.
+        // stand-in is bound instead and no overlay pass runs. With them, the overlay covers
+        // only the pixels the blended draws can reach.
+        let full = frame.viewport.unwrap_or(vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent: frame.extent,
+        });
+        let region = overlay_region(scene, frame.clip_from_world, full);
         let overlay = has_overlay(scene)
-            .then(|| self.add_overlay(graph, frame, scene, maps, cubes, depth, samples));
+            .then(|| self.add_overlay(graph, frame, scene, (maps, cubes), depth, region, samples));
 
         let hdr = graph.create_image(ImageInfo::d2("hdr resolved", HDR_FORMAT, w, h));
         let codes =
@@ -284,6 +305,7 @@ impl LightingRenderer {
                 forward,
                 viewport: rect,
                 clip_from_world,
+                overlay_origin: region.offset,
             };
             self.record_deferred_shading(pc, scene, &frame, inputs)
         });
@@ -291,29 +313,86 @@ impl LightingRenderer {
     }
 
     /// The overlay pass: the blended draws, back to front, through the forward pipelines over
-    /// the visibility pass's depth, into colour over black and transmittance.
+    /// the visibility pass's depth, into colour over black and transmittance — in images of
+    /// `region` only (the framebuffer's pixels the blended draws can reach): the region of
+    /// the depth is copied, and the draws go through a viewport shifted by its origin.
     #[allow(clippy::too_many_arguments)]
     fn add_overlay<'a>(
         &'a self,
         graph: &mut Graph<'a>,
         frame: &PreparedFrame,
         scene: &'a GpuScene,
-        maps: Handle<Image>,
-        cubes: Handle<Image>,
+        (maps, cubes): (Handle<Image>, Handle<Image>),
         depth: Handle<Image>,
+        region: vk::Rect2D,
         samples: u32,
     ) -> Handle<Image> {
         let settings = frame.settings;
-        let (w, h) = (frame.extent.width, frame.extent.height);
-        let (slot, viewport, forward) = (frame.slot, frame.viewport, frame.forward);
+        let (w, h) = (region.extent.width, region.extent.height);
+        let (slot, forward) = (frame.slot, frame.forward);
+        let full = frame.viewport.unwrap_or(vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent: frame.extent,
+        });
+        let viewport = Some(vk::Rect2D {
+            offset: vk::Offset2D {
+                x: full.offset.x - region.offset.x,
+                y: full.offset.y - region.offset.y,
+            },
+            extent: full.extent,
+        });
         let view_from_world = frame.view_from_world;
+        let region_depth = graph.create_image(
+            ImageInfo::d2("overlay depth", DEFERRED_DEPTH_FORMAT, w, h).with_samples(samples),
+        );
+        let mut copy = graph.add_pass("overlay depth", PassKind::Compute);
+        copy.transfer_src(depth);
+        let region_depth = copy.transfer_dst(region_depth);
+        copy.execute(move |pc| {
+            let (from, to) = (pc.image(depth)?, pc.image(region_depth)?);
+            let layers = vk::ImageSubresourceLayers {
+                aspect_mask: vk::ImageAspectFlags::DEPTH,
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            };
+            let copy = vk::ImageCopy {
+                src_subresource: layers,
+                src_offset: vk::Offset3D {
+                    x: region.offset.x,
+                    y: region.offset.y,
+                    z: 0,
+                },
+                dst_subresource: layers,
+                dst_offset: vk::Offset3D::default(),
+                extent: vk::Extent3D {
+                    width: w,
+                    height: h,
+                    depth: 1,
+                },
+            };
+            // SAFETY: recording outside rendering; both images are in the layouts the pass
+            // declared (TRANSFER_SRC_OPTIMAL, TRANSFER_DST_OPTIMAL), have the same format and
+            // sample count, and the region lies within both.
+            unsafe {
+                pc.device().cmd_copy_image(
+                    pc.cmd,
+                    from.image,
+                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    to.image,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &[copy],
+                )
+            };
+            Ok(())
+        });
         let overlay =
             graph.create_image(ImageInfo::d2("overlay", HDR_FORMAT, w, h).with_samples(samples));
         let mut pass = graph.add_pass("overlay", PassKind::Graphics);
         pass.depth_sampled(maps, ShaderStages::GRAPHICS);
         pass.depth_sampled(cubes, ShaderStages::GRAPHICS);
         let overlay = pass.color_attachment(overlay, LoadOp::Clear([0.0, 0.0, 0.0, 1.0]));
-        pass.depth_read_only(depth);
+        pass.depth_read_only(region_depth);
         pass.execute(move |pc| {
             let views = (pc.image(maps)?.view, pc.image(cubes)?.view);
             self.bind_scene(
@@ -390,7 +469,7 @@ impl LightingRenderer {
         let mut push = DeferredPush {
             group: 0,
             depth: 0.0,
-            pad: [0; 2],
+            overlay_origin: [frame.overlay_origin.x, frame.overlay_origin.y],
             background: frame.settings.background,
             viewport: [
                 rect.offset.x as f32,
@@ -564,6 +643,8 @@ struct DeferredFrame<'a> {
     /// The viewport (the whole target unless letterboxed).
     viewport: vk::Rect2D,
     clip_from_world: Mat4,
+    /// Where the overlay's region starts.
+    overlay_origin: vk::Offset2D,
 }
 
 /// The views deferred shading reads.

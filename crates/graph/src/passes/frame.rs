@@ -1422,10 +1422,23 @@ pub(super) fn set_viewport(pc: &PassContext<'_>, rect: vk::Rect2D) {
         min_depth: 0.0,
         max_depth: 1.0,
     };
+    // The scissor is the viewport's part of the attachments: a viewport may reach past them
+    // (deferred shading's overlay shifts the frame's viewport to its region).
+    let extent = pc.extent().unwrap_or(rect.extent);
+    let (x0, y0) = (rect.offset.x.max(0), rect.offset.y.max(0));
+    let x1 = (rect.offset.x + rect.extent.width as i32).min(extent.width as i32);
+    let y1 = (rect.offset.y + rect.extent.height as i32).min(extent.height as i32);
+    let scissor = vk::Rect2D {
+        offset: vk::Offset2D { x: x0, y: y0 },
+        extent: vk::Extent2D {
+            width: (x1 - x0).max(0) as u32,
+            height: (y1 - y0).max(0) as u32,
+        },
+    };
     // SAFETY: called inside graphics passes whose pipelines have dynamic viewport/scissor.
     unsafe {
         pc.device().cmd_set_viewport(pc.cmd, 0, &[viewport]);
-        pc.device().cmd_set_scissor(pc.cmd, 0, &[rect]);
+        pc.device().cmd_set_scissor(pc.cmd, 0, &[scissor]);
     }
 }
 
