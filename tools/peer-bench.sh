@@ -17,6 +17,7 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 ASSETS="$ROOT/tests/assets"
 MODELS=("FlightHelmet/FlightHelmet.gltf" "CornellBox/CornellBox.glb" "Fox/Fox.glb")
 OUT_DIR="${OUT_DIR:-$(mktemp -d)}"
+mkdir -p "$OUT_DIR"
 ASHLIGHT="$ROOT/target/release/ashlight"
 
 for tool in f3d Xvfb /usr/bin/time; do
