@@ -251,12 +251,13 @@ impl Renderer {
                 &lights,
                 &settings,
             );
+            // A panic there is a bug: it goes on here as it would have on this thread.
             let uploaded = upload
                 .join()
-                .map_err(|_| Error::InvalidOption("the scene-upload thread panicked".into()));
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
             (prepared, uploaded)
         });
-        let (gpu_scene, upload_ms) = uploaded?;
+        let (gpu_scene, upload_ms) = uploaded;
         let gpu_scene = gpu_scene?;
         let mut prepared = prepared?;
         let v = camera.viewport;

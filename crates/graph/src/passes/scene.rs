@@ -191,12 +191,12 @@ fn geometry_rows(texels: usize) -> usize {
 
 impl DeferredGeometry {
     /// Whether the geometry textures of `vertices` vertices, `triangles` triangles, `draws`
-    /// draws and `groups` shading groups fit: within the device's image size, and below 2^24
-    /// triangles, 2^16 draws and 2^16 groups (the visibility buffer's and the triangle
-    /// texels' packing).
+    /// draws and `groups` shading groups fit: within the device's image size, and below 2^31
+    /// triangles, 2^16 draws and 2^16 groups (the visibility buffer keeps bit 31 for the
+    /// facing; the triangle texels pack draw and group in 32 bits).
     fn fits(ctx: &Context, vertices: usize, triangles: usize, draws: usize, groups: usize) -> bool {
         let max_rows = ctx.capabilities().max_image_dimension_2d as usize;
-        triangles < 1 << 24
+        triangles < (1 << 31) - 1
             && draws <= 1 << 16
             && groups <= 1 << 16
             && [vertices * VERTEX_TEXELS, triangles, draws * DRAW_TEXELS]
