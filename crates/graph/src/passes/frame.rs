@@ -673,7 +673,8 @@ impl LightingRenderer {
         if samples == 1 {
             return Ok(hdr);
         }
-        // The resolve, as a compute pass (resolve.wgsl says why).
+        // The resolve, as a compute pass (resolve.wgsl says why); it reads 4 samples.
+        debug_assert_eq!(samples, 4, "resolve.wgsl averages exactly 4 samples");
         Ok(self.add_image_pass(
             graph,
             "resolve",
