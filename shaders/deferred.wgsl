@@ -77,18 +77,15 @@ const MIXED_DEPTH: f32 = 0.75;
 @group(0) @binding(30) var visibility_depth: texture_depth_multisampled_2d;
 // The scene's geometry as textures (GpuScene's DeferredGeometry): lavapipe fetches texels
 // with vector gathers but loads storage buffers lane by lane, component by component.
-// Vertices: VERTEX_TEXELS texels each (position, normal, uv0, uv1, tangent, colour in
-// order); triangles, scene-wide: their three vertex indices (vertex offset included) and
-// (draw << 16) | shading group; draws: DRAW_TEXELS texels each (world_from_local's four
-// columns, normal_from_local's first three). Texel i lies at (i mod GEOMETRY_ROW,
+// Vertices, in world space: VERTEX_TEXELS texels each (position, normal, uv0, uv1,
+// tangent, colour in order); triangles, scene-wide: their three vertex indices (vertex
+// offset included) and their shading group. Texel i lies at (i mod GEOMETRY_ROW,
 // i / GEOMETRY_ROW).
 @group(0) @binding(27) var vertex_texels: texture_2d<f32>;
 @group(0) @binding(28) var triangle_texels: texture_2d<u32>;
-@group(0) @binding(29) var draw_texels: texture_2d<f32>;
 
 const GEOMETRY_ROW: u32 = 4096u;
 const VERTEX_TEXELS: u32 = 5u;
-const DRAW_TEXELS: u32 = 7u;
 
 fn geometry_texel(i: u32) -> vec2<i32> {
     return vec2<i32>(i32(i % GEOMETRY_ROW), i32(i / GEOMETRY_ROW));
@@ -128,17 +125,13 @@ fn triangle_of(id: u32) -> u32 {
     return max(id & ~VISIBILITY_FRONT_FACING, 1u) - 1u;
 }
 
-// The triangle's texel: its corners' vertex indices, then (draw << 16) | shading group.
+// The triangle's texel: its corners' vertex indices, then its shading group.
 fn triangle_texel(id: u32) -> vec4<u32> {
     return textureLoad(triangle_texels, geometry_texel(triangle_of(id)), 0);
 }
 
-fn draw_of(triangle: vec4<u32>) -> u32 {
-    return triangle.w >> 16u;
-}
-
 fn group_of(triangle: vec4<u32>) -> u32 {
-    return triangle.w & 0xffffu;
+    return triangle.w;
 }
 
 @vertex
@@ -199,10 +192,6 @@ fn load_vertex(index: u32) -> VertexIn {
     return v;
 }
 
-fn draw_column(draw: u32, column: u32) -> vec4<f32> {
-    return textureLoad(draw_texels, geometry_texel(DRAW_TEXELS * draw + column), 0);
-}
-
 // Whether two triangles share a corner (neighbours in one connected, smoothly shaded
 // region: a hard edge or a separate fold has vertices of its own). Corners are scene-wide
 // vertex indices and every draw has vertices of its own, so such triangles are of one draw.
@@ -253,28 +242,15 @@ fn depth_of(c0: vec4<f32>, c1: vec4<f32>, c2: vec4<f32>, b: vec3<f32>) -> f32 {
 // Rebuilds the triangle visibility `id` names (its texel `triangle`) at the pixel centre
 // `xy` (framebuffer coordinates).
 fn reconstruct(id: u32, triangle: vec4<u32>, xy: vec2<f32>) -> Visible {
-    let draw = draw_of(triangle);
     let corners = triangle.xyz;
-    let world_from_local = mat4x4<f32>(
-        draw_column(draw, 0u),
-        draw_column(draw, 1u),
-        draw_column(draw, 2u),
-        draw_column(draw, 3u),
-    );
-    let normal_from_local = mat4x4<f32>(
-        draw_column(draw, 4u),
-        draw_column(draw, 5u),
-        draw_column(draw, 6u),
-        vec4<f32>(0.0, 0.0, 0.0, 1.0),
-    );
     // The three corners spelled out rather than in indexed local arrays: lavapipe creates
     // the pipeline about 15% faster (median of 6, 95 against 110 ms).
     let v0 = load_vertex(corners.x);
     let v1 = load_vertex(corners.y);
     let v2 = load_vertex(corners.z);
-    let w0 = to_view_with(v0, world_from_local, normal_from_local);
-    let w1 = to_view_with(v1, world_from_local, normal_from_local);
-    let w2 = to_view_with(v2, world_from_local, normal_from_local);
+    let w0 = world_to_view(vec4<f32>(v0.position, 1.0), v0.normal, v0.tangent);
+    let w1 = world_to_view(vec4<f32>(v1.position, 1.0), v1.normal, v1.tangent);
+    let w2 = world_to_view(vec4<f32>(v2.position, 1.0), v2.normal, v2.tangent);
     // The centre and its right and lower neighbours, for derivatives as the rasterizer
     // takes them (differences of neighbouring pixels).
     let to_ndc = vec2<f32>(2.0) / push.viewport.zw;

@@ -32,13 +32,19 @@ fn to_view(in: VertexIn, draw: u32) -> ViewVertex {
 // `to_view` with the draw's matrices given.
 fn to_view_with(in: VertexIn, world_from_local: mat4x4<f32>, normal_from_local: mat4x4<f32>) -> ViewVertex {
     let world = world_from_local * vec4<f32>(in.position, 1.0);
-    let view = frame.view_from_world * world;
     let normal_world = (normal_from_local * vec4<f32>(in.normal, 0.0)).xyz;
     let tangent_world = (world_from_local * vec4<f32>(in.tangent.xyz, 0.0)).xyz;
+    return world_to_view(world, normal_world, vec4<f32>(tangent_world, in.tangent.w));
+}
+
+// A vertex already in world space (position, normal, tangent with its bitangent sign in w)
+// in view and clip space.
+fn world_to_view(world: vec4<f32>, normal_world: vec3<f32>, tangent_world: vec4<f32>) -> ViewVertex {
+    let view = frame.view_from_world * world;
     var out: ViewVertex;
     out.p = view.xyz;
     out.n = (frame.view_from_world * vec4<f32>(normal_world, 0.0)).xyz;
-    out.t = vec4<f32>((frame.view_from_world * vec4<f32>(tangent_world, 0.0)).xyz, in.tangent.w);
+    out.t = vec4<f32>((frame.view_from_world * vec4<f32>(tangent_world.xyz, 0.0)).xyz, tangent_world.w);
     out.clip = frame.clip_from_view * view;
     return out;
 }

@@ -603,8 +603,8 @@ impl LightingRenderer {
                 resource: "scene".into(),
                 detail: "deferred shading of a scene without its geometry textures".into(),
             })?;
-        let [vertices, triangles, draws] =
-            [&geometry.vertices, &geometry.triangles, &geometry.draws].map(|i| image(i.view()));
+        let [vertices, triangles] =
+            [&geometry.vertices, &geometry.triangles].map(|i| image(i.view()));
         let write = |binding: u32, kind: vk::DescriptorType| {
             vk::WriteDescriptorSet::default()
                 .dst_binding(binding)
@@ -615,7 +615,6 @@ impl LightingRenderer {
             write(26, vk::DescriptorType::SAMPLED_IMAGE).image_info(&overlay),
             write(27, vk::DescriptorType::SAMPLED_IMAGE).image_info(&vertices),
             write(28, vk::DescriptorType::SAMPLED_IMAGE).image_info(&triangles),
-            write(29, vk::DescriptorType::SAMPLED_IMAGE).image_info(&draws),
             write(30, vk::DescriptorType::SAMPLED_IMAGE).image_info(&depth),
         ];
         // SAFETY: recording inside the deferred shading pass with a pipeline of

@@ -164,25 +164,21 @@ pub struct PendingScene {
     groups: Vec<(u32, [Option<usize>; 6])>,
 }
 
-/// The scene's geometry as textures for deferred shading (deferred.wgsl, bindings 27–29):
+/// The scene's geometry as textures for deferred shading (deferred.wgsl, bindings 27–28):
 /// texel fetches are what lavapipe reads fastest from a fragment shader.
 pub(crate) struct DeferredGeometry {
-    /// Per vertex, `VERTEX_TEXELS` RGBA32F texels: position, normal, uv0, uv1, tangent,
-    /// colour, packed in that order.
+    /// Per vertex, in world space, `VERTEX_TEXELS` RGBA32F texels: position, normal, uv0,
+    /// uv1, tangent, colour, packed in that order.
     pub(crate) vertices: ashlight_device::Image,
     /// Per triangle of the scene, one RGBA32UI texel: its corners' vertex indices (offset
-    /// included) and (draw << 16) | shading group.
+    /// included) and its shading group.
     pub(crate) triangles: ashlight_device::Image,
-    /// Per draw, `DRAW_TEXELS` RGBA32F texels: world_from_local's columns, then the first
-    /// three of normal_from_local.
-    pub(crate) draws: ashlight_device::Image,
 }
 
 /// Texels per row of the geometry textures (`GEOMETRY_ROW` in deferred.wgsl).
 const GEOMETRY_ROW: usize = 4096;
-/// Texels per vertex and per draw (`VERTEX_TEXELS`, `DRAW_TEXELS`).
+/// Texels per vertex (`VERTEX_TEXELS`).
 const VERTEX_TEXELS: usize = 5;
-const DRAW_TEXELS: usize = 7;
 
 /// Rows of the geometry textures holding `texels` texels.
 fn geometry_rows(texels: usize) -> usize {
@@ -190,21 +186,20 @@ fn geometry_rows(texels: usize) -> usize {
 }
 
 impl DeferredGeometry {
-    /// Whether the geometry textures of `vertices` vertices, `triangles` triangles, `draws`
-    /// draws and `groups` shading groups fit: within the device's image size, and below 2^31
-    /// triangles, 2^16 draws and 2^16 groups (the visibility buffer keeps bit 31 for the
-    /// facing; the triangle texels pack draw and group in 32 bits).
-    fn fits(ctx: &Context, vertices: usize, triangles: usize, draws: usize, groups: usize) -> bool {
+    /// Whether the geometry textures of `vertices` vertices and `triangles` triangles fit:
+    /// within the device's image size, and below 2^31 triangles (the visibility buffer keeps
+    /// bit 31 for the facing).
+    fn fits(ctx: &Context, vertices: usize, triangles: usize) -> bool {
         let max_rows = ctx.capabilities().max_image_dimension_2d as usize;
         triangles < (1 << 31) - 1
-            && draws <= 1 << 16
-            && groups <= 1 << 16
-            && [vertices * VERTEX_TEXELS, triangles, draws * DRAW_TEXELS]
+            && [vertices * VERTEX_TEXELS, triangles]
                 .iter()
                 .all(|&t| geometry_rows(t) <= max_rows)
     }
 
-    /// Uploads the geometry textures (which [`DeferredGeometry::fits`] allows).
+    /// Uploads the geometry textures (which [`DeferredGeometry::fits`] allows). Vertices are
+    /// stored in world space, as each draw's matrices place them: the shading then needs no
+    /// per-pixel matrices (every draw's vertices are its own).
     fn upload(
         ctx: &Context,
         vertices: &[MeshVertex],
@@ -213,31 +208,40 @@ impl DeferredGeometry {
         gpu_draws: &[GpuDraw],
     ) -> Result<Self, GraphError> {
         let triangles = indices.len() / 3;
+        // Which draw's matrices place each vertex: draws own consecutive vertex ranges.
+        let mut draw_of_vertex = vec![0usize; vertices.len()];
+        for (i, d) in draws.iter().enumerate() {
+            let end = draws
+                .get(i + 1)
+                .map_or(vertices.len(), |next| next.vertex_offset as usize);
+            for slot in &mut draw_of_vertex[d.vertex_offset as usize..end] {
+                *slot = i;
+            }
+        }
         let mut vertex_texels: Vec<[f32; 4]> = Vec::with_capacity(vertices.len() * VERTEX_TEXELS);
-        for v in vertices {
-            let (p, n, t, c) = (v.position, v.normal, v.tangent, v.color);
+        for (v, &d) in vertices.iter().zip(&draw_of_vertex) {
+            let world = Mat4::from_cols_array_2d(&gpu_draws[d].world_from_local);
+            let normal = Mat4::from_cols_array_2d(&gpu_draws[d].normal_from_local);
+            let p = world * Vec4::new(v.position[0], v.position[1], v.position[2], 1.0);
+            let n = normal * Vec4::new(v.normal[0], v.normal[1], v.normal[2], 0.0);
+            let t = world * Vec4::new(v.tangent[0], v.tangent[1], v.tangent[2], 0.0);
+            let c = v.color;
             vertex_texels.extend([
-                [p[0], p[1], p[2], n[0]],
-                [n[1], n[2], v.uv0[0], v.uv0[1]],
-                [v.uv1[0], v.uv1[1], t[0], t[1]],
-                [t[2], t[3], c[0], c[1]],
+                [p.x, p.y, p.z, n.x],
+                [n.y, n.z, v.uv0[0], v.uv0[1]],
+                [v.uv1[0], v.uv1[1], t.x, t.y],
+                [t.z, v.tangent[3], c[0], c[1]],
                 [c[2], c[3], 0.0, 0.0],
             ]);
         }
         let mut triangle_texels: Vec<[u32; 4]> = Vec::with_capacity(triangles);
-        for (i, draw) in draws.iter().enumerate() {
+        for draw in draws {
             let first = draw.first_index as usize;
             let corners = &indices[first..first + draw.index_count as usize];
-            let draw_and_group = (i as u32) << 16 | draw.group;
             for t in corners.chunks_exact(3) {
                 let at = |k: usize| (t[k] as i64 + draw.vertex_offset as i64) as u32;
-                triangle_texels.push([at(0), at(1), at(2), draw_and_group]);
+                triangle_texels.push([at(0), at(1), at(2), draw.group]);
             }
-        }
-        let mut draw_texels: Vec<[f32; 4]> = Vec::with_capacity(draws.len() * DRAW_TEXELS);
-        for gpu in gpu_draws {
-            draw_texels.extend(gpu.world_from_local);
-            draw_texels.extend(&gpu.normal_from_local[..3]);
         }
         // Images of whole rows, the last one padded (the texel vectors with it).
         let image = |name: &str, format: vk::Format, count: &mut usize| {
@@ -259,11 +263,7 @@ impl DeferredGeometry {
                 ),
             )
         };
-        let (mut vertex_count, mut triangle_count, mut draw_count) = (
-            vertex_texels.len(),
-            triangle_texels.len(),
-            draw_texels.len(),
-        );
+        let (mut vertex_count, mut triangle_count) = (vertex_texels.len(), triangle_texels.len());
         let geometry = Self {
             vertices: image(
                 "deferred vertices",
@@ -275,21 +275,14 @@ impl DeferredGeometry {
                 vk::Format::R32G32B32A32_UINT,
                 &mut triangle_count,
             )?,
-            draws: image(
-                "deferred draws",
-                vk::Format::R32G32B32A32_SFLOAT,
-                &mut draw_count,
-            )?,
         };
         vertex_texels.resize(vertex_count, [0.0; 4]);
         triangle_texels.resize(triangle_count, [0; 4]);
-        draw_texels.resize(draw_count, [0.0; 4]);
         // Not waited for: the frame's submission comes after it on the queue.
         ctx.upload_images_submitted(
             &[
                 (&geometry.vertices, bytemuck::cast_slice(&vertex_texels)),
                 (&geometry.triangles, bytemuck::cast_slice(&triangle_texels)),
-                (&geometry.draws, bytemuck::cast_slice(&draw_texels)),
             ],
             crate::textures::TEXTURE_ACCESS,
         )?;
@@ -552,13 +545,7 @@ impl GpuScene {
         }
         let deferred_geometry = may_defer
             && ctx.capabilities().primitive_id
-            && DeferredGeometry::fits(
-                ctx,
-                vertices.len(),
-                indices.len() / 3,
-                draws.len(),
-                groups.len(),
-            );
+            && DeferredGeometry::fits(ctx, vertices.len(), indices.len() / 3);
         let layout = SceneLayout {
             draws,
             bounds,
