@@ -187,6 +187,58 @@ mod tests {
         assert_eq!(&decoded.pixels[..8], &[255, 0, 0, 255, 0, 255, 0, 128]);
     }
 
+    /// Thousands of corrupted copies of a valid PNG (bytes flipped, cut, duplicated, by a
+    /// fixed-seed generator): each decodes to a whole image or to an error, never a panic.
+    #[test]
+    fn mutated_pngs_decode_or_fail_cleanly() {
+        let valid = encode(
+            7,
+            5,
+            png::ColorType::Rgba,
+            png::BitDepth::Eight,
+            &(0..7 * 5 * 4)
+                .map(|i| (i * 13 % 256) as u8)
+                .collect::<Vec<_>>(),
+            None,
+        );
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let (mut decoded, mut refused) = (0, 0);
+        for _ in 0..3000 {
+            let mut bytes = valid.clone();
+            for _ in 0..1 + next() % 4 {
+                let at = (next() as usize) % bytes.len();
+                match next() % 3 {
+                    0 => bytes[at] ^= 1 << (next() % 8),
+                    1 => bytes.truncate(at.max(8)),
+                    _ => {
+                        let copy = bytes[at..].to_vec();
+                        bytes.extend_from_slice(&copy[..copy.len().min(16)]);
+                    }
+                }
+            }
+            match decode_rgba8(&bytes, LIMITS) {
+                Ok(image) => {
+                    assert_eq!(
+                        image.pixels.len(),
+                        (image.width * image.height * 4) as usize
+                    );
+                    decoded += 1;
+                }
+                Err(reason) => {
+                    assert!(!reason.is_empty());
+                    refused += 1;
+                }
+            }
+        }
+        assert!(refused > 1000, "{decoded} decoded, {refused} refused");
+    }
+
     #[test]
     fn oversized_and_corrupt_pngs_are_refused() {
         let png = encode(
