@@ -267,7 +267,7 @@ fn aov_png(width: u32, height: u32, name: &str, aov: &AovImage) -> Result<Vec<u8
                     let x = if name == "normal" {
                         v * 0.5 + 0.5
                     } else {
-                        srgb_encode(*v)
+                        ashlight_scene::srgb::linear_to_srgb(*v)
                     };
                     (x.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
                 })
@@ -277,13 +277,4 @@ fn aov_png(width: u32, height: u32, name: &str, aov: &AovImage) -> Result<Vec<u8
         writer.write_image_data(&data).map_err(err)?;
     }
     Ok(bytes)
-}
-
-fn srgb_encode(x: f32) -> f32 {
-    let x = x.clamp(0.0, 1.0);
-    if x < 0.003_130_8 {
-        12.92 * x
-    } else {
-        1.055 * x.powf(1.0 / 2.4) - 0.055
-    }
 }

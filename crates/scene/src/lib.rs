@@ -100,6 +100,7 @@ mod model;
 pub mod normals;
 mod options;
 pub mod procedural;
+pub mod srgb;
 mod tangents;
 
 pub use error::SceneError;

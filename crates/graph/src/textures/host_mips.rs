@@ -5,6 +5,7 @@
 //! each texel is the mean of its footprint in the level above — the 2×2 block for even sizes,
 //! up to 3×3 for odd ones — in linear light for the colour channels of sRGB textures.
 
+use ashlight_scene::srgb::{linear_to_srgb, srgb_to_linear};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::OnceLock;
 
@@ -22,25 +23,10 @@ struct SrgbTables {
     coarse: Vec<u8>,
 }
 
-/// The sRGB decoding of `c` in [0, 1] (color.wgsl's `srgb_to_linear`).
-fn srgb_to_linear(c: f32) -> f32 {
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
 /// The 8-bit sRGB value of linear `x` (color.wgsl's `linear_to_srgb`, then stored as
 /// UNORM8).
 fn encode_exact(x: f32) -> u8 {
-    let x = x.clamp(0.0, 1.0);
-    let s = if x <= 0.003_130_8 {
-        x * 12.92
-    } else {
-        1.055 * x.powf(1.0 / 2.4) - 0.055
-    };
-    to_unorm8(s)
+    to_unorm8(linear_to_srgb(x))
 }
 
 impl SrgbTables {
