@@ -1,7 +1,7 @@
 // The visibility pass of deferred multisampled shading (deferred.wgsl): every sample keeps
-// which draw and which of its triangles is nearest, nothing else. The fragment shader is as
-// cheap as a fragment shader gets — on lavapipe, which runs fragment shaders once per
-// sample under multisampling, that is the point.
+// which triangle of the scene (and so of which draw) is nearest, nothing else. The fragment
+// shader is as cheap as a fragment shader gets — on lavapipe, which runs fragment shaders
+// once per sample under multisampling, that is the point.
 
 enable primitive_index;
 

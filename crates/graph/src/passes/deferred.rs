@@ -574,7 +574,7 @@ impl LightingRenderer {
             })
     }
 
-    /// Pushes deferred shading's own bindings (25–30 of deferred.wgsl); the rest of the set
+    /// Pushes deferred shading's own bindings (25–28 and 30 of deferred.wgsl); the rest of the set
     /// keeps what was pushed before.
     fn push_deferred_inputs(
         &self,

@@ -218,10 +218,18 @@ impl DeferredGeometry {
                 *slot = i;
             }
         }
+        let placements: Vec<(Mat4, Mat4)> = gpu_draws
+            .iter()
+            .map(|g| {
+                (
+                    Mat4::from_cols_array_2d(&g.world_from_local),
+                    Mat4::from_cols_array_2d(&g.normal_from_local),
+                )
+            })
+            .collect();
         let mut vertex_texels: Vec<[f32; 4]> = Vec::with_capacity(vertices.len() * VERTEX_TEXELS);
         for (v, &d) in vertices.iter().zip(&draw_of_vertex) {
-            let world = Mat4::from_cols_array_2d(&gpu_draws[d].world_from_local);
-            let normal = Mat4::from_cols_array_2d(&gpu_draws[d].normal_from_local);
+            let (world, normal) = placements[d];
             let p = world * Vec4::new(v.position[0], v.position[1], v.position[2], 1.0);
             let n = normal * Vec4::new(v.normal[0], v.normal[1], v.normal[2], 0.0);
             let t = world * Vec4::new(v.tangent[0], v.tangent[1], v.tangent[2], 0.0);
