@@ -8,7 +8,6 @@ use crate::renderer::{add_colour, Renderer};
 use crate::Result;
 use ashlight_graph::passes::TonemapOutput;
 use ashlight_graph::Graph;
-use std::collections::BTreeMap;
 use std::time::Instant;
 
 /// Median, minimum and maximum of a series, in milliseconds.
@@ -43,6 +42,9 @@ impl Stats {
 pub struct PassStats {
     /// The pass.
     pub name: String,
+    /// In how many of the measured frames it ran (shadow passes run only in the frames that
+    /// draw their shadow maps).
+    pub frames: usize,
     /// GPU time (timestamps).
     pub gpu_ms: Stats,
     /// CPU time recording it.
@@ -52,7 +54,8 @@ pub struct PassStats {
 /// What `ashlight bench` reports.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct BenchReport {
-    /// Frames measured (after one warm-up frame).
+    /// Frames measured of each kind (after one warm-up frame): frames that draw their
+    /// shadow maps, steady-state frames, floor frames.
     pub frames: u32,
     /// Output size.
     pub width: u32,
@@ -60,15 +63,21 @@ pub struct BenchReport {
     pub height: u32,
     /// Draws per frame.
     pub draws: usize,
-    /// Uploading the scene (geometry, textures), once.
+    /// Uploading the scene (geometry, textures) for these frames, once (0 when the renderer
+    /// still held the scene's upload from an earlier render).
     pub upload_ms: f64,
-    /// Per pass of the full frame.
+    /// Per pass of the full frames, both kinds.
     pub passes: Vec<PassStats>,
-    /// GPU time of the whole frame (sum of its passes).
+    /// GPU time of the steady-state frame (sum of its passes): the scene and its lights are
+    /// static, so the frame samples the shadow maps an earlier frame drew.
     pub frame_gpu_ms: Stats,
+    /// GPU time of a frame that draws its shadow maps (as every frame does while the
+    /// lights or the scene move).
+    pub frame_redrawn_gpu_ms: Stats,
     /// Wall time of a frame: record, submit, wait.
     pub frame_wall_ms: Stats,
-    /// CPU time to build, compile and record the graph.
+    /// CPU time to build, compile and record the graph (of the frames that draw their shadow
+    /// maps: every pass).
     pub compile_record_ms: Stats,
     /// The floor's GPU time per frame.
     pub floor_gpu_ms: Stats,
@@ -79,9 +88,14 @@ pub struct BenchReport {
 }
 
 impl BenchReport {
-    /// Frame GPU time over the floor's.
+    /// Steady-state frame GPU time over the floor's.
     pub fn gpu_ratio(&self) -> f64 {
         self.frame_gpu_ms.median / self.floor_gpu_ms.median.max(1e-9)
+    }
+
+    /// GPU time of a frame that draws its shadow maps over the floor's.
+    pub fn redrawn_gpu_ratio(&self) -> f64 {
+        self.frame_redrawn_gpu_ms.median / self.floor_gpu_ms.median.max(1e-9)
     }
 
     /// Frame wall time over the floor's.
@@ -102,7 +116,19 @@ pub fn peak_memory_kb() -> Option<u64> {
         .ok()
 }
 
-/// Renders `frames` frames of `scene` (after a warm-up), then as many of the floor.
+/// Which frames a run of [`run`] measures.
+#[derive(Clone, Copy, PartialEq)]
+enum FrameKind {
+    /// Full frames that draw their shadow maps.
+    Redrawn,
+    /// Full frames that keep the shadow maps of the frame before.
+    Steady,
+    /// The trivial pipeline.
+    Floor,
+}
+
+/// Renders a warm-up frame and `frames` frames of `scene` that draw their shadow maps,
+/// `frames` steady-state frames, then as many of the floor.
 pub fn run(
     renderer: &mut Renderer,
     scene: &RenderScene,
@@ -117,17 +143,25 @@ pub fn run(
             .msaa
             .clamp(1, 4),
     )?;
-    let mut per_pass: BTreeMap<usize, (String, Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    // Per pass name, in order of first appearance: GPU and CPU milliseconds.
+    let mut per_pass: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
     let (mut frame_gpu, mut frame_wall, mut compile) = (Vec::new(), Vec::new(), Vec::new());
+    let mut redrawn_gpu = Vec::new();
     let (mut floor_gpu, mut floor_wall) = (Vec::new(), Vec::new());
-    for floor in [false, true] {
-        for i in 0..=frames {
+    for kind in [FrameKind::Redrawn, FrameKind::Steady, FrameKind::Floor] {
+        // The first kind's first frame is the warm-up: pipelines and pooled images are
+        // created there.
+        let warm_up = u32::from(kind == FrameKind::Redrawn);
+        for i in 0..frames + warm_up {
+            if kind == FrameKind::Redrawn {
+                renderer.lighting.redraw_shadow_maps();
+            }
             let wall = Instant::now();
             let slot = renderer.ring.slot();
             let cmd = renderer.ring.begin()?;
             let record = Instant::now();
             let mut graph = Graph::new();
-            if floor {
+            if kind == FrameKind::Floor {
                 renderer
                     .lighting
                     .add_floor(&mut graph, &setup.prepared, &setup.scene)?;
@@ -146,26 +180,39 @@ pub fn run(
             let record_ms = record.elapsed().as_secs_f64() * 1e3;
             renderer.ring.end(&[], &[])?;
             renderer.ring.wait_all()?;
+            renderer.lighting.frame_finished();
             let wall_ms = wall.elapsed().as_secs_f64() * 1e3;
             let timings = renderer.executor.timings(slot)?;
             let gpu: f64 = timings.iter().filter_map(|t| t.gpu_ns).sum::<f64>() * 1e-6;
-            if i == 0 {
-                continue; // warm-up: pipelines and pooled images are created here
+            if i < warm_up {
+                continue;
             }
-            if floor {
-                floor_gpu.push(gpu);
-                floor_wall.push(wall_ms);
-            } else {
-                frame_gpu.push(gpu);
-                frame_wall.push(wall_ms);
-                compile.push(record_ms);
-                for (p, t) in timings.iter().enumerate() {
-                    let e = per_pass
-                        .entry(p)
-                        .or_insert_with(|| (t.name.clone(), Vec::new(), Vec::new()));
-                    e.1.push(t.gpu_ns.unwrap_or(f64::NAN) * 1e-6);
-                    e.2.push(t.cpu_record_ns * 1e-6);
+            match kind {
+                FrameKind::Floor => {
+                    floor_gpu.push(gpu);
+                    floor_wall.push(wall_ms);
+                    continue;
                 }
+                FrameKind::Redrawn => {
+                    redrawn_gpu.push(gpu);
+                    // The frame with every pass: what compiling and recording costs.
+                    compile.push(record_ms);
+                }
+                FrameKind::Steady => {
+                    frame_gpu.push(gpu);
+                    frame_wall.push(wall_ms);
+                }
+            }
+            for t in timings {
+                let at = match per_pass.iter().position(|(name, ..)| *name == t.name) {
+                    Some(at) => at,
+                    None => {
+                        per_pass.push((t.name.clone(), Vec::new(), Vec::new()));
+                        per_pass.len() - 1
+                    }
+                };
+                per_pass[at].1.push(t.gpu_ns.unwrap_or(f64::NAN) * 1e-6);
+                per_pass[at].2.push(t.cpu_record_ns * 1e-6);
             }
         }
     }
@@ -176,14 +223,16 @@ pub fn run(
         draws: setup.scene.draws.len(),
         upload_ms: setup.upload_ms,
         passes: per_pass
-            .into_values()
+            .into_iter()
             .map(|(name, gpu, cpu)| PassStats {
                 name,
+                frames: gpu.len(),
                 gpu_ms: Stats::of(&gpu),
                 cpu_record_ms: Stats::of(&cpu),
             })
             .collect(),
         frame_gpu_ms: Stats::of(&frame_gpu),
+        frame_redrawn_gpu_ms: Stats::of(&redrawn_gpu),
         frame_wall_ms: Stats::of(&frame_wall),
         compile_record_ms: Stats::of(&compile),
         floor_gpu_ms: Stats::of(&floor_gpu),

@@ -417,6 +417,7 @@ impl Renderer {
         match &self.recorded {
             Some(frame) if frame.id == token.id => {
                 self.recorded = None;
+                self.lighting.frame_finished();
                 self.ctx.collect_garbage()?;
                 Ok(())
             }
@@ -454,7 +455,10 @@ impl Renderer {
         // The frame's buffers are dropped after the submission: deferred destruction keeps
         // them until ashlight's timeline passes the returned value.
         let (_setup, _outputs) = self.record_for_host(cmd, scene, options, target)?;
-        Ok(self.ring.end(waits, signals)?)
+        let value = self.ring.end(waits, signals)?;
+        // Later frames are later submissions to the queue: they find this one's work done.
+        self.lighting.frame_finished();
+        Ok(value)
     }
 
     /// Blocks until ashlight's submission that returned `value` ([`Renderer::submit_into`])

@@ -11,12 +11,14 @@ use crate::{Error, Result};
 use ash::vk;
 use ashlight_device::{Access, Context, ContextDesc, FrameRing, ReadbackImage};
 use ashlight_graph::passes::{
-    GpuScene, LightDesc, LightingRenderer, LightingSettings, PreparedFrame, SceneObject,
-    ShadowTechniques, TonemapOutput, TonemapParams,
+    Camera, GpuScene, LightDesc, LightingRenderer, LightingSettings, PendingScene, PreparedFrame,
+    SceneObject, ShadowTechniques, TonemapOutput, TonemapParams,
 };
 use ashlight_graph::textures::{EnvironmentMaps, EnvironmentOptions};
 use ashlight_graph::{Executor, Graph, Handle, Image};
+use ashlight_scene::Texture;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Renders scenes: to memory ([`Renderer::render`]), or into an image a host application
@@ -37,6 +39,16 @@ pub struct Renderer {
     /// Environment maps loaded for `--hdri`, by path (loading one reads the disk cache or
     /// runs the precomputation).
     environments: std::collections::HashMap<std::path::PathBuf, std::sync::Arc<EnvironmentMaps>>,
+    /// The last scene uploaded, kept for the next render of the same scene (a host or the
+    /// viewer renders one scene frame after frame).
+    uploaded: Option<UploadedScene>,
+}
+
+/// A scene on the GPU with what it was made from, to recognise the same scene again.
+struct UploadedScene {
+    pending: PendingScene,
+    textures: Vec<Texture>,
+    scene: Arc<GpuScene>,
 }
 
 /// A frame worked out on the CPU and uploaded ([`Renderer::setup_frame`]).
@@ -44,9 +56,11 @@ pub(crate) struct FrameSetup {
     pub(crate) camera: ResolvedCamera,
     pub(crate) settings: LightingSettings,
     pub(crate) lights: Vec<LightDesc>,
-    pub(crate) scene: GpuScene,
+    pub(crate) scene: Arc<GpuScene>,
     pub(crate) prepared: PreparedFrame,
     pub(crate) upload_ms: f64,
+    /// The previous render's upload was used again (`upload_ms` is then 0).
+    pub(crate) scene_reused: bool,
     /// The output size (before supersampling).
     pub(crate) size: vk::Extent2D,
     /// The supersampling factor.
@@ -166,6 +180,7 @@ impl Renderer {
             recorded: None,
             frames_recorded: 0,
             environments: std::collections::HashMap::new(),
+            uploaded: None,
             ctx,
         })
     }
@@ -232,34 +247,35 @@ impl Renderer {
             width: w * factor,
             height: h * factor,
         };
-        // The upload (buffers, geometry textures, texture mips and copies) runs on its own
-        // thread while this one creates the frame's pipelines: both take tens of
-        // milliseconds, and pipeline creation leaves cores idle once only the longest
-        // compile is left.
-        let (ctx, lighting) = (&self.ctx, &mut self.lighting);
-        let (prepared, uploaded) = std::thread::scope(|threads| {
-            let upload = threads.spawn(|| {
-                let start = Instant::now();
-                let gpu_scene = pending.upload(ctx, &scene.textures);
-                (gpu_scene, start.elapsed().as_secs_f64() * 1e3)
-            });
-            let prepared = lighting.prepare_frame(
+        let reusable = self
+            .uploaded
+            .as_ref()
+            .filter(|u| pending.uploads_like(&scene.textures, &u.pending, &u.textures));
+        let (gpu_scene, mut prepared, upload_ms, scene_reused) = if let Some(u) = reusable {
+            tracing::debug!("the scene is unchanged: its upload is used again");
+            let prepared = self.lighting.prepare_frame(
                 0,
                 big,
                 pending.layout(),
                 &camera.camera,
                 &lights,
                 &settings,
-            );
-            // A panic there is a bug: it goes on here as it would have on this thread.
-            let uploaded = upload
-                .join()
-                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-            (prepared, uploaded)
-        });
-        let (gpu_scene, upload_ms) = uploaded;
-        let gpu_scene = gpu_scene?;
-        let mut prepared = prepared?;
+            )?;
+            (u.scene.clone(), prepared, 0.0, true)
+        } else {
+            // The previous frame has finished (see above): its scene can go before this one
+            // is uploaded, so that two are never held at once.
+            self.uploaded = None;
+            let (gpu_scene, prepared, upload_ms) =
+                self.upload_and_prepare(&pending, scene, big, &camera.camera, &lights, &settings)?;
+            let gpu_scene = Arc::new(gpu_scene);
+            self.uploaded = Some(UploadedScene {
+                pending,
+                textures: scene.textures.clone(),
+                scene: gpu_scene.clone(),
+            });
+            (gpu_scene, prepared, upload_ms, false)
+        };
         let v = camera.viewport;
         if v.extent.width != w || v.extent.height != h {
             prepared.set_viewport(vk::Rect2D {
@@ -280,6 +296,7 @@ impl Renderer {
             scene: gpu_scene,
             prepared,
             upload_ms,
+            scene_reused,
             size: vk::Extent2D {
                 width: w,
                 height: h,
@@ -287,6 +304,38 @@ impl Renderer {
             factor,
             transparent: options.transparent,
         })
+    }
+
+    /// Uploads `pending` (with the textures of `scene`) on a second thread while this one
+    /// prepares the frame and creates its pipelines: both take tens of milliseconds, and
+    /// pipeline creation leaves cores idle once only the longest compile is left. Returns the
+    /// scene, the frame and the upload's milliseconds.
+    fn upload_and_prepare(
+        &mut self,
+        pending: &PendingScene,
+        scene: &RenderScene,
+        size: vk::Extent2D,
+        camera: &Camera,
+        lights: &[LightDesc],
+        settings: &LightingSettings,
+    ) -> Result<(GpuScene, PreparedFrame, f64)> {
+        let (ctx, lighting) = (&self.ctx, &mut self.lighting);
+        let (prepared, uploaded) = std::thread::scope(|threads| {
+            let upload = threads.spawn(|| {
+                let start = Instant::now();
+                let gpu_scene = pending.upload(ctx, &scene.textures);
+                (gpu_scene, start.elapsed().as_secs_f64() * 1e3)
+            });
+            let prepared =
+                lighting.prepare_frame(0, size, pending.layout(), camera, lights, settings);
+            // A panic there is a bug: it goes on here as it would have on this thread.
+            let uploaded = upload
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            (prepared, uploaded)
+        });
+        let (gpu_scene, upload_ms) = uploaded;
+        Ok((gpu_scene?, prepared?, upload_ms))
     }
 
     /// Selects the environment of `options.hdri`, else the scene's own, else none. Maps are
@@ -347,6 +396,7 @@ impl Renderer {
             ref lights,
             scene: ref gpu_scene,
             upload_ms,
+            scene_reused,
             ..
         } = setup;
         let v = camera.viewport;
@@ -404,6 +454,7 @@ impl Renderer {
         let wait_start = Instant::now();
         self.ring.end(&[], &[])?;
         self.ring.wait_all()?;
+        self.lighting.frame_finished();
 
         let read = |h| -> Result<ReadbackImage> {
             let image = outputs
@@ -459,6 +510,7 @@ impl Renderer {
             timings: Timings {
                 passes,
                 upload_ms,
+                scene_reused,
                 compile_ms,
                 gpu_wait_ms,
             },

@@ -39,7 +39,9 @@ pub fn run(args: &BenchArgs, started: Instant) -> Result<(), Failure> {
             "driver_info": adapter.driver_info,
             "end_to_end_ms": end_to_end_ms,
             "report": report,
+            "upload_ms": out.timings.upload_ms,
             "ratio_gpu_to_floor": report.gpu_ratio(),
+            "ratio_redrawn_gpu_to_floor": report.redrawn_gpu_ratio(),
             "ratio_wall_to_floor": report.wall_ratio(),
         });
         println!(
@@ -60,30 +62,35 @@ pub fn run(args: &BenchArgs, started: Instant) -> Result<(), Failure> {
         adapter.driver_info
     );
     println!(
-        "{:<28} {:>10} {:>10} {:>10} {:>10}",
-        "pass", "gpu ms", "min", "max", "cpu ms"
+        "{:<28} {:>10} {:>10} {:>10} {:>10} {:>7}",
+        "pass", "gpu ms", "min", "max", "cpu ms", "frames"
     );
     for p in &report.passes {
         println!(
-            "{:<28} {:>10.3} {:>10.3} {:>10.3} {:>10.3}",
-            p.name, p.gpu_ms.median, p.gpu_ms.min, p.gpu_ms.max, p.cpu_record_ms.median
+            "{:<28} {:>10.3} {:>10.3} {:>10.3} {:>10.3} {:>7}",
+            p.name, p.gpu_ms.median, p.gpu_ms.min, p.gpu_ms.max, p.cpu_record_ms.median, p.frames
         );
     }
-    println!(
-        "{:<28} {:>10.3} {:>10.3} {:>10.3}   ({:.2}x the floor)",
-        "frame (GPU)",
-        report.frame_gpu_ms.median,
-        report.frame_gpu_ms.min,
-        report.frame_gpu_ms.max,
-        report.frame_gpu_ms.median / floor
-    );
+    for (name, stats) in [
+        ("frame, shadows drawn (GPU)", &report.frame_redrawn_gpu_ms),
+        ("frame, steady (GPU)", &report.frame_gpu_ms),
+    ] {
+        println!(
+            "{:<28} {:>10.3} {:>10.3} {:>10.3}   ({:.2}x the floor)",
+            name,
+            stats.median,
+            stats.min,
+            stats.max,
+            stats.median / floor
+        );
+    }
     println!(
         "{:<28} {:>10.3} {:>10.3} {:>10.3}",
         "floor (GPU)", report.floor_gpu_ms.median, report.floor_gpu_ms.min, report.floor_gpu_ms.max
     );
     println!(
         "{:<28} {:>10.3}   floor {:.3} ({:.2}x)",
-        "frame wall (record+submit+wait)",
+        "steady frame wall (record+submit+wait)",
         report.frame_wall_ms.median,
         report.floor_wall_ms.median,
         report.wall_ratio()
@@ -92,7 +99,7 @@ pub fn run(args: &BenchArgs, started: Instant) -> Result<(), Failure> {
         "{:<28} {:>10.3}",
         "graph compile + record (CPU)", report.compile_record_ms.median
     );
-    println!("{:<28} {:>10.3}", "upload", report.upload_ms);
+    println!("{:<28} {:>10.3}", "upload", out.timings.upload_ms);
     println!("{:<28} {:>10.3}", "end to end", end_to_end_ms);
     if let Some(kb) = report.peak_memory_kb {
         println!("{:<28} {:>10.1} MiB", "peak memory", kb as f64 / 1024.0);

@@ -10,10 +10,11 @@ use super::lights::{
 };
 use super::pipelines::{
     LightingPipelines, PipelineKind, AOV_DEPTH_FORMAT, AOV_FORMATS, DEPTH_FORMAT, HDR_FORMAT,
-    LDR_FORMAT, SHADOW_FORMAT,
+    LDR_FORMAT,
 };
 use super::scene::{DrawItem, GpuScene, SceneLayout};
 use super::settings::LightingSettings;
+use super::shadow_maps::ShadowCache;
 use super::specialization::{ForwardConstants, FrameConstants};
 use crate::error::GraphError;
 use crate::executor::PassContext;
@@ -84,11 +85,11 @@ pub struct FrameTargets {
 
 /// A shadow map a light renders, prepared on the CPU.
 #[derive(Clone, Debug)]
-struct ShadowJob {
-    name: String,
+pub(super) struct ShadowJob {
+    pub(super) name: String,
     /// Layers of the 2D array, or cube faces (layer = 6·cube + face).
-    layers: Vec<(u32, Mat4)>,
-    cube: bool,
+    pub(super) layers: Vec<(u32, Mat4)>,
+    pub(super) cube: bool,
 }
 
 /// Everything `prepare_frame` worked out for `add_passes`.
@@ -96,9 +97,9 @@ pub struct PreparedFrame {
     pub(super) slot: usize,
     pub(super) extent: vk::Extent2D,
     pub(super) settings: LightingSettings,
-    shadow_jobs: Vec<ShadowJob>,
-    layers_2d: u32,
-    cubes: u32,
+    pub(super) shadow_jobs: Vec<ShadowJob>,
+    pub(super) layers_2d: u32,
+    pub(super) cubes: u32,
     /// Homogeneous vectors of the planar-shadow lights.
     planar_lights: Vec<Vec4>,
     /// A sub-rectangle to render into (letterboxing); `None`: the whole target.
@@ -152,6 +153,8 @@ pub struct LightingRenderer {
     /// made by the first such frame.
     pub(super) blank_overlay: Option<ashlight_device::Image>,
     blank_sampler: Sampler,
+    /// The shadow maps, kept for frames that would draw them the same (shadow_maps.rs).
+    pub(super) shadow_cache: ShadowCache,
 }
 
 /// The environment a renderer lights with.
@@ -370,7 +373,22 @@ impl LightingRenderer {
                     ..SamplerDesc::default()
                 },
             )?,
+            shadow_cache: ShadowCache::default(),
         })
+    }
+
+    /// Tells the renderer that the last frame it added passes for has finished on the GPU
+    /// (or will have before any later frame runs: a later submission to the same queue).
+    /// Until then its shadow maps are not reused; a caller that never says so gets every
+    /// frame's shadow maps drawn.
+    pub fn frame_finished(&self) {
+        self.shadow_cache.frame_finished();
+    }
+
+    /// Makes the next frame draw its shadow maps even if the last finished frame drew the
+    /// same (benchmarks measure both kinds of frame).
+    pub fn redraw_shadow_maps(&self) {
+        self.shadow_cache.forget();
     }
 
     /// Lights later frames with an environment map (image-based lighting for Cook-Torrance
@@ -569,75 +587,7 @@ impl LightingRenderer {
     ) -> Result<Handle<Image>, GraphError> {
         let settings = frame.settings;
         let samples = sample_count(&settings);
-        let size = settings.shadows.map_size;
-        let map_size = |used: u32| if used > 0 { size } else { 1 };
-        let mut maps = graph.create_image(ImageInfo {
-            array_layers: frame.layers_2d.max(1),
-            kind: ImageKind::D2Array,
-            ..ImageInfo::d2(
-                "shadow maps",
-                SHADOW_FORMAT,
-                map_size(frame.layers_2d),
-                map_size(frame.layers_2d),
-            )
-        });
-        let mut cubes = graph.create_image(ImageInfo {
-            array_layers: 6 * frame.cubes.max(1),
-            kind: ImageKind::CubeArray,
-            ..ImageInfo::d2(
-                "shadow cubes",
-                SHADOW_FORMAT,
-                map_size(frame.cubes),
-                map_size(frame.cubes),
-            )
-        });
-        let bias = (settings.shadows.bias_constant, settings.shadows.bias_slope);
-        for job in &frame.shadow_jobs {
-            for (layer, clip_from_world) in &job.layers {
-                let target = if job.cube { &mut cubes } else { &mut maps };
-                let mut pass =
-                    graph.add_pass(&format!("{} layer {layer}", job.name), PassKind::Graphics);
-                *target = pass.depth_attachment_layer(*target, *layer, LoadOp::Clear((1.0, 0)));
-                let clip_from_world = *clip_from_world;
-                pass.execute(move |pc| self.record_shadow(pc, scene, clip_from_world, bias));
-            }
-        }
-        // Images no light rendered into still get defined contents (depth 1: lit).
-        for (used, target, name) in [
-            (frame.layers_2d, &mut maps, "clear shadow maps"),
-            (frame.cubes, &mut cubes, "clear shadow cubes"),
-        ] {
-            if used == 0 {
-                let mut pass = graph.add_pass(name, PassKind::Compute);
-                let h = pass.transfer_dst(*target);
-                pass.execute(move |pc| {
-                    let image = pc.image(h)?;
-                    let range = vk::ImageSubresourceRange {
-                        aspect_mask: vk::ImageAspectFlags::DEPTH,
-                        base_mip_level: 0,
-                        level_count: 1,
-                        base_array_layer: 0,
-                        layer_count: vk::REMAINING_ARRAY_LAYERS,
-                    };
-                    // SAFETY: the image is in TRANSFER_DST_OPTIMAL (the pass declared it).
-                    unsafe {
-                        pc.device().cmd_clear_depth_stencil_image(
-                            pc.cmd,
-                            image.image,
-                            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                            &vk::ClearDepthStencilValue {
-                                depth: 1.0,
-                                stencil: 0,
-                            },
-                            &[range],
-                        )
-                    };
-                    Ok(())
-                });
-                *target = h;
-            }
-        }
-
+        let (maps, cubes) = self.add_shadow_maps(graph, frame, scene)?;
         if frame.deferred {
             return Ok(self.add_deferred_lighting(graph, frame, scene, maps, cubes));
         }
@@ -1069,7 +1019,7 @@ impl LightingRenderer {
         };
     }
 
-    fn record_shadow(
+    pub(super) fn record_shadow(
         &self,
         pc: &mut PassContext<'_>,
         scene: &GpuScene,

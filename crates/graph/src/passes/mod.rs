@@ -4,7 +4,8 @@
 //!
 //! Use: upload a [`GpuScene`], make a [`LightingRenderer`], then per frame
 //! [`LightingRenderer::prepare_frame`] and [`LightingRenderer::add_passes`] into a
-//! [`crate::Graph`].
+//! [`crate::Graph`]; once the frame has finished, [`LightingRenderer::frame_finished`] lets
+//! later frames of the same scene and lights keep its shadow maps (shadow_maps.rs).
 
 mod deferred;
 mod frame;
@@ -13,6 +14,7 @@ mod lights;
 mod pipelines;
 mod scene;
 mod settings;
+mod shadow_maps;
 mod specialization;
 
 pub use frame::{

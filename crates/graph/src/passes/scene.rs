@@ -104,7 +104,7 @@ pub struct SceneObject<'a> {
 /// the draws, their materials' constants, the shading groups' materials, the bounds, and
 /// whether the geometry textures of deferred shading are made. A [`GpuScene`] dereferences to
 /// its layout.
-#[derive(Debug)]
+#[derive(Debug, PartialEq)]
 pub struct SceneLayout {
     /// The draws.
     pub draws: Vec<DrawItem>,
@@ -139,6 +139,16 @@ pub struct GpuScene {
     /// The distinct (material, textures) pairs of the draws, in order of first use; each
     /// draw's is `GpuDraw::material[1]`. Deferred shading lights one group per pass.
     pub(crate) shading_groups: Vec<ShadingGroup>,
+    /// Distinguishes this upload from every other of the process ([`GpuScene::id`]).
+    id: u64,
+}
+
+impl GpuScene {
+    /// A number no other upload of this process has: what a frame drew from this scene
+    /// (a shadow map) stays valid for another frame of the same id.
+    pub fn id(&self) -> u64 {
+        self.id
+    }
 }
 
 impl std::ops::Deref for GpuScene {
@@ -148,6 +158,9 @@ impl std::ops::Deref for GpuScene {
         &self.layout
     }
 }
+
+/// The id of the next [`GpuScene`] uploaded.
+static NEXT_SCENE_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 /// A scene gathered on the CPU and not uploaded yet ([`GpuScene::prepare`]): its
 /// [`SceneLayout`] is final, so pipelines can be made from it while [`PendingScene::upload`]
@@ -574,6 +587,31 @@ impl GpuScene {
 }
 
 impl PendingScene {
+    /// Whether uploading this scene with `textures` would make exactly what uploading
+    /// `earlier` with `earlier_textures` made: the same bytes in every buffer and image, the
+    /// same layout. A renderer that still holds that upload can then use it again. (Buffers
+    /// are compared byte for byte, so −0.0 and 0.0 differ; the layout's floats, which only
+    /// steer the CPU, by value.)
+    pub fn uploads_like(
+        &self,
+        textures: &[Texture],
+        earlier: &PendingScene,
+        earlier_textures: &[Texture],
+    ) -> bool {
+        fn bytes<T: Pod>(items: &[T]) -> &[u8] {
+            bytemuck::cast_slice(items)
+        }
+        // Textures compare their images by pointer first (`Arc` of an `Eq` type).
+        *self.layout == *earlier.layout
+            && self.draw_slots == earlier.draw_slots
+            && self.groups == earlier.groups
+            && bytes(&self.gpu_draws) == bytes(&earlier.gpu_draws)
+            && bytes(&self.materials) == bytes(&earlier.materials)
+            && bytes(&self.indices) == bytes(&earlier.indices)
+            && bytes(&self.vertices) == bytes(&earlier.vertices)
+            && textures == earlier_textures
+    }
+
     /// The draws, materials and groups pipelines are chosen by.
     pub fn layout(&self) -> &SceneLayout {
         &self.layout
@@ -670,6 +708,7 @@ impl PendingScene {
             material_uniforms,
             material_stride,
             shading_groups,
+            id: NEXT_SCENE_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         })
     }
 }

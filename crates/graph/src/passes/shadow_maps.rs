@@ -1,0 +1,246 @@
+//! The frame's shadow maps (lighting.md S2.2): one depth pass per 2D layer (directional and
+//! spot lights) or cube face (point lights), into two images the renderer keeps from frame
+//! to frame. A frame whose shadow maps would come out as the last finished frame's — the
+//! same uploaded scene, the same light cameras, map size and depth bias — samples those
+//! and draws none: a static scene under static lights draws its shadow maps once, as a
+//! viewer orbiting the camera or a host rendering frame after frame does.
+
+use super::frame::{LightingRenderer, PreparedFrame, ShadowJob};
+use super::pipelines::SHADOW_FORMAT;
+use super::scene::GpuScene;
+use crate::error::GraphError;
+use crate::graph::{Graph, LoadOp, PassKind};
+use crate::handle::{Handle, Image};
+use crate::resource::ImportedImage;
+use ash::vk;
+use ashlight_device::{Access, Context, ImageDesc, ImageKind, ShaderStages};
+use std::sync::{Mutex, MutexGuard};
+
+/// How the lighting passes leave and find the shadow maps.
+const SAMPLED: Access = Access::DepthSampledRead(ShaderStages::GRAPHICS);
+
+/// Everything a frame's shadow maps depend on: equal keys draw identical maps.
+#[derive(Clone, Debug, PartialEq)]
+struct ShadowKey {
+    /// [`GpuScene::id`]: the casters, where they are, which cast.
+    scene: u64,
+    map_size: u32,
+    layers_2d: u32,
+    cubes: u32,
+    /// The depth bias (constant, slope), as bits.
+    bias: [u32; 2],
+    /// Per job: cube or not, and its layers.
+    jobs: Vec<(bool, Vec<LayerKey>)>,
+}
+
+/// A layer (or cube face) with its clip-from-world matrix, as bits.
+type LayerKey = (u32, [u32; 16]);
+
+impl ShadowKey {
+    fn of(frame: &PreparedFrame, scene: &GpuScene) -> Self {
+        let s = &frame.settings.shadows;
+        let layer_bits =
+            |(layer, m): &(u32, glam::Mat4)| (*layer, m.to_cols_array().map(f32::to_bits));
+        Self {
+            scene: scene.id(),
+            map_size: s.map_size,
+            layers_2d: frame.layers_2d,
+            cubes: frame.cubes,
+            bias: [s.bias_constant.to_bits(), s.bias_slope.to_bits()],
+            jobs: frame
+                .shadow_jobs
+                .iter()
+                .map(|j| (j.cube, j.layers.iter().map(layer_bits).collect()))
+                .collect(),
+        }
+    }
+}
+
+/// The two images and their edge lengths (1 where no light uses them).
+struct ShadowImages {
+    maps: ashlight_device::Image,
+    cubes: ashlight_device::Image,
+    /// (map size, 2D layers, cubes) they were made for.
+    shape: (u32, u32, u32),
+}
+
+impl ShadowImages {
+    fn new(ctx: &Context, shape: (u32, u32, u32)) -> Result<Self, GraphError> {
+        let (size, layers_2d, cubes) = shape;
+        let edge = |used: u32| if used > 0 { size } else { 1 };
+        let image = |name: &str, used: u32, layers: u32, kind| {
+            ashlight_device::Image::new(
+                ctx,
+                &ImageDesc {
+                    array_layers: layers,
+                    kind,
+                    ..ImageDesc::d2(
+                        name,
+                        SHADOW_FORMAT,
+                        edge(used),
+                        edge(used),
+                        vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+                            | vk::ImageUsageFlags::SAMPLED
+                            | vk::ImageUsageFlags::TRANSFER_DST,
+                    )
+                },
+            )
+        };
+        Ok(Self {
+            maps: image(
+                "shadow maps",
+                layers_2d,
+                layers_2d.max(1),
+                ImageKind::D2Array,
+            )?,
+            cubes: image(
+                "shadow cubes",
+                cubes,
+                6 * cubes.max(1),
+                ImageKind::CubeArray,
+            )?,
+            shape,
+        })
+    }
+}
+
+/// The kept shadow maps and what they hold.
+#[derive(Default)]
+pub(super) struct ShadowCache {
+    state: Mutex<CacheState>,
+}
+
+#[derive(Default)]
+struct CacheState {
+    images: Option<ShadowImages>,
+    /// What the images hold: set once the frame that drew them has finished.
+    valid: Option<ShadowKey>,
+    /// What the last recorded frame draws into them.
+    pending: Option<ShadowKey>,
+}
+
+impl ShadowCache {
+    fn lock(&self) -> MutexGuard<'_, CacheState> {
+        // A panic elsewhere with the lock held leaves nothing half-written that matters:
+        // the keys are replaced whole.
+        self.state
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// The last recorded frame has finished on the GPU: what it drew can be reused (a frame
+    /// that drew nothing leaves what the images hold as it was).
+    pub(super) fn frame_finished(&self) {
+        let mut state = self.lock();
+        if let Some(drawn) = state.pending.take() {
+            state.valid = Some(drawn);
+        }
+    }
+
+    /// Forgets what the images hold: the next frame draws its shadow maps.
+    pub(super) fn forget(&self) {
+        let mut state = self.lock();
+        state.valid = None;
+        state.pending = None;
+    }
+}
+
+impl LightingRenderer {
+    /// Adds the frame's shadow passes (none when the last finished frame drew the same
+    /// maps); returns the 2D map array and the cube array, ready to be sampled.
+    pub(super) fn add_shadow_maps<'a>(
+        &'a self,
+        graph: &mut Graph<'a>,
+        frame: &PreparedFrame,
+        scene: &'a GpuScene,
+    ) -> Result<(Handle<Image>, Handle<Image>), GraphError> {
+        let key = ShadowKey::of(frame, scene);
+        let shape = (key.map_size, key.layers_2d, key.cubes);
+        let mut state = self.shadow_cache.lock();
+        if state.images.as_ref().is_none_or(|i| i.shape != shape) {
+            // Images a frame in flight still uses are destroyed once it has finished.
+            state.images = Some(ShadowImages::new(&self.ctx, shape)?);
+            state.valid = None;
+        }
+        let reuse = state.valid.as_ref() == Some(&key);
+        let images = state.images.as_ref().expect("made above");
+        let before = if reuse { SAMPLED } else { Access::Nothing };
+        let mut maps = graph.import_image(ImportedImage::from_image(&images.maps, before, SAMPLED));
+        let mut cubes =
+            graph.import_image(ImportedImage::from_image(&images.cubes, before, SAMPLED));
+        if reuse {
+            tracing::trace!("shadow maps unchanged: the last frame's are sampled");
+            return Ok((maps, cubes));
+        }
+        // Until this frame has finished, the images hold nothing anyone can reuse.
+        state.valid = None;
+        state.pending = Some(key);
+        drop(state);
+
+        let s = &frame.settings.shadows;
+        let bias = (s.bias_constant, s.bias_slope);
+        for job in &frame.shadow_jobs {
+            add_job(self, graph, job, scene, bias, &mut maps, &mut cubes);
+        }
+        // Images no light renders into still get defined contents (depth 1: lit).
+        for (used, target, name) in [
+            (frame.layers_2d, &mut maps, "clear shadow maps"),
+            (frame.cubes, &mut cubes, "clear shadow cubes"),
+        ] {
+            if used == 0 {
+                *target = add_clear(graph, name, *target);
+            }
+        }
+        Ok((maps, cubes))
+    }
+}
+
+/// One light's shadow passes, one per layer or face.
+fn add_job<'a>(
+    lighting: &'a LightingRenderer,
+    graph: &mut Graph<'a>,
+    job: &ShadowJob,
+    scene: &'a GpuScene,
+    bias: (f32, f32),
+    maps: &mut Handle<Image>,
+    cubes: &mut Handle<Image>,
+) {
+    for (layer, clip_from_world) in &job.layers {
+        let target = if job.cube { &mut *cubes } else { &mut *maps };
+        let mut pass = graph.add_pass(&format!("{} layer {layer}", job.name), PassKind::Graphics);
+        *target = pass.depth_attachment_layer(*target, *layer, LoadOp::Clear((1.0, 0)));
+        let clip_from_world = *clip_from_world;
+        pass.execute(move |pc| lighting.record_shadow(pc, scene, clip_from_world, bias));
+    }
+}
+
+/// Clears every layer of `target` to depth 1.
+fn add_clear(graph: &mut Graph<'_>, name: &str, target: Handle<Image>) -> Handle<Image> {
+    let mut pass = graph.add_pass(name, PassKind::Compute);
+    let h = pass.transfer_dst(target);
+    pass.execute(move |pc| {
+        let image = pc.image(h)?;
+        let range = vk::ImageSubresourceRange {
+            aspect_mask: vk::ImageAspectFlags::DEPTH,
+            base_mip_level: 0,
+            level_count: 1,
+            base_array_layer: 0,
+            layer_count: vk::REMAINING_ARRAY_LAYERS,
+        };
+        // SAFETY: the image is in TRANSFER_DST_OPTIMAL (the pass declared it).
+        unsafe {
+            pc.device().cmd_clear_depth_stencil_image(
+                pc.cmd,
+                image.image,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &vk::ClearDepthStencilValue {
+                    depth: 1.0,
+                    stencil: 0,
+                },
+                &[range],
+            )
+        };
+        Ok(())
+    });
+    h
+}
