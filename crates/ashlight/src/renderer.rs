@@ -190,6 +190,16 @@ impl Renderer {
         &self.ctx
     }
 
+    /// Lets go of the last scene's upload, which the renderer keeps so that the next render
+    /// of the same scene (compared byte for byte) skips uploading it: its buffers, textures
+    /// and mip chains, and the renderer's references to the scene's images. The next render
+    /// uploads its scene anew. (GPU memory a recorded frame still uses goes once the frame
+    /// is released.)
+    pub fn release_scene(&mut self) {
+        self.uploaded = None;
+        self.lighting.redraw_shadow_maps();
+    }
+
     /// Works out a frame of `scene` with `options` on the CPU, uploads its geometry and
     /// writes frame slot 0's uniforms: the part of a render that [`Renderer::render`] and the
     /// embedding API ([`Renderer::record_into`], [`Renderer::submit_into`]) share. The

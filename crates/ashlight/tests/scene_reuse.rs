@@ -99,6 +99,12 @@ fn an_unchanged_scene_is_uploaded_once_and_any_change_uploads_it_again() {
     );
     assert!(render(&scene, &msaa).timings.scene_reused);
 
+    // A released upload is made again.
+    renderer.release_scene();
+    let fresh = renderer.render(&scene, &msaa, Readback::Ldr8).unwrap();
+    assert!(!fresh.timings.scene_reused, "released");
+    assert_eq!(differing(&multisampled, &fresh), 0);
+
     drop(renderer);
     assert_eq!(counters.errors(), 0, "{:?}", counters.messages());
 }

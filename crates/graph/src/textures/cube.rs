@@ -13,7 +13,7 @@
 
 use glam::{Vec2, Vec3};
 
-/// The unit direction through the point `st` ∈ [0,1]² of cube face `face` (0..6).
+/// The unit direction through the point `st` ∈ \[0, 1\]² of cube face `face` (0..6).
 pub fn cube_direction(face: u32, st: Vec2) -> Vec3 {
     let sc = 2.0 * st.x - 1.0;
     let tc = 2.0 * st.y - 1.0;
