@@ -4,7 +4,7 @@
 //! moment either changes (lavapipe, validation on).
 
 use ashlight::{builtin, load_scene, Readback, RenderOptions, RenderOutput, Renderer};
-use ashlight_device::{Context, ContextDesc};
+use ashlight_device::{Context, ContextDesc, ValidationCounters};
 use ashlight_graph::passes::LightKind;
 use glam::Mat4;
 use std::path::Path;
@@ -12,6 +12,22 @@ use std::sync::Arc;
 
 fn pixels(out: &RenderOutput) -> &[[u8; 4]] {
     out.ldr8.as_deref().expect("an 8-bit image")
+}
+
+/// A renderer on a validated test context, with the context's message counters.
+fn renderer() -> (Renderer, Arc<ValidationCounters>) {
+    let ctx = Context::new(ContextDesc::for_tests()).expect("a Vulkan device");
+    let counters = ctx.validation();
+    (Renderer::with_context(ctx).unwrap(), counters)
+}
+
+/// 64×64, the defaults otherwise.
+fn small() -> RenderOptions {
+    RenderOptions {
+        width: 64,
+        height: 64,
+        ..Default::default()
+    }
 }
 
 fn differing(a: &RenderOutput, b: &RenderOutput) -> usize {
@@ -24,16 +40,10 @@ fn differing(a: &RenderOutput, b: &RenderOutput) -> usize {
 
 #[test]
 fn an_unchanged_scene_is_uploaded_once_and_any_change_uploads_it_again() {
-    let ctx = Context::new(ContextDesc::for_tests()).expect("a Vulkan device");
-    let counters = ctx.validation();
-    let mut renderer = Renderer::with_context(ctx).unwrap();
+    let (mut renderer, counters) = renderer();
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/assets/Fox/Fox.glb");
     let mut scene = load_scene(&file).unwrap();
-    let options = RenderOptions {
-        width: 64,
-        height: 64,
-        ..Default::default()
-    };
+    let options = small();
     let mut render = |scene: &ashlight::RenderScene, options: &RenderOptions| {
         renderer.render(scene, options, Readback::Ldr8).unwrap()
     };
@@ -120,16 +130,10 @@ fn shadow_passes(out: &RenderOutput) -> usize {
 
 #[test]
 fn shadow_maps_are_drawn_again_only_when_the_scene_or_a_light_changes() {
-    let ctx = Context::new(ContextDesc::for_tests()).expect("a Vulkan device");
-    let counters = ctx.validation();
-    let mut renderer = Renderer::with_context(ctx).unwrap();
+    let (mut renderer, counters) = renderer();
     // A point light over a plate over the ground: six cube faces, a shadow on the ground.
     let mut scene = builtin::load("shadows-map").unwrap();
-    let options = RenderOptions {
-        width: 64,
-        height: 64,
-        ..Default::default()
-    };
+    let options = small();
     let mut render = |scene: &ashlight::RenderScene, options: &RenderOptions| {
         renderer.render(scene, options, Readback::Ldr8).unwrap()
     };
