@@ -36,9 +36,10 @@
 //! # Frame after frame
 //! Every rendering call works out its frame from the scene and options it is given, but the
 //! renderer keeps the last scene's upload (buffers, textures, mip chains) and uses it again
-//! when the next call's scene would upload exactly the same bytes, and keeps its shadow maps
-//! while that scene and the lights' shadow cameras stay the same (a frame counts once
-//! [`Renderer::frame_finished`] released it, or once [`Renderer::submit_into`] submitted it).
+//! when the next call's scene is the same (equal objects, materials and textures), and keeps
+//! its shadow maps while that scene and the lights' shadow cameras stay the same (a frame
+//! counts once [`Renderer::frame_finished`] released it, or once [`Renderer::submit_into`]
+//! submitted it).
 //! A host that moves only the camera pays for neither again; any change to the scene uploads
 //! it anew. [`Renderer::release_scene`] lets go of the kept upload.
 //!

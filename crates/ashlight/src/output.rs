@@ -25,8 +25,8 @@ pub struct Timings {
     pub passes: Vec<(String, Option<f64>, f64)>,
     /// Uploading the scene, milliseconds (0 when the previous render's was used again).
     pub upload_ms: f64,
-    /// The scene was the previous render's, byte for byte, and its upload (buffers,
-    /// textures, mip chains) was used again.
+    /// The scene was the previous render's (equal objects, materials and textures), and its
+    /// upload (buffers, textures, mip chains) was used again.
     pub scene_reused: bool,
     /// Compiling the graph, milliseconds.
     pub compile_ms: f64,

@@ -8,7 +8,7 @@ use ashlight_scene::{
 use glam::{Mat4, Vec3, Vec4};
 
 /// One drawable object.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Object {
     /// Its triangles (local space).
     pub primitive: Primitive,

@@ -6,17 +6,17 @@ use crate::camera::{self, ResolvedCamera};
 use crate::embed::RecordedFrame;
 use crate::options::{Aov, RenderOptions, ShadowMode};
 use crate::output::{AovImage, Readback, RenderOutput, Timings};
-use crate::render_scene::{default_light_rig, RenderScene};
+use crate::render_scene::{default_light_rig, Object, RenderScene};
 use crate::{Error, Result};
 use ash::vk;
 use ashlight_device::{Access, Context, ContextDesc, FrameRing, ReadbackImage};
 use ashlight_graph::passes::{
-    Camera, GpuScene, LightDesc, LightingRenderer, LightingSettings, PendingScene, PreparedFrame,
-    SceneObject, ShadowTechniques, TonemapOutput, TonemapParams,
+    Camera, GpuScene, LightDesc, LightingRenderer, LightingSettings, PreparedFrame, SceneObject,
+    ShadowTechniques, TonemapOutput, TonemapParams,
 };
 use ashlight_graph::textures::{EnvironmentMaps, EnvironmentOptions};
 use ashlight_graph::{Executor, Graph, Handle, Image};
-use ashlight_scene::Texture;
+use ashlight_scene::{Material, Texture};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::Instant;
@@ -46,9 +46,24 @@ pub struct Renderer {
 
 /// A scene on the GPU with what it was made from, to recognise the same scene again.
 struct UploadedScene {
-    pending: PendingScene,
+    objects: Vec<Object>,
+    materials: Vec<Material>,
     textures: Vec<Texture>,
+    /// [`GpuScene::may_defer`] of the frame it was made for.
+    may_defer: bool,
     scene: Arc<GpuScene>,
+}
+
+impl UploadedScene {
+    /// Whether uploading `scene` for frames that `may_defer` would make this upload again:
+    /// the same objects, materials and textures (compared by value; images by pointer
+    /// first), the same use of the deferred geometry.
+    fn made_from(&self, scene: &RenderScene, may_defer: bool) -> bool {
+        self.may_defer == may_defer
+            && self.objects == scene.objects
+            && self.materials == scene.materials
+            && self.textures == scene.textures
+    }
 }
 
 /// A frame worked out on the CPU and uploaded ([`Renderer::setup_frame`]).
@@ -191,7 +206,7 @@ impl Renderer {
     }
 
     /// Lets go of the last scene's upload, which the renderer keeps so that the next render
-    /// of the same scene (compared byte for byte) skips uploading it: its buffers, textures
+    /// of the same scene (compared by value) skips uploading it: its buffers, textures
     /// and mip chains, and the renderer's references to the scene's images. The next render
     /// uploads its scene anew. (GPU memory a recorded frame still uses goes once the frame
     /// is released.)
@@ -240,48 +255,40 @@ impl Renderer {
             lights.truncate(ashlight_graph::passes::MAX_LIGHTS);
         }
 
-        let objects: Vec<SceneObject<'_>> = scene
-            .objects
-            .iter()
-            .map(|o| SceneObject {
-                primitive: &o.primitive,
-                world: o.world,
-                material: &scene.materials[o.material.min(scene.materials.len().saturating_sub(1))],
-                casts_shadows: o.casts_shadows,
-                planar_receiver: o.planar_receiver,
-            })
-            .collect();
-        let pending = GpuScene::prepare(&self.ctx, &objects, Some(&settings))?;
         self.configure_environment(scene, options)?;
         let big = vk::Extent2D {
             width: w * factor,
             height: h * factor,
         };
+        let may_defer = GpuScene::may_defer(Some(&settings));
         let reusable = self
             .uploaded
             .as_ref()
-            .filter(|u| pending.uploads_like(&scene.textures, &u.pending, &u.textures));
-        let (gpu_scene, mut prepared, upload_ms, scene_reused) = if let Some(u) = reusable {
+            .filter(|u| u.made_from(scene, may_defer))
+            .map(|u| u.scene.clone());
+        let (gpu_scene, mut prepared, upload_ms, scene_reused) = if let Some(gpu_scene) = reusable {
             tracing::debug!("the scene is unchanged: its upload is used again");
             let prepared = self.lighting.prepare_frame(
                 0,
                 big,
-                pending.layout(),
+                &gpu_scene,
                 &camera.camera,
                 &lights,
                 &settings,
             )?;
-            (u.scene.clone(), prepared, 0.0, true)
+            (gpu_scene, prepared, 0.0, true)
         } else {
             // The previous frame has finished (see above): its scene can go before this one
             // is uploaded, so that two are never held at once.
             self.uploaded = None;
             let (gpu_scene, prepared, upload_ms) =
-                self.upload_and_prepare(&pending, scene, big, &camera.camera, &lights, &settings)?;
+                self.upload_and_prepare(scene, &settings, big, &camera.camera, &lights)?;
             let gpu_scene = Arc::new(gpu_scene);
             self.uploaded = Some(UploadedScene {
-                pending,
+                objects: scene.objects.clone(),
+                materials: scene.materials.clone(),
                 textures: scene.textures.clone(),
+                may_defer,
                 scene: gpu_scene.clone(),
             });
             (gpu_scene, prepared, upload_ms, false)
@@ -316,20 +323,31 @@ impl Renderer {
         })
     }
 
-    /// Uploads `pending` (with the textures of `scene`) on a second thread while this one
-    /// prepares the frame and creates its pipelines: both take tens of milliseconds, and
-    /// pipeline creation leaves cores idle once only the longest compile is left. Returns the
-    /// scene, the frame and the upload's milliseconds.
+    /// Gathers `scene` for frames with `settings` and uploads it on a second thread while
+    /// this one prepares the frame and creates its pipelines: both take tens of
+    /// milliseconds, and pipeline creation leaves cores idle once only the longest compile is
+    /// left. Returns the scene, the frame and the upload's milliseconds.
     fn upload_and_prepare(
         &mut self,
-        pending: &PendingScene,
         scene: &RenderScene,
+        settings: &LightingSettings,
         size: vk::Extent2D,
         camera: &Camera,
         lights: &[LightDesc],
-        settings: &LightingSettings,
     ) -> Result<(GpuScene, PreparedFrame, f64)> {
-        let (ctx, lighting) = (&self.ctx, &mut self.lighting);
+        let objects: Vec<SceneObject<'_>> = scene
+            .objects
+            .iter()
+            .map(|o| SceneObject {
+                primitive: &o.primitive,
+                world: o.world,
+                material: &scene.materials[o.material.min(scene.materials.len().saturating_sub(1))],
+                casts_shadows: o.casts_shadows,
+                planar_receiver: o.planar_receiver,
+            })
+            .collect();
+        let pending = GpuScene::prepare(&self.ctx, &objects, Some(settings))?;
+        let (ctx, lighting, pending) = (&self.ctx, &mut self.lighting, &pending);
         let (prepared, uploaded) = std::thread::scope(|threads| {
             let upload = threads.spawn(|| {
                 let start = Instant::now();

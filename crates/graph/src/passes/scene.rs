@@ -104,7 +104,7 @@ pub struct SceneObject<'a> {
 /// the draws, their materials' constants, the shading groups' materials, the bounds, and
 /// whether the geometry textures of deferred shading are made. A [`GpuScene`] dereferences to
 /// its layout.
-#[derive(Debug, PartialEq)]
+#[derive(Debug)]
 pub struct SceneLayout {
     /// The draws.
     pub draws: Vec<DrawItem>,
@@ -477,6 +477,13 @@ impl GpuScene {
         Self::prepare(ctx, objects, settings)?.upload(ctx, textures)
     }
 
+    /// Whether an upload for frames with `settings` (`None`: any) makes the geometry
+    /// textures of deferred MSAA shading (where the device and the scene's size allow): the
+    /// one thing of the settings an upload depends on.
+    pub fn may_defer(settings: Option<&LightingSettings>) -> bool {
+        settings.is_none_or(|s| s.msaa > 1 && s.msaa_shading != MsaaShading::Forward)
+    }
+
     /// The CPU half of [`GpuScene::upload_for`]: gathers the objects into one vertex and one
     /// index list, the draws, materials and shading groups.
     pub fn prepare(
@@ -484,8 +491,7 @@ impl GpuScene {
         objects: &[SceneObject<'_>],
         settings: Option<&LightingSettings>,
     ) -> Result<PendingScene, GraphError> {
-        let may_defer =
-            settings.is_none_or(|s| s.msaa > 1 && s.msaa_shading != MsaaShading::Forward);
+        let may_defer = Self::may_defer(settings);
         let mut draw_slots: Vec<[Option<usize>; 6]> = Vec::with_capacity(objects.len());
         let mut vertices: Vec<MeshVertex> = Vec::new();
         let mut indices: Vec<u32> = Vec::new();
@@ -587,31 +593,6 @@ impl GpuScene {
 }
 
 impl PendingScene {
-    /// Whether uploading this scene with `textures` would make exactly what uploading
-    /// `earlier` with `earlier_textures` made: the same bytes in every buffer and image, the
-    /// same layout. A renderer that still holds that upload can then use it again. (Buffers
-    /// are compared byte for byte, so −0.0 and 0.0 differ; the layout's floats, which only
-    /// steer the CPU, by value.)
-    pub fn uploads_like(
-        &self,
-        textures: &[Texture],
-        earlier: &PendingScene,
-        earlier_textures: &[Texture],
-    ) -> bool {
-        fn bytes<T: Pod>(items: &[T]) -> &[u8] {
-            bytemuck::cast_slice(items)
-        }
-        // Textures compare their images by pointer first (`Arc` of an `Eq` type).
-        *self.layout == *earlier.layout
-            && self.draw_slots == earlier.draw_slots
-            && self.groups == earlier.groups
-            && bytes(&self.gpu_draws) == bytes(&earlier.gpu_draws)
-            && bytes(&self.materials) == bytes(&earlier.materials)
-            && bytes(&self.indices) == bytes(&earlier.indices)
-            && bytes(&self.vertices) == bytes(&earlier.vertices)
-            && textures == earlier_textures
-    }
-
     /// The draws, materials and groups pipelines are chosen by.
     pub fn layout(&self) -> &SceneLayout {
         &self.layout
