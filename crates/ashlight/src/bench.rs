@@ -64,7 +64,8 @@ pub struct BenchReport {
     /// Draws per frame.
     pub draws: usize,
     /// Uploading the scene (geometry, textures) for these frames, once (0 when the renderer
-    /// still held the scene's upload from an earlier render).
+    /// still held the scene's upload from an earlier render: `ashlight bench` releases it
+    /// first).
     pub upload_ms: f64,
     /// Per pass of the full frames, both kinds.
     pub passes: Vec<PassStats>,
@@ -180,7 +181,7 @@ pub fn run(
             let record_ms = record.elapsed().as_secs_f64() * 1e3;
             renderer.ring.end(&[], &[])?;
             renderer.ring.wait_all()?;
-            renderer.lighting.frame_finished();
+            renderer.lighting.frame_finished(setup.prepared.slot());
             let wall_ms = wall.elapsed().as_secs_f64() * 1e3;
             let timings = renderer.executor.timings(slot)?;
             let gpu: f64 = timings.iter().filter_map(|t| t.gpu_ns).sum::<f64>() * 1e-6;

@@ -37,11 +37,12 @@
 //! Every rendering call works out its frame from the scene and options it is given, but the
 //! renderer keeps the last scene's upload (buffers, textures, mip chains) and uses it again
 //! when the next call's scene is the same (equal objects, materials and textures), and keeps
-//! its shadow maps while that scene and the lights' shadow cameras stay the same (a frame
-//! counts once [`Renderer::frame_finished`] released it, or once [`Renderer::submit_into`]
-//! submitted it).
-//! A host that moves only the camera pays for neither again; any change to the scene uploads
-//! it anew. [`Renderer::release_scene`] lets go of the kept upload.
+//! its shadow maps while that scene, the lights' shadow cameras and the shadow-map size and
+//! bias stay the same (a frame counts once [`Renderer::frame_finished`] released it, or once
+//! [`Renderer::submit_into`] submitted it; [`Renderer::frame_abandoned`] releases a frame
+//! that never ran). A host that moves only the camera pays for neither again; any change to
+//! the scene uploads it anew. [`Renderer::release_scene`] lets go of the kept upload and
+//! shadow maps.
 //!
 //! ashlight never creates a window, surface or swapchain for the host; it binds descriptors
 //! with push descriptors (no descriptor pools) and allocates memory with its own internal
@@ -125,7 +126,7 @@ impl FrameToken {
 pub(crate) struct RecordedFrame {
     id: u64,
     /// The uploaded geometry and the frame's CPU-side state the commands refer to.
-    _setup: FrameSetup,
+    setup: FrameSetup,
     /// The frame's outputs (references to pooled images).
     _outputs: FrameOutputs,
     /// Pauses deferred destruction: objects dropped while the host's submission may still
@@ -378,8 +379,9 @@ impl Renderer {
     ///
     /// Everything the commands use stays alive — and no object ashlight drops meanwhile is
     /// destroyed — until the host gives the returned token back with
-    /// [`Renderer::frame_finished`]. Until then, every other rendering call of this renderer
-    /// fails with [`Error::FrameInFlight`].
+    /// [`Renderer::frame_finished`] (or, if it never submitted `cmd` or the submission
+    /// failed, with [`Renderer::frame_abandoned`]). Until then, every other rendering call of
+    /// this renderer fails with [`Error::FrameInFlight`].
     ///
     /// Synchronisation: ashlight records the barriers from `target.before` and to
     /// `target.after` inside `cmd`; the host orders its own work before and after `cmd` (e.g.
@@ -411,7 +413,7 @@ impl Renderer {
         let id = self.frames_recorded;
         self.recorded = Some(RecordedFrame {
             id,
-            _setup: setup,
+            setup,
             _outputs: outputs,
             _external: external,
         });
@@ -419,19 +421,38 @@ impl Renderer {
     }
 
     /// Releases the frame [`Renderer::record_into`] recorded: the host's submission of its
-    /// command buffer has finished, so ashlight may reuse and destroy what it used.
+    /// command buffer has finished, so ashlight may reuse and destroy what it used (and keep
+    /// the shadow maps it drew for the next frames).
     ///
     /// Errors with [`Error::WrongFrameToken`] (and releases nothing) for a token of another
     /// renderer or frame.
     pub fn frame_finished(&mut self, token: FrameToken) -> Result<()> {
-        match &self.recorded {
+        self.release_recorded(token, true)
+    }
+
+    /// Releases the frame [`Renderer::record_into`] recorded whose command buffer the host
+    /// never submitted, or whose submission failed: as [`Renderer::frame_finished`], but
+    /// nothing the frame would have drawn is taken as drawn.
+    pub fn frame_abandoned(&mut self, token: FrameToken) -> Result<()> {
+        self.release_recorded(token, false)
+    }
+
+    fn release_recorded(&mut self, token: FrameToken, ran: bool) -> Result<()> {
+        match self.recorded.take() {
             Some(frame) if frame.id == token.id => {
-                self.recorded = None;
-                self.lighting.frame_finished();
+                if ran {
+                    self.lighting.frame_finished(frame.setup.prepared.slot());
+                } else {
+                    self.lighting.redraw_shadow_maps();
+                }
+                drop(frame);
                 self.ctx.collect_garbage()?;
                 Ok(())
             }
-            _ => Err(Error::WrongFrameToken),
+            other => {
+                self.recorded = other;
+                Err(Error::WrongFrameToken)
+            }
         }
     }
 
@@ -464,10 +485,11 @@ impl Renderer {
         let cmd = self.ring.begin()?;
         // The frame's buffers are dropped after the submission: deferred destruction keeps
         // them until ashlight's timeline passes the returned value.
-        let (_setup, _outputs) = self.record_for_host(cmd, scene, options, target)?;
+        let (setup, _outputs) = self.record_for_host(cmd, scene, options, target)?;
         let value = self.ring.end(waits, signals)?;
-        // Later frames are later submissions to the queue: they find this one's work done.
-        self.lighting.frame_finished();
+        // The next frame (of this slot) starts only once this one has finished: it waits for
+        // ashlight's timeline first (`begin_frame`).
+        self.lighting.frame_finished(setup.prepared.slot());
         Ok(value)
     }
 

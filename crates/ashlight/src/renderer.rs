@@ -55,14 +55,27 @@ struct UploadedScene {
 }
 
 impl UploadedScene {
-    /// Whether uploading `scene` for frames that `may_defer` would make this upload again:
-    /// the same objects, materials and textures (compared by value; images by pointer
-    /// first), the same use of the deferred geometry.
+    /// Whether this upload serves `scene` in frames that `may_defer`: the same objects,
+    /// materials and textures (compared by value, images by pointer first; where each
+    /// object is and what it is made of before its vertices), and the geometry textures of
+    /// deferred shading when the frames may use them.
     fn made_from(&self, scene: &RenderScene, may_defer: bool) -> bool {
-        self.may_defer == may_defer
-            && self.objects == scene.objects
+        let placed_alike = |a: &Object, b: &Object| {
+            a.world == b.world
+                && a.material == b.material
+                && a.casts_shadows == b.casts_shadows
+                && a.planar_receiver == b.planar_receiver
+        };
+        (self.may_defer || !may_defer)
+            && self.objects.len() == scene.objects.len()
+            && self
+                .objects
+                .iter()
+                .zip(&scene.objects)
+                .all(|(a, b)| placed_alike(a, b))
             && self.materials == scene.materials
             && self.textures == scene.textures
+            && self.objects == scene.objects
     }
 }
 
@@ -207,12 +220,12 @@ impl Renderer {
 
     /// Lets go of the last scene's upload, which the renderer keeps so that the next render
     /// of the same scene (compared by value) skips uploading it: its buffers, textures
-    /// and mip chains, and the renderer's references to the scene's images. The next render
-    /// uploads its scene anew. (GPU memory a recorded frame still uses goes once the frame
-    /// is released.)
+    /// and mip chains, the renderer's references to the scene's images, and the kept shadow
+    /// maps. The next render uploads its scene anew. (GPU memory a recorded frame still uses
+    /// goes once the frame is released.)
     pub fn release_scene(&mut self) {
         self.uploaded = None;
-        self.lighting.redraw_shadow_maps();
+        self.lighting.release_shadow_maps();
     }
 
     /// Works out a frame of `scene` with `options` on the CPU, uploads its geometry and
@@ -482,7 +495,7 @@ impl Renderer {
         let wait_start = Instant::now();
         self.ring.end(&[], &[])?;
         self.ring.wait_all()?;
-        self.lighting.frame_finished();
+        self.lighting.frame_finished(setup.prepared.slot());
 
         let read = |h| -> Result<ReadbackImage> {
             let image = outputs

@@ -147,6 +147,27 @@ fn a_host_renders_into_its_own_images_in_both_modes_and_keeps_its_device() {
     check_teapot(&texels, "record_into, R8G8B8A8_UNORM");
     assert_eq!(texels, reference, "record_into copies the PNG's bytes");
 
+    // A frame recorded and never submitted is abandoned: nothing it would have drawn counts
+    // as drawn. (New shadow-map images for the finer map size: had they been taken as
+    // drawn, the next frame would sample them undrawn, in the wrong layout, and validation
+    // would say so.) The host leaves its command buffer unsubmitted; its pool frees it.
+    let finer = RenderOptions {
+        shadow_map_size: 512,
+        ..options()
+    };
+    let abandoned = host.begin().unwrap();
+    // SAFETY: as above; the host never submits `abandoned`.
+    let token = unsafe { renderer.record_into(abandoned, &scene, &finer, &t) }.unwrap();
+    renderer.frame_abandoned(token).unwrap();
+    let after = renderer
+        .render(&scene, &finer, ashlight::Readback::Ldr8)
+        .unwrap();
+    assert_eq!(
+        after.ldr8.unwrap(),
+        reference,
+        "the frame after an abandoned one"
+    );
+
     // Mode (b): ashlight submits, waiting on the host's binary semaphore (signalled after
     // the host cleared the image) and signalling the host's timeline semaphore.
     let cleared = semaphore(&host, false);

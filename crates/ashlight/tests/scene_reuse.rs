@@ -172,7 +172,7 @@ fn shadow_maps_are_drawn_again_only_when_the_scene_or_a_light_changes() {
     position.x += 1.5;
     let moved_light = render(&scene, &options);
     assert_eq!(shadow_passes(&moved_light), 6, "the light moved");
-    // The same render with the maps forced to be drawn: what keeping them must equal.
+    // The next render keeps the new maps and must give the image drawing them gave.
     let again = render(&scene, &options);
     assert_eq!(shadow_passes(&again), 0);
     assert_eq!(differing(&moved_light, &again), 0);

@@ -10,7 +10,8 @@ use std::time::Instant;
 /// Arguments of `ashlight bench` (every `render` option applies).
 #[derive(clap::Args, Debug)]
 pub struct BenchArgs {
-    /// Frames to measure (after one warm-up frame).
+    /// Frames to measure of each kind — frames that draw their shadow maps, steady-state
+    /// frames, floor frames — after one warm-up frame.
     #[arg(long, default_value_t = 20)]
     frames: u32,
     /// Print JSON instead of a table.
@@ -31,6 +32,8 @@ pub fn run(args: &BenchArgs, started: Instant) -> Result<(), Failure> {
     let out = renderer.render(&scene, &options, ashlight::Readback::Ldr8)?;
     let _png = out.encode_png()?;
     let end_to_end_ms = started.elapsed().as_secs_f64() * 1e3;
+    // The benchmark's frames upload the scene again (the report's upload, in a warm process).
+    renderer.release_scene();
     let report = bench::run(&mut renderer, &scene, &options, args.frames)?;
     if args.json {
         let json = serde_json::json!({
@@ -39,7 +42,7 @@ pub fn run(args: &BenchArgs, started: Instant) -> Result<(), Failure> {
             "driver_info": adapter.driver_info,
             "end_to_end_ms": end_to_end_ms,
             "report": report,
-            "upload_ms": out.timings.upload_ms,
+            "end_to_end_upload_ms": out.timings.upload_ms,
             "ratio_gpu_to_floor": report.gpu_ratio(),
             "ratio_redrawn_gpu_to_floor": report.redrawn_gpu_ratio(),
             "ratio_wall_to_floor": report.wall_ratio(),

@@ -115,6 +115,11 @@ pub struct PreparedFrame {
 }
 
 impl PreparedFrame {
+    /// The frame slot it was prepared for.
+    pub fn slot(&self) -> usize {
+        self.slot
+    }
+
     /// Renders into `rect` only (the rest keeps the background): a camera whose aspect ratio
     /// differs from the output's is letterboxed, not stretched.
     pub fn set_viewport(&mut self, rect: vk::Rect2D) {
@@ -373,22 +378,27 @@ impl LightingRenderer {
                     ..SamplerDesc::default()
                 },
             )?,
-            shadow_cache: ShadowCache::default(),
+            shadow_cache: ShadowCache::new(frames_in_flight),
         })
     }
 
-    /// Tells the renderer that the last frame it added passes for has finished on the GPU
-    /// (or will have before any later frame runs: a later submission to the same queue).
-    /// Until then its shadow maps are not reused; a caller that never says so gets every
-    /// frame's shadow maps drawn.
-    pub fn frame_finished(&self) {
-        self.shadow_cache.frame_finished();
+    /// Tells the renderer that the last frame it added passes for in frame slot `slot` has
+    /// finished on the GPU. Until then that frame's shadow maps are not reused; a caller
+    /// that never says so gets every frame's shadow maps drawn.
+    pub fn frame_finished(&self, slot: usize) {
+        self.shadow_cache.frame_finished(slot);
     }
 
-    /// Makes the next frame draw its shadow maps even if the last finished frame drew the
-    /// same (benchmarks measure both kinds of frame).
+    /// Makes the next frames draw their shadow maps even if the last finished frame drew the
+    /// same (benchmarks measure both kinds of frame; a frame recorded but never run must
+    /// not count).
     pub fn redraw_shadow_maps(&self) {
-        self.shadow_cache.forget();
+        self.shadow_cache.forget(false);
+    }
+
+    /// Frees the kept shadow-map images (the next frames make and draw them anew).
+    pub fn release_shadow_maps(&self) {
+        self.shadow_cache.forget(true);
     }
 
     /// Lights later frames with an environment map (image-based lighting for Cook-Torrance

@@ -3,7 +3,8 @@
 //! to frame. A frame whose shadow maps would come out as the last finished frame's — the
 //! same uploaded scene, the same light cameras, map size and depth bias — samples those
 //! and draws none: a static scene under static lights draws its shadow maps once, as a
-//! viewer orbiting the camera or a host rendering frame after frame does.
+//! viewer orbiting the camera or a host rendering frame after frame does. Each frame slot
+//! has images of its own.
 
 use super::frame::{LightingRenderer, PreparedFrame, ShadowJob};
 use super::pipelines::SHADOW_FORMAT;
@@ -104,50 +105,69 @@ impl ShadowImages {
     }
 }
 
-/// The kept shadow maps and what they hold.
-#[derive(Default)]
+/// The kept shadow maps and what they hold, per frame slot: frames in flight at once use
+/// different slots, and a slot is reused only once its previous frame has finished (the
+/// contract of [`LightingRenderer::prepare_frame`]), so a frame that redraws a slot's maps
+/// overwrites nothing still in use.
 pub(super) struct ShadowCache {
-    state: Mutex<CacheState>,
+    slots: Vec<Mutex<SlotState>>,
 }
 
 #[derive(Default)]
-struct CacheState {
+struct SlotState {
     images: Option<ShadowImages>,
     /// What the images hold: set once the frame that drew them has finished.
     valid: Option<ShadowKey>,
     /// What the last recorded frame draws into them.
     pending: Option<ShadowKey>,
+    /// The graph that last imported them: a graph imports a slot's maps once.
+    graph: Option<u32>,
 }
 
 impl ShadowCache {
-    fn lock(&self) -> MutexGuard<'_, CacheState> {
+    /// A cache for `slots` frame slots.
+    pub(super) fn new(slots: usize) -> Self {
+        Self {
+            slots: (0..slots.max(1)).map(|_| Mutex::default()).collect(),
+        }
+    }
+
+    fn lock(&self, slot: usize) -> MutexGuard<'_, SlotState> {
         // A panic elsewhere with the lock held leaves nothing half-written that matters:
         // the keys are replaced whole.
-        self.state
+        self.slots[slot % self.slots.len()]
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 
-    /// The last recorded frame has finished on the GPU: what it drew can be reused (a frame
-    /// that drew nothing leaves what the images hold as it was).
-    pub(super) fn frame_finished(&self) {
-        let mut state = self.lock();
+    /// The last frame recorded for `slot` has finished on the GPU: what it drew can be
+    /// reused (a frame that drew nothing leaves what the images hold as it was).
+    pub(super) fn frame_finished(&self, slot: usize) {
+        let mut state = self.lock(slot);
         if let Some(drawn) = state.pending.take() {
             state.valid = Some(drawn);
         }
     }
 
-    /// Forgets what the images hold: the next frame draws its shadow maps.
-    pub(super) fn forget(&self) {
-        let mut state = self.lock();
-        state.valid = None;
-        state.pending = None;
+    /// Forgets what every slot's images hold (`release`: and frees the images); the next
+    /// frames draw their shadow maps.
+    pub(super) fn forget(&self, release: bool) {
+        for slot in 0..self.slots.len() {
+            let mut state = self.lock(slot);
+            state.valid = None;
+            state.pending = None;
+            if release {
+                state.images = None;
+            }
+        }
     }
 }
 
 impl LightingRenderer {
-    /// Adds the frame's shadow passes (none when the last finished frame drew the same
-    /// maps); returns the 2D map array and the cube array, ready to be sampled.
+    /// Adds the frame's shadow passes (none when the last finished frame of its slot drew
+    /// the same maps); returns the 2D map array and the cube array, ready to be sampled.
+    /// Errors when `graph` already has this slot's shadow maps (one lit frame per graph
+    /// and slot).
     pub(super) fn add_shadow_maps<'a>(
         &'a self,
         graph: &mut Graph<'a>,
@@ -156,7 +176,14 @@ impl LightingRenderer {
     ) -> Result<(Handle<Image>, Handle<Image>), GraphError> {
         let key = ShadowKey::of(frame, scene);
         let shape = (key.map_size, key.layers_2d, key.cubes);
-        let mut state = self.shadow_cache.lock();
+        let mut state = self.shadow_cache.lock(frame.slot);
+        if state.graph == Some(graph.id) {
+            return Err(GraphError::InvalidResource {
+                resource: "shadow maps".into(),
+                detail: "a graph holds one lit frame per frame slot".into(),
+            });
+        }
+        state.graph = Some(graph.id);
         if state.images.as_ref().is_none_or(|i| i.shape != shape) {
             // Images a frame in flight still uses are destroyed once it has finished.
             state.images = Some(ShadowImages::new(&self.ctx, shape)?);
@@ -164,6 +191,7 @@ impl LightingRenderer {
         }
         let reuse = state.valid.as_ref() == Some(&key);
         let images = state.images.as_ref().expect("made above");
+        // Redrawn maps start from nothing: the slot's previous frame has finished.
         let before = if reuse { SAMPLED } else { Access::Nothing };
         let mut maps = graph.import_image(ImportedImage::from_image(&images.maps, before, SAMPLED));
         let mut cubes =
