@@ -75,7 +75,11 @@ impl UploadedScene {
                 .all(|(a, b)| placed_alike(a, b))
             && self.materials == scene.materials
             && self.textures == scene.textures
-            && self.objects == scene.objects
+            && self
+                .objects
+                .iter()
+                .zip(&scene.objects)
+                .all(|(a, b)| a.primitive == b.primitive)
     }
 }
 

@@ -20,14 +20,13 @@ use std::sync::{Mutex, MutexGuard};
 /// How the lighting passes leave and find the shadow maps.
 const SAMPLED: Access = Access::DepthSampledRead(ShaderStages::GRAPHICS);
 
-/// Everything a frame's shadow maps depend on: equal keys draw identical maps.
+/// What a frame's shadow maps depend on besides the images' shape (compared apart): equal
+/// keys draw identical maps into images of one shape.
 #[derive(Clone, Debug, PartialEq)]
 struct ShadowKey {
     /// [`GpuScene::id`]: the casters, where they are, which cast.
     scene: u64,
     map_size: u32,
-    layers_2d: u32,
-    cubes: u32,
     /// The depth bias (constant, slope), as bits.
     bias: [u32; 2],
     /// Per job: cube or not, and its layers.
@@ -45,8 +44,6 @@ impl ShadowKey {
         Self {
             scene: scene.id(),
             map_size: s.map_size,
-            layers_2d: frame.layers_2d,
-            cubes: frame.cubes,
             bias: [s.bias_constant.to_bits(), s.bias_slope.to_bits()],
             jobs: frame
                 .shadow_jobs
@@ -175,7 +172,8 @@ impl LightingRenderer {
         scene: &'a GpuScene,
     ) -> Result<(Handle<Image>, Handle<Image>), GraphError> {
         let key = ShadowKey::of(frame, scene);
-        let shape = (key.map_size, key.layers_2d, key.cubes);
+        // The images' shape is not part of the key: new images hold nothing to reuse.
+        let shape = (key.map_size, frame.layers_2d, frame.cubes);
         let mut state = self.shadow_cache.lock(frame.slot);
         if state.graph == Some(graph.id) {
             return Err(GraphError::InvalidResource {
