@@ -6,11 +6,16 @@
 // triangle each sample sees; lighting then runs once per pixel and surface, in a pass
 // without multisampling where the depth test does skip work:
 //
-// 1. `fs_classify` (full-screen) writes, per pixel, the shading group of its samples as a
-//    depth code (`group_depth`; MIXED_DEPTH when the samples see several groups) and the
-//    part of the pixel's colour that needs no lighting: blended draws and the background.
-// 2. Per shading group, two full-screen triangles at the group's code and at MIXED_DEPTH
-//    with depth test EQUAL run `fs_shade` only where that group is visible. It rebuilds the
+// 1. `fs_classify` (full-screen) writes, per pixel, the range of shading groups its samples
+//    see — the lowest as a depth code (`group_depth`), the highest as the stencil value
+//    (saturated at 255) — and the part of the pixel's colour that needs no lighting:
+//    blended draws and the background.
+// 2. Per shading group g, one full-screen triangle at g's depth code, with depth test
+//    GREATER_OR_EQUAL (lowest ≤ g) and stencil test reference min(g, 255) LESS_OR_EQUAL
+//    (g ≤ highest), runs `fs_shade` only where g can be visible: the fixed-function tests
+//    reject everything else before shading, which is the only work lavapipe can skip (it
+//    runs both sides of every branch). A pixel whose samples see two groups is lit by
+//    exactly those two passes; a pixel of three or more also by the groups between. It rebuilds the
 //    attributes of each surface among the pixel's samples at the pixel centre — where a
 //    multisampled forward pass evaluates them — with their screen-space derivatives, runs
 //    the forward pass's own shading (surface.wgsl) and adds the result, weighted by the
@@ -68,9 +73,6 @@ fn sample_offset(s: u32) -> vec2<f32> {
     return vec2<f32>(0.0);
 }
 
-// The depth code of a pixel whose samples see several shading groups.
-const MIXED_DEPTH: f32 = 0.75;
-
 @group(0) @binding(25) var visibility: texture_multisampled_2d<u32>;
 @group(0) @binding(26) var overlay: texture_multisampled_2d<f32>;
 // The visibility pass's depth.
@@ -91,7 +93,8 @@ fn geometry_texel(i: u32) -> vec2<i32> {
     return vec2<i32>(i32(i % GEOMETRY_ROW), i32(i / GEOMETRY_ROW));
 }
 
-// The depth code of shading group g: exact in f32 for every g below 2^16, below MIXED_DEPTH.
+// The depth code of shading group g: exact in f32, and below the cleared 1.0 (nothing seen),
+// for every g below 2^16.
 fn group_depth(g: u32) -> f32 {
     return f32(g + 1u) * (1.0 / 131072.0);
 }
@@ -142,7 +145,11 @@ fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> 
 
 struct Classified {
     @location(0) color: vec4<f32>,
+    // The lowest group the samples see (1.0: none).
     @builtin(frag_depth) depth: f32,
+    // The highest, saturated at 255: the stencil reference (location 7 by ashlight's
+    // convention, crates/shaders/src/stencil_export.rs).
+    @location(7) highest_group: u32,
 }
 
 @fragment
@@ -150,9 +157,8 @@ fn fs_classify(@builtin(position) position: vec4<f32>) -> Classified {
     let px = vec2<i32>(position.xy);
     var out: Classified;
     out.color = vec4<f32>(0.0);
-    out.depth = 1.0;
-    var first_group = 0u;
-    var seen = false;
+    var lowest = 0xffffffffu;
+    var highest = 0u;
     for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
         let id = visibility_at(px, s);
         let over = overlay_at(px, s);
@@ -160,18 +166,15 @@ fn fs_classify(@builtin(position) position: vec4<f32>) -> Classified {
         out.color += vec4<f32>(over.rgb, 1.0 - over.a);
         if sees_something(id) {
             let g = group_of(triangle_texel(id));
-            if !seen {
-                first_group = g;
-                out.depth = group_depth(g);
-            } else if g != first_group {
-                out.depth = MIXED_DEPTH;
-            }
-            seen = true;
+            lowest = min(lowest, g);
+            highest = max(highest, g);
         } else {
             out.color += over.a * push.background;
         }
     }
     out.color *= 1.0 / f32(VISIBILITY_SAMPLES);
+    out.depth = select(1.0, group_depth(lowest), lowest != 0xffffffffu);
+    out.highest_group = min(highest, 255u);
     return out;
 }
 

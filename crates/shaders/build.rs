@@ -13,6 +13,9 @@ mod error;
 #[path = "src/reflection.rs"]
 #[allow(dead_code)]
 mod reflection;
+#[path = "src/stencil_export.rs"]
+#[allow(dead_code)]
+mod stencil_export;
 
 #[path = "build/codegen.rs"]
 mod codegen;

@@ -3,7 +3,8 @@
 //! A host that already uses Vulkan:
 //! 1. creates its instance and device with what [`Context::requirements`] lists (Vulkan 1.3,
 //!    `synchronization2`, `dynamicRendering`, `timelineSemaphore`, and `VK_KHR_push_descriptor`
-//!    for the renderer; the optional features it can);
+//!    for the renderer; the optional features and extensions it can, such as
+//!    `VK_EXT_shader_stencil_export` for deferred MSAA shading);
 //! 2. hands them over with [`Renderer::from_external`] (or [`Context::from_external`] and
 //!    [`Renderer::with_context`]) — ashlight borrows them and never destroys them;
 //! 3. renders a [`RenderScene`] into its image, described by a [`HostTarget`], in one of two

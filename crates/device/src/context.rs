@@ -94,6 +94,9 @@ pub struct DeviceCapabilities {
     pub wireframe: bool,
     /// `geometryShader` is enabled: fragment shaders may read the primitive index.
     pub primitive_id: bool,
+    /// `VK_EXT_shader_stencil_export` is enabled: fragment shaders may write the stencil
+    /// reference (the classification pass of deferred multisampled shading).
+    pub stencil_export: bool,
     /// Nanoseconds per timestamp tick.
     pub timestamp_period_ns: f32,
     /// The device's push-constant limit in bytes.
@@ -657,6 +660,7 @@ impl Context {
             tracing::info!("host device without optional feature {name}: not used");
         }
         let push_descriptor = extensions.contains(&ash::khr::push_descriptor::NAME);
+        let stencil_export = extensions.contains(&ash::ext::shader_stencil_export::NAME);
         let swapchain = extensions.contains(&ash::khr::swapchain::NAME);
         // SAFETY: the physical device belongs to the instance.
         let properties = unsafe { instance.get_physical_device_properties(physical_device) };
@@ -665,6 +669,7 @@ impl Context {
                 &properties,
                 &enabled_features,
                 push_descriptor,
+                stencil_export,
                 swapchain,
             ),
             graphics: QueueInfo {
@@ -859,6 +864,7 @@ fn capabilities_of(
     properties: &vk::PhysicalDeviceProperties,
     enabled: &DeviceFeatures,
     push_descriptor: bool,
+    stencil_export: bool,
     swapchain: bool,
 ) -> DeviceCapabilities {
     let limits = &properties.limits;
@@ -869,6 +875,7 @@ fn capabilities_of(
             .then_some(limits.max_sampler_anisotropy),
         wireframe: enabled.fill_mode_non_solid,
         primitive_id: enabled.geometry_shader,
+        stencil_export,
         timestamp_period_ns: limits.timestamp_period,
         max_push_constants_size: limits.max_push_constants_size,
         min_uniform_buffer_offset_alignment: limits.min_uniform_buffer_offset_alignment,
@@ -935,6 +942,14 @@ unsafe fn create_device(
     if push_descriptor {
         extensions.push(ash::khr::push_descriptor::NAME.as_ptr());
     }
+    let optional: Vec<&CStr> = requirements
+        .optional_extensions
+        .iter()
+        .copied()
+        .filter(|e| has_ext(e))
+        .collect();
+    extensions.extend(optional.iter().map(|e| e.as_ptr()));
+    let stencil_export = optional.contains(&ash::ext::shader_stencil_export::NAME);
     if swapchain {
         if !has_ext(ash::khr::swapchain::NAME) {
             return Err(DeviceError::ExtensionMissing {
@@ -965,7 +980,13 @@ unsafe fn create_device(
     };
     let properties = instance.get_physical_device_properties(physical_device);
     Ok(DeviceParts {
-        capabilities: capabilities_of(&properties, &enabled, push_descriptor, swapchain),
+        capabilities: capabilities_of(
+            &properties,
+            &enabled,
+            push_descriptor,
+            stencil_export,
+            swapchain,
+        ),
         graphics: queue(graphics_family),
         transfer: transfer_family.map(queue),
         adapter,

@@ -170,7 +170,8 @@ impl DeviceFeatures {
 /// - every feature of [`Requirements::required_features`] (chain
 ///   `required_features.vulkan12()` and `.vulkan13()` into `VkDeviceCreateInfo`);
 /// - the extensions of [`Requirements::renderer_extensions`] to render with the `ashlight`
-///   `Renderer` (see there);
+///   `Renderer` (see there), and those of [`Requirements::optional_extensions`] the device
+///   has;
 /// - as many of [`Requirements::optional_features`] as the device supports
 ///   ([`DeviceFeatures::intersection`] with [`DeviceFeatures::supported`]); without them the
 ///   matching capability in [`crate::DeviceCapabilities`] is off (no wireframe, no anisotropy).
@@ -193,6 +194,9 @@ pub struct Requirements {
     /// [`crate::DeviceCapabilities::push_descriptor`] off, but the `ashlight` `Renderer`
     /// refuses it with [`crate::DeviceError::HostRequirementNotEnabled`].
     pub renderer_extensions: Vec<&'static CStr>,
+    /// Device extensions ashlight uses when they are enabled: `VK_EXT_shader_stencil_export`
+    /// (deferred multisampled shading; without it such frames take the forward path).
+    pub optional_extensions: Vec<&'static CStr>,
     /// Instance extensions ashlight uses when they are enabled: `VK_EXT_debug_utils`.
     pub optional_instance_extensions: Vec<&'static CStr>,
     /// Features without which no [`crate::Context`] can be made.
@@ -209,6 +213,7 @@ impl Requirements {
             queue_flags: vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE,
             required_extensions: Vec::new(),
             renderer_extensions: vec![ash::khr::push_descriptor::NAME],
+            optional_extensions: vec![ash::ext::shader_stencil_export::NAME],
             optional_instance_extensions: vec![ash::ext::debug_utils::NAME],
             required_features: DeviceFeatures {
                 synchronization2: true,
@@ -281,6 +286,10 @@ mod tests {
         );
         assert!(r.required_extensions.is_empty());
         assert_eq!(r.renderer_extensions, [ash::khr::push_descriptor::NAME]);
+        assert_eq!(
+            r.optional_extensions,
+            [ash::ext::shader_stencil_export::NAME]
+        );
     }
 
     #[test]

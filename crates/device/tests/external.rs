@@ -86,6 +86,8 @@ fn an_external_context_uses_the_host_device_and_leaves_it_intact() {
     assert!(ctx.transfer_queue().is_none());
     assert!(ctx.capabilities().push_descriptor);
     assert!(ctx.push_descriptor().is_some());
+    // An optional extension the host did not enable stays off.
+    assert!(!ctx.capabilities().stencil_export);
     assert_eq!(
         ctx.capabilities().wireframe,
         host.enabled_features.fill_mode_non_solid
@@ -178,6 +180,7 @@ fn an_optional_extension_the_host_did_not_enable_degrades_the_capabilities() {
     let ctx = unsafe { Context::from_external(host.external()) }.unwrap();
     assert!(!ctx.capabilities().push_descriptor);
     assert!(ctx.push_descriptor().is_none());
+    assert!(!ctx.capabilities().stencil_export);
     // The context still records and submits.
     ctx.submit_and_wait(|_| Ok(())).unwrap();
     let counters = ctx.validation();

@@ -442,7 +442,7 @@ fn adapters_are_listed_without_creating_a_device() {
 }
 
 #[test]
-fn extra_instance_extensions_and_the_swapchain_extension_are_enabled_on_request() {
+fn requested_extensions_and_the_optional_ones_the_device_has_are_enabled() {
     let err = Context::new(ContextDesc {
         instance_extensions: vec![c"VK_KHR_no_such_extension"],
         ..ContextDesc::for_tests()
@@ -453,6 +453,13 @@ fn extra_instance_extensions_and_the_swapchain_extension_are_enabled_on_request(
         "{err}"
     );
     assert!(!ashlight_device::testing::context().capabilities().swapchain);
+    // lavapipe has VK_EXT_shader_stencil_export, an optional extension a context of its own
+    // enables.
+    assert!(
+        ashlight_device::testing::context()
+            .capabilities()
+            .stencil_export
+    );
     let ctx = Context::new(ContextDesc {
         instance_extensions: vec![c"VK_KHR_surface"],
         swapchain: true,

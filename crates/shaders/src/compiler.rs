@@ -251,17 +251,33 @@ pub fn entry_point_spirv(
     }
     let (module, info) =
         resolve_overrides(name, module, info, Some((stage, entry_point)), constants)?;
+    write_spirv(name, &module, &info, &spirv_options(), stage, entry_point)
+}
+
+/// naga's SPIR-V for one entry point, with ashlight's stencil-reference output convention
+/// applied to fragment shaders ([`crate::stencil_export`]).
+fn write_spirv(
+    name: &str,
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    options: &spv::Options<'_>,
+    stage: naga::ShaderStage,
+    entry_point: &str,
+) -> Result<Vec<u32>, ShaderError> {
     let pipeline = spv::PipelineOptions {
         shader_stage: stage,
         entry_point: entry_point.to_owned(),
     };
-    spv::write_vec(&module, &info, &spirv_options(), Some(&pipeline)).map_err(|e| {
-        ShaderError::Spirv {
+    let mut words =
+        spv::write_vec(module, info, options, Some(&pipeline)).map_err(|e| ShaderError::Spirv {
             file: name.to_owned(),
             entry_point: entry_point.to_owned(),
             message: e.to_string(),
-        }
-    })
+        })?;
+    if stage == naga::ShaderStage::Fragment {
+        crate::stencil_export::export_stencil(&mut words);
+    }
+    Ok(words)
 }
 
 /// Parses, validates and translates a WGSL module; reflection included. `override`
@@ -291,17 +307,7 @@ pub fn compile(
                 })
             }
         };
-        let pipeline = spv::PipelineOptions {
-            shader_stage: ep.stage,
-            entry_point: ep.name.clone(),
-        };
-        let spirv = spv::write_vec(module, info, &options, Some(&pipeline)).map_err(|e| {
-            ShaderError::Spirv {
-                file: name.to_owned(),
-                entry_point: ep.name.clone(),
-                message: e.to_string(),
-            }
-        })?;
+        let spirv = write_spirv(name, module, info, &options, ep.stage, &ep.name)?;
         let usage = info.get_entry_point(index);
         let mut bindings = Vec::new();
         let mut push_constant_size = 0;

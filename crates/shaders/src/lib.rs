@@ -13,6 +13,7 @@ pub mod convention;
 mod error;
 mod reflection;
 mod specialize;
+pub mod stencil_export;
 mod vulkan;
 
 pub use compiler::PUSH_CONSTANT_LIMIT;

@@ -5,8 +5,10 @@
 //! 2. `overlay` (multisampled, only with blended draws): the blended draws through the
 //!    forward pipelines, over the visibility pass's depth, into a colour-and-transmittance
 //!    image;
-//! 3. `deferred shading` (one sample): a classification triangle, then per shading group
-//!    two full-screen triangles that light each pixel once per surface it shows.
+//! 3. `deferred shading` (one sample): a classification triangle that writes the range of
+//!    shading groups each pixel shows into depth and stencil, then per shading group one
+//!    full-screen triangle that those tests limit to the pixels the group can be in, and that
+//!    lights each pixel once per surface it shows.
 //!
 //! The result is the resolved HDR image the forward path's resolve pass would give, but at
 //! a few edge pixels. Frames this path does not cover (see [`LightingRenderer::deferred_possible`])
@@ -16,7 +18,9 @@ use super::frame::{
     blended_back_to_front, draw_indexed, forward_kind, sample_count, set_facing, set_viewport,
     DrawSet, ForwardDraw, ForwardState, LightingRenderer, PreparedFrame,
 };
-use super::pipelines::{PipelineKind, DEFERRED_DEPTH_FORMAT, HDR_FORMAT, VISIBILITY_FORMAT};
+use super::pipelines::{
+    PipelineKind, DEFERRED_DEPTH_FORMAT, GROUP_RANGE_FORMAT, HDR_FORMAT, VISIBILITY_FORMAT,
+};
 use super::scene::{GpuScene, SceneLayout};
 use super::settings::{LightingSettings, MsaaShading, PhongMode, DEFERRED_MIN_TEXTURE_SAMPLES};
 use super::specialization::{ForwardConstants, FrameConstants};
@@ -30,12 +34,17 @@ use ashlight_device::ShaderStages;
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-/// The depth code of a pixel whose samples show several shading groups (`MIXED_DEPTH`).
-const MIXED_DEPTH: f32 = 0.75;
-
 /// The depth code of shading group `g` (`group_depth` in deferred.wgsl: exact in f32).
+/// The classification writes each pixel's lowest group's code.
 fn group_depth(g: u32) -> f32 {
     (g + 1) as f32 * (1.0 / 131072.0)
+}
+
+/// The stencil value of shading group `g`: the classification writes each pixel's highest
+/// group's, and group `g`'s pass tests `group_stencil(g) <= stencil`. Saturated groups (255
+/// and above) pass wherever the highest is saturated too: more pixels, never fewer.
+fn group_stencil(g: u32) -> u32 {
+    g.min(255)
 }
 
 /// `DeferredPush` in deferred.wgsl.
@@ -228,6 +237,7 @@ impl LightingRenderer {
             && planar_lights.is_empty()
             && !self.environment.as_ref().is_some_and(|e| e.background)
             && !masked
+            && self.ctx.capabilities().stencil_export
             && scene.group_materials.len() < 1 << 16
             && scene.deferred_geometry
     }
@@ -270,8 +280,7 @@ impl LightingRenderer {
             .then(|| self.add_overlay(graph, frame, scene, (maps, cubes), depth, region, samples));
 
         let hdr = graph.create_image(ImageInfo::d2("hdr resolved", HDR_FORMAT, w, h));
-        let codes =
-            graph.create_image(ImageInfo::d2("shading groups", DEFERRED_DEPTH_FORMAT, w, h));
+        let codes = graph.create_image(ImageInfo::d2("shading groups", GROUP_RANGE_FORMAT, w, h));
         let mut pass = graph.add_pass("deferred shading", PassKind::Graphics);
         pass.sampled(visibility, ShaderStages::GRAPHICS);
         if let Some(overlay) = overlay {
@@ -521,10 +530,17 @@ impl LightingRenderer {
                 }),
             )?;
             push.group = g;
-            for depth in [group_depth(g), MIXED_DEPTH] {
-                push.depth = depth;
-                triangle(&push);
-            }
+            push.depth = group_depth(g);
+            // SAFETY: recording inside the deferred shading pass; the group pipelines'
+            // stencil reference is dynamic.
+            unsafe {
+                d.cmd_set_stencil_reference(
+                    pc.cmd,
+                    vk::StencilFaceFlags::FRONT_AND_BACK,
+                    group_stencil(g),
+                )
+            };
+            triangle(&push);
         }
         Ok(())
     }
@@ -659,13 +675,41 @@ mod tests {
     use super::*;
 
     #[test]
-    fn group_codes_are_distinct_exact_and_below_the_mixed_code() {
+    fn group_codes_are_distinct_exact_and_below_the_cleared_depth() {
         let codes: Vec<f32> = [0, 1, 2, 1000, 65534].map(group_depth).to_vec();
         for w in codes.windows(2) {
             assert!(w[0] < w[1]);
         }
-        assert!(*codes.last().unwrap() < MIXED_DEPTH);
+        assert!(*codes.last().unwrap() < 1.0);
         // Exact: the product's f64 value is the same number.
         assert_eq!(group_depth(1000) as f64, 1001.0 / 131072.0);
+    }
+
+    /// Whether group `g`'s pass reaches a pixel whose samples see groups `lowest` to
+    /// `highest`, by the depth and stencil tests of the classification and group pipelines.
+    fn pass_reaches(g: u32, lowest: u32, highest: u32) -> bool {
+        let depth_test = group_depth(g) >= group_depth(lowest);
+        let stencil_test = group_stencil(g) <= group_stencil(highest);
+        depth_test && stencil_test
+    }
+
+    #[test]
+    fn a_group_pass_reaches_every_pixel_its_group_is_in_and_no_other_below_255() {
+        let groups = [0, 1, 2, 7, 254, 255, 256, 1000, 65534];
+        for &lowest in &groups {
+            for &highest in groups.iter().filter(|&&h| h >= lowest) {
+                for &g in &groups {
+                    let inside = lowest <= g && g <= highest;
+                    let reached = pass_reaches(g, lowest, highest);
+                    // Never misses a group the pixel may show; exact unless saturated.
+                    assert!(!inside || reached, "{g} in {lowest}..={highest}");
+                    if highest < 255 {
+                        assert_eq!(reached, inside, "{g} and {lowest}..={highest}");
+                    }
+                }
+            }
+        }
+        // A pixel of one group: only that group's pass.
+        assert!(pass_reaches(7, 7, 7) && !pass_reaches(6, 7, 7) && !pass_reaches(8, 7, 7));
     }
 }

@@ -19,9 +19,12 @@ pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
 pub const SHADOW_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 /// The visibility buffer of deferred shading: draw (+ facing) and triangle per sample.
 pub const VISIBILITY_FORMAT: vk::Format = vk::Format::R32_UINT;
-/// The depth format of deferred shading: its visibility pass (no stencil: the deferred path
-/// draws no planar shadows) and its per-pixel pass (each pixel's shading-group code).
+/// The depth format of deferred shading's visibility pass (no stencil: the deferred path
+/// draws no planar shadows) and of its overlay.
 pub const DEFERRED_DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+/// The depth/stencil format of deferred shading's group ranges: each pixel's lowest shading
+/// group as a depth code, its highest as the stencil value.
+pub const GROUP_RANGE_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
 /// The 8-bit output of the tone-map pass.
 pub const LDR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 
@@ -512,7 +515,8 @@ impl LightingPipelines {
                 extra_dynamic_states: &[vk::DynamicState::CULL_MODE, vk::DynamicState::FRONT_FACE],
                 ..Default::default()
             },
-            // The per-pixel passes of deferred shading: one sample, the group code as depth.
+            // The per-pixel passes of deferred shading: one sample, each pixel's range of
+            // shading groups as depth (the lowest's code) and stencil (the highest).
             PipelineKind::DeferredClassify { .. } => GraphicsPipelineDesc {
                 name: &name,
                 vertex: vs_stage,
@@ -521,20 +525,42 @@ impl LightingPipelines {
                     compare: vk::CompareOp::ALWAYS,
                     write: true,
                 }),
+                // The shader's stencil reference (its highest group) replaces the value.
+                stencil: Some(vk::StencilOpState {
+                    fail_op: vk::StencilOp::REPLACE,
+                    pass_op: vk::StencilOp::REPLACE,
+                    depth_fail_op: vk::StencilOp::REPLACE,
+                    compare_op: vk::CompareOp::ALWAYS,
+                    compare_mask: 0xff,
+                    write_mask: 0xff,
+                    reference: 0,
+                }),
                 color_attachments: &hdr,
-                depth_format: Some(DEFERRED_DEPTH_FORMAT),
+                depth_format: Some(GROUP_RANGE_FORMAT),
                 ..Default::default()
             },
+            // A group's pass: its code at least the lowest, its stencil value (the dynamic
+            // reference) at most the highest.
             PipelineKind::DeferredShade { .. } => GraphicsPipelineDesc {
                 name: &name,
                 vertex: vs_stage,
                 fragment: fs_stage,
                 depth: Some(DepthState {
-                    compare: vk::CompareOp::EQUAL,
+                    compare: vk::CompareOp::GREATER_OR_EQUAL,
                     write: false,
                 }),
+                stencil: Some(vk::StencilOpState {
+                    fail_op: vk::StencilOp::KEEP,
+                    pass_op: vk::StencilOp::KEEP,
+                    depth_fail_op: vk::StencilOp::KEEP,
+                    compare_op: vk::CompareOp::LESS_OR_EQUAL,
+                    compare_mask: 0xff,
+                    write_mask: 0,
+                    reference: 0,
+                }),
                 color_attachments: &added,
-                depth_format: Some(DEFERRED_DEPTH_FORMAT),
+                depth_format: Some(GROUP_RANGE_FORMAT),
+                extra_dynamic_states: &[vk::DynamicState::STENCIL_REFERENCE],
                 ..Default::default()
             },
             PipelineKind::Skybox => GraphicsPipelineDesc {
