@@ -15,13 +15,22 @@ struct TonemapPush {
     exposure: f32,
     // 1: divide colour by alpha first (straight-alpha output for transparent backgrounds).
     unpremultiply: u32,
+    // 1: texels equal to the one at `background_texel` (the lighting pass's clear colour,
+    // outside everything drawn) are written as `background`, which the host mapped and
+    // cleared the rest of the output to — the same value on both sides of the region.
+    has_background: u32,
+    // The first texel this dispatch maps (it covers the region things were drawn in).
+    origin: vec2<u32>,
+    background_texel: vec2<u32>,
+    background: vec4<f32>,
 }
 
 var<immediate> push: TonemapPush;
 
 @group(0) @binding(0) var hdr: texture_2d<f32>;
 @group(0) @binding(1) var ldr: texture_storage_2d<rgba8unorm, write>;
-@group(0) @binding(2) var ldr_float: texture_storage_2d<rgba32float, write>;
+// The float entry point writes its own format at the same binding (a layout each).
+@group(0) @binding(1) var ldr_float: texture_storage_2d<rgba32float, write>;
 
 fn reinhard(x: vec3<f32>) -> vec3<f32> {
     return x / (vec3<f32>(1.0) + x);
@@ -76,9 +85,9 @@ fn tonemap(x: vec3<f32>) -> vec3<f32> {
     }
 }
 
-// The mapped, clamped, sRGB-encoded value of texel `p` of the HDR image.
-fn final_colour(p: vec2<i32>) -> vec4<f32> {
-    var c = textureLoad(hdr, p, 0);
+// The mapped, clamped, sRGB-encoded value of the HDR colour `hdr_colour`.
+fn final_colour(hdr_colour: vec4<f32>) -> vec4<f32> {
+    var c = hdr_colour;
     if push.unpremultiply != 0u && c.a > 0.0 {
         c = vec4<f32>(c.rgb / c.a, c.a);
     }
@@ -86,21 +95,37 @@ fn final_colour(p: vec2<i32>) -> vec4<f32> {
     return vec4<f32>(linear_to_srgb(mapped), clamp(c.a, 0.0, 1.0));
 }
 
+// The output texel invocation `id` writes (outside the image: none) and its value.
+struct Mapped {
+    inside: bool,
+    texel: vec2<i32>,
+    colour: vec4<f32>,
+}
+
+fn map_texel(id: vec2<u32>) -> Mapped {
+    let p = id + push.origin;
+    let size = textureDimensions(hdr);
+    let texel = vec2<i32>(p);
+    let c = textureLoad(hdr, texel, 0);
+    let background = textureLoad(hdr, vec2<i32>(push.background_texel), 0);
+    let is_background = push.has_background != 0u && all(c == background);
+    let colour = select(final_colour(c), push.background, is_background);
+    return Mapped(all(p < size), texel, colour);
+}
+
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = textureDimensions(hdr);
-    if id.x >= size.x || id.y >= size.y {
-        return;
+    let m = map_texel(id.xy);
+    if m.inside {
+        textureStore(ldr, m.texel, m.colour);
     }
-    textureStore(ldr, vec2<i32>(id.xy), final_colour(vec2<i32>(id.xy)));
 }
 
 // The same, into a float image (for 16-bit output).
 @compute @workgroup_size(8, 8)
 fn main_float(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = textureDimensions(hdr);
-    if id.x >= size.x || id.y >= size.y {
-        return;
+    let m = map_texel(id.xy);
+    if m.inside {
+        textureStore(ldr_float, m.texel, m.colour);
     }
-    textureStore(ldr_float, vec2<i32>(id.xy), final_colour(vec2<i32>(id.xy)));
 }

@@ -111,8 +111,11 @@ pub(crate) fn add_colour<'a>(
     output: TonemapOutput,
 ) -> Result<(Handle<Image>, Handle<Image>)> {
     let mut hdr = lighting.add_lighting(graph, &setup.prepared, &setup.scene)?;
+    // Supersampled frames are averaged down first: their drawn region is left unknown.
+    let mut drawn = lighting.drawn_region(&setup.prepared, &setup.scene);
     if setup.factor > 1 {
         hdr = lighting.add_downsample(graph, hdr, setup.size, setup.factor);
+        drawn = None;
     }
     let ldr = lighting.add_tonemap(
         graph,
@@ -123,6 +126,7 @@ pub(crate) fn add_colour<'a>(
             exposure_ev: setup.settings.exposure_ev,
             output,
             unpremultiply: setup.transparent,
+            drawn,
         },
     );
     Ok((hdr, ldr))

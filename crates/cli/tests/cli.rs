@@ -262,6 +262,43 @@ fn transparent_background_has_alpha_zero_where_nothing_is_drawn() {
 }
 
 #[test]
+fn png16_holds_the_8_bit_render_in_16_bits() {
+    let dir = tempfile::tempdir().unwrap();
+    let render = |name: &str, extra: &[&str]| {
+        let png = dir.path().join(name);
+        let out = ashlight()
+            .args(["render", "--size", "64x64", "-o"])
+            .arg(&png)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        read_png(&png)
+    };
+    let (_, _, eight) = render("8.png", &[]);
+    let (w, h, sixteen) = render("16.png", &["--png16"]);
+    assert_eq!(
+        sixteen.len(),
+        (w * h * 4 * 2) as usize,
+        "16 bits per channel"
+    );
+    // Big-endian 16-bit channels; the same colours within half an 8-bit step.
+    let mut worst = 0.0f64;
+    for (i, c) in eight.iter().enumerate() {
+        let v = u16::from_be_bytes([sixteen[2 * i], sixteen[2 * i + 1]]) as f64 / 65535.0;
+        worst = worst.max((v - *c as f64 / 255.0).abs());
+    }
+    assert!(worst <= 0.5 / 255.0 + 1e-9, "worst difference {worst}");
+    // The background and the teapot are there (not a blank image).
+    let centre = (32 * w + 32) as usize * 4;
+    assert_ne!(eight[..3], eight[centre..centre + 3]);
+}
+
+#[test]
 fn png_goes_to_stdout_with_dash() {
     let out = ashlight()
         .args([

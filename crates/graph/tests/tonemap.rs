@@ -72,6 +72,7 @@ fn every_operator_and_the_srgb_encode_match_the_reference_on_a_ramp() {
                     exposure_ev: ev,
                     output: TonemapOutput::Unorm8,
                     unpremultiply: false,
+                    drawn: None,
                 },
             );
             g.export(ldr, Access::TransferRead);
@@ -99,6 +100,168 @@ fn every_operator_and_the_srgb_encode_match_the_reference_on_a_ramp() {
             }
             println!("{op:?} at {ev:+} EV: worst difference {worst}/255");
             assert!(worst <= 1, "{op:?} at {ev} EV: worst {worst}");
+        }
+    });
+}
+
+/// An HDR image of the clear colour `background` but for a block of other colours at
+/// (20..44, 10..22) of a 64×32 image; a block texel equal to the background is kept too.
+fn image_with_a_drawn_block(
+    ctx: &ashlight_device::Context,
+    background: [f32; 4],
+) -> (Image, Access) {
+    let (w, h) = (64, 32);
+    let mut texels = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            let inside = (20..44).contains(&x) && (10..22).contains(&y);
+            let t = x as f32 / 8.0;
+            let rgba = match (inside, x % 5) {
+                (false, _) | (true, 0) => background,
+                (true, _) => [t, 0.5 * t, 0.25 + 0.1 * y as f32, 0.5 + 0.02 * x as f32],
+            };
+            for c in rgba {
+                texels.extend_from_slice(&half::f16::from_f32(c).to_le_bytes());
+            }
+        }
+    }
+    let hdr = Image::new(
+        ctx,
+        &ImageDesc::d2(
+            "block",
+            vk::Format::R16G16B16A16_SFLOAT,
+            w,
+            h,
+            vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
+        ),
+    )
+    .unwrap();
+    let sampled = Access::SampledRead(ShaderStages::COMPUTE);
+    ctx.upload_image(&hdr, &texels, sampled).unwrap();
+    (hdr, sampled)
+}
+
+#[test]
+fn mapping_only_the_drawn_region_gives_the_image_mapping_every_texel_gives() {
+    use ashlight_graph::passes::DrawnRegion;
+    with_clean_context(|ctx| {
+        let renderer = LightingRenderer::new(ctx, 1).unwrap();
+        let mut ring = FrameRing::new(ctx, 1).unwrap();
+        let mut executor = Executor::new(ctx, 1);
+        let extent = vk::Extent2D {
+            width: 64,
+            height: 32,
+        };
+        // Not a multiple of the shader's 8×8 workgroups, nor at a multiple of 8.
+        let rect = vk::Rect2D {
+            offset: vk::Offset2D { x: 19, y: 9 },
+            extent: vk::Extent2D {
+                width: 26,
+                height: 14,
+            },
+        };
+        let cases = [
+            (
+                [0.2, 0.2, 0.3, 1.0],
+                Tonemap::PbrNeutral,
+                0.0,
+                TonemapOutput::Unorm8,
+                false,
+            ),
+            (
+                [3.0, 0.01, 0.7, 1.0],
+                Tonemap::Aces,
+                1.0,
+                TonemapOutput::Unorm8,
+                false,
+            ),
+            (
+                [0.5, 0.4, 0.3, 1.0],
+                Tonemap::None,
+                -0.5,
+                TonemapOutput::Float32,
+                false,
+            ),
+            (
+                [0.1, 0.05, 0.0, 0.5],
+                Tonemap::Reinhard,
+                0.0,
+                TonemapOutput::Unorm8,
+                true,
+            ),
+            (
+                [0.0; 4],
+                Tonemap::PbrNeutral,
+                0.0,
+                TonemapOutput::Float32,
+                true,
+            ),
+        ];
+        for (background, operator, exposure_ev, output, unpremultiply) in cases {
+            let (hdr, sampled) = image_with_a_drawn_block(ctx, background);
+            let mut map = |drawn: Option<DrawnRegion>| {
+                let cmd = ring.begin().unwrap();
+                let mut g = Graph::new();
+                let input = g.import_image(ImportedImage::from_image(&hdr, sampled, sampled));
+                let params = TonemapParams {
+                    operator,
+                    exposure_ev,
+                    output,
+                    unpremultiply,
+                    drawn,
+                };
+                let ldr = renderer.add_tonemap(&mut g, input, extent, params);
+                g.export(ldr, Access::TransferRead);
+                let out = executor.execute(g.compile().unwrap(), cmd, 0).unwrap();
+                ring.end(&[], &[]).unwrap();
+                ring.wait_all().unwrap();
+                let image = out.image(ldr).unwrap();
+                ctx.read_image(&image, Access::TransferRead, 0, 0)
+                    .unwrap()
+                    .tight()
+            };
+            let everywhere = map(None);
+            let region = map(Some(DrawnRegion { rect, background }));
+            assert_eq!(everywhere.len(), region.len());
+            // Per texel, as f32 channels (8-bit ones scaled to 0..1).
+            let channels = |bytes: &[u8]| -> Vec<[f32; 4]> {
+                match output {
+                    TonemapOutput::Unorm8 => bytes
+                        .chunks(4)
+                        .map(|t| std::array::from_fn(|i| t[i] as f32 / 255.0))
+                        .collect(),
+                    TonemapOutput::Float32 => bytes
+                        .chunks(16)
+                        .map(|t| {
+                            std::array::from_fn(|i| {
+                                f32::from_le_bytes(t[4 * i..4 * i + 4].try_into().unwrap())
+                            })
+                        })
+                        .collect(),
+                }
+            };
+            let (everywhere, region) = (channels(&everywhere), channels(&region));
+            let is_background = |i: usize| {
+                let (x, y) = (i % 64, i / 64);
+                !((20..44).contains(&x) && (10..22).contains(&y)) || x % 5 == 0
+            };
+            let first = region[0];
+            let tolerance = match output {
+                TonemapOutput::Unorm8 => 1.0 / 255.0 + 1e-6,
+                TonemapOutput::Float32 => 1e-5,
+            };
+            for i in 0..64 * 32 {
+                let what = format!("{operator:?} {output:?} {background:?}, texel {i}");
+                if is_background(i) {
+                    // One value for every texel of the clear colour, inside the region or
+                    // not (no seam), within one 8-bit step of the shader's mapping.
+                    assert_eq!(region[i], first, "{what}");
+                    let off = (0..4).map(|c| (region[i][c] - everywhere[i][c]).abs());
+                    assert!(off.fold(0.0, f32::max) <= tolerance, "{what}");
+                } else {
+                    assert_eq!(region[i], everywhere[i], "{what}");
+                }
+            }
         }
     });
 }

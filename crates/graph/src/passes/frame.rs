@@ -10,12 +10,12 @@ use super::lights::{
 };
 use super::pipelines::{
     LightingPipelines, PipelineKind, AOV_DEPTH_FORMAT, AOV_FORMATS, DEPTH_FORMAT, HDR_FORMAT,
-    LDR_FORMAT,
 };
 use super::scene::{DrawItem, GpuScene, SceneLayout};
 use super::settings::LightingSettings;
 use super::shadow_maps::ShadowCache;
 use super::specialization::{ForwardConstants, FrameConstants};
+use super::tonemap::{TonemapOutput, TonemapParams};
 use crate::error::GraphError;
 use crate::executor::PassContext;
 use crate::graph::{Graph, LoadOp, PassKind};
@@ -134,15 +134,6 @@ impl PreparedFrame {
     }
 }
 
-/// Where the tone-map pass writes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum TonemapOutput {
-    /// `R8G8B8A8_UNORM` holding sRGB-encoded values (8-bit PNG).
-    Unorm8,
-    /// `R32G32B32A32_SFLOAT` holding sRGB-encoded values (16-bit PNG).
-    Float32,
-}
-
 /// The lighting renderer: pipelines, the shadow sampler, and one frame-uniform buffer per
 /// frame in flight.
 pub struct LightingRenderer {
@@ -238,7 +229,7 @@ pub(super) fn draw_indexed(pc: &PassContext<'_>, draw: &DrawItem) {
 }
 
 /// Picks an image-to-image compute pipeline and its layout (see `add_image_pass`).
-type ImagePipeline = for<'p> fn(
+pub(super) type ImagePipeline = for<'p> fn(
     &'p LightingPipelines,
 ) -> (
     &'p ashlight_device::Pipeline,
@@ -582,6 +573,7 @@ impl LightingRenderer {
                 exposure_ev: s.exposure_ev,
                 output: TonemapOutput::Unorm8,
                 unpremultiply: false,
+                drawn: self.drawn_region(frame, scene),
             },
         );
         Ok(FrameTargets { hdr, ldr })
@@ -770,7 +762,7 @@ impl LightingRenderer {
     /// Adds a compute pass `name` that reads `source` (sampled, binding 0) and writes a new
     /// image `target` (storage, binding 1) with the pipeline `select` picks and `push` as
     /// push constants; returns the written image.
-    fn add_image_pass<'a>(
+    pub(super) fn add_image_pass<'a>(
         &'a self,
         graph: &mut Graph<'a>,
         name: &str,
@@ -789,38 +781,6 @@ impl LightingRenderer {
             self.dispatch_image_pass(pc, pipeline, layout, src.view, dst.view, dst.extent, &push)
         });
         target
-    }
-
-    /// Adds the tone-map compute pass: `hdr` (linear) scaled by 2^EV, mapped, clamped and
-    /// sRGB-encoded into a new image of `extent`.
-    pub fn add_tonemap<'a>(
-        &'a self,
-        graph: &mut Graph<'a>,
-        hdr: Handle<Image>,
-        extent: vk::Extent2D,
-        params: TonemapParams,
-    ) -> Handle<Image> {
-        let format = match params.output {
-            TonemapOutput::Unorm8 => LDR_FORMAT,
-            TonemapOutput::Float32 => vk::Format::R32G32B32A32_SFLOAT,
-        };
-        let select: ImagePipeline = match params.output {
-            TonemapOutput::Unorm8 => |p| (&p.tonemap, &p.tonemap_layout),
-            TonemapOutput::Float32 => |p| (&p.tonemap_float, &p.tonemap_float_layout),
-        };
-        let push = vec![
-            params.operator.id(),
-            params.exposure_ev.exp2().to_bits(),
-            u32::from(params.unpremultiply),
-        ];
-        self.add_image_pass(
-            graph,
-            "tonemap",
-            hdr,
-            ImageInfo::d2("ldr", format, extent.width, extent.height),
-            select,
-            push,
-        )
     }
 
     /// Binds the scene's vertex and index buffers and pushes set 0: frame uniforms,
@@ -1277,7 +1237,7 @@ impl LightingRenderer {
     /// Binds a compute pipeline whose binding 0 is a sampled image and binding 1 a storage
     /// image, pushes `push`, and dispatches 8×8 groups over `extent`.
     #[allow(clippy::too_many_arguments)]
-    fn dispatch_image_pass(
+    pub(super) fn dispatch_image_pass(
         &self,
         pc: &mut PassContext<'_>,
         pipeline: &ashlight_device::Pipeline,
@@ -1344,20 +1304,6 @@ impl LightingRenderer {
         }
         Ok(())
     }
-}
-
-/// How the tone-map pass maps and encodes.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TonemapParams {
-    /// The operator.
-    pub operator: super::settings::Tonemap,
-    /// Exposure in EV.
-    pub exposure_ev: f32,
-    /// The output format.
-    pub output: TonemapOutput,
-    /// Divide colour by alpha before mapping (transparent backgrounds: the output has
-    /// straight alpha).
-    pub unpremultiply: bool,
 }
 
 /// The auxiliary outputs of [`LightingRenderer::add_aovs`].

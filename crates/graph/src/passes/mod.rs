@@ -13,13 +13,13 @@ mod gpu_types;
 mod lights;
 mod pipelines;
 mod scene;
+mod screen;
 mod settings;
 mod shadow_maps;
 mod specialization;
+mod tonemap;
 
-pub use frame::{
-    AovTargets, Camera, FrameTargets, LightingRenderer, PreparedFrame, TonemapOutput, TonemapParams,
-};
+pub use frame::{AovTargets, Camera, FrameTargets, LightingRenderer, PreparedFrame};
 pub use gpu_types::{GpuDraw, GpuFrame, GpuLight, GpuMaterial, MAX_LIGHTS};
 pub use lights::{
     directional_shadow, planar_shadow_allowed, planar_shadow_matrix, point_shadow, spot_shadow,
@@ -35,3 +35,4 @@ pub use settings::{
     LightingSettings, MsaaShading, PhongMode, ShadingModel, ShadowSettings, ShadowTechniques,
     SpecularForm, Tonemap, DEFERRED_MIN_TEXTURE_SAMPLES,
 };
+pub use tonemap::{DrawnRegion, TonemapOutput, TonemapParams};

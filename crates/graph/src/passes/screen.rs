@@ -1,0 +1,55 @@
+//! Where on screen draws can be: the projection of their bounding boxes.
+
+use super::scene::GpuScene;
+use ash::vk;
+use glam::{Mat4, Vec2, Vec3};
+
+/// The pixels of `viewport` that the draws `draws` can cover: the projection of their
+/// bounding boxes, one pixel wider on each side; all of `viewport` when a box reaches
+/// behind the eye.
+pub(super) fn screen_rect(
+    scene: &GpuScene,
+    draws: impl Iterator<Item = usize>,
+    clip_from_world: Mat4,
+    viewport: vk::Rect2D,
+) -> vk::Rect2D {
+    let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+    for i in draws {
+        let b = &scene.draws[i].bounds;
+        for k in 0..8 {
+            let corner = Vec3::new(
+                if k & 1 == 0 { b.min.x } else { b.max.x },
+                if k & 2 == 0 { b.min.y } else { b.max.y },
+                if k & 4 == 0 { b.min.z } else { b.max.z },
+            );
+            let clip = clip_from_world * corner.extend(1.0);
+            if clip.w <= 1e-6 {
+                return viewport;
+            }
+            let ndc = clip.truncate().truncate() / clip.w;
+            lo = lo.min(ndc);
+            hi = hi.max(ndc);
+        }
+    }
+    if lo.x > hi.x {
+        return vk::Rect2D::default();
+    }
+    let origin = Vec2::new(viewport.offset.x as f32, viewport.offset.y as f32);
+    let size = Vec2::new(viewport.extent.width as f32, viewport.extent.height as f32);
+    let to_pixels = |ndc: Vec2| origin + (ndc * 0.5 + Vec2::splat(0.5)) * size;
+    let start = (to_pixels(lo) - Vec2::ONE).max(origin).floor();
+    let end = (to_pixels(hi) + Vec2::ONE).min(origin + size).ceil();
+    if end.x <= start.x || end.y <= start.y {
+        return vk::Rect2D::default();
+    }
+    vk::Rect2D {
+        offset: vk::Offset2D {
+            x: start.x as i32,
+            y: start.y as i32,
+        },
+        extent: vk::Extent2D {
+            width: (end.x - start.x) as u32,
+            height: (end.y - start.y) as u32,
+        },
+    }
+}
