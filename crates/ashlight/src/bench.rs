@@ -128,8 +128,10 @@ enum FrameKind {
     Floor,
 }
 
-/// Renders a warm-up frame and `frames` frames of `scene` that draw their shadow maps,
-/// `frames` steady-state frames, then as many of the floor.
+/// Renders `frames` frames of `scene` that draw their shadow maps, `frames` steady-state
+/// frames and as many of the floor, after one warm-up frame of each: interleaved (one of each
+/// kind per round), so that a shared machine's drift in speed touches every kind alike and
+/// the ratios to the floor hold even where the absolute times wander.
 pub fn run(
     renderer: &mut Renderer,
     scene: &RenderScene,
@@ -149,11 +151,10 @@ pub fn run(
     let (mut frame_gpu, mut frame_wall, mut compile) = (Vec::new(), Vec::new(), Vec::new());
     let mut redrawn_gpu = Vec::new();
     let (mut floor_gpu, mut floor_wall) = (Vec::new(), Vec::new());
-    for kind in [FrameKind::Redrawn, FrameKind::Steady, FrameKind::Floor] {
-        // The first kind's first frame is the warm-up: pipelines and pooled images are
-        // created there.
-        let warm_up = u32::from(kind == FrameKind::Redrawn);
-        for i in 0..frames + warm_up {
+    // Round 0 is the warm-up: pipelines and pooled images are created there. A steady frame
+    // follows a frame that drew the shadow maps it keeps.
+    for round in 0..=frames {
+        for kind in [FrameKind::Redrawn, FrameKind::Steady, FrameKind::Floor] {
             if kind == FrameKind::Redrawn {
                 renderer.lighting.redraw_shadow_maps();
             }
@@ -185,7 +186,7 @@ pub fn run(
             let wall_ms = wall.elapsed().as_secs_f64() * 1e3;
             let timings = renderer.executor.timings(slot)?;
             let gpu: f64 = timings.iter().filter_map(|t| t.gpu_ns).sum::<f64>() * 1e-6;
-            if i < warm_up {
+            if round == 0 {
                 continue;
             }
             match kind {

@@ -11,7 +11,7 @@ use std::time::Instant;
 #[derive(clap::Args, Debug)]
 pub struct BenchArgs {
     /// Frames to measure of each kind — frames that draw their shadow maps, steady-state
-    /// frames, floor frames — after one warm-up frame.
+    /// frames, floor frames — interleaved, after one warm-up frame of each.
     #[arg(long, default_value_t = 20)]
     frames: u32,
     /// Print JSON instead of a table.
@@ -23,6 +23,10 @@ pub struct BenchArgs {
 
 /// Runs `ashlight bench`; `started` is when the process started.
 pub fn run(args: &BenchArgs, started: Instant) -> Result<(), Failure> {
+    if args.render.list_builtins {
+        crate::render::list_builtins();
+        return Ok(());
+    }
     let (scene, desc) = first_scene(&args.render)?;
     let options = options(&args.render, &scene);
     let ctx = Context::new(desc)?;

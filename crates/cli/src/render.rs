@@ -78,7 +78,7 @@ pub struct RenderArgs {
     builtin: Option<String>,
     /// List the built-in scenes and exit.
     #[arg(long)]
-    list_builtins: bool,
+    pub(crate) list_builtins: bool,
     /// Output size WIDTHxHEIGHT (default: the scene's preset, else 512x512).
     #[arg(long, value_parser = parse::size)]
     size: Option<(u32, u32)>,
@@ -311,18 +311,23 @@ pub(crate) fn first_scene(args: &RenderArgs) -> Result<(RenderScene, ContextDesc
     Ok((scene, desc))
 }
 
+/// Prints the built-in scenes (`--list-builtins`).
+pub fn list_builtins() {
+    for b in builtin::BUILTINS {
+        let mark = if b.name == builtin::DEFAULT {
+            " (default)"
+        } else {
+            ""
+        };
+        println!("{:<26} {}{mark}", b.name, b.description);
+    }
+}
+
 /// Runs `ashlight render`.
 pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     let started = Instant::now();
     if args.list_builtins {
-        for b in builtin::BUILTINS {
-            let mark = if b.name == builtin::DEFAULT {
-                " (default)"
-            } else {
-                ""
-            };
-            println!("{:<26} {}{mark}", b.name, b.description);
-        }
+        list_builtins();
         return Ok(());
     }
     let mut jobs: Vec<Job> = args.inputs.iter().cloned().map(Job::File).collect();

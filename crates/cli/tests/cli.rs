@@ -299,6 +299,59 @@ fn png16_holds_the_8_bit_render_in_16_bits() {
 }
 
 #[test]
+fn bench_measures_each_kind_of_frame_as_often_as_asked() {
+    let out = ashlight()
+        .args([
+            "bench",
+            "--builtin",
+            "shadows-map",
+            "--frames",
+            "3",
+            "--size",
+            "64x64",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let passes = json["report"]["passes"].as_array().unwrap();
+    let frames_of = |name: &str| {
+        passes
+            .iter()
+            .find(|p| p["name"] == name)
+            .map(|p| p["frames"].as_u64().unwrap())
+    };
+    // The point light's six cube faces are drawn only in the frames that redraw them; the
+    // steady frames, interleaved with those, keep them.
+    assert_eq!(frames_of("shadow map 0 layer 5"), Some(3));
+    assert_eq!(frames_of("lighting"), Some(6));
+    assert_eq!(frames_of("tonemap"), Some(6));
+    for ratio in [
+        "ratio_gpu_to_floor",
+        "ratio_redrawn_gpu_to_floor",
+        "ratio_wall_to_floor",
+    ] {
+        assert!(json[ratio].as_f64().unwrap() > 0.0, "{ratio}");
+    }
+    // --list-builtins lists instead of measuring.
+    let out = ashlight()
+        .args(["bench", "--list-builtins"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let listed = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        listed.contains("shadows-map") && listed.contains("(default)"),
+        "{listed}"
+    );
+}
+
+#[test]
 fn png_goes_to_stdout_with_dash() {
     let out = ashlight()
         .args([
