@@ -6,10 +6,10 @@
 // triangle each sample sees; lighting then runs once per pixel and surface, in a pass
 // without multisampling where the depth test does skip work:
 //
-// 1. `fs_classify` (full-screen) writes, per pixel, the range of shading groups its samples
-//    see — the lowest as a depth code (`group_depth`), the highest as the stencil value
-//    (saturated at 255) — and the part of the pixel's colour that needs no lighting:
-//    blended draws and the background.
+// 1. `fs_classify` (full-screen, a pass of its own) writes, per pixel, the range of shading
+//    groups its samples see — the lowest as a depth code (`group_depth`), the highest as the
+//    stencil value (saturated at 255) — the part of the pixel's colour that needs no
+//    lighting (blended draws and the background), and its samples' transmittance.
 // 2. Per shading group g, one full-screen triangle at g's depth code, with depth test
 //    GREATER_OR_EQUAL (lowest ≤ g) and stencil test reference min(g, 255) LESS_OR_EQUAL
 //    (g ≤ highest), runs `fs_shade` only where g can be visible: the fixed-function tests
@@ -49,10 +49,12 @@ struct DeferredPush {
 
 var<immediate> push: DeferredPush;
 
-// Samples per pixel of the visibility buffer.
+// Samples per pixel of the visibility buffer (4: the deferred path runs at 4× MSAA only,
+// and `sample_transmittance` holds four).
 override VISIBILITY_SAMPLES: u32 = 4u;
-// Whether the frame has blended draws: without, no overlay pass runs and `overlay` is a
-// blank stand-in that is never read.
+// Whether this pipeline reads the overlay: the classification of pixels blended draws can
+// reach; everything else is drawn with a variant that never does (lavapipe loads whatever a
+// branch would skip, so reading it only to find nothing costs as much as using it).
 override HAS_OVERLAY: bool = true;
 const MAX_SAMPLES: u32 = 8u;
 
@@ -75,6 +77,9 @@ fn sample_offset(s: u32) -> vec2<f32> {
 
 @group(0) @binding(25) var visibility: texture_multisampled_2d<u32>;
 @group(0) @binding(26) var overlay: texture_multisampled_2d<f32>;
+// What `fs_classify` wrote of the overlay for `fs_shade`: per pixel, sample s's
+// transmittance in channel s (one load, not one per sample of the multisampled overlay).
+@group(0) @binding(29) var sample_transmittance: texture_2d<f32>;
 // The visibility pass's depth.
 @group(0) @binding(30) var visibility_depth: texture_depth_multisampled_2d;
 // The scene's geometry as textures (GpuScene's DeferredGeometry): lavapipe fetches texels
@@ -145,6 +150,8 @@ fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> 
 
 struct Classified {
     @location(0) color: vec4<f32>,
+    // Sample s's transmittance in channel s (VISIBILITY_SAMPLES ≤ 4).
+    @location(1) transmittance: vec4<f32>,
     // The lowest group the samples see (1.0: none).
     @builtin(frag_depth) depth: f32,
     // The highest, saturated at 255: the stencil reference (location 7 by ashlight's
@@ -159,9 +166,11 @@ fn fs_classify(@builtin(position) position: vec4<f32>) -> Classified {
     out.color = vec4<f32>(0.0);
     var lowest = 0xffffffffu;
     var highest = 0u;
+    out.transmittance = vec4<f32>(1.0);
     for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
         let id = visibility_at(px, s);
         let over = overlay_at(px, s);
+        out.transmittance[min(s, 3u)] = over.a;
         // What needs no lighting: the blended colour, and the background seen through it.
         out.color += vec4<f32>(over.rgb, 1.0 - over.a);
         if sees_something(id) {
@@ -288,14 +297,13 @@ fn fs_shade(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     var ids: array<u32, MAX_SAMPLES>;
     var depths: array<f32, MAX_SAMPLES>;
     var triangles: array<vec4<u32>, MAX_SAMPLES>;
-    var transmittance: array<f32, MAX_SAMPLES>;
+    let transmittance = textureLoad(sample_transmittance, px, 0);
     // Samples of this group not shaded yet.
     var todo = 0u;
     for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
         ids[s] = visibility_at(px, s);
         depths[s] = textureLoad(visibility_depth, px, i32(s));
         triangles[s] = triangle_texel(ids[s]);
-        transmittance[s] = overlay_at(px, s).a;
         if sees_something(ids[s]) && group_of(triangles[s]) == push.group {
             todo |= 1u << s;
         }
@@ -321,7 +329,7 @@ fn fs_shade(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
             let same_surface = triangle_of(ids[s]) == triangle_of(id) || neighbour;
             if (todo & (1u << s)) != 0u && same_surface {
                 covered |= 1u << s;
-                weight += transmittance[s];
+                weight += transmittance[min(s, 3u)];
             }
         }
         todo &= ~covered;

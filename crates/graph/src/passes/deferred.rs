@@ -5,10 +5,12 @@
 //! 2. `overlay` (multisampled, only with blended draws): the blended draws through the
 //!    forward pipelines, over the visibility pass's depth, into a colour-and-transmittance
 //!    image;
-//! 3. `deferred shading` (one sample): a classification triangle that writes the range of
-//!    shading groups each pixel shows into depth and stencil, then per shading group one
-//!    full-screen triangle that those tests limit to the pixels the group can be in, and that
-//!    lights each pixel once per surface it shows.
+//! 3. `deferred classify` (one sample): a full-screen triangle that writes each pixel's
+//!    colour needing no lighting, its samples' transmittance (the overlay read once, and only
+//!    over the overlay's region) and the range of shading groups it shows (depth and stencil);
+//! 4. `deferred shading` (one sample): per shading group one full-screen triangle that those
+//!    tests limit to the pixels the group can be in, and that lights each pixel once per
+//!    surface it shows.
 //!
 //! The result is the resolved HDR image the forward path's resolve pass would give, but at
 //! a few edge pixels. Frames this path does not cover (see [`LightingRenderer::deferred_possible`])
@@ -115,11 +117,10 @@ fn has_overlay(scene: &SceneLayout) -> bool {
     scene.draws.iter().any(|d| d.blended)
 }
 
-/// The pipeline of shading group `g`'s pass (`overlay`: the frame has blended draws).
-fn shade_kind(scene: &SceneLayout, frame: FrameConstants, g: u32, overlay: bool) -> PipelineKind {
+/// The pipeline of shading group `g`'s pass.
+fn shade_kind(scene: &SceneLayout, frame: FrameConstants, g: u32) -> PipelineKind {
     let material = scene.group_materials[g as usize];
     PipelineKind::DeferredShade {
-        overlay,
         constants: ForwardConstants {
             frame,
             material: scene
@@ -137,15 +138,17 @@ pub(super) fn deferred_pipelines(
     frame: FrameConstants,
     scene: &SceneLayout,
 ) -> Vec<PipelineKind> {
-    let overlay = has_overlay(scene);
     let mut kinds = vec![
         PipelineKind::Visibility,
-        PipelineKind::DeferredClassify { overlay },
+        PipelineKind::DeferredClassify { overlay: false },
     ];
+    if has_overlay(scene) {
+        kinds.push(PipelineKind::DeferredClassify { overlay: true });
+    }
     kinds.extend(
         opaque_draws_by_group(scene)
             .into_iter()
-            .map(|(g, _)| shade_kind(scene, frame, g, overlay)),
+            .map(|(g, _)| shade_kind(scene, frame, g)),
     );
     kinds.extend(
         (0..scene.draws.len())
@@ -231,43 +234,75 @@ impl LightingRenderer {
             .then(|| self.add_overlay(graph, frame, scene, (maps, cubes), depth, region, samples));
 
         let hdr = graph.create_image(ImageInfo::d2("hdr resolved", HDR_FORMAT, w, h));
+        let transmittance =
+            graph.create_image(ImageInfo::d2("sample transmittance", HDR_FORMAT, w, h));
         let codes = graph.create_image(ImageInfo::d2("shading groups", GROUP_RANGE_FORMAT, w, h));
-        let mut pass = graph.add_pass("deferred shading", PassKind::Graphics);
+        let extent = frame.extent;
+        let clip_from_world = frame.clip_from_world;
+        let rect = viewport.unwrap_or(vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent,
+        });
+        let shared = DeferredFrame {
+            slot,
+            samples,
+            settings,
+            forward,
+            viewport: rect,
+            clip_from_world,
+            overlay_origin: region.offset,
+            overlay_region: overlay.map(|_| region),
+        };
+
+        // The classification: what needs no lighting, each sample's transmittance, and each
+        // pixel's range of groups.
+        let mut pass = graph.add_pass("deferred classify", PassKind::Graphics);
         pass.sampled(visibility, ShaderStages::GRAPHICS);
         if let Some(overlay) = overlay {
             pass.sampled(overlay, ShaderStages::GRAPHICS);
         }
-        pass.depth_sampled(depth, ShaderStages::GRAPHICS);
-        pass.depth_sampled(maps, ShaderStages::GRAPHICS);
-        pass.depth_sampled(cubes, ShaderStages::GRAPHICS);
         let hdr = pass.color_attachment(hdr, LoadOp::Clear(settings.background));
-        pass.depth_attachment(codes, LoadOp::Clear((1.0, 0)));
-        let extent = frame.extent;
-        let clip_from_world = frame.clip_from_world;
+        let transmittance = pass.color_attachment(transmittance, LoadOp::Clear([1.0; 4]));
+        let codes = pass.depth_attachment(codes, LoadOp::Clear((1.0, 0)));
         pass.execute(move |pc| {
             let inputs = DeferredInputs {
-                shadow_views: (pc.image(maps)?.view, pc.image(cubes)?.view),
+                shadow_views: None,
                 visibility: pc.image(visibility)?.view,
                 overlay: match overlay {
                     Some(overlay) => pc.image(overlay)?.view,
                     None => self.blank_overlay_view()?,
                 },
-                depth: pc.image(depth)?.view,
+                depth: None,
+                transmittance: None,
             };
-            let rect = viewport.unwrap_or(vk::Rect2D {
-                offset: vk::Offset2D::default(),
-                extent,
-            });
-            let frame = DeferredFrame {
-                slot,
-                samples,
-                settings: &settings,
-                forward,
-                viewport: rect,
-                clip_from_world,
-                overlay_origin: region.offset,
+            self.record_classify(pc, scene, &shared, inputs)
+        });
+
+        // The groups' passes, testing the ranges (read-only) and adding to the colour.
+        let mut pass = graph.add_pass("deferred shading", PassKind::Graphics);
+        pass.sampled(visibility, ShaderStages::GRAPHICS);
+        // Bound as the classification had it (the group shaders do not read it).
+        if let Some(overlay) = overlay {
+            pass.sampled(overlay, ShaderStages::GRAPHICS);
+        }
+        pass.sampled(transmittance, ShaderStages::GRAPHICS);
+        pass.depth_sampled(depth, ShaderStages::GRAPHICS);
+        pass.depth_sampled(maps, ShaderStages::GRAPHICS);
+        pass.depth_sampled(cubes, ShaderStages::GRAPHICS);
+        let hdr = pass.color_attachment(hdr, LoadOp::Load);
+        pass.depth_read_only(codes);
+        pass.execute(move |pc| {
+            let inputs = DeferredInputs {
+                shadow_views: Some((pc.image(maps)?.view, pc.image(cubes)?.view)),
+                visibility: pc.image(visibility)?.view,
+                overlay: match overlay {
+                    Some(overlay) => pc.image(overlay)?.view,
+                    None => self.blank_overlay_view()?,
+                },
+                depth: Some(pc.image(depth)?.view),
+                transmittance: Some(pc.image(transmittance)?.view),
             };
-            self.record_deferred_shading(pc, scene, &frame, inputs)
+            self.record_group_passes(pc, scene, &shared, inputs)
         });
         hdr
     }
@@ -410,71 +445,77 @@ impl LightingRenderer {
         Ok(())
     }
 
-    fn record_deferred_shading(
+    /// The classification: a full-screen triangle over the pixels any draw can cover, then,
+    /// with blended draws, one over the overlay's region with the variant that reads it.
+    fn record_classify(
         &self,
         pc: &PassContext<'_>,
         scene: &GpuScene,
-        frame: &DeferredFrame<'_>,
+        frame: &DeferredFrame,
         inputs: DeferredInputs,
     ) -> Result<(), GraphError> {
-        let d = pc.device();
-        let (slot, samples, rect) = (frame.slot, frame.samples, frame.viewport);
-        let bind = |kind: PipelineKind| -> Result<(), GraphError> {
-            let pipeline = self.pipelines.get(kind, samples)?;
-            // SAFETY: recording inside the deferred shading pass.
-            unsafe { d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw()) };
-            set_viewport(pc, rect);
-            Ok(())
-        };
-        let mut push = DeferredPush {
-            group: 0,
-            depth: 0.0,
-            overlay_origin: [frame.overlay_origin.x, frame.overlay_origin.y],
-            background: frame.settings.background,
-            viewport: [
-                rect.offset.x as f32,
-                rect.offset.y as f32,
-                rect.extent.width as f32,
-                rect.extent.height as f32,
-            ],
-        };
-        let triangle = |push: &DeferredPush| {
-            self.push_constants(pc, bytemuck::bytes_of(push));
-            // SAFETY: recording inside the deferred shading pass with a full-screen pipeline
-            // bound (three vertices from the vertex index, no vertex buffers).
-            unsafe { d.cmd_draw(pc.cmd, 3, 1, 0, 0) };
-        };
-        // Each triangle only where its draws can be: the classification where any draw is,
-        // a group's where its draws are.
-        let all = screen_rect(scene, 0..scene.draws.len(), frame.clip_from_world, rect);
-        let overlay = has_overlay(scene);
-        bind(PipelineKind::DeferredClassify { overlay })?;
-        set_scissor(pc, all);
-        self.bind_scene(
-            pc,
+        let full_screen = FullScreen::new(self, pc, frame);
+        let all = screen_rect(
             scene,
-            vk::PipelineBindPoint::GRAPHICS,
-            slot,
-            Some(inputs.shadow_views),
-        )?;
+            0..scene.draws.len(),
+            frame.clip_from_world,
+            frame.viewport,
+        );
+        full_screen.bind(PipelineKind::DeferredClassify { overlay: false })?;
+        self.bind_scene(pc, scene, vk::PipelineBindPoint::GRAPHICS, frame.slot, None)?;
         self.push_deferred_inputs(pc, scene, &inputs)?;
-        triangle(&push);
+        set_scissor(pc, all);
+        full_screen.draw(&full_screen.push);
+        if let Some(region) = frame.overlay_region {
+            full_screen.bind(PipelineKind::DeferredClassify { overlay: true })?;
+            set_scissor(pc, region);
+            full_screen.draw(&full_screen.push);
+        }
+        Ok(())
+    }
+
+    /// Per shading group, one full-screen triangle over its draws' pixels, at its depth code
+    /// and stencil value.
+    fn record_group_passes(
+        &self,
+        pc: &PassContext<'_>,
+        scene: &GpuScene,
+        frame: &DeferredFrame,
+        inputs: DeferredInputs,
+    ) -> Result<(), GraphError> {
+        let full_screen = FullScreen::new(self, pc, frame);
+        let mut push = full_screen.push;
         let mut bound = None;
         for (g, draws) in opaque_draws_by_group(scene) {
-            let kind = shade_kind(scene, frame.forward, g, overlay);
+            let kind = shade_kind(scene, frame.forward, g);
             if bound != Some(kind) {
-                bind(kind)?;
+                full_screen.bind(kind)?;
+                if bound.is_none() {
+                    self.bind_scene(
+                        pc,
+                        scene,
+                        vk::PipelineBindPoint::GRAPHICS,
+                        frame.slot,
+                        inputs.shadow_views,
+                    )?;
+                    self.push_deferred_inputs(pc, scene, &inputs)?;
+                }
                 bound = Some(kind);
             }
-            let area = screen_rect(scene, draws.into_iter(), frame.clip_from_world, rect);
+            let area = screen_rect(
+                scene,
+                draws.into_iter(),
+                frame.clip_from_world,
+                frame.viewport,
+            );
             set_scissor(pc, area);
             let group = &scene.shading_groups[g as usize];
             self.push_set(
                 pc,
                 scene,
                 vk::PipelineBindPoint::GRAPHICS,
-                slot,
-                Some(inputs.shadow_views),
+                frame.slot,
+                inputs.shadow_views,
                 Some(DrawSet {
                     textures: &group.textures,
                     material: group.material,
@@ -485,13 +526,13 @@ impl LightingRenderer {
             // SAFETY: recording inside the deferred shading pass; the group pipelines'
             // stencil reference is dynamic.
             unsafe {
-                d.cmd_set_stencil_reference(
+                pc.device().cmd_set_stencil_reference(
                     pc.cmd,
                     vk::StencilFaceFlags::FRONT_AND_BACK,
                     group_stencil(g),
                 )
             };
-            triangle(&push);
+            full_screen.draw(&push);
         }
         Ok(())
     }
@@ -541,8 +582,8 @@ impl LightingRenderer {
             })
     }
 
-    /// Pushes deferred shading's own bindings (25–28 and 30 of deferred.wgsl); the rest of the set
-    /// keeps what was pushed before.
+    /// Pushes deferred shading's own bindings (25–30 of deferred.wgsl, those of `inputs`
+    /// given); the rest of the set keeps what was pushed before.
     fn push_deferred_inputs(
         &self,
         pc: &PassContext<'_>,
@@ -558,11 +599,11 @@ impl LightingRenderer {
             }]
         };
         let image = |view| image_in(view, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
-        let depth = image_in(
-            inputs.depth,
-            vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
-        );
+        let depth = inputs
+            .depth
+            .map(|v| image_in(v, vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL));
         let (visibility, overlay) = (image(inputs.visibility), image(inputs.overlay));
+        let transmittance = inputs.transmittance.map(image);
         let geometry = scene
             .deferred
             .as_ref()
@@ -577,13 +618,18 @@ impl LightingRenderer {
                 .dst_binding(binding)
                 .descriptor_type(kind)
         };
-        let writes = [
+        let mut writes = vec![
             write(25, vk::DescriptorType::SAMPLED_IMAGE).image_info(&visibility),
             write(26, vk::DescriptorType::SAMPLED_IMAGE).image_info(&overlay),
             write(27, vk::DescriptorType::SAMPLED_IMAGE).image_info(&vertices),
             write(28, vk::DescriptorType::SAMPLED_IMAGE).image_info(&triangles),
-            write(30, vk::DescriptorType::SAMPLED_IMAGE).image_info(&depth),
         ];
+        if let Some(t) = &transmittance {
+            writes.push(write(29, vk::DescriptorType::SAMPLED_IMAGE).image_info(t));
+        }
+        if let Some(d) = &depth {
+            writes.push(write(30, vk::DescriptorType::SAMPLED_IMAGE).image_info(d));
+        }
         // SAFETY: recording inside the deferred shading pass with a pipeline of
         // `scene_layout` bound; the views are the pass's sampled images and the scene's
         // geometry textures, all alive until the frame completes.
@@ -600,25 +646,87 @@ impl LightingRenderer {
     }
 }
 
-/// What recording the deferred shading pass needs of the frame.
-struct DeferredFrame<'a> {
+/// What recording the deferred shading passes needs of the frame.
+#[derive(Clone, Copy)]
+struct DeferredFrame {
     slot: usize,
     samples: u32,
-    settings: &'a LightingSettings,
+    settings: LightingSettings,
     forward: FrameConstants,
     /// The viewport (the whole target unless letterboxed).
     viewport: vk::Rect2D,
     clip_from_world: Mat4,
     /// Where the overlay's region starts.
     overlay_origin: vk::Offset2D,
+    /// The overlay's region, when the frame has blended draws.
+    overlay_region: Option<vk::Rect2D>,
 }
 
-/// The views deferred shading reads.
+/// The views the deferred shading passes read (`None`: not in this pass).
 struct DeferredInputs {
-    shadow_views: (vk::ImageView, vk::ImageView),
+    shadow_views: Option<(vk::ImageView, vk::ImageView)>,
     visibility: vk::ImageView,
     overlay: vk::ImageView,
-    depth: vk::ImageView,
+    depth: Option<vk::ImageView>,
+    transmittance: Option<vk::ImageView>,
+}
+
+/// Recording full-screen triangles (deferred.wgsl `vs_fullscreen`) in a deferred pass.
+struct FullScreen<'r, 'p, 'c> {
+    renderer: &'r LightingRenderer,
+    pc: &'p PassContext<'c>,
+    samples: u32,
+    viewport: vk::Rect2D,
+    /// The frame's push constants (group and depth 0).
+    push: DeferredPush,
+}
+
+impl<'r, 'p, 'c> FullScreen<'r, 'p, 'c> {
+    fn new(renderer: &'r LightingRenderer, pc: &'p PassContext<'c>, frame: &DeferredFrame) -> Self {
+        let rect = frame.viewport;
+        Self {
+            renderer,
+            pc,
+            samples: frame.samples,
+            viewport: rect,
+            push: DeferredPush {
+                group: 0,
+                depth: 0.0,
+                overlay_origin: [frame.overlay_origin.x, frame.overlay_origin.y],
+                background: frame.settings.background,
+                viewport: [
+                    rect.offset.x as f32,
+                    rect.offset.y as f32,
+                    rect.extent.width as f32,
+                    rect.extent.height as f32,
+                ],
+            },
+        }
+    }
+
+    /// Binds `kind` and sets the viewport.
+    fn bind(&self, kind: PipelineKind) -> Result<(), GraphError> {
+        let pipeline = self.renderer.pipelines.get(kind, self.samples)?;
+        // SAFETY: recording inside a deferred graphics pass.
+        unsafe {
+            self.pc.device().cmd_bind_pipeline(
+                self.pc.cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                pipeline.raw(),
+            )
+        };
+        set_viewport(self.pc, self.viewport);
+        Ok(())
+    }
+
+    /// Pushes `push` and draws the triangle.
+    fn draw(&self, push: &DeferredPush) {
+        self.renderer
+            .push_constants(self.pc, bytemuck::bytes_of(push));
+        // SAFETY: recording inside a deferred pass with a full-screen pipeline bound (three
+        // vertices from the vertex index, no vertex buffers).
+        unsafe { self.pc.device().cmd_draw(self.pc.cmd, 3, 1, 0, 0) };
+    }
 }
 
 #[cfg(test)]

@@ -45,14 +45,13 @@ pub(crate) enum PipelineKind {
     /// Deferred shading's visibility pass (visibility.wgsl).
     Visibility,
     /// Deferred shading's per-pixel classification (deferred.wgsl `fs_classify`), for a
-    /// visibility buffer of the cached sample count; `overlay`: the frame has blended draws.
+    /// visibility buffer of the cached sample count; `overlay`: it reads the blended draws'
+    /// overlay (drawn over the overlay's region only; the rest of a frame's pixels take the
+    /// variant without).
     DeferredClassify { overlay: bool },
     /// Deferred shading of one shading group (deferred.wgsl `fs_shade`), compiled for the
     /// frame's and the group material's constants.
-    DeferredShade {
-        constants: ForwardConstants,
-        overlay: bool,
-    },
+    DeferredShade { constants: ForwardConstants },
     /// Planar projected shadows.
     Planar,
     /// Shadow-map depth.
@@ -385,9 +384,9 @@ impl LightingPipelines {
             PipelineKind::Forward { constants, .. } => {
                 Some((self.forward_module()?, constants.values().to_vec()))
             }
-            PipelineKind::DeferredShade { constants, overlay } => Some((
+            PipelineKind::DeferredShade { constants } => Some((
                 self.deferred_module()?,
-                constants.deferred_values(samples, overlay),
+                constants.deferred_values(samples, false),
             )),
             PipelineKind::DeferredClassify { overlay } => Some((
                 self.deferred_module()?,
@@ -429,6 +428,9 @@ impl LightingPipelines {
         let blended = [(HDR_FORMAT, Blend::Alpha)];
         let overlaid = [(HDR_FORMAT, Blend::AlphaTransmittance)];
         let added = [(HDR_FORMAT, Blend::Add)];
+        // The classification's outputs: the colour needing no lighting, and each sample's
+        // transmittance (one channel a sample).
+        let classified = [(HDR_FORMAT, Blend::Replace), (HDR_FORMAT, Blend::Replace)];
         let visibility = [(VISIBILITY_FORMAT, Blend::Replace)];
         let aov_targets = AOV_FORMATS.map(|f| (f, Blend::Replace));
         let desc = match kind {
@@ -535,7 +537,7 @@ impl LightingPipelines {
                     write_mask: 0xff,
                     reference: 0,
                 }),
-                color_attachments: &hdr,
+                color_attachments: &classified,
                 depth_format: Some(GROUP_RANGE_FORMAT),
                 ..Default::default()
             },
