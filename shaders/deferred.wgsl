@@ -14,8 +14,9 @@
 //    GREATER_OR_EQUAL (lowest ≤ g) and stencil test reference min(g, 255) LESS_OR_EQUAL
 //    (g ≤ highest), runs `fs_shade` only where g can be visible: the fixed-function tests
 //    reject everything else before shading, which is the only work lavapipe can skip (it
-//    runs both sides of every branch). A pixel whose samples see two groups is lit by
-//    exactly those two passes; a pixel of three or more also by the groups between. It rebuilds the
+//    runs both sides of every branch). A pixel is reached by the passes of the groups from
+//    its lowest to its highest: exactly its own when their numbers are adjacent; a group in
+//    between that it lacks costs one shading that is discarded. `fs_shade` rebuilds the
 //    attributes of each surface among the pixel's samples at the pixel centre — where a
 //    multisampled forward pass evaluates them — with their screen-space derivatives, runs
 //    the forward pass's own shading (surface.wgsl) and adds the result, weighted by the
@@ -313,7 +314,9 @@ fn fs_shade(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     // it or on a triangle that shares a corner with it and whose depth continues its plane
     // (neighbours on one smooth surface of the draw); a hard edge or a fold of the same mesh
     // in front of or behind it gets its own trip. A do-while, so that a lane with nothing
-    // left costs no extra trip (lavapipe runs a loop body until every lane has left it).
+    // left costs no extra trip (lavapipe runs a loop body until every lane has left it); a
+    // pixel without this group's samples (one between its lowest and highest) still runs
+    // one, whose colour is dropped — a branch around the loop would not skip it either.
     loop {
         let first = firstTrailingBit(max(todo, 1u));
         let id = ids[first];

@@ -95,7 +95,9 @@ fn final_colour(hdr_colour: vec4<f32>) -> vec4<f32> {
     return vec4<f32>(linear_to_srgb(mapped), clamp(c.a, 0.0, 1.0));
 }
 
-// The output texel invocation `id` writes (outside the image: none) and its value.
+// The output texel invocation `id` writes and its value (`inside`: the texel is in the image).
+// The dispatch covers the region rounded up to whole workgroups: invocations past the region
+// map their texels too, to the value a pass over every texel gives them.
 struct Mapped {
     inside: bool,
     texel: vec2<i32>,

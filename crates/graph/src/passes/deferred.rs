@@ -164,7 +164,8 @@ impl LightingRenderer {
     /// shading of filled triangles, no alpha-masked material (the visibility pass does not
     /// test alpha), no planar shadows and no environment background (both are drawn into
     /// the forward pass's multisampled colour), and a device that exposes the primitive
-    /// index to fragment shaders.
+    /// index to fragment shaders and lets them write the stencil reference
+    /// (`VK_EXT_shader_stencil_export`).
     pub(super) fn deferred_possible(
         &self,
         settings: &LightingSettings,
