@@ -16,8 +16,14 @@
 //!   (see [`crate::convention`]). `LABEL_VARYINGS` for readable disassembly;
 //!   `CLAMP_FRAG_DEPTH` keeps written depth in 0..1; `DEBUG` (OpLine/OpName) is off so the
 //!   SPIR-V is the same in debug and release builds.
-//! - Bounds checks: `ReadZeroSkipWrite` for buffers, images and indices — out-of-range
-//!   accesses from bad input data cannot touch memory outside a resource.
+//! - Bounds checks: no out-of-range access from bad input data can touch memory outside a
+//!   resource. Indices into arrays, vectors and matrices and `textureLoad` coordinates are
+//!   clamped into range (`Restrict`, what WebGPU requires of indices): a clamp is a `min`,
+//!   where `ReadZeroSkipWrite` puts a branch around every access — the deferred shading's
+//!   thirty-odd texel loads a pixel made its pipeline take lavapipe a quarter longer to
+//!   create (median of 8: 214 against 158 ms), with the same image. Buffer and binding-array
+//!   accesses read zero and skip writes (`ReadZeroSkipWrite`): a clamped *write* would land
+//!   on another element.
 //! - Descriptor sets and bindings are the WGSL's own `@group`/`@binding` (no binding map;
 //!   `fake_missing_bindings = true` is naga's name for "use the declared numbers"; the
 //!   validator already rejects resources without them).
@@ -366,16 +372,15 @@ pub fn compile(
 
 /// The naga SPIR-V writer options ashlight uses (see the module docs for why).
 pub fn spirv_options() -> spv::Options<'static> {
-    let checks = BoundsCheckPolicy::ReadZeroSkipWrite;
     spv::Options {
         lang_version: (1, 3),
         flags: spv::WriterFlags::LABEL_VARYINGS | spv::WriterFlags::CLAMP_FRAG_DEPTH,
         fake_missing_bindings: true,
         bounds_check_policies: BoundsCheckPolicies {
-            index: checks,
-            buffer: checks,
-            image_load: checks,
-            binding_array: checks,
+            index: BoundsCheckPolicy::Restrict,
+            buffer: BoundsCheckPolicy::ReadZeroSkipWrite,
+            image_load: BoundsCheckPolicy::Restrict,
+            binding_array: BoundsCheckPolicy::ReadZeroSkipWrite,
         },
         ..spv::Options::default()
     }
