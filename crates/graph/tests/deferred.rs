@@ -334,6 +334,69 @@ fn many_draws_of_one_material_and_a_letterbox_match_the_forward_pass() {
     });
 }
 
+/// The attributes a vertex keeps past the three texels every material reads: vertex
+/// colours (with alpha) and a second UV set, next to a draw of the same material without
+/// colours (its shaders never read them) and one whose colours are all white.
+#[test]
+fn vertex_colours_and_a_second_uv_set_match_the_forward_pass() {
+    with_clean_context(|ctx| {
+        let mut floor = procedural::plane(6.0, 6.0, 1);
+        // The checker on set 1, three times as fine as set 0 would give it.
+        floor.uv1 = floor.uv0.iter().map(|t| *t * 3.0).collect();
+        let mut coloured = procedural::sphere(0.6, 48, 24);
+        coloured.colors = coloured
+            .positions
+            .iter()
+            .map(|p| {
+                let c = *p / 0.6 * 0.5 + Vec3::splat(0.5);
+                Vec4::new(c.x, c.y, 1.0 - c.z, 0.5 + 0.5 * c.y)
+            })
+            .collect();
+        let mut white = procedural::sphere(0.4, 32, 16);
+        white.colors = vec![Vec4::ONE; white.positions.len()];
+        let plain = procedural::torus(0.5, 0.2, 32, 16);
+        let mut checkered = phong(Vec3::splat(0.8), 10.0);
+        checkered.base_color_texture = Some(TextureRef {
+            texture: 0,
+            tex_coord: 1,
+            transform: None,
+        });
+        let tinted = phong(Vec3::new(0.9, 0.8, 0.7), 30.0);
+        let objects = [
+            object(&floor, Mat4::IDENTITY, &checkered),
+            object(
+                &coloured,
+                Mat4::from_translation(Vec3::new(-0.9, 0.6, 0.3)),
+                &tinted,
+            ),
+            object(
+                &white,
+                Mat4::from_translation(Vec3::new(0.9, 0.4, 0.6)),
+                &tinted,
+            ),
+            object(
+                &plain,
+                Mat4::from_translation(Vec3::new(0.5, 0.3, -0.9)) * Mat4::from_rotation_x(0.9),
+                &tinted,
+            ),
+        ];
+        let settings = LightingSettings {
+            model: ShadingModel::Gltf,
+            ..LightingSettings::default()
+        };
+        let (deferred, forward) = both_ways(
+            ctx,
+            &objects,
+            &[checker(8)],
+            &camera(),
+            &lights(),
+            &settings,
+            None,
+        );
+        assert_agree("vertex-attributes", &deferred, &forward, 200, 1e-3);
+    });
+}
+
 #[test]
 fn frames_the_deferred_path_does_not_cover_take_the_forward_pass() {
     with_clean_context(|ctx| {

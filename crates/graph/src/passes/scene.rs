@@ -180,8 +180,10 @@ pub struct PendingScene {
 /// The scene's geometry as textures for deferred shading (deferred.wgsl, bindings 27–28):
 /// texel fetches are what lavapipe reads fastest from a fragment shader.
 pub(crate) struct DeferredGeometry {
-    /// Per vertex, in world space, `VERTEX_TEXELS` RGBA32F texels: position, normal, uv0,
-    /// uv1, tangent, colour, packed in that order.
+    /// Per vertex, in world space, `VERTEX_TEXELS` RGBA32F texels: position and uv0,
+    /// normal, tangent, then uv1 and colour — what every material reads first, so that a
+    /// material without a second UV set or vertex colours loads three texels, not five
+    /// (deferred.wgsl `load_vertex`).
     pub(crate) vertices: ashlight_device::Image,
     /// Per triangle of the scene, one RGBA32UI texel: its corners' vertex indices (offset
     /// included) and its shading group.
@@ -248,10 +250,10 @@ impl DeferredGeometry {
             let t = world * Vec4::new(v.tangent[0], v.tangent[1], v.tangent[2], 0.0);
             let c = v.color;
             vertex_texels.extend([
-                [p.x, p.y, p.z, n.x],
-                [n.y, n.z, v.uv0[0], v.uv0[1]],
-                [v.uv1[0], v.uv1[1], t.x, t.y],
-                [t.z, v.tangent[3], c[0], c[1]],
+                [p.x, p.y, p.z, v.uv0[0]],
+                [v.uv0[1], n.x, n.y, n.z],
+                [t.x, t.y, t.z, v.tangent[3]],
+                [v.uv1[0], v.uv1[1], c[0], c[1]],
                 [c[2], c[3], 0.0, 0.0],
             ]);
         }
@@ -320,8 +322,9 @@ pub(crate) struct ShadingGroup {
     pub textures: [TextureBinding; 6],
 }
 
-/// The GPU form of a material (both lighting models' parameters; the frame picks one).
-pub fn gpu_material(m: &Material) -> GpuMaterial {
+/// The GPU form of a material (both lighting models' parameters; the frame picks one) for
+/// geometry with (`vertex_colours`) or without vertex colours to multiply the base colour by.
+pub fn gpu_material(m: &Material, vertex_colours: bool) -> GpuMaterial {
     let slots: [Option<TextureRef>; 6] = texture_slots(m).map(|r| r.copied());
     let p = &m.phong;
     let c = &m.cook_torrance;
@@ -370,7 +373,7 @@ pub fn gpu_material(m: &Material) -> GpuMaterial {
                 AlphaMode::Mask { .. } => 1,
                 AlphaMode::Blend => 2,
             },
-            1,
+            u32::from(vertex_colours),
         ],
         texture_params: [
             match m.alpha_mode {
@@ -523,7 +526,10 @@ impl GpuScene {
             }
             indices.extend(prim.triangles().iter().flatten());
             let index_count = indices.len() as u32 - first_index;
-            let material = gpu_material(o.material);
+            // Colours that are all white multiply by one: such a draw's shaders need not
+            // read them (the deferred shading then loads three texels a vertex, not five).
+            let vertex_colours = prim.colors.iter().any(|c| *c != Vec4::ONE);
+            let material = gpu_material(o.material, vertex_colours);
             let material_index = *material_of
                 .entry(bytemuck::bytes_of(&material).to_vec())
                 .or_insert_with(|| {
@@ -714,17 +720,17 @@ mod tests {
             occlusion_texture: reference(1),
             ..Material::default()
         };
-        assert_eq!(gpu_material(&m).textures[0] & bit, bit);
+        assert_eq!(gpu_material(&m, true).textures[0] & bit, bit);
         // Another image, another coordinate set, or no metallic-roughness texture: two samples.
         m.occlusion_texture = reference(2);
-        assert_eq!(gpu_material(&m).textures[0] & bit, 0);
+        assert_eq!(gpu_material(&m, true).textures[0] & bit, 0);
         m.occlusion_texture = Some(TextureRef {
             tex_coord: 1,
             ..reference(1).unwrap()
         });
-        assert_eq!(gpu_material(&m).textures[0] & bit, 0);
+        assert_eq!(gpu_material(&m, true).textures[0] & bit, 0);
         m.occlusion_texture = reference(1);
         m.metallic_roughness_texture = None;
-        assert_eq!(gpu_material(&m).textures[0] & bit, 0);
+        assert_eq!(gpu_material(&m, true).textures[0] & bit, 0);
     }
 }
