@@ -362,38 +362,49 @@ fn vertex_colours_and_a_second_uv_set_match_the_forward_pass() {
             transform: None,
         });
         let tinted = phong(Vec3::new(0.9, 0.8, 0.7), 30.0);
-        let objects = [
-            object(&floor, Mat4::IDENTITY, &checkered),
-            object(
-                &coloured,
-                Mat4::from_translation(Vec3::new(-0.9, 0.6, 0.3)),
-                &tinted,
-            ),
-            object(
-                &white,
-                Mat4::from_translation(Vec3::new(0.9, 0.4, 0.6)),
-                &tinted,
-            ),
-            object(
-                &plain,
-                Mat4::from_translation(Vec3::new(0.5, 0.3, -0.9)) * Mat4::from_rotation_x(0.9),
-                &tinted,
-            ),
-        ];
+        let mut uncoloured = coloured.clone();
+        uncoloured.colors.clear();
+        let objects = |sphere| {
+            [
+                object(&floor, Mat4::IDENTITY, &checkered),
+                object(
+                    sphere,
+                    Mat4::from_translation(Vec3::new(-0.9, 0.6, 0.3)),
+                    &tinted,
+                ),
+                object(
+                    &white,
+                    Mat4::from_translation(Vec3::new(0.9, 0.4, 0.6)),
+                    &tinted,
+                ),
+                object(
+                    &plain,
+                    Mat4::from_translation(Vec3::new(0.5, 0.3, -0.9)) * Mat4::from_rotation_x(0.9),
+                    &tinted,
+                ),
+            ]
+        };
         let settings = LightingSettings {
             model: ShadingModel::Gltf,
             ..LightingSettings::default()
         };
-        let (deferred, forward) = both_ways(
-            ctx,
-            &objects,
-            &[checker(8)],
-            &camera(),
-            &lights(),
-            &settings,
-            None,
-        );
+        let render = |sphere| {
+            both_ways(
+                ctx,
+                &objects(sphere),
+                &[checker(8)],
+                &camera(),
+                &lights(),
+                &settings,
+                None,
+            )
+        };
+        let (deferred, forward) = render(&coloured);
         assert_agree("vertex-attributes", &deferred, &forward, 200, 1e-3);
+        // The colours do show: without them the sphere is another colour.
+        let (plain_deferred, _) = render(&uncoloured);
+        let d = difference(&deferred, &plain_deferred);
+        assert!(d.over_2 > 500, "the vertex colours are not applied: {d:?}");
     });
 }
 
