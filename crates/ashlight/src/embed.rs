@@ -501,8 +501,10 @@ impl Renderer {
     }
 }
 
-impl Drop for Renderer {
-    fn drop(&mut self) {
+impl Renderer {
+    /// On drop: a frame from [`Renderer::record_into`] whose release the host never
+    /// signalled is freed only once the device is idle.
+    pub(crate) fn release_unfinished_frame(&mut self) {
         if let Some(frame) = self.recorded.take() {
             // The host never said whether its submission finished: wait for the whole device
             // rather than destroy what it may still use.

@@ -14,7 +14,8 @@ use ashlight_graph::passes::{
     Camera, GpuScene, LightDesc, LightingRenderer, LightingSettings, PreparedFrame, SceneObject,
     ShadowTechniques, TonemapOutput, TonemapParams,
 };
-use ashlight_graph::textures::{EnvironmentMaps, EnvironmentOptions};
+use ashlight_graph::pipeline_cache::{PipelineCacheFile, PipelineCacheStatus};
+use ashlight_graph::textures::{CacheDir, EnvironmentMaps, EnvironmentOptions};
 use ashlight_graph::{Executor, Graph, Handle, Image};
 use ashlight_scene::{Material, Texture};
 use std::collections::BTreeMap;
@@ -42,6 +43,20 @@ pub struct Renderer {
     /// The last scene uploaded, kept for the next render of the same scene (a host or the
     /// viewer renders one scene frame after frame).
     uploaded: Option<UploadedScene>,
+    /// The context's pipeline cache on disk: loaded before the first pipeline is made,
+    /// saved when the renderer is dropped ([`Renderer::save_pipeline_cache`]).
+    pipeline_cache: PipelineCacheFile,
+}
+
+impl Drop for Renderer {
+    /// Releases a recorded frame the host did not, then saves the pipeline cache (a failure
+    /// is logged: the next start compiles again).
+    fn drop(&mut self) {
+        self.release_unfinished_frame();
+        if let Err(e) = self.save_pipeline_cache() {
+            tracing::warn!("pipeline cache not saved: {e}");
+        }
+    }
 }
 
 /// A scene on the GPU with what it was made from, to recognise the same scene again.
@@ -206,10 +221,20 @@ impl Renderer {
         Self::with_context(Context::new(ContextDesc::default())?)
     }
 
-    /// A renderer on an existing context.
+    /// A renderer on an existing context. Pipelines come from, and go to, the pipeline
+    /// cache file of the context's device in the default cache folder (see
+    /// [`CacheDir::Default`]; [`Renderer::with_context_and_cache`] names another).
     pub fn with_context(ctx: Context) -> Result<Self> {
+        Self::with_context_and_cache(ctx, &CacheDir::Default)
+    }
+
+    /// A renderer on an existing context whose pipeline cache file is in `cache`
+    /// ([`CacheDir::Disabled`]: none).
+    pub fn with_context_and_cache(ctx: Context, cache: &CacheDir) -> Result<Self> {
         crate::embed::check_renderer_requirements(&ctx)?;
+        let pipeline_cache = PipelineCacheFile::load(&ctx, cache);
         Ok(Self {
+            pipeline_cache,
             lighting: LightingRenderer::new(&ctx, 1)?,
             executor: Executor::new(&ctx, 1),
             ring: FrameRing::new(&ctx, 1)?,
@@ -224,6 +249,17 @@ impl Renderer {
     /// The Vulkan context.
     pub fn context(&self) -> &Context {
         &self.ctx
+    }
+
+    /// Writes the context's pipeline cache to its file now (dropping the renderer does it
+    /// too), when it holds something new. Returns whether it wrote.
+    pub fn save_pipeline_cache(&mut self) -> Result<bool> {
+        Ok(self.pipeline_cache.save(&self.ctx)?)
+    }
+
+    /// What loading the pipeline cache file found.
+    pub fn pipeline_cache_status(&self) -> &PipelineCacheStatus {
+        self.pipeline_cache.status()
     }
 
     /// Lets go of the last scene's upload, which the renderer keeps so that the next render

@@ -210,6 +210,8 @@ pub(crate) struct Shared {
     pub(crate) queue_lock: Mutex<()>,
     pub(crate) allocator: ManuallyDrop<Mutex<Allocator>>,
     pub(crate) deferred: DeferredQueue,
+    /// Every pipeline is created through it (`pipeline_cache.rs`).
+    pub(crate) pipeline_cache: vk::PipelineCache,
     /// Live [`ExternalSubmission`]s: while non-zero, deferred destruction is paused.
     external_submissions: AtomicUsize,
     /// Declared last: dropped after `Shared::drop` has destroyed what ashlight made.
@@ -724,6 +726,14 @@ impl Context {
         let push_descriptor = capabilities
             .push_descriptor
             .then(|| ash::khr::push_descriptor::Device::new(&handles.instance, &device));
+        let pipeline_cache = match crate::pipeline_cache::create(&device) {
+            Ok(cache) => cache,
+            Err(e) => {
+                // SAFETY: the semaphore is unused; nothing else was made on the device yet.
+                unsafe { deferred.destroy_semaphore(&device) };
+                return Err(e);
+            }
+        };
         Ok(Context {
             shared: Arc::new(Shared {
                 device,
@@ -736,6 +746,7 @@ impl Context {
                 queue_lock: Mutex::new(()),
                 allocator: ManuallyDrop::new(Mutex::new(allocator)),
                 deferred,
+                pipeline_cache,
                 external_submissions: AtomicUsize::new(0),
                 handles,
             }),
@@ -1008,6 +1019,8 @@ impl Drop for Shared {
             );
             ManuallyDrop::drop(&mut self.allocator);
             self.deferred.destroy_semaphore(&self.device);
+            self.device
+                .destroy_pipeline_cache(self.pipeline_cache, None);
         }
     }
 }

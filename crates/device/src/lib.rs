@@ -27,6 +27,7 @@ mod deferred;
 mod error;
 mod format;
 mod pipeline;
+pub mod pipeline_cache;
 mod query;
 mod requirements;
 mod resources;

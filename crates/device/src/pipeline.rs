@@ -375,7 +375,7 @@ impl Pipeline {
         // is live. Pipelines are destroyed through the deferred queue.
         let raw = unsafe {
             ctx.device()
-                .create_graphics_pipelines(vk::PipelineCache::null(), &[info], None)
+                .create_graphics_pipelines(ctx.pipeline_cache(), &[info], None)
         }
         .map_err(|(_, e)| e)
         .vk("vkCreateGraphicsPipelines")?[0];
@@ -406,7 +406,7 @@ impl Pipeline {
         // SAFETY: as for graphics pipelines.
         let raw = unsafe {
             ctx.device()
-                .create_compute_pipelines(vk::PipelineCache::null(), &[info], None)
+                .create_compute_pipelines(ctx.pipeline_cache(), &[info], None)
         }
         .map_err(|(_, e)| e)
         .vk("vkCreateComputePipelines")?[0];

@@ -17,6 +17,7 @@ mod executor;
 mod graph;
 mod handle;
 pub mod passes;
+pub mod pipeline_cache;
 mod plan;
 mod resource;
 mod sync;

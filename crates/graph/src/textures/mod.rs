@@ -22,7 +22,7 @@ pub mod cube;
 mod environment;
 mod equirect;
 mod error;
-mod hash;
+pub(crate) mod hash;
 mod host_mips;
 mod mipmaps;
 mod params;

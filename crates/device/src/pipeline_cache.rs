@@ -1,0 +1,168 @@
+//! The context's pipeline cache: every pipeline ashlight creates goes through one
+//! `VkPipelineCache`, so that what the driver compiled can be saved
+//! ([`Context::pipeline_cache_data`]) and given to a later context on the same device and
+//! driver ([`Context::merge_pipeline_cache_data`]), which then creates those pipelines
+//! without compiling them again. Where the files live is the caller's business.
+//!
+//! Drivers must treat data of another device or driver version as an empty cache, but a
+//! body corrupted on disk is undefined behaviour to some of them; ashlight checks the
+//! header itself (`VkPipelineCacheHeaderVersionOne`: length, version, vendor, device and
+//! `pipelineCacheUUID`) and callers that store the data check its integrity.
+
+use crate::context::Context;
+use crate::error::{Result, VkResultExt};
+use ash::vk;
+
+/// Bytes of `VkPipelineCacheHeaderVersionOne`.
+pub const HEADER_LEN: usize = 32;
+
+/// Creates an empty pipeline cache on `device`.
+pub(crate) fn create(device: &ash::Device) -> Result<vk::PipelineCache> {
+    // SAFETY: `device` is live; the cache is destroyed with the context (`Shared::drop`).
+    unsafe { device.create_pipeline_cache(&vk::PipelineCacheCreateInfo::default(), None) }
+        .vk("vkCreatePipelineCache")
+}
+
+/// Why pipeline-cache data does not suit a device, or `None` when its header is this
+/// device's and driver's (`props`).
+pub fn header_mismatch(data: &[u8], props: &vk::PhysicalDeviceProperties) -> Option<String> {
+    if data.len() < HEADER_LEN {
+        return Some(format!("{} bytes, shorter than a header", data.len()));
+    }
+    let word = |i: usize| u32::from_le_bytes([data[i], data[i + 1], data[i + 2], data[i + 3]]);
+    let (length, version, vendor, device) = (word(0), word(4), word(8), word(12));
+    if (length as usize) < HEADER_LEN || length as usize > data.len() {
+        return Some(format!("header length {length}"));
+    }
+    if version != vk::PipelineCacheHeaderVersion::ONE.as_raw() as u32 {
+        return Some(format!("header version {version}"));
+    }
+    if vendor != props.vendor_id || device != props.device_id {
+        return Some(format!(
+            "made for device {vendor:04x}:{device:04x}, this is {:04x}:{:04x}",
+            props.vendor_id, props.device_id
+        ));
+    }
+    if data[16..32] != props.pipeline_cache_uuid {
+        return Some("made by another driver version (pipelineCacheUUID)".into());
+    }
+    None
+}
+
+impl Context {
+    /// The pipeline cache every pipeline of this context is created through.
+    pub(crate) fn pipeline_cache(&self) -> vk::PipelineCache {
+        self.shared.pipeline_cache
+    }
+
+    /// Names this device and driver for a cache file: vendor and device IDs and the
+    /// driver's `pipelineCacheUUID`, in hex (data saved by another pairing does not load).
+    pub fn pipeline_cache_id(&self) -> String {
+        // SAFETY: the physical device is live.
+        let props = unsafe {
+            self.instance()
+                .get_physical_device_properties(self.physical_device())
+        };
+        let uuid: String = props
+            .pipeline_cache_uuid
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        format!("{:04x}-{:04x}-{uuid}", props.vendor_id, props.device_id)
+    }
+
+    /// What the pipeline cache holds now, to store for a later context
+    /// ([`Context::merge_pipeline_cache_data`]). Some drivers keep nothing but the header
+    /// (lavapipe before Mesa 23.1).
+    pub fn pipeline_cache_data(&self) -> Result<Vec<u8>> {
+        // SAFETY: the cache is live for the context's lifetime; concurrent pipeline creation
+        // is allowed (the cache was not created externally synchronized).
+        unsafe {
+            self.device()
+                .get_pipeline_cache_data(self.shared.pipeline_cache)
+        }
+        .vk("vkGetPipelineCacheData")
+    }
+
+    /// Adds pipeline-cache data a context on this device saved before. Returns `false`, and
+    /// adds nothing, when the data's header is not this device's and driver's (the reason is
+    /// logged); callers should have checked the data's integrity (see the module docs).
+    pub fn merge_pipeline_cache_data(&self, data: &[u8]) -> Result<bool> {
+        // SAFETY: the physical device is live.
+        let props = unsafe {
+            self.instance()
+                .get_physical_device_properties(self.physical_device())
+        };
+        if let Some(why) = header_mismatch(data, &props) {
+            tracing::debug!("pipeline cache data not used: {why}");
+            return Ok(false);
+        }
+        let info = vk::PipelineCacheCreateInfo::default().initial_data(data);
+        // SAFETY: `data` outlives the call and its header is this device's; the temporary
+        // cache is merged into the context's and destroyed before returning.
+        unsafe {
+            let loaded = self
+                .device()
+                .create_pipeline_cache(&info, None)
+                .vk("vkCreatePipelineCache")?;
+            let merged = self
+                .device()
+                .merge_pipeline_caches(self.shared.pipeline_cache, &[loaded])
+                .vk("vkMergePipelineCaches");
+            self.device().destroy_pipeline_cache(loaded, None);
+            merged?;
+        }
+        Ok(true)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn props() -> vk::PhysicalDeviceProperties {
+        vk::PhysicalDeviceProperties {
+            vendor_id: 0x10005,
+            device_id: 0x42,
+            pipeline_cache_uuid: [7; 16],
+            ..Default::default()
+        }
+    }
+
+    fn header(p: &vk::PhysicalDeviceProperties) -> Vec<u8> {
+        let mut h = Vec::new();
+        for w in [32u32, 1, p.vendor_id, p.device_id] {
+            h.extend_from_slice(&w.to_le_bytes());
+        }
+        h.extend_from_slice(&p.pipeline_cache_uuid);
+        h
+    }
+
+    #[test]
+    fn this_devices_header_matches() {
+        let p = props();
+        let mut data = header(&p);
+        assert_eq!(header_mismatch(&data, &p), None);
+        data.extend_from_slice(&[1, 2, 3]);
+        assert_eq!(header_mismatch(&data, &p), None);
+    }
+
+    #[test]
+    fn other_devices_drivers_and_broken_headers_do_not() {
+        let p = props();
+        let good = header(&p);
+        assert!(header_mismatch(&good[..31], &p).is_some());
+        let mut cases = Vec::new();
+        for (at, value) in [(0, 31u32), (0, 33), (4, 2), (8, 0x1002), (12, 0x43)] {
+            let mut d = good.clone();
+            d[at..at + 4].copy_from_slice(&value.to_le_bytes());
+            cases.push(d);
+        }
+        let mut d = good.clone();
+        d[20] ^= 1;
+        cases.push(d);
+        for d in cases {
+            assert!(header_mismatch(&d, &p).is_some(), "{d:?}");
+        }
+    }
+}
