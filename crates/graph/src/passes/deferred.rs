@@ -24,7 +24,7 @@ use super::pipelines::{
     PipelineKind, DEFERRED_DEPTH_FORMAT, GROUP_RANGE_FORMAT, HDR_FORMAT, VISIBILITY_FORMAT,
 };
 use super::scene::{GpuScene, SceneLayout};
-use super::screen::screen_rect;
+use super::screen::{screen_rect, NdcBounds};
 use super::settings::{LightingSettings, MsaaShading, PhongMode, DEFERRED_MIN_TEXTURE_SAMPLES};
 use super::specialization::{ForwardConstants, FrameConstants};
 use crate::error::GraphError;
@@ -35,7 +35,8 @@ use crate::resource::ImageInfo;
 use ash::vk;
 use ashlight_device::ShaderStages;
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat4, Vec4};
+use glam::Vec4;
+use std::sync::Arc;
 
 /// The depth code of shading group `g` (`group_depth` in deferred.wgsl: exact in f32).
 /// The classification writes each pixel's lowest group's code.
@@ -65,9 +66,9 @@ struct DeferredPush {
 
 /// The pixels of `viewport` the blended draws of `scene` can cover, at least one (the
 /// overlay's images are this big).
-fn overlay_region(scene: &GpuScene, clip_from_world: Mat4, viewport: vk::Rect2D) -> vk::Rect2D {
+fn overlay_region(scene: &GpuScene, bounds: &[NdcBounds], viewport: vk::Rect2D) -> vk::Rect2D {
     let blended = (0..scene.draws.len()).filter(|&i| scene.draws[i].blended);
-    let rect = screen_rect(scene, blended, clip_from_world, viewport);
+    let rect = screen_rect(bounds, blended, viewport);
     vk::Rect2D {
         offset: rect.offset,
         extent: vk::Extent2D {
@@ -230,7 +231,7 @@ impl LightingRenderer {
             offset: vk::Offset2D::default(),
             extent: frame.extent,
         });
-        let region = overlay_region(scene, frame.clip_from_world, full);
+        let region = overlay_region(scene, &frame.draw_bounds, full);
         let overlay = has_overlay(scene)
             .then(|| self.add_overlay(graph, frame, scene, (maps, cubes), depth, region, samples));
 
@@ -239,7 +240,6 @@ impl LightingRenderer {
             graph.create_image(ImageInfo::d2("sample transmittance", HDR_FORMAT, w, h));
         let codes = graph.create_image(ImageInfo::d2("shading groups", GROUP_RANGE_FORMAT, w, h));
         let extent = frame.extent;
-        let clip_from_world = frame.clip_from_world;
         let rect = viewport.unwrap_or(vk::Rect2D {
             offset: vk::Offset2D::default(),
             extent,
@@ -250,7 +250,7 @@ impl LightingRenderer {
             settings,
             forward,
             viewport: rect,
-            clip_from_world,
+            draw_bounds: frame.draw_bounds.clone(),
             overlay_origin: region.offset,
             overlay_region: overlay.map(|_| region),
         };
@@ -265,6 +265,7 @@ impl LightingRenderer {
         let hdr = pass.color_attachment(hdr, LoadOp::Clear(settings.background));
         let transmittance = pass.color_attachment(transmittance, LoadOp::Clear([1.0; 4]));
         let codes = pass.depth_attachment(codes, LoadOp::Clear((1.0, 0)));
+        let classify_frame = shared.clone();
         pass.execute(move |pc| {
             let inputs = DeferredInputs {
                 shadow_views: None,
@@ -276,7 +277,7 @@ impl LightingRenderer {
                 depth: None,
                 transmittance: None,
             };
-            self.record_classify(pc, scene, &shared, inputs)
+            self.record_classify(pc, scene, &classify_frame, inputs)
         });
 
         // The groups' passes, testing the ranges (read-only) and adding to the colour.
@@ -456,12 +457,7 @@ impl LightingRenderer {
         inputs: DeferredInputs,
     ) -> Result<(), GraphError> {
         let full_screen = FullScreen::new(self, pc, frame);
-        let all = screen_rect(
-            scene,
-            0..scene.draws.len(),
-            frame.clip_from_world,
-            frame.viewport,
-        );
+        let all = screen_rect(&frame.draw_bounds, 0..scene.draws.len(), frame.viewport);
         full_screen.bind(PipelineKind::DeferredClassify { overlay: false })?;
         self.bind_scene(pc, scene, vk::PipelineBindPoint::GRAPHICS, frame.slot, None)?;
         self.push_deferred_inputs(pc, scene, &inputs)?;
@@ -503,12 +499,7 @@ impl LightingRenderer {
                 }
                 bound = Some(kind);
             }
-            let area = screen_rect(
-                scene,
-                draws.into_iter(),
-                frame.clip_from_world,
-                frame.viewport,
-            );
+            let area = screen_rect(&frame.draw_bounds, draws.into_iter(), frame.viewport);
             set_scissor(pc, area);
             let group = &scene.shading_groups[g as usize];
             self.push_set(
@@ -648,7 +639,7 @@ impl LightingRenderer {
 }
 
 /// What recording the deferred shading passes needs of the frame.
-#[derive(Clone, Copy)]
+#[derive(Clone)]
 struct DeferredFrame {
     slot: usize,
     samples: u32,
@@ -656,7 +647,8 @@ struct DeferredFrame {
     forward: FrameConstants,
     /// The viewport (the whole target unless letterboxed).
     viewport: vk::Rect2D,
-    clip_from_world: Mat4,
+    /// Where each draw's bounding box projects to.
+    draw_bounds: Arc<[NdcBounds]>,
     /// Where the overlay's region starts.
     overlay_origin: vk::Offset2D,
     /// The overlay's region, when the frame has blended draws.

@@ -12,6 +12,7 @@ use super::pipelines::{
     LightingPipelines, PipelineKind, AOV_DEPTH_FORMAT, AOV_FORMATS, DEPTH_FORMAT, HDR_FORMAT,
 };
 use super::scene::{DrawItem, GpuScene, SceneLayout};
+use super::screen::{ndc_bounds, NdcBounds};
 use super::settings::LightingSettings;
 use super::shadow_maps::ShadowCache;
 use super::specialization::{ForwardConstants, FrameConstants};
@@ -27,6 +28,7 @@ use ashlight_device::{
     Buffer, BufferDesc, Context, ImageKind, MemoryLocation, Sampler, SamplerDesc, ShaderStages,
 };
 use glam::{Mat4, Vec3, Vec4};
+use std::sync::Arc;
 
 /// The camera of a frame, in ashlight's Vulkan convention.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -106,8 +108,9 @@ pub struct PreparedFrame {
     pub(super) viewport: Option<vk::Rect2D>,
     /// The camera's view matrix (blended draws are sorted by view depth).
     pub(super) view_from_world: Mat4,
-    /// The camera's world → clip matrix.
-    pub(super) clip_from_world: Mat4,
+    /// Where each draw's bounding box projects to under the camera (once per frame; see
+    /// `screen.rs`).
+    pub(super) draw_bounds: Arc<[NdcBounds]>,
     /// What the frame fixes in the forward shaders.
     pub(super) forward: FrameConstants,
     /// Shaded deferred from a visibility buffer (deferred.rs) rather than forward.
@@ -548,7 +551,7 @@ impl LightingRenderer {
             planar_lights,
             viewport: None,
             view_from_world: view,
-            clip_from_world: camera.clip_from_view * view,
+            draw_bounds: ndc_bounds(&scene.draws, camera.clip_from_view * view),
             forward,
             deferred,
         })

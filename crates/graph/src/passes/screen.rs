@@ -1,34 +1,64 @@
 //! Where on screen draws can be: the projection of their bounding boxes.
 
-use super::scene::GpuScene;
+use super::scene::DrawItem;
 use ash::vk;
 use glam::{Mat4, Vec2, Vec3};
+use std::sync::Arc;
 
-/// The pixels of `viewport` that the draws `draws` can cover: the projection of their
-/// bounding boxes, one pixel wider on each side; all of `viewport` when a box reaches
-/// behind the eye.
+/// Where one draw's bounding box projects to: its corners' extent in normalized device
+/// coordinates, or behind the eye (some corner at or behind the camera plane).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum NdcBounds {
+    /// Every corner in front of the eye: the least and greatest NDC x and y.
+    Within { lo: Vec2, hi: Vec2 },
+    /// A corner at or behind the eye: the draw may cover the whole viewport.
+    BehindEye,
+}
+
+/// Every draw's [`NdcBounds`] under `clip_from_world`: worked out once per frame, then
+/// combined for each set of draws a pass needs (the tone map's drawn region, the deferred
+/// classification's and each shading group's rectangle, the overlay's region).
+pub(super) fn ndc_bounds(draws: &[DrawItem], clip_from_world: Mat4) -> Arc<[NdcBounds]> {
+    draws
+        .iter()
+        .map(|draw| {
+            let b = &draw.bounds;
+            let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+            for k in 0..8 {
+                let corner = Vec3::new(
+                    if k & 1 == 0 { b.min.x } else { b.max.x },
+                    if k & 2 == 0 { b.min.y } else { b.max.y },
+                    if k & 4 == 0 { b.min.z } else { b.max.z },
+                );
+                let clip = clip_from_world * corner.extend(1.0);
+                if clip.w <= 1e-6 {
+                    return NdcBounds::BehindEye;
+                }
+                let ndc = clip.truncate().truncate() / clip.w;
+                lo = lo.min(ndc);
+                hi = hi.max(ndc);
+            }
+            NdcBounds::Within { lo, hi }
+        })
+        .collect()
+}
+
+/// The pixels of `viewport` that the draws `draws` can cover (their [`ndc_bounds`] in
+/// `bounds`): the projection of their bounding boxes, one pixel wider on each side; all of
+/// `viewport` when a box reaches behind the eye (or a draw has no bounds there).
 pub(super) fn screen_rect(
-    scene: &GpuScene,
+    bounds: &[NdcBounds],
     draws: impl Iterator<Item = usize>,
-    clip_from_world: Mat4,
     viewport: vk::Rect2D,
 ) -> vk::Rect2D {
     let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
     for i in draws {
-        let b = &scene.draws[i].bounds;
-        for k in 0..8 {
-            let corner = Vec3::new(
-                if k & 1 == 0 { b.min.x } else { b.max.x },
-                if k & 2 == 0 { b.min.y } else { b.max.y },
-                if k & 4 == 0 { b.min.z } else { b.max.z },
-            );
-            let clip = clip_from_world * corner.extend(1.0);
-            if clip.w <= 1e-6 {
-                return viewport;
+        match bounds.get(i) {
+            Some(&NdcBounds::Within { lo: l, hi: h }) => {
+                lo = lo.min(l);
+                hi = hi.max(h);
             }
-            let ndc = clip.truncate().truncate() / clip.w;
-            lo = lo.min(ndc);
-            hi = hi.max(ndc);
+            _ => return viewport,
         }
     }
     if lo.x > hi.x {

@@ -130,7 +130,7 @@ impl LightingRenderer {
             offset: vk::Offset2D::default(),
             extent: frame.extent,
         });
-        let rect = screen_rect(scene, 0..scene.draws.len(), frame.clip_from_world, viewport);
+        let rect = screen_rect(&frame.draw_bounds, 0..scene.draws.len(), viewport);
         Some(DrawnRegion {
             rect,
             background: frame.settings.background,
