@@ -8,6 +8,8 @@
 //! - [`Buffer`], [`Image`], [`ImageView`], [`Sampler`], [`PipelineLayout`], [`Pipeline`]:
 //!   resources destroyed only once the GPU is done with them (a timeline semaphore).
 //! - Submission: [`Context::submit_and_wait`] and a [`FrameRing`] of frames in flight.
+//! - One pipeline cache per context ([`pipeline_cache`]), whose data can be saved and given
+//!   back to a later context on the same device and driver.
 //! - Transfers: staging uploads and readback ([`ReadbackImage`]).
 //! - With the `window` feature: a [`Surface`] for a window's raw handles and a [`Swapchain`]
 //!   with frames in flight, recreated on resize, out-of-date and suboptimal.
