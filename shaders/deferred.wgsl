@@ -88,7 +88,7 @@ fn sample_offset(s: u32) -> vec2<f32> {
 // Vertices, in world space: VERTEX_TEXELS texels each — position and uv0, normal, tangent,
 // then uv1 and colour. The loads of attributes a material does not read (no second UV set,
 // no vertex colours, no normal map) are dead code the driver drops: a pixel of FlightHelmet
-// loads three texels a vertex, not five, and the pass takes about a seventh less time.
+// loads three texels a vertex, not five, and the pass takes about a tenth less time.
 // Triangles, scene-wide: their three vertex indices (vertex offset included) and their
 // shading group. Texel i lies at (i mod GEOMETRY_ROW,
 // i / GEOMETRY_ROW).

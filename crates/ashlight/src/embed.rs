@@ -326,7 +326,8 @@ fn add_host_output(graph: &mut Graph<'_>, ldr: Handle<Image>, target: &HostTarge
 
 impl Renderer {
     /// A renderer on a host application's device: [`Context::from_external`] then
-    /// [`Renderer::with_context`].
+    /// [`Renderer::with_context`] (so its pipeline cache file is read from and written to the
+    /// default cache folder; `Renderer::with_context_and_cache` chooses another or none).
     ///
     /// # Safety
     /// As for [`Context::from_external`].

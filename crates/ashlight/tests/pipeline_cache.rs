@@ -13,9 +13,16 @@ fn context() -> Context {
     Context::new(ContextDesc::for_tests()).expect("a Vulkan device")
 }
 
-/// Renders the default scene at 32×32 with a renderer whose cache folder is `dir`; returns
-/// what loading found and the validation messages counted.
-fn render_with_cache(dir: &Path) -> (PipelineCacheStatus, u32) {
+/// What one renderer saw: what loading found, the bytes its context's cache held when it
+/// was dropped, and the validation messages counted.
+struct Run {
+    status: PipelineCacheStatus,
+    cache_bytes: usize,
+    messages: u32,
+}
+
+/// Renders the default scene at 32×32 with a renderer whose cache folder is `dir`.
+fn render_with_cache(dir: &Path) -> Run {
     let ctx = context();
     let counters = ctx.validation();
     let mut renderer =
@@ -29,8 +36,13 @@ fn render_with_cache(dir: &Path) -> (PipelineCacheStatus, u32) {
     let scene = builtin::load(builtin::DEFAULT).unwrap();
     let out = renderer.render(&scene, &options, Readback::Ldr8).unwrap();
     assert!(out.ldr8.is_some());
+    let cache_bytes = renderer.context().pipeline_cache_data().unwrap().len();
     drop(renderer);
-    (status, counters.errors() + counters.warnings())
+    Run {
+        status,
+        cache_bytes,
+        messages: counters.errors() + counters.warnings(),
+    }
 }
 
 /// The one file a renderer on this device uses in `dir`.
@@ -42,24 +54,21 @@ fn cache_file(dir: &Path) -> PathBuf {
 #[test]
 fn a_saved_cache_is_loaded_by_the_next_renderer() {
     let dir = tempfile::tempdir().unwrap();
-    let (first, messages) = render_with_cache(dir.path());
-    assert_eq!(first, PipelineCacheStatus::Missing);
-    assert_eq!(messages, 0);
+    let first = render_with_cache(dir.path());
+    assert_eq!(first.status, PipelineCacheStatus::Missing);
+    assert_eq!(first.messages, 0);
     let file = cache_file(dir.path());
-    let ctx = context();
+    println!("the driver kept {} bytes", first.cache_bytes);
     // Drivers that keep nothing but the header (lavapipe before Mesa 23.1) get no file.
-    println!(
-        "the driver keeps {} bytes",
-        ctx.pipeline_cache_data().unwrap().len()
-    );
-    if ctx.pipeline_cache_data().unwrap().len() > HEADER_LEN {
+    if first.cache_bytes > HEADER_LEN {
         assert!(file.exists(), "the cache was not saved");
-        let (second, messages) = render_with_cache(dir.path());
+        let second = render_with_cache(dir.path());
         assert!(
-            matches!(second, PipelineCacheStatus::Loaded { .. }),
-            "{second:?}"
+            matches!(second.status, PipelineCacheStatus::Loaded { .. }),
+            "{:?}",
+            second.status
         );
-        assert_eq!(messages, 0);
+        assert_eq!(second.messages, 0);
     } else {
         assert!(!file.exists(), "a header alone was saved");
     }
@@ -72,9 +81,12 @@ fn this_devices_own_data_loads() {
     let data = context().pipeline_cache_data().unwrap();
     assert!(data.len() >= HEADER_LEN);
     std::fs::write(cache_file(dir.path()), encode(&data)).unwrap();
-    let (status, messages) = render_with_cache(dir.path());
-    assert_eq!(status, PipelineCacheStatus::Loaded { bytes: data.len() });
-    assert_eq!(messages, 0);
+    let run = render_with_cache(dir.path());
+    assert_eq!(
+        run.status,
+        PipelineCacheStatus::Loaded { bytes: data.len() }
+    );
+    assert_eq!(run.messages, 0);
 }
 
 #[test]
@@ -97,21 +109,46 @@ fn damaged_and_foreign_files_are_ignored() {
     ];
     for (name, bytes) in cases {
         std::fs::write(&file, &bytes).unwrap();
-        let (status, messages) = render_with_cache(dir.path());
+        let run = render_with_cache(dir.path());
         assert!(
-            matches!(status, PipelineCacheStatus::Rejected(_)),
-            "{name}: {status:?}"
+            matches!(run.status, PipelineCacheStatus::Rejected(_)),
+            "{name}: {:?}",
+            run.status
         );
-        assert_eq!(messages, 0, "{name}");
+        assert_eq!(run.messages, 0, "{name}");
     }
 }
 
 #[test]
-fn no_cache_folder_reads_and_writes_nothing() {
+fn without_a_cache_folder_nothing_is_read_or_saved() {
     let ctx = context();
-    let renderer = Renderer::with_context_and_cache(ctx, &CacheDir::Disabled).unwrap();
+    let mut renderer = Renderer::with_context_and_cache(ctx, &CacheDir::Disabled).unwrap();
     assert_eq!(
         renderer.pipeline_cache_status(),
         &PipelineCacheStatus::Disabled
     );
+    assert!(!renderer.save_pipeline_cache().unwrap());
+}
+
+/// Not a regular file where the cache file should be — a folder, a FIFO (opening it to read
+/// would wait for a writer forever): ignored, not opened.
+#[test]
+fn a_folder_or_a_fifo_in_place_of_the_file_is_ignored() {
+    for kind in ["folder", "fifo"] {
+        let dir = tempfile::tempdir().unwrap();
+        let file = cache_file(dir.path());
+        if kind == "folder" {
+            std::fs::create_dir(&file).unwrap();
+        } else {
+            let made = std::process::Command::new("mkfifo").arg(&file).status();
+            assert!(made.is_ok_and(|s| s.success()), "mkfifo failed");
+        }
+        let run = render_with_cache(dir.path());
+        assert!(
+            matches!(run.status, PipelineCacheStatus::Rejected(_)),
+            "{kind}: {:?}",
+            run.status
+        );
+        assert_eq!(run.messages, 0, "{kind}");
+    }
 }

@@ -212,6 +212,9 @@ pub(crate) struct Shared {
     pub(crate) deferred: DeferredQueue,
     /// Every pipeline is created through it (`pipeline_cache.rs`).
     pub(crate) pipeline_cache: vk::PipelineCache,
+    /// Held shared while pipelines are created through the cache, alone while data is merged
+    /// into it (`vkMergePipelineCaches` needs its destination externally synchronized).
+    pub(crate) pipeline_cache_lock: std::sync::RwLock<()>,
     /// Live [`ExternalSubmission`]s: while non-zero, deferred destruction is paused.
     external_submissions: AtomicUsize,
     /// Declared last: dropped after `Shared::drop` has destroyed what ashlight made.
@@ -747,6 +750,7 @@ impl Context {
                 allocator: ManuallyDrop::new(Mutex::new(allocator)),
                 deferred,
                 pipeline_cache,
+                pipeline_cache_lock: std::sync::RwLock::new(()),
                 external_submissions: AtomicUsize::new(0),
                 handles,
             }),

@@ -371,14 +371,13 @@ impl Pipeline {
             .dynamic_state(&dynamic)
             .layout(layout.raw())
             .push_next(&mut rendering);
+        let (cache, _hold) = ctx.pipeline_cache();
         // SAFETY: every pointer in `info` refers to locals that outlive the call; the layout
-        // is live. Pipelines are destroyed through the deferred queue.
-        let raw = unsafe {
-            ctx.device()
-                .create_graphics_pipelines(ctx.pipeline_cache(), &[info], None)
-        }
-        .map_err(|(_, e)| e)
-        .vk("vkCreateGraphicsPipelines")?[0];
+        // is live; the cache is held shared. Pipelines are destroyed through the deferred
+        // queue.
+        let raw = unsafe { ctx.device().create_graphics_pipelines(cache, &[info], None) }
+            .map_err(|(_, e)| e)
+            .vk("vkCreateGraphicsPipelines")?[0];
         ctx.set_name(raw, desc.name);
         Ok(Self {
             ctx: ctx.clone(),
@@ -403,13 +402,11 @@ impl Pipeline {
         let info = vk::ComputePipelineCreateInfo::default()
             .stage(stage)
             .layout(layout.raw());
+        let (cache, _hold) = ctx.pipeline_cache();
         // SAFETY: as for graphics pipelines.
-        let raw = unsafe {
-            ctx.device()
-                .create_compute_pipelines(ctx.pipeline_cache(), &[info], None)
-        }
-        .map_err(|(_, e)| e)
-        .vk("vkCreateComputePipelines")?[0];
+        let raw = unsafe { ctx.device().create_compute_pipelines(cache, &[info], None) }
+            .map_err(|(_, e)| e)
+            .vk("vkCreateComputePipelines")?[0];
         ctx.set_name(raw, name);
         Ok(Self {
             ctx: ctx.clone(),

@@ -7,11 +7,14 @@
 //! Drivers must treat data of another device or driver version as an empty cache, but a
 //! body corrupted on disk is undefined behaviour to some of them; ashlight checks the
 //! header itself (`VkPipelineCacheHeaderVersionOne`: length, version, vendor, device and
-//! `pipelineCacheUUID`) and callers that store the data check its integrity.
+//! `pipelineCacheUUID`), and callers that store the data must guard against damage (the
+//! graph crate's file carries a checksum — against accidents, not against a crafted file:
+//! the cache folder is trusted like the program itself).
 
 use crate::context::Context;
 use crate::error::{Result, VkResultExt};
 use ash::vk;
+use std::sync::RwLockReadGuard;
 
 /// Bytes of `VkPipelineCacheHeaderVersionOne`.
 pub const HEADER_LEN: usize = 32;
@@ -50,19 +53,31 @@ pub fn header_mismatch(data: &[u8], props: &vk::PhysicalDeviceProperties) -> Opt
 }
 
 impl Context {
-    /// The pipeline cache every pipeline of this context is created through.
-    pub(crate) fn pipeline_cache(&self) -> vk::PipelineCache {
-        self.shared.pipeline_cache
+    /// The pipeline cache every pipeline of this context is created through, and a shared
+    /// hold on it to keep while creating (several threads may create at once; merging data
+    /// into it waits for them).
+    pub(crate) fn pipeline_cache(&self) -> (vk::PipelineCache, RwLockReadGuard<'_, ()>) {
+        let hold = self
+            .shared
+            .pipeline_cache_lock
+            .read()
+            .unwrap_or_else(|p| p.into_inner());
+        (self.shared.pipeline_cache, hold)
+    }
+
+    /// This device's properties (vendor, device, `pipelineCacheUUID`).
+    fn device_properties(&self) -> vk::PhysicalDeviceProperties {
+        // SAFETY: the physical device is live.
+        unsafe {
+            self.instance()
+                .get_physical_device_properties(self.physical_device())
+        }
     }
 
     /// Names this device and driver for a cache file: vendor and device IDs and the
     /// driver's `pipelineCacheUUID`, in hex (data saved by another pairing does not load).
     pub fn pipeline_cache_id(&self) -> String {
-        // SAFETY: the physical device is live.
-        let props = unsafe {
-            self.instance()
-                .get_physical_device_properties(self.physical_device())
-        };
+        let props = self.device_properties();
         let uuid: String = props
             .pipeline_cache_uuid
             .iter()
@@ -75,31 +90,29 @@ impl Context {
     /// ([`Context::merge_pipeline_cache_data`]). Some drivers keep nothing but the header
     /// (lavapipe before Mesa 23.1).
     pub fn pipeline_cache_data(&self) -> Result<Vec<u8>> {
-        // SAFETY: the cache is live for the context's lifetime; concurrent pipeline creation
-        // is allowed (the cache was not created externally synchronized).
-        unsafe {
-            self.device()
-                .get_pipeline_cache_data(self.shared.pipeline_cache)
-        }
-        .vk("vkGetPipelineCacheData")
+        let (cache, _hold) = self.pipeline_cache();
+        // SAFETY: the cache is live for the context's lifetime; reading it while pipelines
+        // are created through it is allowed (it was not created externally synchronized).
+        unsafe { self.device().get_pipeline_cache_data(cache) }.vk("vkGetPipelineCacheData")
     }
 
     /// Adds pipeline-cache data a context on this device saved before. Returns `false`, and
     /// adds nothing, when the data's header is not this device's and driver's (the reason is
     /// logged); callers should have checked the data's integrity (see the module docs).
     pub fn merge_pipeline_cache_data(&self, data: &[u8]) -> Result<bool> {
-        // SAFETY: the physical device is live.
-        let props = unsafe {
-            self.instance()
-                .get_physical_device_properties(self.physical_device())
-        };
-        if let Some(why) = header_mismatch(data, &props) {
+        if let Some(why) = header_mismatch(data, &self.device_properties()) {
             tracing::debug!("pipeline cache data not used: {why}");
             return Ok(false);
         }
         let info = vk::PipelineCacheCreateInfo::default().initial_data(data);
-        // SAFETY: `data` outlives the call and its header is this device's; the temporary
-        // cache is merged into the context's and destroyed before returning.
+        let _alone = self
+            .shared
+            .pipeline_cache_lock
+            .write()
+            .unwrap_or_else(|p| p.into_inner());
+        // SAFETY: `data` outlives the call and its header is this device's; the write lock
+        // keeps every other use of the context's cache out while it is the merge's
+        // destination; the temporary cache is destroyed before returning.
         unsafe {
             let loaded = self
                 .device()

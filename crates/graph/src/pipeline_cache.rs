@@ -20,7 +20,7 @@
 //! compiled and the file rewritten (through a temporary name, then renamed).
 
 use crate::error::GraphError;
-use crate::textures::cache::{store, CacheDir};
+use crate::textures::cache::{checked_body, seal, store, CacheDir, Reader};
 use crate::textures::hash::fnv128;
 use ashlight_device::pipeline_cache::HEADER_LEN;
 use ashlight_device::Context;
@@ -40,41 +40,25 @@ pub fn encode(data: &[u8]) -> Vec<u8> {
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     out.extend_from_slice(&(data.len() as u64).to_le_bytes());
     out.extend_from_slice(data);
-    let checksum = fnv128(&out);
-    out.extend_from_slice(&checksum.to_le_bytes());
-    out
+    seal(out)
 }
 
 /// The cache data of a file's bytes, or why they are unusable.
 pub fn decode(bytes: &[u8]) -> Result<&[u8], String> {
-    const FIXED: usize = 8 + 4 + 8;
-    if bytes.len() < FIXED + 16 {
-        return Err("truncated".into());
-    }
-    let (body, tail) = bytes.split_at(bytes.len() - 16);
-    let mut checksum = [0; 16];
-    checksum.copy_from_slice(tail);
-    if u128::from_le_bytes(checksum) != fnv128(body) {
-        return Err("checksum mismatch".into());
-    }
-    if &body[..8] != MAGIC {
+    let mut r = Reader(checked_body(bytes)?);
+    if r.take(8)? != MAGIC {
         return Err("not an ashlight pipeline cache file".into());
     }
-    let mut word = [0; 4];
-    word.copy_from_slice(&body[8..12]);
-    let version = u32::from_le_bytes(word);
+    let version = r.u32()?;
     if version != FORMAT_VERSION {
         return Err(format!(
             "format version {version}, expected {FORMAT_VERSION}"
         ));
     }
-    let mut length = [0; 8];
-    length.copy_from_slice(&body[12..20]);
-    let data = &body[FIXED..];
-    if u64::from_le_bytes(length) != data.len() as u64 {
+    if r.u64()? != r.0.len() as u64 {
         return Err("length mismatch".into());
     }
-    Ok(data)
+    Ok(r.0)
 }
 
 /// What became of the file when the cache was loaded.
@@ -177,20 +161,27 @@ impl PipelineCacheFile {
     }
 }
 
-/// The file's bytes, `None` when it does not exist; an error when it cannot be read or is
-/// larger than [`MAX_FILE_BYTES`].
+/// The file's bytes, `None` when it does not exist; an error when it is not a regular file
+/// (a folder, a FIFO that would block, a device), cannot be read, or is larger than
+/// [`MAX_FILE_BYTES`] (read no further than that).
 fn read(path: &Path) -> std::io::Result<Option<Vec<u8>>> {
-    let size = match std::fs::metadata(path) {
-        Ok(m) => m.len(),
+    use std::io::Read;
+    // Asked before opening: opening a FIFO for reading waits for a writer.
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => {}
+        Ok(_) => return Err(std::io::Error::other("not a regular file")),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(e),
-    };
-    if size > MAX_FILE_BYTES {
+    }
+    let file = std::fs::File::open(path)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(std::io::Error::other(format!(
-            "{size} bytes, more than the {MAX_FILE_BYTES} read"
+            "more than the {MAX_FILE_BYTES} bytes read"
         )));
     }
-    std::fs::read(path).map(Some)
+    Ok(Some(bytes))
 }
 
 #[cfg(test)]
@@ -217,9 +208,7 @@ mod tests {
         // A consistent checksum over a wrong length, magic or version.
         let reseal = |mut body: Vec<u8>| {
             body.truncate(body.len() - 16);
-            let c = fnv128(&body);
-            body.extend_from_slice(&c.to_le_bytes());
-            body
+            seal(body)
         };
         let mut long = good.clone();
         long[12] = 65;

@@ -335,7 +335,7 @@ fn many_draws_of_one_material_and_a_letterbox_match_the_forward_pass() {
 }
 
 /// The attributes a vertex keeps past the three texels every material reads: vertex
-/// colours (with alpha) and a second UV set, next to a draw of the same material without
+/// colours and a second UV set, next to a draw of the same material without
 /// colours (its shaders never read them) and one whose colours are all white.
 #[test]
 fn vertex_colours_and_a_second_uv_set_match_the_forward_pass() {

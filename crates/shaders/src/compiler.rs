@@ -18,12 +18,14 @@
 //!   SPIR-V is the same in debug and release builds.
 //! - Bounds checks: no out-of-range access from bad input data can touch memory outside a
 //!   resource. Indices into arrays, vectors and matrices and `textureLoad` coordinates are
-//!   clamped into range (`Restrict`, what WebGPU requires of indices): a clamp is a `min`,
+//!   clamped into range (`Restrict`, one of the behaviours WGSL allows): a clamp is a `min`,
 //!   where `ReadZeroSkipWrite` puts a branch around every access — the deferred shading's
 //!   thirty-odd texel loads a pixel made its pipeline take lavapipe a quarter longer to
-//!   create (median of 8: 214 against 158 ms), with the same image. Buffer and binding-array
-//!   accesses read zero and skip writes (`ReadZeroSkipWrite`): a clamped *write* would land
-//!   on another element.
+//!   create (median of 8: 214 against 158 ms), with the same image. No shader relies on an
+//!   out-of-range read returning zero, and writes to local arrays stay in range by
+//!   construction (deferred.wgsl's per-sample arrays hold `MAX_SAMPLES` ≥
+//!   `VISIBILITY_SAMPLES`). Buffer and binding-array accesses read zero and skip writes
+//!   (`ReadZeroSkipWrite`): a clamped write to a buffer would land on another element.
 //! - Descriptor sets and bindings are the WGSL's own `@group`/`@binding` (no binding map;
 //!   `fake_missing_bindings = true` is naga's name for "use the declared numbers"; the
 //!   validator already rejects resources without them).

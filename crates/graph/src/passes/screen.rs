@@ -83,3 +83,75 @@ pub(super) fn screen_rect(
         },
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ashlight_scene::Aabb;
+    use glam::Vec4;
+
+    fn draw(min: Vec3, max: Vec3) -> DrawItem {
+        DrawItem {
+            first_index: 0,
+            index_count: 3,
+            vertex_offset: 0,
+            world: Mat4::IDENTITY,
+            material: 0,
+            double_sided: false,
+            mirrored: false,
+            casts_shadows: false,
+            planar_receiver: None::<Vec4>,
+            bounds: Aabb { min, max },
+            blended: false,
+            group: 0,
+        }
+    }
+
+    fn rect(x: i32, y: i32, width: u32, height: u32) -> vk::Rect2D {
+        vk::Rect2D {
+            offset: vk::Offset2D { x, y },
+            extent: vk::Extent2D { width, height },
+        }
+    }
+
+    #[test]
+    fn draws_project_to_their_pixels_one_wider_and_combine() {
+        // With the identity as clip_from_world, NDC is the box's x and y.
+        let draws = [
+            draw(Vec3::new(-0.5, 0.0, 0.5), Vec3::new(0.5, 0.5, 0.6)),
+            draw(Vec3::new(0.6, -0.2, 0.5), Vec3::new(0.8, 0.1, 0.6)),
+        ];
+        let bounds = ndc_bounds(&draws, Mat4::IDENTITY);
+        let viewport = rect(0, 0, 100, 100);
+        // x 25..75, y 50..75 in pixels, one wider on each side.
+        assert_eq!(screen_rect(&bounds, 0..1, viewport), rect(24, 49, 52, 27));
+        // Both: x 25..90, y 40..75.
+        assert_eq!(screen_rect(&bounds, 0..2, viewport), rect(24, 39, 67, 37));
+        // In a letterbox viewport the same NDC maps into it.
+        assert_eq!(
+            screen_rect(&bounds, 0..1, rect(10, 20, 50, 50)),
+            rect(21, 44, 28, 15)
+        );
+        assert_eq!(screen_rect(&bounds, 0..0, viewport), vk::Rect2D::default());
+    }
+
+    #[test]
+    fn a_box_behind_the_eye_or_unknown_covers_the_viewport() {
+        // w = -z: a corner at z ≥ 0 is at or behind the eye.
+        let mut clip = Mat4::IDENTITY;
+        clip.w_axis = Vec4::ZERO;
+        clip.z_axis = Vec4::new(0.0, 0.0, 0.0, -1.0);
+        let draws = [
+            draw(Vec3::new(-1.0, -1.0, -5.0), Vec3::new(1.0, 1.0, -4.0)),
+            draw(Vec3::new(-1.0, -1.0, -1.0), Vec3::new(1.0, 1.0, 1.0)),
+        ];
+        let bounds = ndc_bounds(&draws, clip);
+        assert!(matches!(bounds[0], NdcBounds::Within { .. }));
+        assert_eq!(bounds[1], NdcBounds::BehindEye);
+        let viewport = rect(3, 4, 64, 32);
+        assert_eq!(screen_rect(&bounds, [0, 1].into_iter(), viewport), viewport);
+        // A draw the bounds do not know (another scene's frame) is not cut off.
+        assert_eq!(screen_rect(&bounds, [0, 7].into_iter(), viewport), viewport);
+        assert_ne!(screen_rect(&bounds, 0..1, viewport), viewport);
+    }
+}

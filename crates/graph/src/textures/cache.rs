@@ -102,36 +102,18 @@ pub(crate) fn encode(key: u128, images: &[CachedImage]) -> Vec<u8> {
         out.extend_from_slice(&(i.data.len() as u64).to_le_bytes());
         out.extend_from_slice(&i.data);
     }
-    let checksum = fnv128(&out);
-    out.extend_from_slice(&checksum.to_le_bytes());
-    out
+    seal(out)
 }
 
-struct Reader<'a>(&'a [u8]);
-
-impl<'a> Reader<'a> {
-    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
-        if self.0.len() < n {
-            return Err("truncated".into());
-        }
-        let (head, tail) = self.0.split_at(n);
-        self.0 = tail;
-        Ok(head)
-    }
-
-    fn array<const N: usize>(&mut self) -> Result<[u8; N], String> {
-        let mut a = [0; N];
-        a.copy_from_slice(self.take(N)?);
-        Ok(a)
-    }
-
-    fn u32(&mut self) -> Result<u32, String> {
-        self.array().map(u32::from_le_bytes)
-    }
+/// `body` followed by its checksum (FNV-1a 128), as the cache files end.
+pub(crate) fn seal(mut body: Vec<u8>) -> Vec<u8> {
+    let checksum = fnv128(&body);
+    body.extend_from_slice(&checksum.to_le_bytes());
+    body
 }
 
-/// The images of a cache file, or why it is unusable.
-pub(crate) fn decode(bytes: &[u8], key: u128) -> Result<Vec<CachedImage>, String> {
+/// The bytes of a cache file before its checksum, when the checksum matches them.
+pub(crate) fn checked_body(bytes: &[u8]) -> Result<&[u8], String> {
     if bytes.len() < 16 {
         return Err("truncated".into());
     }
@@ -141,7 +123,44 @@ pub(crate) fn decode(bytes: &[u8], key: u128) -> Result<Vec<CachedImage>, String
     if u128::from_le_bytes(checksum) != fnv128(body) {
         return Err("checksum mismatch".into());
     }
-    let mut r = Reader(body);
+    Ok(body)
+}
+
+/// Reads a cache file's fields in order.
+pub(crate) struct Reader<'a>(pub(crate) &'a [u8]);
+
+impl<'a> Reader<'a> {
+    /// The next `n` bytes.
+    pub(crate) fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
+        if self.0.len() < n {
+            return Err("truncated".into());
+        }
+        let (head, tail) = self.0.split_at(n);
+        self.0 = tail;
+        Ok(head)
+    }
+
+    /// The next `N` bytes.
+    pub(crate) fn array<const N: usize>(&mut self) -> Result<[u8; N], String> {
+        let mut a = [0; N];
+        a.copy_from_slice(self.take(N)?);
+        Ok(a)
+    }
+
+    /// The next little-endian `u32`.
+    pub(crate) fn u32(&mut self) -> Result<u32, String> {
+        self.array().map(u32::from_le_bytes)
+    }
+
+    /// The next little-endian `u64`.
+    pub(crate) fn u64(&mut self) -> Result<u64, String> {
+        self.array().map(u64::from_le_bytes)
+    }
+}
+
+/// The images of a cache file, or why it is unusable.
+pub(crate) fn decode(bytes: &[u8], key: u128) -> Result<Vec<CachedImage>, String> {
+    let mut r = Reader(checked_body(bytes)?);
     if r.take(8)? != MAGIC {
         return Err("not an ashlight environment cache file".into());
     }
@@ -159,7 +178,7 @@ pub(crate) fn decode(bytes: &[u8], key: u128) -> Result<Vec<CachedImage>, String
     for _ in 0..count.min(16) {
         let format = i32::from_le_bytes(r.array()?);
         let (width, height, levels, layers) = (r.u32()?, r.u32()?, r.u32()?, r.u32()?);
-        let len = u64::from_le_bytes(r.array()?);
+        let len = r.u64()?;
         let len = usize::try_from(len).map_err(|_| "image too large".to_string())?;
         images.push(CachedImage {
             format,
@@ -177,12 +196,15 @@ pub(crate) fn decode(bytes: &[u8], key: u128) -> Result<Vec<CachedImage>, String
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same folder, so readers never
-/// see half a file.
+/// see half a file (the temporary name is this call's own: renderers on several threads may
+/// save the same cache at once).
 pub(crate) fn store(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    static WRITES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)?;
     }
-    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+    let n = WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = path.with_extension(format!("tmp{}-{n}", std::process::id()));
     std::fs::write(&tmp, bytes)?;
     std::fs::rename(&tmp, path).inspect_err(|_| {
         let _ = std::fs::remove_file(&tmp);
