@@ -227,11 +227,8 @@ impl LightingRenderer {
         // Without blended draws the shaders never read the overlay (HAS_OVERLAY): a blank
         // stand-in is bound instead and no overlay pass runs. With them, the overlay covers
         // only the pixels the blended draws can reach.
-        let full = frame.viewport.unwrap_or(vk::Rect2D {
-            offset: vk::Offset2D::default(),
-            extent: frame.extent,
-        });
-        let region = overlay_region(scene, &frame.draw_bounds, full);
+        let rect = frame.viewport_rect();
+        let region = overlay_region(scene, &frame.draw_bounds, rect);
         let overlay = has_overlay(scene)
             .then(|| self.add_overlay(graph, frame, scene, (maps, cubes), depth, region, samples));
 
@@ -239,11 +236,6 @@ impl LightingRenderer {
         let transmittance =
             graph.create_image(ImageInfo::d2("sample transmittance", HDR_FORMAT, w, h));
         let codes = graph.create_image(ImageInfo::d2("shading groups", GROUP_RANGE_FORMAT, w, h));
-        let extent = frame.extent;
-        let rect = viewport.unwrap_or(vk::Rect2D {
-            offset: vk::Offset2D::default(),
-            extent,
-        });
         let shared = DeferredFrame {
             slot,
             samples,
@@ -327,10 +319,7 @@ impl LightingRenderer {
         let settings = frame.settings;
         let (w, h) = (region.extent.width, region.extent.height);
         let (slot, forward) = (frame.slot, frame.forward);
-        let full = frame.viewport.unwrap_or(vk::Rect2D {
-            offset: vk::Offset2D::default(),
-            extent: frame.extent,
-        });
+        let full = frame.viewport_rect();
         let viewport = Some(vk::Rect2D {
             offset: vk::Offset2D {
                 x: full.offset.x - region.offset.x,

@@ -129,6 +129,14 @@ impl PreparedFrame {
         self.viewport = Some(rect);
     }
 
+    /// The rectangle it renders into: its viewport, or the whole target.
+    pub(super) fn viewport_rect(&self) -> vk::Rect2D {
+        self.viewport.unwrap_or(vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent: self.extent,
+        })
+    }
+
     /// Whether the frame is shaded once per pixel and surface from a visibility buffer
     /// (multisampled frames the deferred path covers; see `LightingSettings::msaa_shading`)
     /// rather than per sample in the forward pass.

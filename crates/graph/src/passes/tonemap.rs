@@ -126,11 +126,11 @@ impl LightingRenderer {
         if self.environment.as_ref().is_some_and(|e| e.background) {
             return None;
         }
-        let viewport = frame.viewport.unwrap_or(vk::Rect2D {
-            offset: vk::Offset2D::default(),
-            extent: frame.extent,
-        });
-        let rect = screen_rect(&frame.draw_bounds, 0..scene.draws.len(), viewport);
+        let rect = screen_rect(
+            &frame.draw_bounds,
+            0..scene.draws.len(),
+            frame.viewport_rect(),
+        );
         Some(DrawnRegion {
             rect,
             background: frame.settings.background,
