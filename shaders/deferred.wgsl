@@ -8,23 +8,35 @@
 //
 // 1. `fs_classify` (full-screen, a pass of its own) writes, per pixel, the range of shading
 //    groups its samples see — the lowest as a depth code (`group_depth`), the highest as the
-//    stencil value (saturated at 255) — the part of the pixel's colour that needs no
-//    lighting (blended draws and the background), and its samples' transmittance.
-// 2. Per shading group g, one full-screen triangle at g's depth code, with depth test
-//    GREATER_OR_EQUAL (lowest ≤ g) and stencil test reference min(g, 255) LESS_OR_EQUAL
-//    (g ≤ highest), runs `fs_shade` only where g can be visible: the fixed-function tests
-//    reject everything else before shading, which is the only work lavapipe can skip (it
-//    runs both sides of every branch). A pixel is reached by the passes of the groups from
-//    its lowest to its highest: exactly its own when their numbers are adjacent; a group in
-//    between that it lacks costs one shading that is discarded. `fs_shade` rebuilds the
-//    attributes of each surface among the pixel's samples at the pixel centre — where a
-//    multisampled forward pass evaluates them — with their screen-space derivatives, runs
+//    stencil value's low six bits (saturated at MAX_STENCIL_GROUP = 63), and in its top two
+//    how many surfaces of the lowest group its samples show past the first (at most
+//    SURFACE_PASSES - 1) — the part of the pixel's colour that needs no lighting (blended
+//    draws and the background), and its samples' transmittance.
+// 2. Per shading group g, SURFACE_PASSES full-screen triangles at g's depth code: triangle
+//    k shades the k-th surface of g in each pixel, the last all that are left. The first
+//    tests depth GREATER_OR_EQUAL (lowest ≤ g) and the stencil's low bits LESS_OR_EQUAL
+//    against min(g, 63) (g ≤ highest); the others depth EQUAL (g is the lowest) and the
+//    count bits LESS_OR_EQUAL against k, so that they reach only the few pixels with more
+//    surfaces of g. (A group above the lowest, where materials meet, is shaded as one
+//    surface.) The fixed-function tests reject everything else before shading, which is the
+//    only work lavapipe can skip: it runs both sides of every branch, and a loop around the
+//    shading (the earlier design) made the pass half as slow again even where it ran once.
+//    Each pass still costs a full-screen triangle of rejected fragments, so a frame takes
+//    two (a third and fourth surface share the second's shading) unless its triangles are
+//    much smaller than its pixels (deferred.rs `surface_passes`). A pixel is reached by the
+//    first passes of the groups from its lowest to its highest: exactly its own when their
+//    numbers are adjacent; a group in between that it lacks costs one shading that is
+//    discarded. `fs_shade` rebuilds the attributes of a surface at the pixel centre — where
+//    a multisampled forward pass evaluates them — with their screen-space derivatives, runs
 //    the forward pass's own shading (surface.wgsl) and adds the result, weighted by the
 //    samples it covers, to the pixel (additive blending).
 //
-// A surface is a triangle and the samples of neighbouring triangles of its draw (sharing a
-// corner, continuing its depth plane): one shading serves a smooth mesh's samples, while a
-// hard edge or a fold of the same mesh gets its own. Blended draws were drawn over the
+// A pixel's first surface of a group is the triangle its first sample of the group sees and
+// the samples on triangles that share a corner with it and do not fold away from it by more
+// than a crease angle (neighbours on one smooth surface of the draw: one shading serves a
+// smooth mesh's samples); its second surface is the same of the first sample left, and so
+// on — a hard edge, a seam, a crease or a fold of the same mesh, another draw of the same
+// material. Blended draws were drawn over the
 // multisampled depth by the forward pipelines into `overlay`: rgb the blended colour over
 // black, a the transmittance left for what lies below. So a sample's final colour is
 // overlay.rgb + overlay.a · opaque colour.
@@ -46,43 +58,39 @@ struct DeferredPush {
     background: vec4<f32>,
     // The viewport: x, y, width, height in framebuffer pixels.
     viewport: vec4<f32>,
+    // Which of the group's surfaces `fs_shade` lights: 0 the first, up to SURFACE_PASSES - 1.
+    surface: u32,
 }
 
 var<immediate> push: DeferredPush;
 
-// Samples per pixel of the visibility buffer (4: the deferred path runs at 4× MSAA only,
-// and `sample_transmittance` holds four).
-override VISIBILITY_SAMPLES: u32 = 4u;
 // Whether this pipeline reads the overlay: the classification of pixels blended draws can
 // reach; everything else is drawn with a variant that never does (lavapipe loads whatever a
 // branch would skip, so reading it only to find nothing costs as much as using it).
 override HAS_OVERLAY: bool = true;
-const MAX_SAMPLES: u32 = 8u;
-
-// Where in the pixel the samples of 4× MSAA lie (Vulkan's standard sample locations).
-const SAMPLE_POSITIONS_4: array<vec2<f32>, 4> = array<vec2<f32>, 4>(
-    vec2<f32>(0.375, 0.125),
-    vec2<f32>(0.875, 0.375),
-    vec2<f32>(0.125, 0.625),
-    vec2<f32>(0.625, 0.875),
-);
-
-// Sample s's offset from the pixel centre (the centre itself for other sample counts: the
-// depth comparison then has only its one-pixel tolerance).
-fn sample_offset(s: u32) -> vec2<f32> {
-    if VISIBILITY_SAMPLES == 4u {
-        return SAMPLE_POSITIONS_4[min(s, 3u)] - vec2<f32>(0.5);
-    }
-    return vec2<f32>(0.0);
-}
+// Samples per pixel of the visibility buffer: the deferred path runs at 4× MSAA only (a
+// pixel's samples fit the four components of a vector, `sample_transmittance` holds four).
+const SAMPLES: u32 = 4u;
+// The most passes a shading group takes: one per sample.
+const MAX_SURFACE_PASSES: u32 = 4u;
+// How many passes each group takes in this pipeline's frames (1 to MAX_SURFACE_PASSES):
+// pass k lights each pixel's k-th surface of the group, the last all the surfaces left (one
+// shading at the first of them). Each pass costs a full-screen triangle of rejected
+// fragments, so a frame takes two unless its triangles are much smaller than its pixels
+// (deferred.rs `surface_passes`). A constant, so that the work of the passes a frame does
+// not take is dead code.
+override SURFACE_PASSES: u32 = 2u;
+// Where the stencil value holds a pixel's count of surfaces past the first (at most
+// surface_passes - 1).
+const SURFACE_SHIFT: u32 = 6u;
+// The highest group the stencil's low bits tell apart.
+const MAX_STENCIL_GROUP: u32 = 0x3fu;
 
 @group(0) @binding(25) var visibility: texture_multisampled_2d<u32>;
 @group(0) @binding(26) var overlay: texture_multisampled_2d<f32>;
 // What `fs_classify` wrote of the overlay for `fs_shade`: per pixel, sample s's
 // transmittance in channel s (one load, not one per sample of the multisampled overlay).
 @group(0) @binding(29) var sample_transmittance: texture_2d<f32>;
-// The visibility pass's depth.
-@group(0) @binding(30) var visibility_depth: texture_depth_multisampled_2d;
 // The scene's geometry as textures (GpuScene's DeferredGeometry): lavapipe fetches texels
 // with vector gathers but loads storage buffers lane by lane, component by component.
 // Vertices, in world space: VERTEX_TEXELS texels each — position and uv0, normal, tangent,
@@ -137,13 +145,23 @@ fn triangle_of(id: u32) -> u32 {
     return max(id & ~VISIBILITY_FRONT_FACING, 1u) - 1u;
 }
 
-// The triangle's texel: its corners' vertex indices, then its shading group.
+// The triangle's texel: its corners' vertex indices, then its shading group (low 16 bits)
+// and its world-space face normal (high 16 bits, octahedral: scene.rs `octahedral_normal`).
 fn triangle_texel(id: u32) -> vec4<u32> {
     return textureLoad(triangle_texels, geometry_texel(triangle_of(id)), 0);
 }
 
 fn group_of(triangle: vec4<u32>) -> u32 {
-    return triangle.w;
+    return triangle.w & 0xffffu;
+}
+
+// The triangle's unit face normal, in world space.
+fn face_normal_of(triangle: vec4<u32>) -> vec3<f32> {
+    let e = vec2<f32>(f32((triangle.w >> 16u) & 0xffu), f32(triangle.w >> 24u)) * (2.0 / 255.0) - vec2<f32>(1.0);
+    var n = vec3<f32>(e, 1.0 - abs(e.x) - abs(e.y));
+    let fold = max(-n.z, 0.0);
+    n = vec3<f32>(n.xy + select(vec2<f32>(fold), vec2<f32>(-fold), n.xy >= vec2<f32>(0.0)), n.z);
+    return normalize(n);
 }
 
 @vertex
@@ -154,40 +172,45 @@ fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> 
 
 struct Classified {
     @location(0) color: vec4<f32>,
-    // Sample s's transmittance in channel s (VISIBILITY_SAMPLES ≤ 4).
+    // Sample s's transmittance in channel s.
     @location(1) transmittance: vec4<f32>,
     // The lowest group the samples see (1.0: none).
     @builtin(frag_depth) depth: f32,
-    // The highest, saturated at 255: the stencil reference (location 7 by ashlight's
-    // convention, crates/shaders/src/stencil_export.rs).
+    // The highest, saturated at MAX_STENCIL_GROUP, and the pixel's surfaces less one
+    // (<< SURFACE_SHIFT): the stencil reference (location 7 by ashlight's convention,
+    // crates/shaders/src/stencil_export.rs).
     @location(7) highest_group: u32,
 }
 
 @fragment
 fn fs_classify(@builtin(position) position: vec4<f32>) -> Classified {
     let px = vec2<i32>(position.xy);
+    let samples = pixel_samples(px);
+    let seen = seen_mask(samples);
     var out: Classified;
     out.color = vec4<f32>(0.0);
-    var lowest = 0xffffffffu;
-    var highest = 0u;
-    out.transmittance = vec4<f32>(1.0);
-    for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
-        let id = visibility_at(px, s);
+    for (var s = 0u; s < SAMPLES; s++) {
         let over = overlay_at(px, s);
-        out.transmittance[min(s, 3u)] = over.a;
+        out.transmittance[s] = over.a;
         // What needs no lighting: the blended colour, and the background seen through it.
         out.color += vec4<f32>(over.rgb, 1.0 - over.a);
-        if sees_something(id) {
-            let g = group_of(triangle_texel(id));
-            lowest = min(lowest, g);
-            highest = max(highest, g);
-        } else {
+        if !seen[s] {
             out.color += over.a * push.background;
         }
     }
-    out.color *= 1.0 / f32(VISIBILITY_SAMPLES);
+    let lowest = lowest_group(samples);
+    let high = select(vec4<u32>(0u), groups_of(samples), seen);
+    let highest = max(max(high.x, high.y), max(high.z, high.w));
+    // The lowest group's surfaces past its first, as `fs_shade`'s passes take them.
+    var left = samples_of_group(samples, lowest);
+    var extra = 0u;
+    for (var k = 1u; k < MAX_SURFACE_PASSES; k++) {
+        left = off_first_surface(samples, left);
+        extra += u32(left != 0u && k < SURFACE_PASSES);
+    }
+    out.color *= 1.0 / f32(SAMPLES);
     out.depth = select(1.0, group_depth(lowest), lowest != 0xffffffffu);
-    out.highest_group = min(highest, 255u);
+    out.highest_group = min(highest, MAX_STENCIL_GROUP) | extra << SURFACE_SHIFT;
     return out;
 }
 
@@ -208,11 +231,110 @@ fn load_vertex(index: u32) -> VertexIn {
     return v;
 }
 
-// Whether two triangles share a corner (neighbours in one connected, smoothly shaded
-// region: a hard edge or a separate fold has vertices of its own). Corners are scene-wide
-// vertex indices and every draw has vertices of its own, so such triangles are of one draw.
-fn share_a_corner(a: vec3<u32>, b: vec3<u32>) -> bool {
-    return any(a == b.xxx) || any(a == b.yyy) || any(a == b.zzz);
+// The cosine of the largest angle between the faces of one surface: a sharper fold of a
+// mesh, even one whose triangles share their corners, is two surfaces.
+const CREASE_COS: f32 = 0.95;
+
+// What one sample of a pixel sees.
+struct Sample {
+    // `visibility_at`.
+    id: u32,
+    // `triangle_texel` (triangle 0's for a sample that sees nothing).
+    triangle: vec4<u32>,
+    // `face_normal_of` the triangle.
+    normal: vec3<f32>,
+}
+
+// `b` if `take_b`, else `a`.
+fn pick(a: Sample, b: Sample, take_b: bool) -> Sample {
+    return Sample(select(a.id, b.id, take_b), select(a.triangle, b.triangle, take_b), select(a.normal, b.normal, take_b));
+}
+
+// Whether two samples' triangles lie on one surface: they share a corner (neighbours in
+// one connected region: a hard edge or a seam has vertices of its own) and do not fold
+// sharply. Corners are scene-wide vertex indices and every draw has vertices of its own,
+// so such triangles are of one draw.
+fn one_surface(a: Sample, b: Sample) -> bool {
+    let share = any(a.triangle.xyz == b.triangle.xxx) || any(a.triangle.xyz == b.triangle.yyy) || any(a.triangle.xyz == b.triangle.zzz);
+    return share && dot(a.normal, b.normal) >= CREASE_COS;
+}
+
+// What a pixel's samples see (sample s in field s<s>, and in component s of a vector).
+struct PixelSamples {
+    s0: Sample,
+    s1: Sample,
+    s2: Sample,
+    s3: Sample,
+}
+
+fn sample_at(px: vec2<i32>, s: u32) -> Sample {
+    let id = visibility_at(px, s);
+    let triangle = triangle_texel(id);
+    return Sample(id, triangle, face_normal_of(triangle));
+}
+
+fn pixel_samples(px: vec2<i32>) -> PixelSamples {
+    return PixelSamples(sample_at(px, 0u), sample_at(px, 1u), sample_at(px, 2u), sample_at(px, 3u));
+}
+
+// Sample masks, one bit per sample (as `vec4<bool>` selects them).
+const SAMPLE_BITS: vec4<u32> = vec4<u32>(1u, 2u, 4u, 8u);
+
+fn mask_of(b: vec4<bool>) -> u32 {
+    let m = select(vec4<u32>(0u), SAMPLE_BITS, b);
+    return m.x | m.y | m.z | m.w;
+}
+
+fn in_mask(mask: u32) -> vec4<bool> {
+    return (vec4<u32>(mask) & SAMPLE_BITS) != vec4<u32>(0u);
+}
+
+fn seen_mask(p: PixelSamples) -> vec4<bool> {
+    return vec4<bool>(sees_something(p.s0.id), sees_something(p.s1.id), sees_something(p.s2.id), sees_something(p.s3.id));
+}
+
+fn groups_of(p: PixelSamples) -> vec4<u32> {
+    return vec4<u32>(group_of(p.s0.triangle), group_of(p.s1.triangle), group_of(p.s2.triangle), group_of(p.s3.triangle));
+}
+
+// The samples (a mask) that see a triangle of shading group g.
+fn samples_of_group(p: PixelSamples, g: u32) -> u32 {
+    return mask_of(seen_mask(p) & (groups_of(p) == vec4<u32>(g)));
+}
+
+// The first of the samples `mask` (sample 0 if none).
+fn first_sample(p: PixelSamples, mask: u32) -> Sample {
+    let b = in_mask(mask);
+    return pick(pick(pick(p.s3, p.s2, b.z), p.s1, b.y), p.s0, b.x);
+}
+
+// Which of the samples `mask` lie off their first sample's surface (`one_surface`).
+fn off_first_surface(p: PixelSamples, mask: u32) -> u32 {
+    let f = first_sample(p, mask);
+    let on = vec4<bool>(one_surface(p.s0, f), one_surface(p.s1, f), one_surface(p.s2, f), one_surface(p.s3, f));
+    return mask & ~mask_of(on);
+}
+
+// The lowest shading group the samples see (0xffffffff for none).
+fn lowest_group(p: PixelSamples) -> u32 {
+    let low = select(vec4<u32>(0xffffffffu), groups_of(p), seen_mask(p));
+    return min(min(low.x, low.y), min(low.z, low.w));
+}
+
+// The samples of shading group g that pass k of its SURFACE_PASSES lights: surface k —
+// the first sample left after k surfaces and those on its surface — or, for the last pass,
+// all that are left. Another group than the pixel's lowest (where materials meet) is one
+// surface, lit by the first pass.
+fn pass_samples(p: PixelSamples, g: u32, k: u32) -> u32 {
+    let whole = g != lowest_group(p);
+    var left = samples_of_group(p, g);
+    var covered = 0u;
+    for (var i = 0u; i < MAX_SURFACE_PASSES; i++) {
+        let after = select(off_first_surface(p, left), 0u, whole || i + 1u >= SURFACE_PASSES);
+        covered = select(covered, left & ~after, i == k);
+        left = after;
+    }
+    return covered;
 }
 
 // Perspective-correct barycentric weights of the point of the triangle (clip-space corners
@@ -244,15 +366,6 @@ struct Visible {
     point: SurfacePoint,
     deriv: Derivatives,
     front: bool,
-    // The triangle's depth at the centre and its change per pixel in x and y.
-    depth: vec3<f32>,
-    // Its corners' vertex indices.
-    corners: vec3<u32>,
-}
-
-fn depth_of(c0: vec4<f32>, c1: vec4<f32>, c2: vec4<f32>, b: vec3<f32>) -> f32 {
-    let c = c0 * b.x + c1 * b.y + c2 * b.z;
-    return c.z / c.w;
 }
 
 // Rebuilds the triangle visibility `id` names (its texel `triangle`) at the pixel centre
@@ -288,62 +401,21 @@ fn reconstruct(id: u32, triangle: vec4<u32>, xy: vec2<f32>) -> Visible {
     deriv.duv0_dy = mix2(v0.uv0, v1.uv0, v2.uv0, by) - point.uv0;
     deriv.duv1_dx = mix2(v0.uv1, v1.uv1, v2.uv1, bx) - point.uv1;
     deriv.duv1_dy = mix2(v0.uv1, v1.uv1, v2.uv1, by) - point.uv1;
-    let z = depth_of(w0.clip, w1.clip, w2.clip, b);
-    let zx = depth_of(w0.clip, w1.clip, w2.clip, bx);
-    let zy = depth_of(w0.clip, w1.clip, w2.clip, by);
     let front = (id & VISIBILITY_FRONT_FACING) != 0u;
-    return Visible(point, deriv, front, vec3<f32>(z, zx - z, zy - z), corners);
+    return Visible(point, deriv, front);
 }
 
 @fragment
 fn fs_shade(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let px = vec2<i32>(position.xy);
-    var ids: array<u32, MAX_SAMPLES>;
-    var depths: array<f32, MAX_SAMPLES>;
-    var triangles: array<vec4<u32>, MAX_SAMPLES>;
-    let transmittance = textureLoad(sample_transmittance, px, 0);
-    // Samples of this group not shaded yet.
-    var todo = 0u;
-    for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
-        ids[s] = visibility_at(px, s);
-        depths[s] = textureLoad(visibility_depth, px, i32(s));
-        triangles[s] = triangle_texel(ids[s]);
-        if sees_something(ids[s]) && group_of(triangles[s]) == push.group {
-            todo |= 1u << s;
-        }
-    }
-    var sum = vec4<f32>(0.0);
-    // One shading per surface: the triangle of the first sample left, for every sample on
-    // it or on a triangle that shares a corner with it and whose depth continues its plane
-    // (neighbours on one smooth surface of the draw); a hard edge or a fold of the same mesh
-    // in front of or behind it gets its own trip. A do-while, so that a lane with nothing
-    // left costs no extra trip (lavapipe runs a loop body until every lane has left it); a
-    // pixel without this group's samples (one between its lowest and highest) still runs
-    // one, whose colour is dropped — a branch around the loop would not skip it either.
-    loop {
-        let first = firstTrailingBit(max(todo, 1u));
-        let id = ids[first];
-        let visible = reconstruct(id, triangles[first], position.xy);
-        let slope = visible.depth.yz;
-        let tolerance = abs(slope.x) + abs(slope.y) + 1e-6;
-        var weight = 0.0;
-        var covered = 0u;
-        for (var s = 0u; s < VISIBILITY_SAMPLES; s++) {
-            let plane = visible.depth.x + dot(slope, sample_offset(s));
-            let continues = abs(plane - depths[s]) <= tolerance;
-            let neighbour = share_a_corner(triangles[s].xyz, visible.corners) && continues;
-            let same_surface = triangle_of(ids[s]) == triangle_of(id) || neighbour;
-            if (todo & (1u << s)) != 0u && same_surface {
-                covered |= 1u << s;
-                weight += transmittance[min(s, 3u)];
-            }
-        }
-        todo &= ~covered;
-        let colour = shade_surface_point(visible.point, visible.deriv, visible.front);
-        sum += select(vec4<f32>(0.0), colour * weight, covered != 0u);
-        continuing {
-            break if todo == 0u;
-        }
-    }
-    return sum * (1.0 / f32(VISIBILITY_SAMPLES));
+    let samples = pixel_samples(px);
+    // This pass's samples (passes after the first reach only the pixels with more
+    // surfaces). Straight-line code: on lavapipe a loop over the surfaces, the earlier
+    // design, made the pass half as slow again, even where it ran once.
+    let covered = pass_samples(samples, push.group, push.surface);
+    let weight = dot(select(vec4<f32>(0.0), textureLoad(sample_transmittance, px, 0), in_mask(covered)), vec4<f32>(1.0));
+    let first = first_sample(samples, covered);
+    let visible = reconstruct(first.id, first.triangle, position.xy);
+    let colour = shade_surface_point(visible.point, visible.deriv, visible.front);
+    return select(vec4<f32>(0.0), colour * weight, covered != 0u) * (1.0 / f32(SAMPLES));
 }

@@ -334,6 +334,51 @@ fn many_draws_of_one_material_and_a_letterbox_match_the_forward_pass() {
     });
 }
 
+/// Meshes whose faces share their corners across sharp edges (a cube with one vertex a
+/// corner, a sphere of few facets): each face is a surface of its own at the pixels its edges
+/// cross (the crease test on the triangles' face normals), and the second surface of such a
+/// pixel is lit by the group's second pass.
+#[test]
+fn creases_between_faces_that_share_corners_match_the_forward_pass() {
+    with_clean_context(|ctx| {
+        let cube = procedural::cube_centre_normals(0.7);
+        let facets = procedural::sphere(0.45, 6, 4);
+        let floor = procedural::plane(6.0, 6.0, 1);
+        let mut checkered = phong(Vec3::splat(0.8), 30.0);
+        checkered.base_color_texture = Some(TextureRef {
+            texture: 0,
+            tex_coord: 0,
+            transform: None,
+        });
+        let red = phong(Vec3::new(0.8, 0.2, 0.15), 40.0);
+        let objects = [
+            object(&floor, Mat4::IDENTITY, &red),
+            object(
+                &cube,
+                Mat4::from_translation(Vec3::new(-0.6, 0.5, 0.2))
+                    * Mat4::from_rotation_y(0.6)
+                    * Mat4::from_rotation_x(0.4),
+                &checkered,
+            ),
+            object(
+                &facets,
+                Mat4::from_translation(Vec3::new(0.8, 0.5, 0.3)) * Mat4::from_rotation_y(0.3),
+                &checkered,
+            ),
+        ];
+        let (deferred, forward) = both_ways(
+            ctx,
+            &objects,
+            &[checker(4)],
+            &camera(),
+            &lights(),
+            &LightingSettings::default(),
+            None,
+        );
+        assert_agree("creases", &deferred, &forward, 60, 2e-4);
+    });
+}
+
 /// The attributes a vertex keeps past the three texels every material reads: vertex
 /// colours and a second UV set, next to a draw of the same material without
 /// colours (its shaders never read them) and one whose colours are all white.

@@ -23,8 +23,7 @@
 //!   thirty-odd texel loads a pixel made its pipeline take lavapipe a quarter longer to
 //!   create (median of 8: 214 against 158 ms), with the same image. No shader relies on an
 //!   out-of-range read returning zero, and writes to local arrays stay in range by
-//!   construction (deferred.wgsl's per-sample arrays hold `MAX_SAMPLES` ≥
-//!   `VISIBILITY_SAMPLES`). Buffer and binding-array accesses read zero and skip writes
+//!   construction (their indices are loop counters below the array's length). Buffer and binding-array accesses read zero and skip writes
 //!   (`ReadZeroSkipWrite`): a clamped write to a buffer would land on another element.
 //! - Descriptor sets and bindings are the WGSL's own `@group`/`@binding` (no binding map;
 //!   `fake_missing_bindings = true` is naga's name for "use the declared numbers"; the

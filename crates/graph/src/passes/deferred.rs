@@ -8,9 +8,10 @@
 //! 3. `deferred classify` (one sample): a full-screen triangle that writes each pixel's
 //!    colour needing no lighting, its samples' transmittance (the overlay read once, and only
 //!    over the overlay's region) and the range of shading groups it shows (depth and stencil);
-//! 4. `deferred shading` (one sample): per shading group one full-screen triangle that those
-//!    tests limit to the pixels the group can be in, and that lights each pixel once per
-//!    surface it shows.
+//! 4. `deferred shading` (one sample): per shading group two full-screen triangles that
+//!    those tests limit to the pixels the group can be in: the first lights each pixel's
+//!    first surface of the group, the second the others, only where the classification
+//!    counted more.
 //!
 //! The result is the resolved HDR image the forward path's resolve pass would give, but at
 //! a few edge pixels. Frames this path does not cover (see [`LightingRenderer::deferred_possible`])
@@ -45,10 +46,79 @@ fn group_depth(g: u32) -> f32 {
 }
 
 /// The stencil value of shading group `g`: the classification writes each pixel's highest
-/// group's, and group `g`'s pass tests `group_stencil(g) <= stencil`. Saturated groups (255
-/// and above) pass wherever the highest is saturated too: more pixels, never fewer.
+/// group's into the stencil's low bits (`MAX_STENCIL_GROUP`), and group `g`'s passes test
+/// `group_stencil(g) <= stencil` on them. Saturated groups (63 and above) pass wherever the
+/// highest is saturated too: more pixels, never fewer.
 fn group_stencil(g: u32) -> u32 {
-    g.min(255)
+    g.min(MAX_STENCIL_GROUP)
+}
+
+/// The stencil's low bits: a pixel's highest group (deferred.wgsl `MAX_STENCIL_GROUP`).
+const MAX_STENCIL_GROUP: u32 = 0x3f;
+
+/// Where the classification writes how many surfaces of its lowest group a pixel's samples
+/// see past the first (deferred.wgsl `SURFACE_SHIFT`; at most the frame's passes less one).
+const SURFACE_SHIFT: u32 = 6;
+
+/// The most passes a shading group takes (deferred.wgsl `MAX_SURFACE_PASSES`): one per
+/// sample, so every surface a pixel shows gets its own shading.
+const MAX_SURFACE_PASSES: u32 = 4;
+
+/// Below this many pixels of the opaque draws' screen rectangle per triangle, a frame's
+/// pixels often show three or four surfaces of a group, and each gets a pass of its own.
+const SUBPIXEL_TRIANGLES: f32 = 0.5;
+
+/// The passes each shading group takes in a frame whose opaque draws cover `pixels` pixels
+/// of screen rectangle with `triangles` triangles: pass k lights each pixel's k-th surface,
+/// the last all that are left (one shading at the first of them). Each pass costs a
+/// full-screen triangle's worth of rejected fragments (about 0.03 of the floor for
+/// FlightHelmet at 1280×720), so two — a third and fourth surface sharing the second's
+/// shading, rare while triangles cover pixels — unless the triangles are much smaller than
+/// the pixels (FlightHelmet at 128×128: FLIP against forward MSAA 0.0060 with two, 0.0033
+/// with four).
+fn surface_passes(pixels: u64, triangles: u64) -> u32 {
+    if (pixels as f32) < SUBPIXEL_TRIANGLES * triangles as f32 {
+        MAX_SURFACE_PASSES
+    } else {
+        2
+    }
+}
+
+/// `surface_passes` for a frame of `scene` whose draws project to `bounds` in `viewport`.
+pub(super) fn frame_surface_passes(
+    scene: &SceneLayout,
+    bounds: &[NdcBounds],
+    viewport: vk::Rect2D,
+) -> u32 {
+    let opaque = || (0..scene.draws.len()).filter(|&i| !scene.draws[i].blended);
+    let area = screen_rect(bounds, opaque(), viewport).extent;
+    let triangles = opaque()
+        .map(|i| scene.draws[i].index_count as u64 / 3)
+        .sum();
+    surface_passes(area.width as u64 * area.height as u64, triangles)
+}
+
+// The group bits and the count (up to MAX_SURFACE_PASSES - 1) share the stencil's byte.
+const _: () = assert!(MAX_STENCIL_GROUP + 1 == 1 << SURFACE_SHIFT);
+const _: () = assert!((MAX_SURFACE_PASSES - 1) << SURFACE_SHIFT <= 0xff);
+
+/// The tests of the pass of group `g` that shades each pixel's surface `k`: (depth compare
+/// op, stencil compare mask, stencil reference). The first reaches the pixels whose range of
+/// groups holds g; the others, those whose lowest group is g and shows more than k surfaces.
+fn surface_tests(k: u32, g: u32) -> (vk::CompareOp, u32, u32) {
+    if k == 0 {
+        (
+            vk::CompareOp::GREATER_OR_EQUAL,
+            MAX_STENCIL_GROUP,
+            group_stencil(g),
+        )
+    } else {
+        (
+            vk::CompareOp::EQUAL,
+            !MAX_STENCIL_GROUP & 0xff,
+            k << SURFACE_SHIFT,
+        )
+    }
 }
 
 /// `DeferredPush` in deferred.wgsl.
@@ -62,6 +132,10 @@ struct DeferredPush {
     background: [f32; 4],
     /// x, y, width, height of the viewport in framebuffer pixels.
     viewport: [f32; 4],
+    /// Which surface of the group's, from 0 (`surface_tests`).
+    surface: u32,
+    /// WGSL rounds the struct up to 16 bytes.
+    _pad: [u32; 3],
 }
 
 /// The pixels of `viewport` the blended draws of `scene` can cover, at least one (the
@@ -119,9 +193,15 @@ fn has_overlay(scene: &SceneLayout) -> bool {
 }
 
 /// The pipeline of shading group `g`'s pass.
-fn shade_kind(scene: &SceneLayout, frame: FrameConstants, g: u32) -> PipelineKind {
+fn shade_kind(
+    scene: &SceneLayout,
+    frame: FrameConstants,
+    g: u32,
+    surface_passes: u32,
+) -> PipelineKind {
     let material = scene.group_materials[g as usize];
     PipelineKind::DeferredShade {
+        surface_passes,
         constants: ForwardConstants {
             frame,
             material: scene
@@ -138,18 +218,25 @@ pub(super) fn deferred_pipelines(
     settings: &LightingSettings,
     frame: FrameConstants,
     scene: &SceneLayout,
+    surface_passes: u32,
 ) -> Vec<PipelineKind> {
     let mut kinds = vec![
         PipelineKind::Visibility,
-        PipelineKind::DeferredClassify { overlay: false },
+        PipelineKind::DeferredClassify {
+            overlay: false,
+            surface_passes,
+        },
     ];
     if has_overlay(scene) {
-        kinds.push(PipelineKind::DeferredClassify { overlay: true });
+        kinds.push(PipelineKind::DeferredClassify {
+            overlay: true,
+            surface_passes,
+        });
     }
     kinds.extend(
         opaque_draws_by_group(scene)
             .into_iter()
-            .map(|(g, _)| shade_kind(scene, frame, g)),
+            .map(|(g, _)| shade_kind(scene, frame, g, surface_passes)),
     );
     kinds.extend(
         (0..scene.draws.len())
@@ -237,6 +324,7 @@ impl LightingRenderer {
             graph.create_image(ImageInfo::d2("sample transmittance", HDR_FORMAT, w, h));
         let codes = graph.create_image(ImageInfo::d2("shading groups", GROUP_RANGE_FORMAT, w, h));
         let shared = DeferredFrame {
+            surface_passes: frame.surface_passes,
             slot,
             samples,
             settings,
@@ -266,7 +354,6 @@ impl LightingRenderer {
                     Some(overlay) => pc.image(overlay)?.view,
                     None => self.blank_overlay_view()?,
                 },
-                depth: None,
                 transmittance: None,
             };
             self.record_classify(pc, scene, &classify_frame, inputs)
@@ -280,7 +367,6 @@ impl LightingRenderer {
             pass.sampled(overlay, ShaderStages::GRAPHICS);
         }
         pass.sampled(transmittance, ShaderStages::GRAPHICS);
-        pass.depth_sampled(depth, ShaderStages::GRAPHICS);
         pass.depth_sampled(maps, ShaderStages::GRAPHICS);
         pass.depth_sampled(cubes, ShaderStages::GRAPHICS);
         let hdr = pass.color_attachment(hdr, LoadOp::Load);
@@ -293,7 +379,6 @@ impl LightingRenderer {
                     Some(overlay) => pc.image(overlay)?.view,
                     None => self.blank_overlay_view()?,
                 },
-                depth: Some(pc.image(depth)?.view),
                 transmittance: Some(pc.image(transmittance)?.view),
             };
             self.record_group_passes(pc, scene, &shared, inputs)
@@ -447,21 +532,28 @@ impl LightingRenderer {
     ) -> Result<(), GraphError> {
         let full_screen = FullScreen::new(self, pc, frame);
         let all = screen_rect(&frame.draw_bounds, 0..scene.draws.len(), frame.viewport);
-        full_screen.bind(PipelineKind::DeferredClassify { overlay: false })?;
+        let surface_passes = frame.surface_passes;
+        full_screen.bind(PipelineKind::DeferredClassify {
+            overlay: false,
+            surface_passes,
+        })?;
         self.bind_scene(pc, scene, vk::PipelineBindPoint::GRAPHICS, frame.slot, None)?;
         self.push_deferred_inputs(pc, scene, &inputs)?;
         set_scissor(pc, all);
         full_screen.draw(&full_screen.push);
         if let Some(region) = frame.overlay_region {
-            full_screen.bind(PipelineKind::DeferredClassify { overlay: true })?;
+            full_screen.bind(PipelineKind::DeferredClassify {
+                overlay: true,
+                surface_passes,
+            })?;
             set_scissor(pc, region);
             full_screen.draw(&full_screen.push);
         }
         Ok(())
     }
 
-    /// Per shading group, one full-screen triangle over its draws' pixels, at its depth code
-    /// and stencil value.
+    /// Per shading group, a full-screen triangle per surface a pixel shows
+    /// (`surface_tests`) over its draws' pixels, at its depth code.
     fn record_group_passes(
         &self,
         pc: &PassContext<'_>,
@@ -473,7 +565,7 @@ impl LightingRenderer {
         let mut push = full_screen.push;
         let mut bound = None;
         for (g, draws) in opaque_draws_by_group(scene) {
-            let kind = shade_kind(scene, frame.forward, g);
+            let kind = shade_kind(scene, frame.forward, g, frame.surface_passes);
             if bound != Some(kind) {
                 full_screen.bind(kind)?;
                 if bound.is_none() {
@@ -504,16 +596,21 @@ impl LightingRenderer {
             )?;
             push.group = g;
             push.depth = group_depth(g);
-            // SAFETY: recording inside the deferred shading pass; the group pipelines'
-            // stencil reference is dynamic.
-            unsafe {
-                pc.device().cmd_set_stencil_reference(
-                    pc.cmd,
-                    vk::StencilFaceFlags::FRONT_AND_BACK,
-                    group_stencil(g),
-                )
-            };
-            full_screen.draw(&push);
+            for k in 0..frame.surface_passes {
+                let (depth_compare, compare_mask, reference) = surface_tests(k, g);
+                let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
+                // SAFETY: recording inside the deferred shading pass; the group pipelines'
+                // depth compare op, stencil compare mask and reference are dynamic.
+                unsafe {
+                    pc.device().cmd_set_depth_compare_op(pc.cmd, depth_compare);
+                    pc.device()
+                        .cmd_set_stencil_compare_mask(pc.cmd, faces, compare_mask);
+                    pc.device()
+                        .cmd_set_stencil_reference(pc.cmd, faces, reference);
+                }
+                push.surface = k;
+                full_screen.draw(&push);
+            }
         }
         Ok(())
     }
@@ -563,7 +660,7 @@ impl LightingRenderer {
             })
     }
 
-    /// Pushes deferred shading's own bindings (25–30 of deferred.wgsl, those of `inputs`
+    /// Pushes deferred shading's own bindings (25–29 of deferred.wgsl, those of `inputs`
     /// given); the rest of the set keeps what was pushed before.
     fn push_deferred_inputs(
         &self,
@@ -572,17 +669,13 @@ impl LightingRenderer {
         inputs: &DeferredInputs,
     ) -> Result<(), GraphError> {
         let push = self.push_descriptor_fns()?;
-        let image_in = |view: vk::ImageView, layout: vk::ImageLayout| {
+        let image = |view: vk::ImageView| {
             [vk::DescriptorImageInfo {
                 sampler: vk::Sampler::null(),
                 image_view: view,
-                image_layout: layout,
+                image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
             }]
         };
-        let image = |view| image_in(view, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
-        let depth = inputs
-            .depth
-            .map(|v| image_in(v, vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL));
         let (visibility, overlay) = (image(inputs.visibility), image(inputs.overlay));
         let transmittance = inputs.transmittance.map(image);
         let geometry = scene
@@ -607,9 +700,6 @@ impl LightingRenderer {
         ];
         if let Some(t) = &transmittance {
             writes.push(write(29, vk::DescriptorType::SAMPLED_IMAGE).image_info(t));
-        }
-        if let Some(d) = &depth {
-            writes.push(write(30, vk::DescriptorType::SAMPLED_IMAGE).image_info(d));
         }
         // SAFETY: recording inside the deferred shading pass with a pipeline of
         // `scene_layout` bound; the views are the pass's sampled images and the scene's
@@ -642,6 +732,8 @@ struct DeferredFrame {
     overlay_origin: vk::Offset2D,
     /// The overlay's region, when the frame has blended draws.
     overlay_region: Option<vk::Rect2D>,
+    /// The passes each shading group takes (`surface_passes`).
+    surface_passes: u32,
 }
 
 /// The views the deferred shading passes read (`None`: not in this pass).
@@ -649,7 +741,6 @@ struct DeferredInputs {
     shadow_views: Option<(vk::ImageView, vk::ImageView)>,
     visibility: vk::ImageView,
     overlay: vk::ImageView,
-    depth: Option<vk::ImageView>,
     transmittance: Option<vk::ImageView>,
 }
 
@@ -682,6 +773,8 @@ impl<'r, 'p, 'c> FullScreen<'r, 'p, 'c> {
                     rect.extent.width as f32,
                     rect.extent.height as f32,
                 ],
+                surface: 0,
+                _pad: [0; 3],
             },
         }
     }
@@ -726,31 +819,68 @@ mod tests {
         assert_eq!(group_depth(1000) as f64, 1001.0 / 131072.0);
     }
 
-    /// Whether group `g`'s pass reaches a pixel whose samples see groups `lowest` to
-    /// `highest`, by the depth and stencil tests of the classification and group pipelines.
-    fn pass_reaches(g: u32, lowest: u32, highest: u32) -> bool {
-        let depth_test = group_depth(g) >= group_depth(lowest);
-        let stencil_test = group_stencil(g) <= group_stencil(highest);
+    /// Whether the pass of group `g` for surface `k` reaches a pixel whose samples see
+    /// groups `lowest` to `highest` and `surfaces` surfaces of `lowest`, by the depth and
+    /// stencil tests of the classification and group pipelines.
+    fn pass_reaches(k: u32, g: u32, lowest: u32, highest: u32, surfaces: u32, passes: u32) -> bool {
+        let (depth_compare, mask, reference) = surface_tests(k, g);
+        let depth_test = match depth_compare {
+            vk::CompareOp::EQUAL => group_depth(g) == group_depth(lowest),
+            _ => group_depth(g) >= group_depth(lowest),
+        };
+        let counted = surfaces.min(passes) - 1;
+        let stencil = group_stencil(highest) | counted << SURFACE_SHIFT;
+        let stencil_test = reference & mask <= stencil & mask;
         depth_test && stencil_test
     }
 
     #[test]
-    fn a_group_pass_reaches_every_pixel_its_group_is_in_and_no_other_below_255() {
-        let groups = [0, 1, 2, 7, 254, 255, 256, 1000, 65534];
-        for &lowest in &groups {
-            for &highest in groups.iter().filter(|&&h| h >= lowest) {
-                for &g in &groups {
-                    let inside = lowest <= g && g <= highest;
-                    let reached = pass_reaches(g, lowest, highest);
-                    // Never misses a group the pixel may show; exact unless saturated.
-                    assert!(!inside || reached, "{g} in {lowest}..={highest}");
-                    if highest < 255 {
-                        assert_eq!(reached, inside, "{g} and {lowest}..={highest}");
+    fn a_group_pass_reaches_every_pixel_its_group_is_in_and_no_other_below_63() {
+        let groups = [0, 1, 2, 7, 62, 63, 64, 255, 256, 1000, 65534];
+        for passes in [2, MAX_SURFACE_PASSES] {
+            for &lowest in &groups {
+                for &highest in groups.iter().filter(|&&h| h >= lowest) {
+                    for &g in &groups {
+                        for surfaces in 1..=4 {
+                            let inside = lowest <= g && g <= highest;
+                            let case = format!("{g}, {lowest}..={highest}, {surfaces}/{passes}");
+                            // The first pass: every pixel the group may be in; exact unless
+                            // saturated.
+                            let first = pass_reaches(0, g, lowest, highest, surfaces, passes);
+                            assert!(!inside || first, "first pass of {case}");
+                            if highest < MAX_STENCIL_GROUP {
+                                assert_eq!(first, inside, "first pass of {case}");
+                            }
+                            // The others: exactly the lowest group's further surfaces.
+                            for k in 1..passes {
+                                let reached = pass_reaches(k, g, lowest, highest, surfaces, passes);
+                                let wanted = g == lowest && k < surfaces;
+                                assert_eq!(reached, wanted, "pass {k} of {case}");
+                            }
+                        }
                     }
                 }
             }
         }
-        // A pixel of one group: only that group's pass.
-        assert!(pass_reaches(7, 7, 7) && !pass_reaches(6, 7, 7) && !pass_reaches(8, 7, 7));
+    }
+
+    #[test]
+    fn frames_of_subpixel_triangles_take_a_pass_per_surface() {
+        // FlightHelmet: 94,722 triangles over 315×605 pixels at 1280×720, 32×60 at 128×128.
+        assert_eq!(surface_passes(315 * 605, 94_722), 2);
+        assert_eq!(surface_passes(32 * 60, 94_722), MAX_SURFACE_PASSES);
+        assert_eq!(surface_passes(0, 0), 2);
+    }
+
+    #[test]
+    fn the_stencil_layout_matches_the_shader() {
+        let wgsl = include_str!("../../../../shaders/deferred.wgsl");
+        assert!(wgsl.contains(&format!("const SURFACE_SHIFT: u32 = {SURFACE_SHIFT}u;")));
+        assert!(wgsl.contains(&format!(
+            "const MAX_STENCIL_GROUP: u32 = {MAX_STENCIL_GROUP:#x}u;"
+        )));
+        assert!(wgsl.contains(&format!(
+            "const MAX_SURFACE_PASSES: u32 = {MAX_SURFACE_PASSES}u;"
+        )));
     }
 }

@@ -2,7 +2,7 @@
 //! lights, cube faces for point lights), forward lighting with planar projected shadows and
 //! optional MSAA resolve, and the tone-map compute pass.
 
-use super::deferred::deferred_pipelines;
+use super::deferred::{deferred_pipelines, frame_surface_passes};
 use super::gpu_types::{GpuFrame, GpuLight, GpuMaterial, MAX_LIGHTS};
 use super::lights::{
     directional_shadow, planar_shadow_allowed, planar_shadow_matrix, point_shadow, spot_shadow,
@@ -111,6 +111,9 @@ pub struct PreparedFrame {
     /// Where each draw's bounding box projects to under the camera (once per frame; see
     /// `screen.rs`).
     pub(super) draw_bounds: Arc<[NdcBounds]>,
+    /// The passes each deferred shading group takes (deferred.rs `surface_passes`; its
+    /// pipelines are made for it).
+    pub(super) surface_passes: u32,
     /// What the frame fixes in the forward shaders.
     pub(super) forward: FrameConstants,
     /// Shaded deferred from a visibility buffer (deferred.rs) rather than forward.
@@ -537,10 +540,18 @@ impl LightingRenderer {
         }
         let forward = FrameConstants::of(&frame);
         let deferred = self.deferred_possible(settings, scene, &planar_lights);
+        let draw_bounds: Arc<[NdcBounds]> = ndc_bounds(&scene.draws, camera.clip_from_view * view);
+        let whole = vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent,
+        };
+        let surface_passes = frame_surface_passes(scene, &draw_bounds, whole);
         if deferred {
             self.prepare_blank_overlay(scene, samples)?;
-            self.pipelines
-                .prepare_all(deferred_pipelines(settings, forward, scene), samples)?;
+            self.pipelines.prepare_all(
+                deferred_pipelines(settings, forward, scene, surface_passes),
+                samples,
+            )?;
         } else {
             self.pipelines.prepare_all(
                 (0..scene.draws.len()).map(|i| forward_kind(settings, forward, scene, i, false)),
@@ -559,7 +570,8 @@ impl LightingRenderer {
             planar_lights,
             viewport: None,
             view_from_world: view,
-            draw_bounds: ndc_bounds(&scene.draws, camera.clip_from_view * view),
+            draw_bounds,
+            surface_passes,
             forward,
             deferred,
         })

@@ -48,10 +48,15 @@ pub(crate) enum PipelineKind {
     /// visibility buffer of the cached sample count; `overlay`: it reads the blended draws'
     /// overlay (drawn over the overlay's region only; the rest of a frame's pixels take the
     /// variant without).
-    DeferredClassify { overlay: bool },
+    /// `surface_passes`: the passes each shading group takes (deferred.rs `surface_passes`).
+    DeferredClassify { overlay: bool, surface_passes: u32 },
     /// Deferred shading of one shading group (deferred.wgsl `fs_shade`), compiled for the
     /// frame's and the group material's constants.
-    DeferredShade { constants: ForwardConstants },
+    DeferredShade {
+        constants: ForwardConstants,
+        /// The passes each shading group takes (deferred.rs `surface_passes`).
+        surface_passes: u32,
+    },
     /// Planar projected shadows.
     Planar,
     /// Shadow-map depth.
@@ -384,13 +389,19 @@ impl LightingPipelines {
             PipelineKind::Forward { constants, .. } => {
                 Some((self.forward_module()?, constants.values().to_vec()))
             }
-            PipelineKind::DeferredShade { constants } => Some((
+            PipelineKind::DeferredShade {
+                constants,
+                surface_passes,
+            } => Some((
                 self.deferred_module()?,
-                constants.deferred_values(samples, false),
+                constants.deferred_values(false, surface_passes),
             )),
-            PipelineKind::DeferredClassify { overlay } => Some((
+            PipelineKind::DeferredClassify {
+                overlay,
+                surface_passes,
+            } => Some((
                 self.deferred_module()?,
-                ForwardConstants::default().deferred_values(samples, overlay),
+                ForwardConstants::default().deferred_values(overlay, surface_passes),
             )),
             _ => None,
         };
@@ -541,8 +552,9 @@ impl LightingPipelines {
                 depth_format: Some(GROUP_RANGE_FORMAT),
                 ..Default::default()
             },
-            // A group's pass: its code at least the lowest, its stencil value (the dynamic
-            // reference) at most the highest.
+            // A group's pass: its code against the lowest and its stencil reference against
+            // the pixel's value on the bits the mask keeps (all three dynamic:
+            // `deferred::surface_tests`).
             PipelineKind::DeferredShade { .. } => GraphicsPipelineDesc {
                 name: &name,
                 vertex: vs_stage,
@@ -562,7 +574,11 @@ impl LightingPipelines {
                 }),
                 color_attachments: &added,
                 depth_format: Some(GROUP_RANGE_FORMAT),
-                extra_dynamic_states: &[vk::DynamicState::STENCIL_REFERENCE],
+                extra_dynamic_states: &[
+                    vk::DynamicState::DEPTH_COMPARE_OP,
+                    vk::DynamicState::STENCIL_COMPARE_MASK,
+                    vk::DynamicState::STENCIL_REFERENCE,
+                ],
                 ..Default::default()
             },
             PipelineKind::Skybox => GraphicsPipelineDesc {

@@ -10,7 +10,7 @@ use ash::vk;
 use ashlight_device::{Buffer, Context};
 use ashlight_scene::{Aabb, AlphaMode, Material, Primitive, Scene, Texture, TextureRef};
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat3, Mat4, Vec4};
+use glam::{Mat3, Mat4, Vec3, Vec4};
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -186,8 +186,27 @@ pub(crate) struct DeferredGeometry {
     /// (deferred.wgsl `load_vertex`).
     pub(crate) vertices: ashlight_device::Image,
     /// Per triangle of the scene, one RGBA32UI texel: its corners' vertex indices (offset
-    /// included) and its shading group.
+    /// included), and its shading group (low 16 bits) with its world-space face normal
+    /// (`octahedral_normal`, high 16 bits).
     pub(crate) triangles: ashlight_device::Image,
+}
+
+/// A unit vector in 16 bits: its octahedral projection, 8 bits a coordinate (x low, y high;
+/// decoded by deferred.wgsl `face_normal_of`, to within about a degree). A zero vector
+/// encodes as +z.
+pub(crate) fn octahedral_normal(n: Vec3) -> u32 {
+    let l1 = n.x.abs() + n.y.abs() + n.z.abs();
+    if !l1.is_finite() || l1 <= 0.0 {
+        return octahedral_normal(Vec3::Z);
+    }
+    let p = glam::Vec2::new(n.x, n.y) / l1;
+    let p = if n.z < 0.0 {
+        (glam::Vec2::ONE - glam::Vec2::new(p.y.abs(), p.x.abs())) * p.signum()
+    } else {
+        p
+    };
+    let byte = |v: f32| ((v.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u32;
+    byte(p.x) | byte(p.y) << 8
 }
 
 /// Texels per row of the geometry textures (`GEOMETRY_ROW` in deferred.wgsl).
@@ -263,7 +282,16 @@ impl DeferredGeometry {
             let corners = &indices[first..first + draw.index_count as usize];
             for t in corners.chunks_exact(3) {
                 let at = |k: usize| (t[k] as i64 + draw.vertex_offset as i64) as u32;
-                triangle_texels.push([at(0), at(1), at(2), draw.group]);
+                let world = |k: usize| {
+                    let p = vertex_texels
+                        .get(at(k) as usize * VERTEX_TEXELS)
+                        .copied()
+                        .unwrap_or_default();
+                    Vec3::new(p[0], p[1], p[2])
+                };
+                let (p0, p1, p2) = (world(0), world(1), world(2));
+                let normal = octahedral_normal((p1 - p0).cross(p2 - p0));
+                triangle_texels.push([at(0), at(1), at(2), draw.group | normal << 16]);
             }
         }
         // Images of whole rows, the last one padded (the texel vectors with it).
@@ -732,5 +760,41 @@ mod tests {
         m.occlusion_texture = reference(1);
         m.metallic_roughness_texture = None;
         assert_eq!(gpu_material(&m, true).textures[0] & bit, 0);
+    }
+
+    /// deferred.wgsl `face_normal_of`, on the CPU.
+    fn decode_octahedral(bits: u32) -> Vec3 {
+        let e = |b: u32| (b & 0xff) as f32 * (2.0 / 255.0) - 1.0;
+        let (x, y) = (e(bits), e(bits >> 8));
+        let mut n = Vec3::new(x, y, 1.0 - x.abs() - y.abs());
+        let fold = (-n.z).max(0.0);
+        n.x += if n.x >= 0.0 { -fold } else { fold };
+        n.y += if n.y >= 0.0 { -fold } else { fold };
+        n.normalize()
+    }
+
+    #[test]
+    fn face_normals_survive_sixteen_bits_to_within_a_degree() {
+        let mut directions = vec![Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z];
+        // A spiral over the sphere, both hemispheres, and the octahedron's folds.
+        for i in 0..2000 {
+            let z = 1.0 - (i as f32 + 0.5) / 1000.0;
+            let phi = i as f32 * 2.399_963;
+            let r = (1.0 - z * z).max(0.0).sqrt();
+            directions.push(Vec3::new(r * phi.cos(), r * phi.sin(), z));
+        }
+        directions.extend([Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, -1e-3)]);
+        for n in directions {
+            let n = n.normalize();
+            // Scaled as a cross product is: the length does not matter.
+            let back = decode_octahedral(octahedral_normal(n * 0.03));
+            let degrees = n.dot(back).clamp(-1.0, 1.0).acos().to_degrees();
+            assert!(degrees < 1.0, "{n} came back as {back} ({degrees}°)");
+            assert_eq!(octahedral_normal(n) >> 16, 0, "16 bits");
+        }
+        // A degenerate triangle's zero normal, or a non-finite one, is +z.
+        for n in [Vec3::ZERO, Vec3::NAN, Vec3::INFINITY] {
+            assert_eq!(octahedral_normal(n), octahedral_normal(Vec3::Z));
+        }
     }
 }

@@ -111,12 +111,16 @@ impl ForwardConstants {
         ]
     }
 
-    /// The values of deferred.wgsl: these, the visibility buffer's sample count and whether
-    /// the frame has blended draws (an overlay to compose).
-    pub(crate) fn deferred_values(&self, samples: u32, overlay: bool) -> Vec<(&'static str, f64)> {
+    /// The values of deferred.wgsl: these, whether the frame has blended draws (an overlay
+    /// to compose) and the passes each shading group takes.
+    pub(crate) fn deferred_values(
+        &self,
+        overlay: bool,
+        surface_passes: u32,
+    ) -> Vec<(&'static str, f64)> {
         let mut values = self.values().to_vec();
-        values.push(("VISIBILITY_SAMPLES", samples as f64));
         values.push(("HAS_OVERLAY", if overlay { 1.0 } else { 0.0 }));
+        values.push(("SURFACE_PASSES", surface_passes as f64));
         values
     }
 }
