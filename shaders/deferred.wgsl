@@ -15,8 +15,8 @@
 // 2. Per shading group g, SURFACE_PASSES full-screen triangles at g's depth code: triangle
 //    k shades the k-th surface of g in each pixel, the last all that are left. The first
 //    tests depth GREATER_OR_EQUAL (lowest ≤ g) and the stencil's low bits LESS_OR_EQUAL
-//    against min(g, 63) (g ≤ highest); the others depth EQUAL (g is the lowest) and the
-//    count bits LESS_OR_EQUAL against k, so that they reach only the few pixels with more
+//    against min(g, 63) (g ≤ highest); pass k > 0 depth EQUAL (g is the lowest) and the
+//    count bits (k ≤ the count), so that they reach only the few pixels with more
 //    surfaces of g. (A group above the lowest, where materials meet, is shaded as one
 //    surface.) The fixed-function tests reject everything else before shading, which is the
 //    only work lavapipe can skip: it runs both sides of every branch, and a loop around the
@@ -97,8 +97,8 @@ const MAX_STENCIL_GROUP: u32 = 0x3fu;
 // then uv1 and colour. The loads of attributes a material does not read (no second UV set,
 // no vertex colours, no normal map) are dead code the driver drops: a pixel of FlightHelmet
 // loads three texels a vertex, not five, and the pass takes about a tenth less time.
-// Triangles, scene-wide: their three vertex indices (vertex offset included) and their
-// shading group. Texel i lies at (i mod GEOMETRY_ROW,
+// Triangles, scene-wide: their three vertex indices (vertex offset included), their
+// shading group and face normal (`triangle_texel`). Texel i lies at (i mod GEOMETRY_ROW,
 // i / GEOMETRY_ROW).
 @group(0) @binding(27) var vertex_texels: texture_2d<f32>;
 @group(0) @binding(28) var triangle_texels: texture_2d<u32>;
@@ -155,13 +155,13 @@ fn group_of(triangle: vec4<u32>) -> u32 {
     return triangle.w & 0xffffu;
 }
 
-// The triangle's unit face normal, in world space.
-fn face_normal_of(triangle: vec4<u32>) -> vec3<f32> {
-    let e = vec2<f32>(f32((triangle.w >> 16u) & 0xffu), f32(triangle.w >> 24u)) * (2.0 / 255.0) - vec2<f32>(1.0);
-    var n = vec3<f32>(e, 1.0 - abs(e.x) - abs(e.y));
-    let fold = max(-n.z, 0.0);
-    n = vec3<f32>(n.xy + select(vec2<f32>(fold), vec2<f32>(-fold), n.xy >= vec2<f32>(0.0)), n.z);
-    return normalize(n);
+// The triangle's world-space face normal, not normalized (its components' magnitudes sum
+// to 255): the octahedral projection (scene.rs `octahedral_normal`) undone in integers.
+fn face_normal_of(triangle: vec4<u32>) -> vec3<i32> {
+    let e = vec2<i32>(i32((triangle.w >> 16u) & 0xffu), i32(triangle.w >> 24u)) * 2 - vec2<i32>(255);
+    let z = 255 - abs(e.x) - abs(e.y);
+    let folded = select(vec2<i32>(1), vec2<i32>(-1), e < vec2<i32>(0)) * (vec2<i32>(255) - abs(e.yx));
+    return vec3<i32>(select(e, folded, z < 0), z);
 }
 
 @vertex
@@ -201,16 +201,11 @@ fn fs_classify(@builtin(position) position: vec4<f32>) -> Classified {
     let lowest = lowest_group(samples);
     let high = select(vec4<u32>(0u), groups_of(samples), seen);
     let highest = max(max(high.x, high.y), max(high.z, high.w));
-    // The lowest group's surfaces past its first, as `fs_shade`'s passes take them.
-    var left = samples_of_group(samples, lowest);
-    var extra = 0u;
-    for (var k = 1u; k < MAX_SURFACE_PASSES; k++) {
-        left = off_first_surface(samples, left);
-        extra += u32(left != 0u && k < SURFACE_PASSES);
-    }
+    // The lowest group's passes after the first that have samples to light.
+    let further = group_surfaces(samples, lowest, 0u).further;
     out.color *= 1.0 / f32(SAMPLES);
     out.depth = select(1.0, group_depth(lowest), lowest != 0xffffffffu);
-    out.highest_group = min(highest, MAX_STENCIL_GROUP) | extra << SURFACE_SHIFT;
+    out.highest_group = min(highest, MAX_STENCIL_GROUP) | (further << SURFACE_SHIFT);
     return out;
 }
 
@@ -231,9 +226,11 @@ fn load_vertex(index: u32) -> VertexIn {
     return v;
 }
 
-// The cosine of the largest angle between the faces of one surface: a sharper fold of a
-// mesh, even one whose triangles share their corners, is two surfaces.
-const CREASE_COS: f32 = 0.95;
+// The squared cosine of the largest angle between the faces of one surface, in 256ths:
+// about 18° — a sharper fold of a mesh, even of triangles that share their corners, is two
+// surfaces. Compared in integers (`one_surface`), so that the classification and the
+// shading, separate pipelines, decide exactly alike.
+const CREASE_COS2_256: u32 = 231u;
 
 // What one sample of a pixel sees.
 struct Sample {
@@ -242,7 +239,7 @@ struct Sample {
     // `triangle_texel` (triangle 0's for a sample that sees nothing).
     triangle: vec4<u32>,
     // `face_normal_of` the triangle.
-    normal: vec3<f32>,
+    normal: vec3<i32>,
 }
 
 // `b` if `take_b`, else `a`.
@@ -256,7 +253,13 @@ fn pick(a: Sample, b: Sample, take_b: bool) -> Sample {
 // so such triangles are of one draw.
 fn one_surface(a: Sample, b: Sample) -> bool {
     let share = any(a.triangle.xyz == b.triangle.xxx) || any(a.triangle.xyz == b.triangle.yyy) || any(a.triangle.xyz == b.triangle.zzz);
-    return share && dot(a.normal, b.normal) >= CREASE_COS;
+    // cos² ≥ CREASE_COS2_256 / 256 on the normals' integer components (dot products below
+    // 2^16, shifted so that the products stay below 2^32).
+    let d = dot(a.normal, b.normal);
+    let ab = u32(max(d, 0)) >> 5u;
+    let aa = u32(dot(a.normal, a.normal)) >> 5u;
+    let bb = u32(dot(b.normal, b.normal)) >> 5u;
+    return share && d > 0 && ab * ab * 256u >= CREASE_COS2_256 * aa * bb;
 }
 
 // What a pixel's samples see (sample s in field s<s>, and in component s of a vector).
@@ -302,7 +305,7 @@ fn samples_of_group(p: PixelSamples, g: u32) -> u32 {
     return mask_of(seen_mask(p) & (groups_of(p) == vec4<u32>(g)));
 }
 
-// The first of the samples `mask` (sample 0 if none).
+// The first of the samples `mask` (sample 3 if none).
 fn first_sample(p: PixelSamples, mask: u32) -> Sample {
     let b = in_mask(mask);
     return pick(pick(pick(p.s3, p.s2, b.z), p.s1, b.y), p.s0, b.x);
@@ -321,20 +324,30 @@ fn lowest_group(p: PixelSamples) -> u32 {
     return min(min(low.x, low.y), min(low.z, low.w));
 }
 
-// The samples of shading group g that pass k of its SURFACE_PASSES lights: surface k —
-// the first sample left after k surfaces and those on its surface — or, for the last pass,
-// all that are left. Another group than the pixel's lowest (where materials meet) is one
-// surface, lit by the first pass.
-fn pass_samples(p: PixelSamples, g: u32, k: u32) -> u32 {
+// A pixel's samples of one shading group, by surface, as the group's passes take them.
+struct GroupSurfaces {
+    // The samples pass k lights (`group_surfaces`).
+    in_pass: u32,
+    // How many passes after the first have samples to light.
+    further: u32,
+}
+
+// The walk over the samples of shading group g that both the classification (its count)
+// and the shading (pass k's samples) take: pass k lights surface k — the first sample left
+// after k surfaces and those on its surface — or, the last of SURFACE_PASSES, all that are
+// left. Another group than the pixel's lowest (where materials meet) is one surface, lit by
+// the first pass.
+fn group_surfaces(p: PixelSamples, g: u32, k: u32) -> GroupSurfaces {
     let whole = g != lowest_group(p);
     var left = samples_of_group(p, g);
-    var covered = 0u;
+    var out = GroupSurfaces(0u, 0u);
     for (var i = 0u; i < MAX_SURFACE_PASSES; i++) {
         let after = select(off_first_surface(p, left), 0u, whole || i + 1u >= SURFACE_PASSES);
-        covered = select(covered, left & ~after, i == k);
+        out.in_pass = select(out.in_pass, left & ~after, i == k);
+        out.further += u32(after != 0u);
         left = after;
     }
-    return covered;
+    return out;
 }
 
 // Perspective-correct barycentric weights of the point of the triangle (clip-space corners
@@ -412,7 +425,7 @@ fn fs_shade(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     // This pass's samples (passes after the first reach only the pixels with more
     // surfaces). Straight-line code: on lavapipe a loop over the surfaces, the earlier
     // design, made the pass half as slow again, even where it ran once.
-    let covered = pass_samples(samples, push.group, push.surface);
+    let covered = group_surfaces(samples, push.group, push.surface).in_pass;
     let weight = dot(select(vec4<f32>(0.0), textureLoad(sample_transmittance, px, 0), in_mask(covered)), vec4<f32>(1.0));
     let first = first_sample(samples, covered);
     let visible = reconstruct(first.id, first.triangle, position.xy);

@@ -8,10 +8,10 @@
 //! 3. `deferred classify` (one sample): a full-screen triangle that writes each pixel's
 //!    colour needing no lighting, its samples' transmittance (the overlay read once, and only
 //!    over the overlay's region) and the range of shading groups it shows (depth and stencil);
-//! 4. `deferred shading` (one sample): per shading group two full-screen triangles that
-//!    those tests limit to the pixels the group can be in: the first lights each pixel's
-//!    first surface of the group, the second the others, only where the classification
-//!    counted more.
+//! 4. `deferred shading` (one sample): per shading group two full-screen triangles (four in
+//!    frames of sub-pixel triangles, `surface_passes`) that those tests limit to the pixels
+//!    the group can be in: the first lights each pixel's first surface of the group, the
+//!    next ones its further surfaces, only where the classification counted more.
 //!
 //! The result is the resolved HDR image the forward path's resolve pass would give, but at
 //! a few edge pixels. Frames this path does not cover (see [`LightingRenderer::deferred_possible`])
@@ -46,8 +46,8 @@ fn group_depth(g: u32) -> f32 {
 }
 
 /// The stencil value of shading group `g`: the classification writes each pixel's highest
-/// group's into the stencil's low bits (`MAX_STENCIL_GROUP`), and group `g`'s passes test
-/// `group_stencil(g) <= stencil` on them. Saturated groups (63 and above) pass wherever the
+/// group's into the stencil's low bits (`MAX_STENCIL_GROUP`), and group `g`'s first pass
+/// tests `group_stencil(g) <= stencil` on them. Saturated groups (63 and above) pass wherever the
 /// highest is saturated too: more pixels, never fewer.
 fn group_stencil(g: u32) -> u32 {
     g.min(MAX_STENCIL_GROUP)

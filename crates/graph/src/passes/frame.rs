@@ -541,6 +541,7 @@ impl LightingRenderer {
         let forward = FrameConstants::of(&frame);
         let deferred = self.deferred_possible(settings, scene, &planar_lights);
         let draw_bounds: Arc<[NdcBounds]> = ndc_bounds(&scene.draws, camera.clip_from_view * view);
+        // Estimated over the whole target (a viewport set later keeps the frame's pipelines).
         let whole = vk::Rect2D {
             offset: vk::Offset2D::default(),
             extent,

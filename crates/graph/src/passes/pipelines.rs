@@ -23,7 +23,8 @@ pub const VISIBILITY_FORMAT: vk::Format = vk::Format::R32_UINT;
 /// draws no planar shadows) and of its overlay.
 pub const DEFERRED_DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 /// The depth/stencil format of deferred shading's group ranges: each pixel's lowest shading
-/// group as a depth code, its highest as the stencil value.
+/// group as a depth code, its highest and its count of surfaces in the stencil value
+/// (deferred.rs `surface_tests`).
 pub const GROUP_RANGE_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
 /// The 8-bit output of the tone-map pass.
 pub const LDR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
@@ -529,7 +530,8 @@ impl LightingPipelines {
                 ..Default::default()
             },
             // The per-pixel passes of deferred shading: one sample, each pixel's range of
-            // shading groups as depth (the lowest's code) and stencil (the highest).
+            // shading groups as depth (the lowest's code) and stencil (the highest, and the
+            // count of surfaces).
             PipelineKind::DeferredClassify { .. } => GraphicsPipelineDesc {
                 name: &name,
                 vertex: vs_stage,
@@ -538,7 +540,8 @@ impl LightingPipelines {
                     compare: vk::CompareOp::ALWAYS,
                     write: true,
                 }),
-                // The shader's stencil reference (its highest group) replaces the value.
+                // The shader's stencil reference (its highest group and surface count)
+                // replaces the value.
                 stencil: Some(vk::StencilOpState {
                     fail_op: vk::StencilOp::REPLACE,
                     pass_op: vk::StencilOp::REPLACE,

@@ -192,8 +192,8 @@ pub(crate) struct DeferredGeometry {
 }
 
 /// A unit vector in 16 bits: its octahedral projection, 8 bits a coordinate (x low, y high;
-/// decoded by deferred.wgsl `face_normal_of`, to within about a degree). A zero vector
-/// encodes as +z.
+/// to within about a degree; deferred.wgsl `one_surface` compares two of them). A zero
+/// vector encodes as +z.
 pub(crate) fn octahedral_normal(n: Vec3) -> u32 {
     let l1 = n.x.abs() + n.y.abs() + n.z.abs();
     if !l1.is_finite() || l1 <= 0.0 {
@@ -291,6 +291,7 @@ impl DeferredGeometry {
                 };
                 let (p0, p1, p2) = (world(0), world(1), world(2));
                 let normal = octahedral_normal((p1 - p0).cross(p2 - p0));
+                debug_assert!(draw.group < 1 << 16, "deferred_possible allows 2^16 groups");
                 triangle_texels.push([at(0), at(1), at(2), draw.group | normal << 16]);
             }
         }
@@ -762,7 +763,7 @@ mod tests {
         assert_eq!(gpu_material(&m, true).textures[0] & bit, 0);
     }
 
-    /// deferred.wgsl `face_normal_of`, on the CPU.
+    /// The octahedral projection's inverse.
     fn decode_octahedral(bits: u32) -> Vec3 {
         let e = |b: u32| (b & 0xff) as f32 * (2.0 / 255.0) - 1.0;
         let (x, y) = (e(bits), e(bits >> 8));
