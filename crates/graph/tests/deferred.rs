@@ -149,6 +149,16 @@ fn phong(diffuse: Vec3, shininess: f32) -> Material {
     m
 }
 
+/// `material` with texture 0 (the scene's checker) as its colour, on UV set `tex_coord`.
+fn checkered(mut material: Material, tex_coord: u32) -> Material {
+    material.base_color_texture = Some(TextureRef {
+        texture: 0,
+        tex_coord,
+        transform: None,
+    });
+    material
+}
+
 fn object<'a>(primitive: &'a Primitive, world: Mat4, material: &'a Material) -> SceneObject<'a> {
     SceneObject {
         primitive,
@@ -196,12 +206,7 @@ fn lit_textured_shadowed_and_self_occluding_surfaces_match_the_forward_pass() {
         // Seen from above at an angle, a torus hides part of itself behind itself: one draw
         // whose samples see two surfaces at different depths.
         let torus = procedural::torus(0.7, 0.25, 48, 24);
-        let mut checkered = phong(Vec3::splat(0.8), 10.0);
-        checkered.base_color_texture = Some(TextureRef {
-            texture: 0,
-            tex_coord: 0,
-            transform: None,
-        });
+        let checkered = checkered(phong(Vec3::splat(0.8), 10.0), 0);
         let red = phong(Vec3::new(0.8, 0.2, 0.15), 40.0);
         let mut green = phong(Vec3::new(0.2, 0.7, 0.3), 20.0);
         green.double_sided = true;
@@ -344,12 +349,7 @@ fn creases_between_faces_that_share_corners_match_the_forward_pass() {
         let cube = procedural::cube_centre_normals(0.7);
         let facets = procedural::sphere(0.45, 6, 4);
         let floor = procedural::plane(6.0, 6.0, 1);
-        let mut checkered = phong(Vec3::splat(0.8), 30.0);
-        checkered.base_color_texture = Some(TextureRef {
-            texture: 0,
-            tex_coord: 0,
-            transform: None,
-        });
+        let checkered = checkered(phong(Vec3::splat(0.8), 30.0), 0);
         let red = phong(Vec3::new(0.8, 0.2, 0.15), 40.0);
         let objects = [
             object(&floor, Mat4::IDENTITY, &red),
@@ -400,12 +400,7 @@ fn vertex_colours_and_a_second_uv_set_match_the_forward_pass() {
         let mut white = procedural::sphere(0.4, 32, 16);
         white.colors = vec![Vec4::ONE; white.positions.len()];
         let plain = procedural::torus(0.5, 0.2, 32, 16);
-        let mut checkered = phong(Vec3::splat(0.8), 10.0);
-        checkered.base_color_texture = Some(TextureRef {
-            texture: 0,
-            tex_coord: 1,
-            transform: None,
-        });
+        let checkered = checkered(phong(Vec3::splat(0.8), 10.0), 1);
         let tinted = phong(Vec3::new(0.9, 0.8, 0.7), 30.0);
         let mut uncoloured = coloured.clone();
         uncoloured.colors.clear();
