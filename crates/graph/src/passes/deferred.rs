@@ -25,7 +25,7 @@ use super::pipelines::{
     PipelineKind, DEFERRED_DEPTH_FORMAT, GROUP_RANGE_FORMAT, HDR_FORMAT, VISIBILITY_FORMAT,
 };
 use super::scene::{GpuScene, SceneLayout};
-use super::screen::{screen_rect, NdcBounds};
+use super::screen::{difference, intersection, screen_rect, NdcBounds};
 use super::settings::{LightingSettings, MsaaShading, PhongMode, DEFERRED_MIN_TEXTURE_SAMPLES};
 use super::specialization::{ForwardConstants, FrameConstants};
 use crate::error::GraphError;
@@ -521,8 +521,9 @@ impl LightingRenderer {
         Ok(())
     }
 
-    /// The classification: a full-screen triangle over the pixels any draw can cover, then,
-    /// with blended draws, one over the overlay's region with the variant that reads it.
+    /// The classification: full-screen triangles over the pixels any draw can cover — with
+    /// blended draws, those of the overlay's region with the variant that reads it, the
+    /// others with the variant that does not (each pixel once).
     fn record_classify(
         &self,
         pc: &PassContext<'_>,
@@ -532,6 +533,7 @@ impl LightingRenderer {
     ) -> Result<(), GraphError> {
         let full_screen = FullScreen::new(self, pc, frame);
         let all = screen_rect(&frame.draw_bounds, 0..scene.draws.len(), frame.viewport);
+        let region = frame.overlay_region.map(|r| intersection(all, r));
         let surface_passes = frame.surface_passes;
         full_screen.bind(PipelineKind::DeferredClassify {
             overlay: false,
@@ -539,9 +541,15 @@ impl LightingRenderer {
         })?;
         self.bind_scene(pc, scene, vk::PipelineBindPoint::GRAPHICS, frame.slot, None)?;
         self.push_deferred_inputs(pc, scene, &inputs)?;
-        set_scissor(pc, all);
-        full_screen.draw(&full_screen.push);
-        if let Some(region) = frame.overlay_region {
+        let plain = match region {
+            Some(region) => difference(all, region),
+            None => vec![all],
+        };
+        for rect in plain {
+            set_scissor(pc, rect);
+            full_screen.draw(&full_screen.push);
+        }
+        if let Some(region) = region.filter(|r| r.extent.width > 0) {
             full_screen.bind(PipelineKind::DeferredClassify {
                 overlay: true,
                 surface_passes,

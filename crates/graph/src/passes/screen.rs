@@ -84,6 +84,64 @@ pub(super) fn screen_rect(
     }
 }
 
+/// The pixels in both `a` and `b` (empty: zero extent at `a`'s origin).
+pub(super) fn intersection(a: vk::Rect2D, b: vk::Rect2D) -> vk::Rect2D {
+    let (x0, y0) = (a.offset.x.max(b.offset.x), a.offset.y.max(b.offset.y));
+    let x1 = right(a).min(right(b));
+    let y1 = bottom(a).min(bottom(b));
+    if x1 <= x0 || y1 <= y0 {
+        return vk::Rect2D {
+            offset: a.offset,
+            extent: vk::Extent2D::default(),
+        };
+    }
+    rect_between(x0, y0, x1, y1)
+}
+
+/// The pixels of `outer` outside `inner`, as at most four rectangles that do not overlap
+/// (the bands above and below `inner`, then those left and right of it).
+pub(super) fn difference(outer: vk::Rect2D, inner: vk::Rect2D) -> Vec<vk::Rect2D> {
+    let cut = intersection(outer, inner);
+    if cut.extent.width == 0 {
+        return if outer.extent.width > 0 && outer.extent.height > 0 {
+            vec![outer]
+        } else {
+            Vec::new()
+        };
+    }
+    let (ox0, oy0, ox1, oy1) = (outer.offset.x, outer.offset.y, right(outer), bottom(outer));
+    let (cx0, cy0, cx1, cy1) = (cut.offset.x, cut.offset.y, right(cut), bottom(cut));
+    [
+        (ox0, oy0, ox1, cy0),
+        (ox0, cy1, ox1, oy1),
+        (ox0, cy0, cx0, cy1),
+        (cx1, cy0, ox1, cy1),
+    ]
+    .into_iter()
+    .filter(|&(x0, y0, x1, y1)| x1 > x0 && y1 > y0)
+    .map(|(x0, y0, x1, y1)| rect_between(x0, y0, x1, y1))
+    .collect()
+}
+
+fn right(r: vk::Rect2D) -> i32 {
+    r.offset.x + r.extent.width as i32
+}
+
+fn bottom(r: vk::Rect2D) -> i32 {
+    r.offset.y + r.extent.height as i32
+}
+
+/// The rectangle from (x0, y0) up to (x1, y1), exclusive; x1 ≥ x0 and y1 ≥ y0.
+fn rect_between(x0: i32, y0: i32, x1: i32, y1: i32) -> vk::Rect2D {
+    vk::Rect2D {
+        offset: vk::Offset2D { x: x0, y: y0 },
+        extent: vk::Extent2D {
+            width: (x1 - x0) as u32,
+            height: (y1 - y0) as u32,
+        },
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -133,6 +191,37 @@ mod tests {
             rect(21, 44, 28, 15)
         );
         assert_eq!(screen_rect(&bounds, 0..0, viewport), vk::Rect2D::default());
+    }
+
+    /// Whether pixel (x, y) lies in `r`.
+    fn contains(r: vk::Rect2D, x: i32, y: i32) -> bool {
+        x >= r.offset.x && x < right(r) && y >= r.offset.y && y < bottom(r)
+    }
+
+    #[test]
+    fn a_difference_covers_each_pixel_outside_the_cut_once() {
+        let outer = rect(2, 3, 20, 10);
+        let cases = [
+            rect(5, 6, 4, 3),   // inside
+            rect(0, 0, 8, 8),   // over a corner
+            rect(-5, 5, 40, 2), // across
+            rect(30, 30, 4, 4), // outside
+            rect(2, 3, 20, 10), // all of it
+            rect(6, 6, 0, 0),   // empty
+        ];
+        for inner in cases {
+            let parts = difference(outer, inner);
+            assert!(parts.len() <= 4, "{inner:?}");
+            for y in -2..16 {
+                for x in -2..26 {
+                    let wanted = contains(outer, x, y) && !contains(inner, x, y);
+                    let covered = parts.iter().filter(|&&p| contains(p, x, y)).count();
+                    assert_eq!(covered, usize::from(wanted), "{inner:?} at {x}, {y}");
+                }
+            }
+        }
+        assert_eq!(intersection(outer, rect(30, 30, 4, 4)).extent.width, 0);
+        assert_eq!(intersection(outer, rect(0, 0, 8, 8)), rect(2, 3, 6, 5));
     }
 
     #[test]
