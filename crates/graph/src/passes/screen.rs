@@ -99,16 +99,10 @@ pub(super) fn intersection(a: vk::Rect2D, b: vk::Rect2D) -> vk::Rect2D {
 }
 
 /// The pixels of `outer` outside `inner`, as at most four rectangles that do not overlap
-/// (the bands above and below `inner`, then those left and right of it).
+/// (the bands above and below `inner`, then those left and right of it). Where they do not
+/// meet, the cut is empty at `outer`'s origin, and the band below it is all of `outer`.
 pub(super) fn difference(outer: vk::Rect2D, inner: vk::Rect2D) -> Vec<vk::Rect2D> {
     let cut = intersection(outer, inner);
-    if cut.extent.width == 0 {
-        return if outer.extent.width > 0 && outer.extent.height > 0 {
-            vec![outer]
-        } else {
-            Vec::new()
-        };
-    }
     let (ox0, oy0, ox1, oy1) = (outer.offset.x, outer.offset.y, right(outer), bottom(outer));
     let (cx0, cy0, cx1, cy1) = (cut.offset.x, cut.offset.y, right(cut), bottom(cut));
     [
