@@ -51,7 +51,8 @@ enum Resolved {
 /// What a pass's closure gets: the command buffer, the context and its resources.
 pub struct PassContext<'r> {
     /// The command buffer being recorded. For graphics passes, dynamic rendering has begun
-    /// on the declared attachments, with viewport and scissor set to the render area.
+    /// on the declared attachments, with the viewport set to their extent and the scissor to
+    /// the render area (all of them unless the pass was confined: `PassBuilder::render_area`).
     pub cmd: vk::CommandBuffer,
     ctx: &'r Context,
     resolved: &'r [Resolved],
@@ -620,10 +621,7 @@ impl Executor {
                 });
             (info, format)
         });
-        let area = vk::Rect2D {
-            offset: vk::Offset2D::default(),
-            extent,
-        };
+        let area = render_area(extent, pass.render_area);
         let mut rendering = vk::RenderingInfo::default()
             .render_area(area)
             .layer_count(1)
@@ -655,5 +653,66 @@ impl Executor {
             );
             d.cmd_set_scissor(cmd, 0, &[area]);
         }
+    }
+}
+
+/// The render area of a pass with attachments of `extent`: all of them, or `confined`
+/// clipped to them — at least one pixel (Vulkan asks for a non-empty area), the one nearest
+/// a `confined` that misses them.
+fn render_area(extent: vk::Extent2D, confined: Option<vk::Rect2D>) -> vk::Rect2D {
+    let whole = vk::Rect2D {
+        offset: vk::Offset2D::default(),
+        extent,
+    };
+    let Some(r) = confined else { return whole };
+    let clip = |start: i32, length: u32, size: u32| {
+        let last = size.max(1) as i64 - 1;
+        let lo = (start as i64).clamp(0, last);
+        let hi = (start as i64 + length as i64).clamp(lo + 1, last + 1);
+        (lo as i32, (hi - lo) as u32)
+    };
+    let (x, width) = clip(r.offset.x, r.extent.width, extent.width);
+    let (y, height) = clip(r.offset.y, r.extent.height, extent.height);
+    vk::Rect2D {
+        offset: vk::Offset2D { x, y },
+        extent: vk::Extent2D { width, height },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect(x: i32, y: i32, width: u32, height: u32) -> vk::Rect2D {
+        vk::Rect2D {
+            offset: vk::Offset2D { x, y },
+            extent: vk::Extent2D { width, height },
+        }
+    }
+
+    #[test]
+    fn a_render_area_is_clipped_to_the_attachments_and_never_empty() {
+        let extent = vk::Extent2D {
+            width: 64,
+            height: 32,
+        };
+        assert_eq!(render_area(extent, None), rect(0, 0, 64, 32));
+        assert_eq!(
+            render_area(extent, Some(rect(8, 4, 16, 8))),
+            rect(8, 4, 16, 8)
+        );
+        assert_eq!(
+            render_area(extent, Some(rect(-8, 30, 100, 10))),
+            rect(0, 30, 64, 2)
+        );
+        // Empty, or wholly outside: the nearest pixel.
+        assert_eq!(
+            render_area(extent, Some(rect(10, 10, 0, 5))),
+            rect(10, 10, 1, 5)
+        );
+        assert_eq!(
+            render_area(extent, Some(rect(100, -50, 4, 4))),
+            rect(63, 0, 1, 1)
+        );
     }
 }

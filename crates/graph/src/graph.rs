@@ -5,6 +5,7 @@ use crate::error::GraphError;
 use crate::executor::PassContext;
 use crate::handle::{Buffer, Handle, Image, ResourceType};
 use crate::resource::{BufferInfo, ImageInfo, ImportedBuffer, ImportedImage, Origin};
+use ash::vk;
 use ashlight_device::{Access, ShaderStages};
 use std::sync::atomic::{AtomicU32, Ordering};
 
@@ -68,6 +69,8 @@ pub(crate) struct PassNode<'a> {
     pub colors: Vec<ColorAttachment>,
     pub depth: Option<DepthAttachment>,
     pub side_effect: bool,
+    /// Where rendering (and so each attachment's load op) is confined; `None`: everywhere.
+    pub render_area: Option<vk::Rect2D>,
     pub execute: Option<ExecuteFn<'a>>,
 }
 
@@ -176,6 +179,7 @@ impl<'a> Graph<'a> {
             colors: Vec::new(),
             depth: None,
             side_effect: false,
+            render_area: None,
             execute: None,
         });
         let pass = self.passes.len() - 1;
@@ -477,6 +481,16 @@ impl<'a> PassBuilder<'_, 'a> {
     /// Marks the pass as having effects outside the graph (never culled).
     pub fn side_effect(&mut self) -> &mut Self {
         self.graph.passes[self.pass].side_effect = true;
+        self
+    }
+
+    /// Confines a graphics pass's rendering to `area` (clipped to its attachments, at least
+    /// one pixel): the load ops clear or load only there, and the pass's scissor starts as
+    /// `area`. The graph still counts the pass as writing its attachments whole, so outside
+    /// `area` their contents are undefined afterwards: later passes must read them only
+    /// inside it.
+    pub fn render_area(&mut self, area: vk::Rect2D) -> &mut Self {
+        self.graph.passes[self.pass].render_area = Some(area);
         self
     }
 

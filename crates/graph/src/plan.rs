@@ -97,8 +97,10 @@ pub struct PlannedPass {
     pub colors: Vec<PlannedColor>,
     /// Depth attachment.
     pub depth: Option<PlannedDepth>,
-    /// Render area (graphics passes).
+    /// The attachments' extent (graphics passes).
     pub extent: Option<vk::Extent2D>,
+    /// Where rendering is confined within `extent` (`None`: all of it).
+    pub render_area: Option<vk::Rect2D>,
     /// Resources it reads.
     pub reads: Vec<ResourceId>,
     /// Resources it writes.
@@ -692,6 +694,7 @@ impl<'a> Graph<'a> {
                     store: d.write && is_read_later(d.resource as usize),
                 }),
                 extent: extents[p],
+                render_area: pass.render_area,
                 reads: dedup(
                     pass.uses
                         .iter()

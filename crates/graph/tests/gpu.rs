@@ -374,3 +374,39 @@ fn identical_transients_alive_at_once_get_distinct_images_every_frame() {
         assert_eq!(executor.pool_stats().allocations, 2);
     });
 }
+
+#[test]
+fn a_pass_confined_to_a_render_area_clears_only_there() {
+    with_clean_context(|ctx| {
+        let mut ring = FrameRing::new(ctx, 1).unwrap();
+        let mut executor = Executor::new(ctx, 1);
+        let cmd = ring.begin().unwrap();
+        let mut g = Graph::new();
+        let image = g.create_image(ImageInfo::d2("target", vk::Format::R8G8B8A8_UNORM, 8, 8));
+        let mut p = g.add_pass("blue in the area", PassKind::Graphics);
+        let image = p.color_attachment(image, LoadOp::Clear([0.0, 0.0, 1.0, 1.0]));
+        p.render_area(vk::Rect2D {
+            offset: vk::Offset2D { x: 2, y: 3 },
+            extent: vk::Extent2D {
+                width: 4,
+                height: 2,
+            },
+        });
+        g.export(image, Access::TransferRead);
+        let out = executor.execute(g.compile().unwrap(), cmd, 0).unwrap();
+        ring.end(&[], &[]).unwrap();
+        ring.wait_all().unwrap();
+        let texels = ctx
+            .read_image(&out.image(image).unwrap(), Access::TransferRead, 0, 0)
+            .unwrap();
+        let blue = [0, 0, 255, 255];
+        for y in 0..8 {
+            for x in 0..8 {
+                // Outside the area the (fresh) image's contents are undefined: whatever they
+                // are, the clear's colour there would mean the area was ignored.
+                let inside = (2..6).contains(&x) && (3..5).contains(&y);
+                assert_eq!(texels.rgba8(x, y) == blue, inside, "texel ({x}, {y})");
+            }
+        }
+    });
+}

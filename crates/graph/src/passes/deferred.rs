@@ -306,15 +306,19 @@ impl LightingRenderer {
         let depth = graph.create_image(
             ImageInfo::d2("visibility depth", DEFERRED_DEPTH_FORMAT, w, h).with_samples(samples),
         );
+        // The pixels any draw can reach: the visibility pass clears only these, and every
+        // later pass reads its images only here.
+        let rect = frame.viewport_rect();
+        let drawn = screen_rect(&frame.draw_bounds, 0..scene.draws.len(), rect);
         let mut pass = graph.add_pass("visibility", PassKind::Graphics);
         let visibility = pass.color_attachment(visibility, LoadOp::Clear([0.0; 4]));
         let depth = pass.depth_attachment(depth, LoadOp::Clear((1.0, 0)));
+        pass.render_area(drawn);
         pass.execute(move |pc| self.record_visibility(pc, scene, slot, samples, viewport));
 
         // Without blended draws the shaders never read the overlay (HAS_OVERLAY): a blank
         // stand-in is bound instead and no overlay pass runs. With them, the overlay covers
         // only the pixels the blended draws can reach.
-        let rect = frame.viewport_rect();
         let region = overlay_region(scene, &frame.draw_bounds, rect);
         let overlay = has_overlay(scene)
             .then(|| self.add_overlay(graph, frame, scene, (maps, cubes), depth, region, samples));
@@ -330,6 +334,7 @@ impl LightingRenderer {
             settings,
             forward,
             viewport: rect,
+            drawn,
             draw_bounds: frame.draw_bounds.clone(),
             overlay_origin: region.offset,
             overlay_region: overlay.map(|_| region),
@@ -343,8 +348,10 @@ impl LightingRenderer {
             pass.sampled(overlay, ShaderStages::GRAPHICS);
         }
         let hdr = pass.color_attachment(hdr, LoadOp::Clear(settings.background));
-        let transmittance = pass.color_attachment(transmittance, LoadOp::Clear([1.0; 4]));
-        let codes = pass.depth_attachment(codes, LoadOp::Clear((1.0, 0)));
+        // Written at every pixel any draw can reach, the only ones the shading passes read:
+        // nothing to clear (the colour's clear is the background the tone map finds outside).
+        let transmittance = pass.color_attachment(transmittance, LoadOp::DontCare);
+        let codes = pass.depth_attachment(codes, LoadOp::DontCare);
         let classify_frame = shared.clone();
         pass.execute(move |pc| {
             let inputs = DeferredInputs {
@@ -532,7 +539,7 @@ impl LightingRenderer {
         inputs: DeferredInputs,
     ) -> Result<(), GraphError> {
         let full_screen = FullScreen::new(self, pc, frame);
-        let all = screen_rect(&frame.draw_bounds, 0..scene.draws.len(), frame.viewport);
+        let all = frame.drawn;
         let region = frame.overlay_region.map(|r| intersection(all, r));
         let surface_passes = frame.surface_passes;
         full_screen.bind(PipelineKind::DeferredClassify {
@@ -734,6 +741,8 @@ struct DeferredFrame {
     forward: FrameConstants,
     /// The viewport (the whole target unless letterboxed).
     viewport: vk::Rect2D,
+    /// The pixels any draw can reach (`screen_rect` of them all).
+    drawn: vk::Rect2D,
     /// Where each draw's bounding box projects to.
     draw_bounds: Arc<[NdcBounds]>,
     /// Where the overlay's region starts.
