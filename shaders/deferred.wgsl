@@ -6,26 +6,27 @@
 // triangle each sample sees; lighting then runs once per pixel and surface, in a pass
 // without multisampling where the depth test does skip work:
 //
-// 1. `fs_classify` (full-screen, a pass of its own) writes, per pixel, the range of shading
-//    groups its samples see — the lowest as a depth code (`group_depth`), the highest as the
-//    stencil value's low six bits (saturated at MAX_STENCIL_GROUP = 63), and in its top two
-//    how many surfaces of the lowest group its samples show past the first (at most
+// 1. `fs_classify` (full-screen, a pass of its own) writes, per pixel, the shading groups its
+//    samples see — the lowest as a depth code (`group_depth`); in the stencil value's low
+//    six bits a bit per group where the frame's opaque groups are all below six
+//    (GROUP_BITS), else the highest (saturated at MAX_STENCIL_GROUP = 63); and in its top
+//    two how many surfaces of the lowest group its samples show past the first (at most
 //    SURFACE_PASSES - 1) — the part of the pixel's colour that needs no lighting (blended
 //    draws and the background), and its samples' transmittance.
 // 2. Per shading group g, SURFACE_PASSES full-screen triangles at g's depth code: triangle
 //    k shades the k-th surface of g in each pixel, the last all that are left. The first
-//    tests depth GREATER_OR_EQUAL (lowest ≤ g) and the stencil's low bits LESS_OR_EQUAL
-//    against min(g, 63) (g ≤ highest); pass k > 0 depth EQUAL (g is the lowest) and the
-//    count bits (k ≤ the count), so that they reach only the few pixels with more
-//    surfaces of g. (A group above the lowest, where materials meet, is shaded as one
+//    tests g's stencil bit (GROUP_BITS), or else depth GREATER_OR_EQUAL (lowest ≤ g) and
+//    the stencil's low bits LESS_OR_EQUAL against min(g, 63) (g ≤ highest); pass k > 0
+//    depth EQUAL (g is the lowest) and the count bits (k ≤ the count), so that they reach
+//    only the few pixels with more surfaces of g. (A group above the lowest, where materials meet, is shaded as one
 //    surface.) The fixed-function tests reject everything else before shading, which is the
 //    only work lavapipe can skip: it runs both sides of every branch, and a loop around the
 //    shading (the earlier design) made the pass half as slow again even where it ran once.
 //    Each pass still costs a full-screen triangle of rejected fragments, so a frame takes
 //    two (a third and fourth surface share the second's shading) unless its triangles are
 //    much smaller than its pixels (deferred.rs `surface_passes`). A pixel is reached by the
-//    first passes of the groups from its lowest to its highest: exactly its own when their
-//    numbers are adjacent; a group in between that it lacks costs one shading that is
+//    first passes of its own groups — with the highest in the stencil, of all from its
+//    lowest to its highest: a group in between that it lacks costs one shading that is
 //    discarded. `fs_shade` rebuilds the attributes of a surface at the pixel centre — where
 //    a multisampled forward pass evaluates them — with their screen-space derivatives, runs
 //    the forward pass's own shading (surface.wgsl) and adds the result, weighted by the
@@ -68,6 +69,10 @@ var<immediate> push: DeferredPush;
 // reach; everything else is drawn with a variant that never does (lavapipe loads whatever a
 // branch would skip, so reading it only to find nothing costs as much as using it).
 override HAS_OVERLAY: bool = true;
+// Whether the stencil's low bits hold a bit per shading group the pixel shows (frames whose
+// opaque groups are all below SURFACE_SHIFT: deferred.rs `GroupStencil`) rather than its
+// highest group.
+override GROUP_BITS: bool = false;
 // Samples per pixel of the visibility buffer: the deferred path runs at 4× MSAA only (a
 // pixel's samples fit the four components of a vector, `sample_transmittance` holds four).
 const SAMPLES: u32 = 4u;
@@ -176,9 +181,9 @@ struct Classified {
     @location(1) transmittance: vec4<f32>,
     // The lowest group the samples see (1.0: none).
     @builtin(frag_depth) depth: f32,
-    // The highest, saturated at MAX_STENCIL_GROUP, and the pixel's surfaces less one
-    // (<< SURFACE_SHIFT): the stencil reference (location 7 by ashlight's convention,
-    // crates/shaders/src/stencil_export.rs).
+    // The groups (GROUP_BITS: a bit each) or the highest, saturated at MAX_STENCIL_GROUP,
+    // and the pixel's surfaces less one (<< SURFACE_SHIFT): the stencil reference (location
+    // 7 by ashlight's convention, crates/shaders/src/stencil_export.rs).
     @location(7) highest_group: u32,
 }
 
@@ -201,11 +206,13 @@ fn fs_classify(@builtin(position) position: vec4<f32>) -> Classified {
     let lowest = lowest_group(samples);
     let high = select(vec4<u32>(0u), groups_of(samples), seen);
     let highest = max(max(high.x, high.y), max(high.z, high.w));
+    let bits = select(vec4<u32>(0u), vec4<u32>(1u) << min(groups_of(samples), vec4<u32>(31u)), seen);
+    let present = (bits.x | bits.y | bits.z | bits.w) & MAX_STENCIL_GROUP;
     // The lowest group's passes after the first that have samples to light.
     let further = group_surfaces(samples, lowest, 0u).further;
     out.color *= 1.0 / f32(SAMPLES);
     out.depth = select(1.0, group_depth(lowest), lowest != 0xffffffffu);
-    out.highest_group = min(highest, MAX_STENCIL_GROUP) | (further << SURFACE_SHIFT);
+    out.highest_group = select(min(highest, MAX_STENCIL_GROUP), present, GROUP_BITS) | (further << SURFACE_SHIFT);
     return out;
 }
 

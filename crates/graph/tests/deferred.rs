@@ -339,6 +339,41 @@ fn many_draws_of_one_material_and_a_letterbox_match_the_forward_pass() {
     });
 }
 
+/// More materials than the classification's stencil has a bit each for (six): the stencil
+/// then holds each pixel's highest group, and a group's first pass reaches every pixel whose
+/// range of groups holds it — touching cubes of nine materials, whose pixels show groups far
+/// apart in number.
+#[test]
+fn more_materials_than_the_stencil_has_bits_for_match_the_forward_pass() {
+    with_clean_context(|ctx| {
+        let cube = procedural::cube_face_normals(0.5);
+        let floor = procedural::plane(6.0, 6.0, 1);
+        let materials: Vec<Material> = (0..9)
+            .map(|i| {
+                let t = i as f32 / 8.0;
+                phong(
+                    Vec3::new(0.2 + 0.6 * t, 0.7 - 0.5 * t, 0.3),
+                    20.0 + 5.0 * i as f32,
+                )
+            })
+            .collect();
+        let mut objects = vec![object(&floor, Mat4::IDENTITY, &materials[0])];
+        // Two rows, the second's materials in reverse order: neighbours across rows are
+        // groups 1 and 8, 2 and 7, ...
+        for i in 0..4 {
+            for (row, z) in [(0usize, -0.25f32), (1, 0.25)] {
+                let m = if row == 0 { 1 + i } else { 8 - i };
+                let at = Vec3::new(i as f32 * 0.5 - 0.75, 0.25 + 0.2 * row as f32, z);
+                objects.push(object(&cube, Mat4::from_translation(at), &materials[m]));
+            }
+        }
+        let settings = LightingSettings::default();
+        let (deferred, forward) =
+            both_ways(ctx, &objects, &[], &camera(), &lights(), &settings, None);
+        assert_agree("nine-materials", &deferred, &forward, 40, 2e-4);
+    });
+}
+
 /// Meshes whose faces share their corners across sharp edges (a cube with one vertex a
 /// corner, a sphere of few facets): each face is a surface of its own at the pixels its edges
 /// cross (the crease test on the triangles' face normals), and the second surface of such a

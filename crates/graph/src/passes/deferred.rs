@@ -45,12 +45,42 @@ fn group_depth(g: u32) -> f32 {
     (g + 1) as f32 * (1.0 / 131072.0)
 }
 
-/// The stencil value of shading group `g`: the classification writes each pixel's highest
-/// group's into the stencil's low bits (`MAX_STENCIL_GROUP`), and group `g`'s first pass
-/// tests `group_stencil(g) <= stencil` on them. Saturated groups (63 and above) pass wherever the
-/// highest is saturated too: more pixels, never fewer.
+/// The stencil value of shading group `g` under [`GroupStencil::Highest`]: the
+/// classification writes each pixel's highest group's into the stencil's low bits
+/// (`MAX_STENCIL_GROUP`), and group `g`'s first pass tests `group_stencil(g) <= stencil` on
+/// them. Saturated groups (63 and above) pass wherever the highest is saturated too: more
+/// pixels, never fewer.
 fn group_stencil(g: u32) -> u32 {
     g.min(MAX_STENCIL_GROUP)
+}
+
+/// What the stencil's low bits (below `SURFACE_SHIFT`) say of the shading groups a pixel
+/// shows, for a group's first pass to test (deferred.wgsl `GROUP_BITS`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum GroupStencil {
+    /// A bit per group, for frames whose opaque draws' groups are all below
+    /// `SURFACE_SHIFT`: each group's first pass reaches exactly the pixels that show it.
+    Bits,
+    /// The highest group: with the lowest's depth code, a group's first pass reaches the
+    /// pixels whose range of groups holds it — and shades, to discard, those between
+    /// materials that lack it (each a block of the rasterizer's pixels).
+    Highest,
+}
+
+impl GroupStencil {
+    /// The layout for a frame of `scene`.
+    fn of(scene: &SceneLayout) -> Self {
+        Self::for_groups(scene.draws.iter().filter(|d| !d.blended).map(|d| d.group))
+    }
+
+    /// The layout for a frame whose opaque draws are of `groups`.
+    fn for_groups(groups: impl IntoIterator<Item = u32>) -> Self {
+        if groups.into_iter().all(|g| g < SURFACE_SHIFT) {
+            GroupStencil::Bits
+        } else {
+            GroupStencil::Highest
+        }
+    }
 }
 
 /// The stencil's low bits: a pixel's highest group (deferred.wgsl `MAX_STENCIL_GROUP`).
@@ -103,15 +133,17 @@ const _: () = assert!(MAX_STENCIL_GROUP + 1 == 1 << SURFACE_SHIFT);
 const _: () = assert!((MAX_SURFACE_PASSES - 1) << SURFACE_SHIFT <= 0xff);
 
 /// The tests of the pass of group `g` that shades each pixel's surface `k`: (depth compare
-/// op, stencil compare mask, stencil reference). The first reaches the pixels whose range of
-/// groups holds g; the others, those whose lowest group is g and shows more than k surfaces.
-fn surface_tests(k: u32, g: u32) -> (vk::CompareOp, u32, u32) {
+/// op, stencil compare mask, stencil reference; the stencil compare op is LESS_OR_EQUAL).
+/// The first reaches the pixels that show g ([`GroupStencil::Bits`]) or whose range of
+/// groups holds it (`Highest`); the others, those whose lowest group is g and shows more
+/// than k surfaces.
+fn surface_tests(k: u32, g: u32, stencil: GroupStencil) -> (vk::CompareOp, u32, u32) {
     if k == 0 {
-        (
-            vk::CompareOp::GREATER_OR_EQUAL,
-            MAX_STENCIL_GROUP,
-            group_stencil(g),
-        )
+        let (mask, reference) = match stencil {
+            GroupStencil::Bits => (1 << g, 1 << g),
+            GroupStencil::Highest => (MAX_STENCIL_GROUP, group_stencil(g)),
+        };
+        (vk::CompareOp::GREATER_OR_EQUAL, mask, reference)
     } else {
         (
             vk::CompareOp::EQUAL,
@@ -220,17 +252,20 @@ pub(super) fn deferred_pipelines(
     scene: &SceneLayout,
     surface_passes: u32,
 ) -> Vec<PipelineKind> {
+    let group_bits = GroupStencil::of(scene) == GroupStencil::Bits;
     let mut kinds = vec![
         PipelineKind::Visibility,
         PipelineKind::DeferredClassify {
             overlay: false,
             surface_passes,
+            group_bits,
         },
     ];
     if has_overlay(scene) {
         kinds.push(PipelineKind::DeferredClassify {
             overlay: true,
             surface_passes,
+            group_bits,
         });
     }
     kinds.extend(
@@ -329,6 +364,7 @@ impl LightingRenderer {
         let codes = graph.create_image(ImageInfo::d2("shading groups", GROUP_RANGE_FORMAT, w, h));
         let shared = DeferredFrame {
             surface_passes: frame.surface_passes,
+            group_stencil: GroupStencil::of(scene),
             slot,
             samples,
             settings,
@@ -542,9 +578,11 @@ impl LightingRenderer {
         let all = frame.drawn;
         let region = frame.overlay_region.map(|r| intersection(all, r));
         let surface_passes = frame.surface_passes;
+        let group_bits = frame.group_stencil == GroupStencil::Bits;
         full_screen.bind(PipelineKind::DeferredClassify {
             overlay: false,
             surface_passes,
+            group_bits,
         })?;
         self.bind_scene(pc, scene, vk::PipelineBindPoint::GRAPHICS, frame.slot, None)?;
         self.push_deferred_inputs(pc, scene, &inputs)?;
@@ -560,6 +598,7 @@ impl LightingRenderer {
             full_screen.bind(PipelineKind::DeferredClassify {
                 overlay: true,
                 surface_passes,
+                group_bits,
             })?;
             set_scissor(pc, region);
             full_screen.draw(&full_screen.push);
@@ -612,7 +651,8 @@ impl LightingRenderer {
             push.group = g;
             push.depth = group_depth(g);
             for k in 0..frame.surface_passes {
-                let (depth_compare, compare_mask, reference) = surface_tests(k, g);
+                let (depth_compare, compare_mask, reference) =
+                    surface_tests(k, g, frame.group_stencil);
                 let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
                 // SAFETY: recording inside the deferred shading pass; the group pipelines'
                 // depth compare op, stencil compare mask and reference are dynamic.
@@ -751,6 +791,8 @@ struct DeferredFrame {
     overlay_region: Option<vk::Rect2D>,
     /// The passes each shading group takes (`surface_passes`).
     surface_passes: u32,
+    /// What the stencil says of a pixel's groups.
+    group_stencil: GroupStencil,
 }
 
 /// The views the deferred shading passes read (`None`: not in this pass).
@@ -838,17 +880,73 @@ mod tests {
 
     /// Whether the pass of group `g` for surface `k` reaches a pixel whose samples see
     /// groups `lowest` to `highest` and `surfaces` surfaces of `lowest`, by the depth and
-    /// stencil tests of the classification and group pipelines.
+    /// stencil tests of the classification and group pipelines, with the highest group in
+    /// the stencil.
     fn pass_reaches(k: u32, g: u32, lowest: u32, highest: u32, surfaces: u32, passes: u32) -> bool {
-        let (depth_compare, mask, reference) = surface_tests(k, g);
+        let low_bits = group_stencil(highest);
+        tests_pass(
+            k,
+            g,
+            GroupStencil::Highest,
+            lowest,
+            low_bits,
+            surfaces,
+            passes,
+        )
+    }
+
+    /// The depth and stencil tests of group `g`'s pass `k` at a pixel whose lowest group is
+    /// `lowest`, whose stencil's low bits are `low_bits` and whose samples see `surfaces`
+    /// surfaces of `lowest`.
+    fn tests_pass(
+        k: u32,
+        g: u32,
+        layout: GroupStencil,
+        lowest: u32,
+        low_bits: u32,
+        surfaces: u32,
+        passes: u32,
+    ) -> bool {
+        let (depth_compare, mask, reference) = surface_tests(k, g, layout);
         let depth_test = match depth_compare {
             vk::CompareOp::EQUAL => group_depth(g) == group_depth(lowest),
             _ => group_depth(g) >= group_depth(lowest),
         };
         let counted = surfaces.min(passes) - 1;
-        let stencil = group_stencil(highest) | counted << SURFACE_SHIFT;
+        let stencil = low_bits | counted << SURFACE_SHIFT;
         let stencil_test = reference & mask <= stencil & mask;
         depth_test && stencil_test
+    }
+
+    #[test]
+    fn with_a_bit_per_group_a_group_pass_reaches_exactly_the_pixels_that_show_it() {
+        // Every set of the six groups a pixel can show.
+        for shown in 1u32..1 << SURFACE_SHIFT {
+            let lowest = shown.trailing_zeros();
+            for passes in [2, MAX_SURFACE_PASSES] {
+                for g in 0..SURFACE_SHIFT {
+                    for surfaces in 1..=4 {
+                        let reaches = |k| {
+                            tests_pass(k, g, GroupStencil::Bits, lowest, shown, surfaces, passes)
+                        };
+                        let case = format!("{g} in {shown:#08b}, {surfaces}/{passes}");
+                        assert_eq!(reaches(0), shown & 1 << g != 0, "first pass of {case}");
+                        for k in 1..passes {
+                            let wanted = g == lowest && k < surfaces;
+                            assert_eq!(reaches(k), wanted, "pass {k} of {case}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn frames_whose_opaque_groups_fit_the_stencil_take_a_bit_per_group() {
+        assert_eq!(GroupStencil::for_groups([0, 1, 2, 5]), GroupStencil::Bits);
+        assert_eq!(GroupStencil::for_groups([]), GroupStencil::Bits);
+        assert_eq!(GroupStencil::for_groups([0, 6]), GroupStencil::Highest);
+        assert_eq!(GroupStencil::for_groups([1000]), GroupStencil::Highest);
     }
 
     #[test]

@@ -49,8 +49,14 @@ pub(crate) enum PipelineKind {
     /// visibility buffer of the cached sample count; `overlay`: it reads the blended draws'
     /// overlay (drawn over the overlay's region only; the rest of a frame's pixels take the
     /// variant without).
-    /// `surface_passes`: the passes each shading group takes (deferred.rs `surface_passes`).
-    DeferredClassify { overlay: bool, surface_passes: u32 },
+    /// `surface_passes`: the passes each shading group takes (deferred.rs `surface_passes`);
+    /// `group_bits`: the stencil names the groups a pixel shows a bit each, not by the
+    /// highest (deferred.rs `GroupStencil`).
+    DeferredClassify {
+        overlay: bool,
+        surface_passes: u32,
+        group_bits: bool,
+    },
     /// Deferred shading of one shading group (deferred.wgsl `fs_shade`), compiled for the
     /// frame's and the group material's constants.
     DeferredShade {
@@ -400,10 +406,13 @@ impl LightingPipelines {
             PipelineKind::DeferredClassify {
                 overlay,
                 surface_passes,
-            } => Some((
-                self.deferred_module()?,
-                ForwardConstants::default().deferred_values(overlay, surface_passes),
-            )),
+                group_bits,
+            } => Some((self.deferred_module()?, {
+                let mut values =
+                    ForwardConstants::default().deferred_values(overlay, surface_passes);
+                values.push(("GROUP_BITS", if group_bits { 1.0 } else { 0.0 }));
+                values
+            })),
             _ => None,
         };
         let specialized = match specialization {
