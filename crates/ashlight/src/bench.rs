@@ -84,6 +84,13 @@ pub struct BenchReport {
     pub floor_gpu_ms: Stats,
     /// The floor's wall time per frame.
     pub floor_wall_ms: Stats,
+    /// CPU time of the steady-state frame: what every thread of the process used (on a CPU
+    /// implementation such as lavapipe, its rasterizer threads' work included; zeros where
+    /// the OS has no process CPU clock). Against the GPU time it shows how much of the
+    /// frame the CPUs sat idle waiting on each other.
+    pub frame_cpu_ms: Stats,
+    /// The floor's CPU time per frame.
+    pub floor_cpu_ms: Stats,
     /// Peak resident memory of the process so far, kilobytes (Linux `VmHWM`).
     pub peak_memory_kb: Option<u64>,
 }
@@ -102,6 +109,31 @@ impl BenchReport {
     /// Frame wall time over the floor's.
     pub fn wall_ratio(&self) -> f64 {
         self.frame_wall_ms.median / self.floor_wall_ms.median.max(1e-9)
+    }
+
+    /// Steady-state frame CPU time over the floor's (0 where CPU time is not measured).
+    pub fn cpu_ratio(&self) -> f64 {
+        self.frame_cpu_ms.median / self.floor_cpu_ms.median.max(1e-9)
+    }
+}
+
+/// The CPU time all threads of this process have used so far (those that ended included),
+/// in milliseconds: the POSIX process CPU clock. `None` where there is none.
+pub fn process_cpu_ms() -> Option<f64> {
+    #[cfg(unix)]
+    {
+        let mut t = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: `t` is a valid, writable timespec for the duration of the call, and
+        // CLOCK_PROCESS_CPUTIME_ID is a clock every POSIX system defines.
+        let status = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) };
+        (status == 0).then_some(t.tv_sec as f64 * 1e3 + t.tv_nsec as f64 * 1e-6)
+    }
+    #[cfg(not(unix))]
+    {
+        None
     }
 }
 
@@ -151,6 +183,7 @@ pub fn run(
     let (mut frame_gpu, mut frame_wall, mut compile) = (Vec::new(), Vec::new(), Vec::new());
     let mut redrawn_gpu = Vec::new();
     let (mut floor_gpu, mut floor_wall) = (Vec::new(), Vec::new());
+    let (mut frame_cpu, mut floor_cpu) = (Vec::new(), Vec::new());
     // Round 0 is the warm-up: pipelines and pooled images are created there. A steady frame
     // follows a frame that drew the shadow maps it keeps.
     for round in 0..=frames {
@@ -159,6 +192,7 @@ pub fn run(
                 renderer.lighting.redraw_shadow_maps();
             }
             let wall = Instant::now();
+            let cpu = process_cpu_ms();
             let slot = renderer.ring.slot();
             let cmd = renderer.ring.begin()?;
             let record = Instant::now();
@@ -184,6 +218,7 @@ pub fn run(
             renderer.ring.wait_all()?;
             renderer.lighting.frame_finished(setup.prepared.slot());
             let wall_ms = wall.elapsed().as_secs_f64() * 1e3;
+            let cpu_ms = cpu.zip(process_cpu_ms()).map(|(start, end)| end - start);
             let timings = renderer.executor.timings(slot)?;
             let gpu: f64 = timings.iter().filter_map(|t| t.gpu_ns).sum::<f64>() * 1e-6;
             if round == 0 {
@@ -193,6 +228,7 @@ pub fn run(
                 FrameKind::Floor => {
                     floor_gpu.push(gpu);
                     floor_wall.push(wall_ms);
+                    floor_cpu.extend(cpu_ms);
                     continue;
                 }
                 FrameKind::Redrawn => {
@@ -203,6 +239,7 @@ pub fn run(
                 FrameKind::Steady => {
                     frame_gpu.push(gpu);
                     frame_wall.push(wall_ms);
+                    frame_cpu.extend(cpu_ms);
                 }
             }
             for t in timings {
@@ -239,6 +276,8 @@ pub fn run(
         compile_record_ms: Stats::of(&compile),
         floor_gpu_ms: Stats::of(&floor_gpu),
         floor_wall_ms: Stats::of(&floor_wall),
+        frame_cpu_ms: Stats::of(&frame_cpu),
+        floor_cpu_ms: Stats::of(&floor_cpu),
         peak_memory_kb: peak_memory_kb(),
     })
 }
@@ -252,5 +291,19 @@ mod tests {
         let s = Stats::of(&[3.0, 1.0, 2.0, f64::NAN, 10.0]);
         assert_eq!((s.median, s.min, s.max), (3.0, 1.0, 10.0));
         assert_eq!(Stats::of(&[]), Stats::default());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn process_cpu_time_grows_with_work() {
+        let before = process_cpu_ms().expect("POSIX systems have a process CPU clock");
+        let start = Instant::now();
+        let mut x = 0u64;
+        while start.elapsed().as_millis() < 30 {
+            x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
+        }
+        let spent = process_cpu_ms().unwrap() - before;
+        // At least most of the 30 ms spun (a busy machine may deschedule the thread).
+        assert!(spent > 10.0, "{spent} ms");
     }
 }

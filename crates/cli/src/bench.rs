@@ -50,6 +50,7 @@ pub fn run(args: &BenchArgs, started: Instant) -> Result<(), Failure> {
             "ratio_gpu_to_floor": report.gpu_ratio(),
             "ratio_redrawn_gpu_to_floor": report.redrawn_gpu_ratio(),
             "ratio_wall_to_floor": report.wall_ratio(),
+            "ratio_cpu_to_floor": report.cpu_ratio(),
         });
         println!(
             "{}",
@@ -101,6 +102,13 @@ pub fn run(args: &BenchArgs, started: Instant) -> Result<(), Failure> {
         report.frame_wall_ms.median,
         report.floor_wall_ms.median,
         report.wall_ratio()
+    );
+    println!(
+        "{:<28} {:>10.3}   floor {:.3} ({:.2}x)",
+        "steady frame CPU (all threads)",
+        report.frame_cpu_ms.median,
+        report.floor_cpu_ms.median,
+        report.cpu_ratio()
     );
     println!(
         "{:<28} {:>10.3}",

@@ -335,6 +335,7 @@ fn bench_measures_each_kind_of_frame_as_often_as_asked() {
         "ratio_gpu_to_floor",
         "ratio_redrawn_gpu_to_floor",
         "ratio_wall_to_floor",
+        "ratio_cpu_to_floor",
     ] {
         assert!(json[ratio].as_f64().unwrap() > 0.0, "{ratio}");
     }
