@@ -679,16 +679,18 @@ fn render_area(extent: vk::Extent2D, confined: Option<vk::Rect2D>) -> vk::Rect2D
     }
 }
 
+/// A rectangle from its corner and size (for tests).
+#[cfg(test)]
+pub(crate) fn rect(x: i32, y: i32, width: u32, height: u32) -> vk::Rect2D {
+    vk::Rect2D {
+        offset: vk::Offset2D { x, y },
+        extent: vk::Extent2D { width, height },
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn rect(x: i32, y: i32, width: u32, height: u32) -> vk::Rect2D {
-        vk::Rect2D {
-            offset: vk::Offset2D { x, y },
-            extent: vk::Extent2D { width, height },
-        }
-    }
 
     #[test]
     fn a_render_area_is_clipped_to_the_attachments_and_never_empty() {

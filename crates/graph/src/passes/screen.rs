@@ -139,6 +139,7 @@ fn rect_between(x0: i32, y0: i32, x1: i32, y1: i32) -> vk::Rect2D {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::executor::rect;
     use ashlight_scene::Aabb;
     use glam::Vec4;
 
@@ -156,13 +157,6 @@ mod tests {
             bounds: Aabb { min, max },
             blended: false,
             group: 0,
-        }
-    }
-
-    fn rect(x: i32, y: i32, width: u32, height: u32) -> vk::Rect2D {
-        vk::Rect2D {
-            offset: vk::Offset2D { x, y },
-            extent: vk::Extent2D { width, height },
         }
     }
 
