@@ -401,18 +401,17 @@ impl LightingPipelines {
                 surface_passes,
             } => Some((
                 self.deferred_module()?,
-                constants.deferred_values(false, surface_passes),
+                // The shading passes do not read the stencil layout: its default.
+                constants.deferred_values(false, surface_passes, false),
             )),
             PipelineKind::DeferredClassify {
                 overlay,
                 surface_passes,
                 group_bits,
-            } => Some((self.deferred_module()?, {
-                let mut values =
-                    ForwardConstants::default().deferred_values(overlay, surface_passes);
-                values.push(("GROUP_BITS", if group_bits { 1.0 } else { 0.0 }));
-                values
-            })),
+            } => Some((
+                self.deferred_module()?,
+                ForwardConstants::default().deferred_values(overlay, surface_passes, group_bits),
+            )),
             _ => None,
         };
         let specialized = match specialization {

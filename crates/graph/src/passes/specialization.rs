@@ -95,7 +95,6 @@ impl ForwardConstants {
     /// The `override` names of specialization.wgsl with their values.
     pub(crate) fn values(&self) -> [(&'static str, f64); 11] {
         let (f, m) = (&self.frame, &self.material);
-        let bool_value = |b: bool| if b { 1.0 } else { 0.0 };
         [
             ("LIGHTING_MODEL", f.model as f64),
             ("LIGHTING_FLAGS", f.flags as f64),
@@ -112,16 +111,28 @@ impl ForwardConstants {
     }
 
     /// The values of deferred.wgsl: these, whether the frame has blended draws (an overlay
-    /// to compose) and the passes each shading group takes.
+    /// to compose), the passes each shading group takes and whether the classification's
+    /// stencil holds a bit per group (deferred.rs `GroupStencil`).
     pub(crate) fn deferred_values(
         &self,
         overlay: bool,
         surface_passes: u32,
+        group_bits: bool,
     ) -> Vec<(&'static str, f64)> {
         let mut values = self.values().to_vec();
-        values.push(("HAS_OVERLAY", if overlay { 1.0 } else { 0.0 }));
+        values.push(("HAS_OVERLAY", bool_value(overlay)));
         values.push(("SURFACE_PASSES", surface_passes as f64));
+        values.push(("GROUP_BITS", bool_value(group_bits)));
         values
+    }
+}
+
+/// A boolean pipeline constant's value.
+fn bool_value(b: bool) -> f64 {
+    if b {
+        1.0
+    } else {
+        0.0
     }
 }
 
