@@ -40,12 +40,11 @@ fn fs_main(in: Varyings, @builtin(front_facing) front_facing: bool) -> Targets {
     if !front_facing {
         n = -n;
     }
-    var albedo = mat.diffuse.rgb;
-    if frame.settings.x == MODEL_COOK_TORRANCE {
-        albedo = mat.ct_diffuse.rgb;
-    } else if frame.settings.x == MODEL_GLTF {
-        albedo = mat.base_color.rgb;
-    }
+    // select(), not `if`: a branch on uniform data alone makes lavapipe 22.3 recompile the
+    // shader at every bind (docs/lavapipe.md).
+    let model = frame.settings.x;
+    var albedo = select(mat.diffuse.rgb, mat.ct_diffuse.rgb, model == MODEL_COOK_TORRANCE);
+    albedo = select(albedo, mat.base_color.rgb, model == MODEL_GLTF);
     var out: Targets;
     out.depth = vec4<f32>(in.depth, 0.0, 0.0, 1.0);
     out.normal = vec4<f32>(n, 1.0);

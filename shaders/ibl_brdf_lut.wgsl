@@ -8,8 +8,11 @@
 struct LutPush {
     width: u32,
     height: u32,
-    sample_count: u32,
 }
+
+// Samples per texel: a pipeline constant (a loop bounded by a push constant would make
+// lavapipe 22.3 recompile the shader at every dispatch: docs/lavapipe.md).
+override SAMPLE_COUNT: u32 = 64u;
 
 var<immediate> push: LutPush;
 
@@ -26,8 +29,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let v = vec3<f32>(sqrt(1.0 - n_dot_v * n_dot_v), 0.0, n_dot_v);
     var a = 0.0;
     var b = 0.0;
-    for (var i = 0u; i < push.sample_count; i = i + 1u) {
-        let h = ibl_importance_sample_ggx(ibl_hammersley(i, push.sample_count), alpha);
+    for (var i = 0u; i < SAMPLE_COUNT; i = i + 1u) {
+        let h = ibl_importance_sample_ggx(ibl_hammersley(i, SAMPLE_COUNT), alpha);
         let v_dot_h = dot(v, h);
         let l = 2.0 * v_dot_h * h - v;
         let n_dot_l = l.z;
@@ -38,6 +41,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             b = b + fc * g_vis;
         }
     }
-    let n = f32(max(push.sample_count, 1u));
+    let n = f32(max(SAMPLE_COUNT, 1u));
     lut[id.y * push.width + id.x] = pack2x16float(vec2<f32>(a / n, b / n));
 }

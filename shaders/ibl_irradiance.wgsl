@@ -4,11 +4,9 @@
 
 #include "ibl_common.wgsl"
 
-struct IrradiancePush {
-    sample_count: u32,
-}
-
-var<immediate> push: IrradiancePush;
+// Samples per texel: a pipeline constant (a loop bounded by a push constant would make
+// lavapipe 22.3 recompile the shader at every dispatch: docs/lavapipe.md).
+override SAMPLE_COUNT: u32 = 64u;
 
 @group(0) @binding(0) var environment: texture_cube<f32>;
 @group(0) @binding(1) var environment_sampler: sampler;
@@ -25,12 +23,12 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let source_size = textureDimensions(environment).x;
     let max_lod = f32(textureNumLevels(environment) - 1u);
     var sum = vec3<f32>(0.0);
-    for (var i = 0u; i < push.sample_count; i = i + 1u) {
-        let l_t = ibl_sample_cosine(ibl_hammersley(i, push.sample_count));
+    for (var i = 0u; i < SAMPLE_COUNT; i = i + 1u) {
+        let l_t = ibl_sample_cosine(ibl_hammersley(i, SAMPLE_COUNT));
         let pdf = l_t.z / IBL_PI;
-        let lod = min(ibl_source_lod(pdf, push.sample_count, source_size), max_lod);
+        let lod = min(ibl_source_lod(pdf, SAMPLE_COUNT, source_size), max_lod);
         sum = sum + textureSampleLevel(environment, environment_sampler, frame * l_t, lod).rgb;
     }
-    let e = sum / f32(max(push.sample_count, 1u));
+    let e = sum / f32(max(SAMPLE_COUNT, 1u));
     textureStore(irradiance, vec2<i32>(id.xy), i32(id.z), vec4<f32>(e, 1.0));
 }

@@ -15,11 +15,11 @@ var<immediate> push: MipPush;
 @group(0) @binding(0) var source: texture_2d<f32>;
 @group(0) @binding(1) var destination: texture_storage_2d<rgba8unorm, write>;
 
+// select(), not `if`: a branch on the push constant alone would make lavapipe 22.3
+// recompile the shader at every dispatch (docs/lavapipe.md). (lavapipe generates mips on the
+// host; GPUs pay little for decoding every texel.)
 fn decoded(texel: vec4<f32>) -> vec4<f32> {
-    if push.srgb != 0u {
-        return vec4<f32>(srgb_to_linear(texel.rgb), texel.a);
-    }
-    return texel;
+    return select(texel, vec4<f32>(srgb_to_linear(texel.rgb), texel.a), push.srgb != 0u);
 }
 
 @compute @workgroup_size(8, 8)
@@ -41,8 +41,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         }
     }
     var mean = sum / max(count, 1.0);
-    if push.srgb != 0u {
-        mean = vec4<f32>(linear_to_srgb(mean.rgb), mean.a);
-    }
+    mean = select(mean, vec4<f32>(linear_to_srgb(mean.rgb), mean.a), push.srgb != 0u);
     textureStore(destination, vec2<i32>(id.xy), mean);
 }

@@ -24,10 +24,9 @@ fn vs_main(@builtin(vertex_index) i: u32) -> SkyVaryings {
 fn fs_main(in: SkyVaryings) -> @location(0) vec4<f32> {
     // A point on the far plane in view space, then its direction in world space.
     let far = frame.view_from_clip * vec4<f32>(in.ndc, 1.0, 1.0);
-    var ray = far.xyz / far.w;
-    if frame.clip_from_view[3][3] == 1.0 {
-        // Orthographic: every ray is parallel to the view axis.
-        ray = vec3<f32>(0.0, 0.0, -1.0);
-    }
+    // Orthographic: every ray is parallel to the view axis (select(), not `if`: see
+    // docs/lavapipe.md).
+    let orthographic = frame.clip_from_view[3][3] == 1.0;
+    let ray = select(far.xyz / far.w, vec3<f32>(0.0, 0.0, -1.0), orthographic);
     return vec4<f32>(environment_radiance(view_to_world(normalize(ray))), 1.0);
 }

@@ -68,29 +68,22 @@ fn pbr_neutral(color_in: vec3<f32>) -> vec3<f32> {
     return mix(color, vec3<f32>(new_peak), g);
 }
 
+// The operator is picked with select(), not a `switch`: a branch on a push constant alone
+// makes lavapipe 22.3 recompile the shader at every dispatch (docs/lavapipe.md). The curves
+// are a few operations each; every texel evaluates all three.
 fn tonemap(x: vec3<f32>) -> vec3<f32> {
-    switch push.op {
-        case TONEMAP_REINHARD: {
-            return reinhard(x);
-        }
-        case TONEMAP_ACES: {
-            return aces_fitted(x);
-        }
-        case TONEMAP_PBR_NEUTRAL: {
-            return pbr_neutral(x);
-        }
-        default: {
-            return x;
-        }
-    }
+    var mapped = x;
+    mapped = select(mapped, reinhard(x), push.op == TONEMAP_REINHARD);
+    mapped = select(mapped, aces_fitted(x), push.op == TONEMAP_ACES);
+    mapped = select(mapped, pbr_neutral(x), push.op == TONEMAP_PBR_NEUTRAL);
+    return mapped;
 }
 
 // The mapped, clamped, sRGB-encoded value of the HDR colour `hdr_colour`.
 fn final_colour(hdr_colour: vec4<f32>) -> vec4<f32> {
-    var c = hdr_colour;
-    if push.unpremultiply != 0u && c.a > 0.0 {
-        c = vec4<f32>(c.rgb / c.a, c.a);
-    }
+    // `&`, not `&&`: the short circuit would be a branch on the push constant alone.
+    let unpremultiply = (push.unpremultiply != 0u) & (hdr_colour.a > 0.0);
+    let c = select(hdr_colour, vec4<f32>(hdr_colour.rgb / hdr_colour.a, hdr_colour.a), unpremultiply);
     let mapped = tonemap(max(c.rgb, vec3<f32>(0.0)) * push.exposure);
     return vec4<f32>(linear_to_srgb(mapped), clamp(c.a, 0.0, 1.0));
 }
@@ -110,7 +103,7 @@ fn map_texel(id: vec2<u32>) -> Mapped {
     let texel = vec2<i32>(p);
     let c = textureLoad(hdr, texel, 0);
     let background = textureLoad(hdr, vec2<i32>(push.background_texel), 0);
-    let is_background = push.has_background != 0u && all(c == background);
+    let is_background = (push.has_background != 0u) & all(c == background);
     let colour = select(final_colour(c), push.background, is_background);
     return Mapped(all(p < size), texel, colour);
 }

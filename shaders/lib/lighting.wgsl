@@ -9,13 +9,11 @@
 
 const PI: f32 = 3.14159265358979;
 
-// pow(x, f) with the robust rules of S3.9: 1 when f = 0, 0 when x <= 0.
+// pow(x, f) with the robust rules of S3.9: 1 when f = 0, 0 when x <= 0. (pow(x, 0) is 1 for
+// x > 0; f is a material's, so it picks with select(), never a branch: docs/lavapipe.md.)
 fn safe_pow(x: f32, f: f32) -> f32 {
-    if f == 0.0 {
-        return 1.0;
-    }
     if x <= 0.0 {
-        return 0.0;
+        return select(0.0, 1.0, f == 0.0);
     }
     return pow(x, f);
 }
@@ -34,8 +32,10 @@ struct LightSample {
     factor: f32,
 }
 
-// `kind` is the light's LIGHT_*.
-fn sample_light(light: Light, kind: u32, p: vec3<f32>) -> LightSample {
+// `kind` is the light's LIGHT_*; `attenuated`, whether its intensity falls off with distance
+// (both pipeline constants: a branch on the light's uniforms alone would make lavapipe 22.3
+// recompile the shader at every bind, docs/lavapipe.md).
+fn sample_light(light: Light, kind: u32, attenuated: bool, p: vec3<f32>) -> LightSample {
     var out: LightSample;
     if kind == LIGHT_DIRECTIONAL {
         out.l = -normalize(light.direction.xyz);
@@ -46,18 +46,17 @@ fn sample_light(light: Light, kind: u32, p: vec3<f32>) -> LightSample {
     let d = length(to_light);
     out.l = to_light / max(d, 1e-20);
     var delta = 1.0;
-    if light.diffuse.w > 0.5 {
+    if attenuated {
         let k = light.attenuation.xyz;
         delta = 1.0 / max(k.x + k.y * d + k.z * d * d, 1e-8);
     }
     var delta_spot = 1.0;
-    if light.specular.w > 0.5 {
+    if kind == LIGHT_SPOT {
         let cos_phi = dot(-out.l, normalize(light.direction.xyz));
         if cos_phi >= light.direction.w {
+            // Exponent 0: a uniform cone (pow(0, 0) is undefined).
             let c = light.ambient.w;
-            if c != 0.0 {
-                delta_spot = pow(max(cos_phi, 0.0), c);
-            }
+            delta_spot = select(pow(max(cos_phi, 0.0), c), 1.0, c == 0.0);
         } else {
             delta_spot = 0.0;
         }
@@ -140,24 +139,23 @@ fn g_over_nv(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> f32 {
     return 1.0 / nl;
 }
 
-// The full unpolarised Fresnel equation (IV.29) for one channel, with the guards of S4.5.
+// The full unpolarised Fresnel equation (IV.29) for one channel, with the guards of S4.5
+// (η = 1 picked with select(): η is a material's, docs/lavapipe.md).
 fn fresnel_full(c_in: f32, eta: f32) -> f32 {
-    if abs(eta - 1.0) < 1e-6 {
-        return 0.0;
-    }
     let c = clamp(c_in, 0.0, 1.0);
     let g2 = eta * eta + c * c - 1.0;
     if g2 <= 0.0 {
-        return 1.0;
+        return select(1.0, 0.0, abs(eta - 1.0) < 1e-6);
     }
     let g = sqrt(g2);
     let a = (g - c) / (g + c);
     let b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0);
-    return clamp(0.5 * a * a * (1.0 + b * b), 0.0, 1.0);
+    return select(clamp(0.5 * a * a * (1.0 + b * b), 0.0, 1.0), 0.0, abs(eta - 1.0) < 1e-6);
 }
 
+// Schlick's approximation or the full equation, as the material says (a pipeline constant).
 fn cook_torrance_fresnel(mat: Material, c: f32) -> vec3<f32> {
-    if mat.specular.w > 0.5 {
+    if MATERIAL_SCHLICK {
         let f0 = mat.f0.rgb;
         return f0 + (vec3<f32>(1.0) - f0) * pow5(1.0 - clamp(c, 0.0, 1.0));
     }
@@ -214,7 +212,7 @@ fn add_light(acc: Shaded, i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, mat:
     let e_s = flag(FLAG_SPECULAR);
     var out: Shaded;
     let light = frame.lights[i];
-    let s = sample_light(light, light_kind(i), p);
+    let s = sample_light(light, light_kind(i), light_attenuated(i), p);
     let l = s.l;
     let ln = dot(l, n);
     let a_i = e_a * mat.ambient.rgb * light.ambient.rgb;

@@ -17,6 +17,8 @@ override LIGHT_COUNT: u32 = 0u;
 override LIGHT_KINDS: u32 = 0u;
 // SHADOW_* of light i in bits 2i and 2i + 1.
 override SHADOW_KINDS: u32 = 0u;
+// Bit i: light i's intensity falls off with distance (`Light.diffuse.w` = 1).
+override LIGHT_ATTENUATED: u32 = 0u;
 // Percentage-closer filtering over (2r + 1)^2 shadow-map texels.
 override PCF_RADIUS: u32 = 1u;
 // Whether an environment map lights the scene.
@@ -29,9 +31,15 @@ override MATERIAL_TEXCOORD1: u32 = 0u;
 override MATERIAL_ALPHA_MODE: u32 = 0u;
 // Whether vertex colours multiply the base colour.
 override MATERIAL_VERTEX_COLORS: bool = false;
+// Cook-Torrance with Schlick's Fresnel, not the full equation (`Material.specular.w` = 1).
+override MATERIAL_SCHLICK: bool = false;
 
 fn light_kind(i: u32) -> u32 {
     return (LIGHT_KINDS >> (2u * i)) & 3u;
+}
+
+fn light_attenuated(i: u32) -> bool {
+    return (LIGHT_ATTENUATED & (1u << i)) != 0u;
 }
 
 fn shadow_kind(i: u32) -> u32 {

@@ -129,7 +129,7 @@ pub(crate) fn add_colour<'a>(
     // Supersampled frames are averaged down first: their drawn region is left unknown.
     let mut drawn = lighting.drawn_region(&setup.prepared, &setup.scene);
     if setup.factor > 1 {
-        hdr = lighting.add_downsample(graph, hdr, setup.size, setup.factor);
+        hdr = lighting.add_downsample(graph, hdr, setup.size);
         drawn = None;
     }
     let ldr = lighting.add_tonemap(

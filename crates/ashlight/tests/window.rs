@@ -1,6 +1,7 @@
 //! ashlight into a window (feature `window`): a winit window on an X display, ashlight-device's
 //! swapchain, and the unlit teapot rendered into every acquired image with
-//! `Renderer::record_into` — 60 frames, then 10 resizes (the swapchain recreated exactly once
+//! `Renderer::record_into` — 60 frames, then 500 frames that must add no Vulkan object and at
+//! most 2 MiB of resident memory, then 10 resizes (the swapchain recreated exactly once
 //! each, ashlight rendering at each new size). Every frame the presented image is also copied
 //! to a buffer and its centre and corner checked (the teapot's and the background's colour).
 //! The validation layer (synchronization validation on) must report nothing, leaks included.
@@ -10,6 +11,9 @@
 
 #[path = "../../device/tests/support/test_window.rs"]
 mod test_window;
+
+#[path = "support/steady.rs"]
+mod steady;
 
 use ashlight::device::{
     vk, Access, Buffer, BufferDesc, Context, ContextDesc, Frame, MemoryLocation, Surface,
@@ -230,9 +234,17 @@ fn run() {
         checked += 1;
     };
 
-    while swapchain.presented() < FRAMES {
+    while swapchain.presented() < FRAMES.max(steady::WARM_UP) {
         frame(&mut window, &mut swapchain);
     }
+    // The window loop holds steady: 500 more frames add no Vulkan object (the swapchain's
+    // included) and at most 2 MiB of resident memory.
+    let before = steady::Held::now(&ctx);
+    let steady_end = swapchain.presented() + steady::MEASURED;
+    while swapchain.presented() < steady_end {
+        frame(&mut window, &mut swapchain);
+    }
+    before.assert_no_growth_to(&steady::Held::now(&ctx), "the window loop");
     let recreations_before = swapchain.recreations();
     window.resize_repeatedly(
         &mut swapchain,

@@ -8,6 +8,7 @@
 use crate::debug::{self, ValidationCounters};
 use crate::deferred::{DeferredQueue, Garbage};
 use crate::error::{DeviceError, Result, VkResultExt};
+use crate::live::{LiveObjects, ObjectKind};
 use crate::requirements::{DeviceFeatures, Requirements};
 use crate::selection::{self, AdapterInfo, DeviceSelector};
 use ash::vk;
@@ -871,6 +872,32 @@ impl Context {
     /// Queues an object for destruction once the GPU has finished all work submitted so far.
     pub(crate) fn defer(&self, garbage: Garbage) {
         self.shared.deferred.push(garbage);
+    }
+
+    /// Counts an object ashlight just created (see [`Context::live_objects`]).
+    pub(crate) fn created(&self, kind: ObjectKind) {
+        self.shared.deferred.live.created(kind);
+    }
+
+    /// Counts an object destroyed without the deferred queue (which counts its own).
+    #[cfg_attr(not(feature = "window"), allow(dead_code))]
+    pub(crate) fn destroyed(&self, kind: ObjectKind) {
+        self.shared.deferred.live.destroyed(kind);
+    }
+
+    /// The Vulkan objects this context has created and not destroyed yet, by kind (those
+    /// dropped and waiting for the GPU included), and gpu-allocator's memory. A loop that
+    /// renders frame after frame should hold the same after each frame once warm: compare
+    /// two snapshots taken after [`Context::wait_idle`].
+    pub fn live_objects(&self) -> LiveObjects {
+        let report = self.allocator().generate_report();
+        LiveObjects {
+            counts: self.shared.deferred.live.snapshot(),
+            pending_destruction: self.shared.deferred.pending_count(),
+            memory_blocks: report.blocks.len() as u64,
+            allocations: report.allocations.len() as u64,
+            memory_bytes: report.total_capacity_bytes,
+        }
     }
 }
 

@@ -5,6 +5,7 @@
 //! and destroyed only once the semaphore has reached it — the GPU can no longer be using it.
 
 use crate::error::{DeviceError, Result, VkResultExt};
+use crate::live::{LiveCounters, ObjectKind};
 use ash::vk;
 use gpu_allocator::vulkan::{Allocation, Allocator};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -29,6 +30,21 @@ pub(crate) enum Garbage {
 }
 
 impl Garbage {
+    /// What kind of object it is.
+    fn kind(&self) -> ObjectKind {
+        match self {
+            Garbage::Buffer(..) => ObjectKind::Buffer,
+            Garbage::Image(..) => ObjectKind::Image,
+            Garbage::ImageView(_) => ObjectKind::ImageView,
+            Garbage::Sampler(_) => ObjectKind::Sampler,
+            Garbage::Pipeline(_) => ObjectKind::Pipeline,
+            Garbage::PipelineLayout(_) => ObjectKind::PipelineLayout,
+            Garbage::DescriptorSetLayout(_) => ObjectKind::DescriptorSetLayout,
+            Garbage::CommandPool(_) => ObjectKind::CommandPool,
+            Garbage::QueryPool(_) => ObjectKind::QueryPool,
+        }
+    }
+
     /// # Safety
     /// The object belongs to `device` and the GPU no longer uses it.
     unsafe fn destroy(self, device: &ash::Device, allocator: &mut Allocator) {
@@ -52,11 +68,13 @@ impl Garbage {
     }
 }
 
-/// The timeline semaphore, the last value submitted on it, and the objects to destroy.
+/// The timeline semaphore, the last value submitted on it, the objects to destroy, and the
+/// count of every object the context created and has not destroyed yet.
 pub(crate) struct DeferredQueue {
     timeline: vk::Semaphore,
     submitted: AtomicU64,
     pending: Mutex<Vec<(u64, Garbage)>>,
+    pub(crate) live: LiveCounters,
 }
 
 impl DeferredQueue {
@@ -71,6 +89,7 @@ impl DeferredQueue {
             timeline,
             submitted: AtomicU64::new(0),
             pending: Mutex::new(Vec::new()),
+            live: LiveCounters::default(),
         })
     }
 
@@ -114,6 +133,11 @@ impl DeferredQueue {
         }
     }
 
+    /// How many objects wait for the GPU before they are destroyed.
+    pub(crate) fn pending_count(&self) -> u64 {
+        self.pending.lock().unwrap_or_else(|p| p.into_inner()).len() as u64
+    }
+
     /// Queues `garbage` behind everything submitted so far.
     pub(crate) fn push(&self, garbage: Garbage) {
         let value = self.last_submitted();
@@ -137,6 +161,7 @@ impl DeferredQueue {
         if !ready.is_empty() {
             let mut allocator = allocator.lock().unwrap_or_else(|p| p.into_inner());
             for garbage in ready {
+                self.live.destroyed(garbage.kind());
                 // SAFETY: tagged with a value the GPU has passed.
                 unsafe { garbage.destroy(device, &mut allocator) };
             }
@@ -162,6 +187,7 @@ impl DeferredQueue {
     pub(crate) unsafe fn destroy_all(&self, device: &ash::Device, allocator: &mut Allocator) {
         let pending = std::mem::take(&mut *self.pending.lock().unwrap_or_else(|p| p.into_inner()));
         for (_, garbage) in pending {
+            self.live.destroyed(garbage.kind());
             garbage.destroy(device, allocator);
         }
     }

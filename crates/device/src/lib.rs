@@ -13,6 +13,8 @@
 //! - Transfers: staging uploads and readback ([`ReadbackImage`]).
 //! - With the `window` feature: a [`Surface`] for a window's raw handles and a [`Swapchain`]
 //!   with frames in flight, recreated on resize, out-of-date and suboptimal.
+//! - [`Context::live_objects`]: the Vulkan objects and device memory a context holds, counted
+//!   where they are created and destroyed, for tests that keep long runs flat.
 //! - The synchronisation table [`Access`] → `(stage, access, layout)` that every barrier is
 //!   derived from.
 //!
@@ -28,6 +30,7 @@ mod debug;
 mod deferred;
 mod error;
 mod format;
+mod live;
 mod pipeline;
 pub mod pipeline_cache;
 mod query;
@@ -50,6 +53,7 @@ pub use debug::{validation_from_env, ValidationCounters};
 pub use deferred::GPU_TIMEOUT;
 pub use error::{DeviceError, Result};
 pub use format::{aspect_of, has_stencil, is_depth, FormatInfo};
+pub use live::{LiveObjects, ObjectKind};
 pub use pipeline::{
     Blend, DepthBias, DepthState, GraphicsPipelineDesc, Pipeline, PipelineLayout, SetLayoutDesc,
     ShaderStage,

@@ -5,6 +5,7 @@ use crate::context::Context;
 use crate::deferred::Garbage;
 use crate::error::{DeviceError, Result, VkResultExt};
 use crate::format::{has_stencil, is_depth};
+use crate::live::ObjectKind;
 use ash::vk;
 use std::ffi::CString;
 
@@ -68,6 +69,7 @@ impl PipelineLayout {
             // SAFETY: valid create info; destroyed in Drop (partial layouts too).
             let raw = unsafe { ctx.device().create_descriptor_set_layout(&info, None) }
                 .vk("vkCreateDescriptorSetLayout")?;
+            ctx.created(ObjectKind::DescriptorSetLayout);
             layout.set_layouts.push(raw);
         }
         let info = vk::PipelineLayoutCreateInfo::default()
@@ -75,6 +77,7 @@ impl PipelineLayout {
             .push_constant_ranges(push_constants);
         layout.raw = unsafe { ctx.device().create_pipeline_layout(&info, None) }
             .vk("vkCreatePipelineLayout")?;
+        ctx.created(ObjectKind::PipelineLayout);
         Ok(layout)
     }
 
@@ -378,6 +381,7 @@ impl Pipeline {
         let raw = unsafe { ctx.device().create_graphics_pipelines(cache, &[info], None) }
             .map_err(|(_, e)| e)
             .vk("vkCreateGraphicsPipelines")?[0];
+        ctx.created(ObjectKind::Pipeline);
         ctx.set_name(raw, desc.name);
         Ok(Self {
             ctx: ctx.clone(),
@@ -407,6 +411,7 @@ impl Pipeline {
         let raw = unsafe { ctx.device().create_compute_pipelines(cache, &[info], None) }
             .map_err(|(_, e)| e)
             .vk("vkCreateComputePipelines")?[0];
+        ctx.created(ObjectKind::Pipeline);
         ctx.set_name(raw, name);
         Ok(Self {
             ctx: ctx.clone(),

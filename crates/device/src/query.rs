@@ -3,6 +3,7 @@
 use crate::context::Context;
 use crate::deferred::Garbage;
 use crate::error::{Result, VkResultExt};
+use crate::live::ObjectKind;
 use ash::vk;
 
 /// A pool of timestamp queries.
@@ -20,6 +21,7 @@ impl TimestampPool {
             .query_count(count.max(1));
         // SAFETY: valid create info; destroyed through the deferred queue.
         let raw = unsafe { ctx.device().create_query_pool(&info, None) }.vk("vkCreateQueryPool")?;
+        ctx.created(ObjectKind::QueryPool);
         Ok(Self {
             ctx: ctx.clone(),
             raw,

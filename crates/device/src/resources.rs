@@ -9,6 +9,7 @@ use crate::context::Context;
 use crate::deferred::Garbage;
 use crate::error::{DeviceError, Result, VkResultExt};
 use crate::format::{aspect_of, FormatInfo};
+use crate::live::ObjectKind;
 use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 pub use gpu_allocator::MemoryLocation;
@@ -89,6 +90,7 @@ impl Buffer {
                 return Err(e);
             }
         };
+        ctx.created(ObjectKind::Buffer);
         // SAFETY: the allocation satisfies the buffer's requirements and is unbound.
         if let Err(e) =
             unsafe { device.bind_buffer_memory(raw, allocation.memory(), allocation.offset()) }
@@ -341,6 +343,7 @@ impl Image {
                 return Err(e);
             }
         };
+        ctx.created(ObjectKind::Image);
         if let Err(e) =
             unsafe { device.bind_image_memory(raw, allocation.memory(), allocation.offset()) }
         {
@@ -489,7 +492,9 @@ fn create_view(
         info = info.push_next(&mut usage_info);
     }
     // SAFETY: `image` is a live image of this device; the view is destroyed before it.
-    unsafe { ctx.device().create_image_view(&info, None) }.vk("vkCreateImageView")
+    let view = unsafe { ctx.device().create_image_view(&info, None) }.vk("vkCreateImageView")?;
+    ctx.created(ObjectKind::ImageView);
+    Ok(view)
 }
 
 impl Drop for Image {
@@ -601,6 +606,7 @@ impl Sampler {
             .border_color(desc.border_color);
         // SAFETY: valid create info; destroyed through the deferred queue.
         let raw = unsafe { ctx.device().create_sampler(&info, None) }.vk("vkCreateSampler")?;
+        ctx.created(ObjectKind::Sampler);
         Ok(Self {
             ctx: ctx.clone(),
             raw,

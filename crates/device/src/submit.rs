@@ -5,6 +5,7 @@
 use crate::context::Context;
 use crate::deferred::Garbage;
 use crate::error::{Result, VkResultExt};
+use crate::live::ObjectKind;
 use ash::vk;
 
 /// A command pool with one primary command buffer.
@@ -30,10 +31,13 @@ impl PoolAndBuffer {
             .level(vk::CommandBufferLevel::PRIMARY)
             .command_buffer_count(1);
         match unsafe { device.allocate_command_buffers(&alloc) } {
-            Ok(buffers) => Ok(Self {
-                pool,
-                cmd: buffers[0],
-            }),
+            Ok(buffers) => {
+                ctx.created(ObjectKind::CommandPool);
+                Ok(Self {
+                    pool,
+                    cmd: buffers[0],
+                })
+            }
             Err(e) => {
                 unsafe { device.destroy_command_pool(pool, None) };
                 Err(e).vk("vkAllocateCommandBuffers")

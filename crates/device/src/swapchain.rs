@@ -14,6 +14,7 @@
 use crate::context::{Context, ContextDesc};
 use crate::deferred::GPU_TIMEOUT;
 use crate::error::{DeviceError, Result, VkResultExt};
+use crate::live::ObjectKind;
 use ash::vk;
 use raw_window_handle::{RawDisplayHandle, RawWindowHandle};
 use std::ffi::CStr;
@@ -282,6 +283,7 @@ impl Swapchain {
         // struct exists from here on).
         let pool =
             unsafe { device.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")?;
+        ctx.created(ObjectKind::CommandPool);
         let mut swapchain = Self {
             ctx: ctx.clone(),
             loader: ash::khr::swapchain::Device::new(ctx.instance(), device),
@@ -333,6 +335,8 @@ impl Swapchain {
                     return Err(e).vk("vkCreateFence");
                 }
             };
+            self.ctx.created(ObjectKind::Semaphore);
+            self.ctx.created(ObjectKind::Fence);
             Ok(FrameSlot {
                 acquired,
                 in_flight,
@@ -409,6 +413,7 @@ impl Swapchain {
         unsafe { self.destroy_images(old) };
         self.raw = vk::SwapchainKHR::null();
         self.raw = raw?;
+        self.ctx.created(ObjectKind::Swapchain);
         // SAFETY: the swapchain was just created.
         self.images =
             unsafe { self.loader.get_swapchain_images(self.raw) }.vk("vkGetSwapchainImagesKHR")?;
@@ -429,10 +434,12 @@ impl Swapchain {
             // destroyed in `destroy_images`.
             let view =
                 unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
+            self.ctx.created(ObjectKind::ImageView);
             self.views.push(view);
             let semaphore =
                 unsafe { device.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
                     .vk("vkCreateSemaphore")?;
+            self.ctx.created(ObjectKind::Semaphore);
             self.render_finished.push(semaphore);
             self.ctx
                 .set_name(semaphore, &format!("swapchain render finished {i}"));
@@ -475,13 +482,16 @@ impl Swapchain {
         let device = self.ctx.device();
         for view in self.views.drain(..) {
             device.destroy_image_view(view, None);
+            self.ctx.destroyed(ObjectKind::ImageView);
         }
         for semaphore in self.render_finished.drain(..) {
             device.destroy_semaphore(semaphore, None);
+            self.ctx.destroyed(ObjectKind::Semaphore);
         }
         self.images.clear();
         if swapchain != vk::SwapchainKHR::null() {
             self.loader.destroy_swapchain(swapchain, None);
+            self.ctx.destroyed(ObjectKind::Swapchain);
         }
     }
 
@@ -677,8 +687,11 @@ impl Drop for Swapchain {
             for slot in self.slots.drain(..) {
                 device.destroy_semaphore(slot.acquired, None);
                 device.destroy_fence(slot.in_flight, None);
+                self.ctx.destroyed(ObjectKind::Semaphore);
+                self.ctx.destroyed(ObjectKind::Fence);
             }
             device.destroy_command_pool(self.pool, None);
+            self.ctx.destroyed(ObjectKind::CommandPool);
             let raw = std::mem::replace(&mut self.raw, vk::SwapchainKHR::null());
             self.destroy_images(raw);
         }

@@ -98,6 +98,11 @@ pub struct TestHost {
     messenger: vk::DebugUtilsMessengerEXT,
     messages: Box<HostMessages>,
     pool: vk::CommandPool,
+    /// Command buffers [`TestHost::submit_and_wait`] finished with, reset for the next
+    /// [`TestHost::begin`]: reused rather than freed, as a host's frame loop does (the
+    /// validation layer of Vulkan SDK 1.3.239 keeps state of every command buffer ever
+    /// freed, which a loop allocating one per frame would count as its own growth).
+    spare: std::sync::Mutex<Vec<vk::CommandBuffer>>,
 }
 
 /// What a failed host set-up step says.
@@ -246,6 +251,7 @@ impl TestHost {
             messenger,
             messages,
             pool,
+            spare: std::sync::Mutex::new(Vec::new()),
         })
     }
 
@@ -270,15 +276,22 @@ impl TestHost {
         &self.messages
     }
 
-    /// Allocates a primary command buffer from the host's pool and begins it.
+    /// Takes a primary command buffer of the host's pool (a spare one, or a new one) and
+    /// begins it.
     pub fn begin(&self) -> HostResult<vk::CommandBuffer> {
-        let alloc = vk::CommandBufferAllocateInfo::default()
-            .command_pool(self.pool)
-            .level(vk::CommandBufferLevel::PRIMARY)
-            .command_buffer_count(1);
-        // SAFETY: the pool is the host's and used from this thread only.
-        let cmd = unsafe { self.device.allocate_command_buffers(&alloc) }
-            .map_err(vk_err("vkAllocateCommandBuffers"))?[0];
+        let spare = self.spare.lock().unwrap_or_else(|p| p.into_inner()).pop();
+        let cmd = match spare {
+            Some(cmd) => cmd,
+            None => {
+                let alloc = vk::CommandBufferAllocateInfo::default()
+                    .command_pool(self.pool)
+                    .level(vk::CommandBufferLevel::PRIMARY)
+                    .command_buffer_count(1);
+                // SAFETY: the pool is the host's and used from this thread only.
+                unsafe { self.device.allocate_command_buffers(&alloc) }
+                    .map_err(vk_err("vkAllocateCommandBuffers"))?[0]
+            }
+        };
         let begin = vk::CommandBufferBeginInfo::default()
             .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
         unsafe { self.device.begin_command_buffer(cmd, &begin) }
@@ -286,7 +299,8 @@ impl TestHost {
         Ok(cmd)
     }
 
-    /// Ends `cmd`, submits it with `waits` and `signals`, waits on a fence, and frees it.
+    /// Ends `cmd`, submits it with `waits` and `signals`, waits on a fence, and keeps it,
+    /// reset, for the next [`TestHost::begin`].
     pub fn submit_and_wait(
         &self,
         cmd: vk::CommandBuffer,
@@ -318,7 +332,16 @@ impl TestHost {
                         .map_err(vk_err("vkWaitForFences"))
                 });
             self.device.destroy_fence(fence, None);
-            self.device.free_command_buffers(self.pool, &[cmd]);
+            // After a failure it may still be pending: the pool frees it with the host.
+            if result.is_ok() {
+                self.device
+                    .reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty())
+                    .map_err(vk_err("vkResetCommandBuffer"))?;
+                self.spare
+                    .lock()
+                    .unwrap_or_else(|p| p.into_inner())
+                    .push(cmd);
+            }
             result
         }
     }

@@ -6,6 +6,8 @@
 //!   files of `shaders/lib/`.
 //! - [`convention`]: the clip-space convention and the projection matrices that follow it.
 //! - Shared WGSL goes in `shaders/lib/` and is pulled in with `#include "file.wgsl"`.
+//! - [`uniform_branches`]: the rule every shader keeps so that lavapipe 22.3 does not
+//!   recompile (and leak) it per draw — no branch decided by uniform data alone.
 #![deny(missing_docs)]
 
 pub mod compiler;
@@ -14,6 +16,7 @@ mod error;
 mod reflection;
 mod specialize;
 pub mod stencil_export;
+pub mod uniform_branches;
 mod vulkan;
 
 pub use compiler::PUSH_CONSTANT_LIMIT;

@@ -764,14 +764,14 @@ impl LightingRenderer {
         })
     }
 
-    /// Adds a compute pass averaging `factor`×`factor` blocks of `hdr` (supersampling's
-    /// resolve); returns the smaller image.
+    /// Adds a compute pass averaging blocks of `hdr` into an image of size `small`
+    /// (supersampling's resolve: `hdr` is a whole multiple of it, the factor); returns the
+    /// smaller image.
     pub fn add_downsample<'a>(
         &'a self,
         graph: &mut Graph<'a>,
         hdr: Handle<Image>,
         small: vk::Extent2D,
-        factor: u32,
     ) -> Handle<Image> {
         self.add_image_pass(
             graph,
@@ -779,7 +779,7 @@ impl LightingRenderer {
             hdr,
             ImageInfo::d2("hdr downsampled", HDR_FORMAT, small.width, small.height),
             |p| (&p.downsample, &p.downsample_layout),
-            vec![factor.max(1)],
+            Vec::new(),
         )
     }
 

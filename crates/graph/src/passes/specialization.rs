@@ -22,6 +22,8 @@ pub(crate) struct FrameConstants {
     light_kinds: u32,
     /// SHADOW_* of light i in bits 2i, 2i + 1.
     shadow_kinds: u32,
+    /// Bit i: light i is attenuated with distance.
+    attenuated: u32,
     environment: bool,
 }
 
@@ -31,9 +33,11 @@ impl FrameConstants {
         let light_count = frame.settings[2].min(MAX_LIGHTS as u32);
         let mut light_kinds = 0;
         let mut shadow_kinds = 0;
+        let mut attenuated = 0;
         for (i, light) in frame.lights.iter().take(light_count as usize).enumerate() {
             light_kinds |= (light.position[3] as u32 & 3) << (2 * i);
             shadow_kinds |= (light.attenuation[3] as u32 & 3) << (2 * i);
+            attenuated |= u32::from(light.diffuse[3] > 0.5) << i;
         }
         Self {
             model: frame.settings[0],
@@ -42,18 +46,21 @@ impl FrameConstants {
             pcf_radius: frame.settings[3],
             light_kinds,
             shadow_kinds,
+            attenuated,
             environment: frame.environment[0] > 0.5,
         }
     }
 }
 
-/// What one material fixes in the forward shaders: `GpuMaterial::textures`.
+/// What one material fixes in the forward shaders: `GpuMaterial::textures`, and its
+/// Cook-Torrance Fresnel mode (`GpuMaterial::specular` w).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub(crate) struct MaterialConstants {
     textures: u32,
     texcoord1: u32,
     alpha_mode: u32,
     vertex_colors: bool,
+    schlick: bool,
 }
 
 impl MaterialConstants {
@@ -78,6 +85,7 @@ impl MaterialConstants {
             texcoord1,
             alpha_mode,
             vertex_colors: vertex_colors != 0,
+            schlick: material.specular[3] > 0.5,
         }
     }
 }
@@ -93,7 +101,7 @@ pub(crate) struct ForwardConstants {
 
 impl ForwardConstants {
     /// The `override` names of specialization.wgsl with their values.
-    pub(crate) fn values(&self) -> [(&'static str, f64); 11] {
+    pub(crate) fn values(&self) -> [(&'static str, f64); 13] {
         let (f, m) = (&self.frame, &self.material);
         [
             ("LIGHTING_MODEL", f.model as f64),
@@ -101,12 +109,14 @@ impl ForwardConstants {
             ("LIGHT_COUNT", f.light_count as f64),
             ("LIGHT_KINDS", f.light_kinds as f64),
             ("SHADOW_KINDS", f.shadow_kinds as f64),
+            ("LIGHT_ATTENUATED", f.attenuated as f64),
             ("PCF_RADIUS", f.pcf_radius as f64),
             ("HAS_ENVIRONMENT", bool_value(f.environment)),
             ("MATERIAL_TEXTURES", m.textures as f64),
             ("MATERIAL_TEXCOORD1", m.texcoord1 as f64),
             ("MATERIAL_ALPHA_MODE", m.alpha_mode as f64),
             ("MATERIAL_VERTEX_COLORS", bool_value(m.vertex_colors)),
+            ("MATERIAL_SCHLICK", bool_value(m.schlick)),
         ]
     }
 
@@ -143,7 +153,7 @@ mod tests {
     use bytemuck::Zeroable;
 
     #[test]
-    fn light_and_shadow_kinds_are_packed_two_bits_per_light() {
+    fn light_and_shadow_kinds_are_packed_two_bits_per_light_and_attenuation_one() {
         let mut frame = GpuFrame::zeroed();
         frame.settings = [2, 0x45, 3, 1];
         frame.environment = [1.0, 1.0, 5.0, 0.0];
@@ -152,12 +162,14 @@ mod tests {
             let mut l = GpuLight::zeroed();
             l.position[3] = *kind;
             l.attenuation[3] = *shadow;
+            l.diffuse[3] = if i == 1 || i == 3 { 1.0 } else { 0.0 };
             frame.lights[i] = l;
         }
         let c = FrameConstants::of(&frame);
         // Light 3 is past the count: not part of the key.
         assert_eq!(c.light_kinds, 0b10_01_00);
         assert_eq!(c.shadow_kinds, 0b00_10_01);
+        assert_eq!(c.attenuated, 0b010);
         assert_eq!(
             (c.model, c.flags, c.light_count, c.pcf_radius),
             (2, 0x45, 3, 1)

@@ -3,17 +3,20 @@
 //! 1. upload the equirectangular image (RGBA16F, one level);
 //! 2. `equirect_to_cube`: every cube texel looks up its direction's equirect texel;
 //! 3. the cube's mip chain by blits (the other passes sample it with a solid-angle LOD);
-//! 4. `ibl_irradiance` (one dispatch), `ibl_prefilter` (one dispatch per level) and
-//!    `ibl_brdf_lut` (into a buffer of packed halves, then copied into the RG16F table).
+//! 4. `ibl_irradiance` (one dispatch), `ibl_prefilter` (one dispatch per level: `copy` for
+//!    level 0, `main` for the others) and `ibl_brdf_lut` (into a buffer of packed halves,
+//!    then copied into the RG16F table).
 //!
-//! Bindings (set 0, push descriptors; push constants in brackets):
+//! Bindings (set 0, push descriptors; push constants in brackets). The sample counts are
+//! pipeline constants (`SAMPLE_COUNT`), not push constants: a loop bounded by a push
+//! constant makes lavapipe 22.3 recompile the shader at every dispatch (docs/lavapipe.md).
 //!
 //! | shader | 0 | 1 | 2 | push |
 //! |---|---|---|---|---|
 //! | `equirect_to_cube` | equirect `texture_2d<f32>` | sampler (repeat u, clamp v) | cube level 0 `texture_storage_2d_array<rgba16float, write>` | — |
-//! | `ibl_irradiance` | environment `texture_cube<f32>` | sampler | irradiance (2D array view) | `sample_count: u32` |
-//! | `ibl_prefilter` | environment `texture_cube<f32>` | sampler | prefiltered level k (2D array view) | `roughness: f32, sample_count: u32` |
-//! | `ibl_brdf_lut` | `array<u32>` storage buffer (`pack2x16float(A, B)`, row-major) | | | `width, height, sample_count: u32` |
+//! | `ibl_irradiance` | environment `texture_cube<f32>` | sampler | irradiance (2D array view) | — |
+//! | `ibl_prefilter` | environment `texture_cube<f32>` | sampler | prefiltered level k (2D array view) | `roughness: f32` |
+//! | `ibl_brdf_lut` | `array<u32>` storage buffer (`pack2x16float(A, B)`, row-major) | | | `width, height: u32` |
 
 use super::compute::{Descriptor, Kernel};
 use super::equirect::EquirectImage;
@@ -98,8 +101,14 @@ pub(crate) fn bake(
     source: &EquirectImage,
     params: &EnvironmentParams,
 ) -> Result<u32, TextureError> {
-    let [to_cube, irradiance, prefilter, lut] = modules().map(|m| Kernel::new(ctx, m));
-    let (to_cube, irradiance, prefilter, lut) = (to_cube?, irradiance?, prefilter?, lut?);
+    let sampling = |module, samples: u32| {
+        Kernel::specialized(ctx, module, "main", &[("SAMPLE_COUNT", samples as f64)])
+    };
+    let to_cube = Kernel::new(ctx, &builtin::EQUIRECT_TO_CUBE)?;
+    let irradiance = sampling(&builtin::IBL_IRRADIANCE, params.irradiance_samples)?;
+    let prefilter = sampling(&builtin::IBL_PREFILTER, params.prefilter_samples)?;
+    let prefilter_copy = Kernel::specialized(ctx, &builtin::IBL_PREFILTER, "copy", &[])?;
+    let lut = sampling(&builtin::IBL_BRDF_LUT, params.brdf_samples)?;
     let equirect = Image::new(
         ctx,
         &ImageDesc::d2(
@@ -211,18 +220,24 @@ pub(crate) fn bake(
             ctx,
             cmd,
             &[env[0], env[1], Descriptor::Storage(irradiance_view.raw())],
-            &push_bytes(&[params.irradiance_samples]),
+            &[],
             [n, n, 6],
         );
         dispatches += 1;
         for (level, view) in prefiltered_views.iter().enumerate() {
             let n = (params.prefiltered_size >> level).max(1);
             let roughness = params.roughness_of_level(level as u32);
-            prefilter.dispatch(
+            // Roughness 0 is the environment itself.
+            let kernel = if roughness > 0.0 {
+                &prefilter
+            } else {
+                &prefilter_copy
+            };
+            kernel.dispatch(
                 ctx,
                 cmd,
                 &[env[0], env[1], Descriptor::Storage(view.raw())],
-                &push_bytes(&[roughness.to_bits(), params.prefilter_samples]),
+                &push_bytes(&[roughness.to_bits()]),
                 [n, n, 6],
             );
             dispatches += 1;
@@ -231,7 +246,7 @@ pub(crate) fn bake(
             ctx,
             cmd,
             &[Descriptor::Buffer(lut_buffer.raw())],
-            &push_bytes(&[lut_size, lut_size, params.brdf_samples]),
+            &push_bytes(&[lut_size, lut_size]),
             [lut_size, lut_size, 1],
         );
         dispatches += 1;

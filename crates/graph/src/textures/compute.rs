@@ -3,8 +3,8 @@
 
 use super::error::TextureError;
 use ash::vk;
-use ashlight_device::{Context, Pipeline, PipelineLayout};
-use ashlight_shaders::ShaderModule;
+use ashlight_device::{Context, Pipeline, PipelineLayout, ShaderStage};
+use ashlight_shaders::{ShaderModule, Specializable, Stage};
 
 /// A descriptor of set 0.
 #[derive(Clone, Copy)]
@@ -19,7 +19,7 @@ pub(crate) enum Descriptor {
     Buffer(vk::Buffer),
 }
 
-/// A compute pipeline built from a built-in shader's `main`.
+/// A compute pipeline built from an entry point of a built-in shader.
 pub(crate) struct Kernel {
     layout: PipelineLayout,
     pipeline: Pipeline,
@@ -30,6 +30,17 @@ pub(crate) struct Kernel {
 impl Kernel {
     /// Builds the pipeline of `module`'s `main` entry point.
     pub(crate) fn new(ctx: &Context, module: &ShaderModule) -> Result<Self, TextureError> {
+        Self::specialized(ctx, module, "main", &[])
+    }
+
+    /// Builds the pipeline of `module`'s entry point `entry_name` with `constants` for its
+    /// `override`s (none: the module's own SPIR-V, compiled at build time).
+    pub(crate) fn specialized(
+        ctx: &Context,
+        module: &ShaderModule,
+        entry_name: &'static str,
+        constants: &[(&str, f64)],
+    ) -> Result<Self, TextureError> {
         let push_fns = ctx
             .push_descriptor()
             .cloned()
@@ -37,14 +48,26 @@ impl Kernel {
                 what: "the environment compute passes",
                 extension: "VK_KHR_push_descriptor",
             })?;
-        let entry = module
-            .entry_point("main")
-            .ok_or_else(|| TextureError::MissingEntryPoint {
-                shader: module.name.to_string(),
-                entry: "main",
-            })?;
+        let entry =
+            module
+                .entry_point(entry_name)
+                .ok_or_else(|| TextureError::MissingEntryPoint {
+                    shader: module.name.to_string(),
+                    entry: entry_name,
+                })?;
         let layout = module.pipeline_layout(ctx, true)?;
-        let pipeline = Pipeline::compute(ctx, &layout, &module.name, entry.stage())?;
+        let pipeline = if constants.is_empty() {
+            Pipeline::compute(ctx, &layout, &module.name, entry.stage())?
+        } else {
+            let spirv = Specializable::builtin(&module.name)
+                .and_then(|s| s.spirv(Stage::Compute, entry_name, constants))
+                .map_err(|e| TextureError::Shader(Box::new(e)))?;
+            let stage = ShaderStage {
+                spirv: &spirv,
+                entry_point: entry_name,
+            };
+            Pipeline::compute(ctx, &layout, &module.name, stage)?
+        };
         Ok(Self {
             layout,
             pipeline,

@@ -55,6 +55,9 @@ pub enum TextureError {
         /// The entry point.
         entry: &'static str,
     },
+    /// A built-in shader could not be specialized (a build problem).
+    #[error(transparent)]
+    Shader(Box<ashlight_shaders::ShaderError>),
     /// A Vulkan operation failed.
     #[error(transparent)]
     Device(#[from] ashlight_device::DeviceError),

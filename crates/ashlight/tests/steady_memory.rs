@@ -1,0 +1,242 @@
+//! Long runs stay flat: a renderer that draws frame after frame — owned device or embedded in
+//! a host (both synchronisation modes), a static scene or one whose light and camera move
+//! every frame (shadow maps redrawn), MSAA forward and deferred, with and without an
+//! environment map — holds, after a warm-up of 50 frames, the same live Vulkan objects and
+//! device memory 500 frames later, and its process at most 2 MiB more resident memory
+//! (lavapipe, validation on).
+//!
+//! The tests take turns (one lock): each measures the whole process's resident memory.
+
+use ashlight::device::test_host::TestHost;
+use ashlight::device::{vk, Access, Context, ContextDesc, Requirements};
+use ashlight::{
+    builtin, HostTarget, MsaaShading, Readback, RenderOptions, RenderScene, Renderer, ShadowMode,
+};
+use ashlight_graph::passes::LightKind;
+use glam::Vec3;
+use std::path::Path;
+use std::sync::Mutex;
+
+#[path = "support/steady.rs"]
+mod steady;
+
+use steady::{Held, MEASURED, WARM_UP};
+
+const _: () = assert!(MEASURED.is_multiple_of(PERIOD));
+
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
+/// Runs `frame` for the warm-up and the measured frames; fails if the measured frames left
+/// `renderer`'s context more Vulkan objects or device memory, or the process more resident
+/// memory, than [`Held::assert_no_growth_to`] allows.
+fn assert_steady(what: &str, renderer: &mut Renderer, mut frame: impl FnMut(&mut Renderer, u64)) {
+    for i in 0..WARM_UP {
+        frame(renderer, i);
+    }
+    let before = Held::now(renderer.context());
+    for i in WARM_UP..WARM_UP + MEASURED {
+        frame(renderer, i);
+    }
+    before.assert_no_growth_to(&Held::now(renderer.context()), what);
+}
+
+/// A renderer on a validated test context of its own.
+fn owned_renderer() -> Renderer {
+    let ctx = Context::new(ContextDesc::for_tests()).expect("a Vulkan device");
+    Renderer::with_context(ctx).unwrap()
+}
+
+fn small() -> RenderOptions {
+    RenderOptions {
+        width: 48,
+        height: 48,
+        ..RenderOptions::default()
+    }
+}
+
+fn assert_clean(renderer: &Renderer) {
+    renderer.context().validation().assert_clean();
+}
+
+#[test]
+fn rendering_one_scene_frame_after_frame_holds_steady() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner());
+    let mut renderer = owned_renderer();
+    // Gouraud shading lights every vertex: the shader Mesa 22.3 recompiled at every bind.
+    let scene = builtin::load("teapot-gouraud-specular").unwrap();
+    let options = small();
+    assert_steady("a static scene", &mut renderer, |r, _| {
+        r.render(&scene, &options, Readback::Ldr8).unwrap();
+    });
+    assert_clean(&renderer);
+}
+
+/// The motions repeat every this many frames, a divisor of [`MEASURED`]: both measurements
+/// see the same phase (which transients a frame needs depends on where things are).
+const PERIOD: u64 = 100;
+
+/// Frame `i`'s place in the motions' period, in radians.
+fn phase(i: u64) -> f32 {
+    (i % PERIOD) as f32 / PERIOD as f32 * std::f32::consts::TAU
+}
+
+/// `scene` with its first light moved around its position by frame `i`.
+fn light_moved(scene: &RenderScene, i: u64) -> RenderScene {
+    let mut moved = scene.clone();
+    let angle = phase(i);
+    let offset = Vec3::new(angle.cos(), 0.0, angle.sin()) * 0.3;
+    let light = moved.lights.first_mut().expect("the scene has a light");
+    light.kind = match light.kind {
+        LightKind::Point { position } => LightKind::Point {
+            position: position + offset,
+        },
+        LightKind::Spot {
+            position,
+            axis,
+            cutoff,
+            exponent,
+        } => LightKind::Spot {
+            position: position + offset,
+            axis,
+            cutoff,
+            exponent,
+        },
+        LightKind::Directional { direction } => LightKind::Directional {
+            direction: direction + offset,
+        },
+    };
+    moved
+}
+
+#[test]
+fn a_moving_light_and_camera_redraw_the_shadow_maps_and_hold_steady() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner());
+    let mut renderer = owned_renderer();
+    let scene = builtin::load("shadows-map").unwrap();
+    assert_steady(
+        "a moving light and camera, shadow maps and planar shadows",
+        &mut renderer,
+        |renderer, i| {
+            let mut options = small();
+            options.shadows = Some(ShadowMode::Both);
+            options.camera.azimuth_deg = Some(phase(i).to_degrees());
+            let out = renderer
+                .render(&light_moved(&scene, i), &options, Readback::Ldr8)
+                .unwrap();
+            let shadow_passes = out
+                .timings
+                .passes
+                .iter()
+                .filter(|(name, ..)| name.starts_with("shadow map"))
+                .count();
+            assert_eq!(
+                shadow_passes, 6,
+                "frame {i} moved the light: its cube shadow map is drawn again"
+            );
+        },
+    );
+    assert_clean(&renderer);
+}
+
+#[test]
+fn msaa_forward_and_deferred_with_and_without_an_environment_hold_steady() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner());
+    let mut renderer = owned_renderer();
+    let scene = builtin::load("torus-textured").unwrap();
+    let hdri = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/assets/environment/spiaggia_di_mondello_1k.hdr");
+    // Four settings in turn, every frame another.
+    let settings = [
+        (MsaaShading::Forward, None),
+        (MsaaShading::Deferred, None),
+        (MsaaShading::Deferred, Some(hdri.clone())),
+        (MsaaShading::Forward, Some(hdri)),
+    ];
+    assert_steady(
+        "MSAA forward and deferred, with and without an environment",
+        &mut renderer,
+        |renderer, i| {
+            let (shading, hdri) = &settings[i as usize % settings.len()];
+            let options = RenderOptions {
+                msaa: 4,
+                msaa_shading: *shading,
+                hdri: hdri.clone(),
+                ..small()
+            };
+            renderer.render(&scene, &options, Readback::Ldr8).unwrap();
+        },
+    );
+    assert_clean(&renderer);
+}
+
+/// A host with its own device and a 48×48 image, and ashlight embedded in it.
+fn embedded() -> (TestHost, ashlight::device::test_host::HostImage, Renderer) {
+    let requirements = Requirements::get();
+    let host = TestHost::new(&requirements.renderer_extensions, None)
+        .unwrap_or_else(|e| panic!("GPU tests need a Vulkan 1.3 device with validation: {e}"));
+    let image = host
+        .create_image(
+            vk::Format::R8G8B8A8_UNORM,
+            vk::Extent2D {
+                width: 48,
+                height: 48,
+            },
+            vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC,
+        )
+        .unwrap();
+    // SAFETY: the host's handles are live and outlive the renderer (dropped first).
+    let renderer = unsafe { Renderer::from_external(host.external()) }.unwrap();
+    (host, image, renderer)
+}
+
+fn target(host: &TestHost, image: &ashlight::device::test_host::HostImage) -> HostTarget {
+    HostTarget {
+        image: image.image,
+        view: image.view,
+        format: image.format,
+        extent: image.extent,
+        before: Access::Nothing,
+        after: Access::TransferRead,
+        queue_family: host.queue_family,
+    }
+}
+
+/// Drops the renderer, then checks the host's messages (leaks at device destruction too).
+fn finish(host: TestHost, image: ashlight::device::test_host::HostImage, renderer: Renderer) {
+    assert_clean(&renderer);
+    drop(renderer);
+    host.destroy_image(image);
+    let messages = host.destroy();
+    assert_eq!(messages.errors(), 0, "{:?}", messages.messages());
+}
+
+#[test]
+fn a_host_recording_ashlight_into_its_command_buffers_holds_steady() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner());
+    let (host, image, mut renderer) = embedded();
+    let scene = builtin::load("teapot-gouraud-specular").unwrap();
+    let t = target(&host, &image);
+    assert_steady("record_into", &mut renderer, |renderer, _| {
+        let cmd = host.begin().unwrap();
+        // SAFETY: `cmd` is the host's, recording; the image is the host's and unused
+        // elsewhere; the host submits `cmd` once and releases the frame after its fence.
+        let token = unsafe { renderer.record_into(cmd, &scene, &small(), &t) }.unwrap();
+        host.submit_and_wait(cmd, &[], &[]).unwrap();
+        renderer.frame_finished(token).unwrap();
+    });
+    finish(host, image, renderer);
+}
+
+#[test]
+fn ashlight_submitting_into_a_hosts_images_holds_steady() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner());
+    let (host, image, mut renderer) = embedded();
+    let scene = builtin::load("teapot-gouraud-specular").unwrap();
+    let t = target(&host, &image);
+    assert_steady("submit_into", &mut renderer, |renderer, _| {
+        // SAFETY: the image is the host's, unused elsewhere; no semaphores.
+        let value = unsafe { renderer.submit_into(&scene, &small(), &t, &[], &[]) }.unwrap();
+        renderer.wait(value).unwrap();
+    });
+    finish(host, image, renderer);
+}
