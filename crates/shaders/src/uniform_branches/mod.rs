@@ -6,8 +6,8 @@
 //! uniform-buffer or push-constant values read at constant offsets, it clones the shader
 //! each time a draw or dispatch rebinds those buffers, replaces the loads by their current
 //! values and compiles the clone with LLVM. Neither the clone nor the compiled shader is
-//! ever freed, so a frame loop that binds its uniforms every frame grows by tens of kilobytes
-//! a frame and spends an LLVM compile on each (docs/lavapipe.md). Later Mesa releases cache
+//! ever freed, so a frame loop that binds its uniforms every frame grows by hundreds of
+//! kilobytes a frame and spends an LLVM compile on each (docs/lavapipe.md). Later Mesa releases cache
 //! the variants; ashlight must run on 22.3, so its shaders never give the driver the chance:
 //! a condition may depend on pipeline constants (`override`), on storage buffers, textures
 //! or shader inputs, but not on uniform data alone. [`uniform_branches`] finds the ones that
@@ -20,6 +20,9 @@
 
 use naga::valid::{FunctionInfo, ModuleInfo};
 use naga::{AddressSpace, Expression, Function, Handle, Module, Span, Statement};
+use value::{Class, Value};
+
+mod value;
 
 /// A branch whose condition is uniform data alone.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,130 +31,6 @@ pub struct UniformBranch {
     pub function: String,
     /// Where its condition is in the module's source.
     pub span: Span,
-}
-
-/// What a value is computed from, ordered: combining two takes the larger.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-enum Class {
-    /// Literals, constants and pipeline constants only.
-    Constant,
-    /// Uniform-buffer or push-constant loads and constants.
-    Uniform,
-    /// Anything a draw's inputs, storage buffers or textures decide.
-    Varying,
-}
-
-/// The class of a value, per component: the driver sees each member of a struct and each
-/// component of a vector as a value of its own, so a struct built from a texture sample and
-/// a uniform keeps the uniform's class in the uniform's member.
-#[derive(Clone, Debug, PartialEq, Eq)]
-enum Value {
-    /// Every component has this class.
-    Leaf(Class),
-    /// Component `i` is `fields[i]`; those past the end are `rest`.
-    Fields { fields: Vec<Value>, rest: Class },
-}
-
-impl Value {
-    const CONSTANT: Value = Value::Leaf(Class::Constant);
-
-    /// The class of the whole value: its largest component's.
-    fn flat(&self) -> Class {
-        match self {
-            Value::Leaf(c) => *c,
-            Value::Fields { fields, rest } => {
-                fields.iter().map(Value::flat).fold(*rest, Class::max)
-            }
-        }
-    }
-
-    /// How deeply components nest in this value.
-    fn depth(&self) -> usize {
-        match self {
-            Value::Leaf(_) => 0,
-            Value::Fields { fields, .. } => 1 + fields.iter().map(Value::depth).max().unwrap_or(0),
-        }
-    }
-
-    /// This value, or its flat class where components nest deeper than any shader's types
-    /// do (a safe over-approximation that keeps the fixed point finite).
-    fn bounded(self) -> Value {
-        const MAX_DEPTH: usize = 8;
-        if self.depth() > MAX_DEPTH {
-            Value::Leaf(self.flat())
-        } else {
-            self
-        }
-    }
-
-    /// Component `i`.
-    fn field(&self, i: usize) -> Value {
-        match self {
-            Value::Leaf(_) => self.clone(),
-            Value::Fields { fields, rest } => fields.get(i).cloned().unwrap_or(Value::Leaf(*rest)),
-        }
-    }
-
-    /// What either value may be, component by component.
-    fn join(&self, other: &Value) -> Value {
-        match (self, other) {
-            (Value::Leaf(a), Value::Leaf(b)) => Value::Leaf(*a.max(b)),
-            (Value::Leaf(c), fields @ Value::Fields { .. })
-            | (fields @ Value::Fields { .. }, Value::Leaf(c)) => {
-                fields.map_leaves(&|leaf| leaf.max(*c))
-            }
-            (
-                Value::Fields {
-                    fields: a,
-                    rest: ra,
-                },
-                Value::Fields {
-                    fields: b,
-                    rest: rb,
-                },
-            ) => Value::Fields {
-                fields: (0..a.len().max(b.len()))
-                    .map(|i| self.field(i).join(&other.field(i)))
-                    .collect(),
-                rest: *ra.max(rb),
-            },
-        }
-    }
-
-    fn map_leaves(&self, f: &dyn Fn(Class) -> Class) -> Value {
-        match self {
-            Value::Leaf(c) => Value::Leaf(f(*c)),
-            Value::Fields { fields, rest } => Value::Fields {
-                fields: fields.iter().map(|v| v.map_leaves(f)).collect(),
-                rest: f(*rest),
-            },
-        }
-    }
-
-    /// This value with `value` joined into the component at `path` (`None` steps: an index
-    /// only known at run time, so every component there).
-    fn joined_at(&self, path: &[Option<usize>], value: &Value) -> Value {
-        let Some((step, deeper)) = path.split_first() else {
-            return self.join(value);
-        };
-        let (mut fields, rest) = match self {
-            Value::Leaf(c) => (Vec::new(), *c),
-            Value::Fields { fields, rest } => (fields.clone(), *rest),
-        };
-        match step {
-            Some(i) => {
-                if fields.len() <= *i {
-                    fields.resize(*i + 1, Value::Leaf(rest));
-                }
-                fields[*i] = fields[*i].joined_at(deeper, value);
-                Value::Fields { fields, rest }
-            }
-            None => {
-                let whole = Value::Fields { fields, rest };
-                whole.map_leaves(&|c| c.max(value.flat()))
-            }
-        }
-    }
 }
 
 /// The facts the fixed point gathers, per function of the module's arena.
