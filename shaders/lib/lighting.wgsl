@@ -9,13 +9,13 @@
 
 const PI: f32 = 3.14159265358979;
 
-// pow(x, f) with the robust rules of S3.9: 1 when f = 0, 0 when x <= 0. (pow(x, 0) is 1 for
-// x > 0; f is a material's, so it picks with select(), never a branch: docs/lavapipe.md.)
+// pow(x, f) with the robust rules of S3.9: 1 when f = 0, 0 when x <= 0. (f is a material's:
+// it picks with select(), never a branch, docs/lavapipe.md.)
 fn safe_pow(x: f32, f: f32) -> f32 {
     if x <= 0.0 {
         return select(0.0, 1.0, f == 0.0);
     }
-    return pow(x, f);
+    return select(pow(x, f), 1.0, f == 0.0);
 }
 
 // x^5 by multiplication (Schlick's Fresnel): pow() costs an exp2 and a log2 per lane on a

@@ -1,18 +1,20 @@
 //! Long runs stay flat: a renderer that draws frame after frame — owned device or embedded in
 //! a host (both synchronisation modes), a static scene or one whose light and camera move
 //! every frame (shadow maps redrawn), MSAA forward and deferred, with and without an
-//! environment map — holds, after a warm-up of 50 frames, the same live Vulkan objects and
-//! device memory 500 frames later, and its process at most 2 MiB more resident memory
-//! (lavapipe, validation on).
+//! environment map, every lighting model and shading mode, tone maps, supersampling and
+//! AOVs — holds, after a warm-up of 50 frames, no more live Vulkan objects and device memory
+//! 500 frames later, and its process at most 2 MiB more resident memory (lavapipe,
+//! validation on). A loop that keeps one buffer a frame fails the same check.
 //!
 //! The tests take turns (one lock): each measures the whole process's resident memory.
 
 use ashlight::device::test_host::TestHost;
 use ashlight::device::{vk, Access, Context, ContextDesc, Requirements};
 use ashlight::{
-    builtin, HostTarget, MsaaShading, Readback, RenderOptions, RenderScene, Renderer, ShadowMode,
+    builtin, Aov, HostTarget, MsaaShading, PhongMode, Readback, RenderOptions, RenderScene,
+    Renderer, ShadingModel, ShadowMode, Tonemap,
 };
-use ashlight_graph::passes::LightKind;
+use ashlight_graph::passes::{LightDesc, LightKind};
 use glam::Vec3;
 use std::path::Path;
 use std::sync::Mutex;
@@ -145,7 +147,8 @@ fn msaa_forward_and_deferred_with_and_without_an_environment_hold_steady() {
     let scene = builtin::load("torus-textured").unwrap();
     let hdri = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../tests/assets/environment/spiaggia_di_mondello_1k.hdr");
-    // Four settings in turn, every frame another.
+    // Four settings in turn, every frame another. (Deferred shading needs a transparent
+    // background where an environment would be drawn behind the scene.)
     let settings = [
         (MsaaShading::Forward, None),
         (MsaaShading::Deferred, None),
@@ -157,16 +160,104 @@ fn msaa_forward_and_deferred_with_and_without_an_environment_hold_steady() {
         &mut renderer,
         |renderer, i| {
             let (shading, hdri) = &settings[i as usize % settings.len()];
+            let deferred = *shading == MsaaShading::Deferred;
             let options = RenderOptions {
                 msaa: 4,
                 msaa_shading: *shading,
                 hdri: hdri.clone(),
+                transparent: deferred && hdri.is_some(),
                 ..small()
             };
-            renderer.render(&scene, &options, Readback::Ldr8).unwrap();
+            let out = renderer.render(&scene, &options, Readback::Ldr8).unwrap();
+            let shaded_deferred = out
+                .timings
+                .passes
+                .iter()
+                .any(|(name, ..)| name.starts_with("deferred shading"));
+            assert_eq!(shaded_deferred, deferred, "frame {i}: {options:?}");
         },
     );
     assert_clean(&renderer);
+}
+
+#[test]
+fn every_lighting_model_mode_and_output_holds_steady() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner());
+    let mut renderer = owned_renderer();
+    // Cook-Torrance tori under five lights, and an attenuated spot light.
+    let mut scene = builtin::load("tori").unwrap();
+    let mut spot = LightDesc::new(
+        LightKind::Spot {
+            position: Vec3::new(0.0, 3.0, 3.0),
+            axis: Vec3::new(0.0, -1.0, -1.0).normalize(),
+            cutoff: 30f32.to_radians(),
+            exponent: 4.0,
+        },
+        Vec3::splat(0.5),
+    );
+    spot.attenuation = Some(Vec3::new(1.0, 0.1, 0.01));
+    scene.lights.push(spot);
+    let gouraud = (Some(ShadingModel::Phong), Some(PhongMode::Gouraud));
+    let flat = (Some(ShadingModel::Phong), Some(PhongMode::Flat));
+    // Five settings in turn (a divisor of the measured frames), every frame another.
+    let variants: [RenderOptions; 5] = [
+        RenderOptions {
+            tonemap: Tonemap::Aces,
+            aovs: vec![Aov::Depth, Aov::Normal, Aov::Albedo, Aov::Instance],
+            ..small()
+        },
+        RenderOptions {
+            shading: gouraud.0,
+            phong_mode: gouraud.1,
+            tonemap: Tonemap::Reinhard,
+            ..small()
+        },
+        RenderOptions {
+            shading: flat.0,
+            phong_mode: flat.1,
+            transparent: true,
+            tonemap: Tonemap::None,
+            ..small()
+        },
+        RenderOptions {
+            shading: Some(ShadingModel::Gltf),
+            ssaa: 2,
+            ..small()
+        },
+        RenderOptions {
+            shading: Some(ShadingModel::Phong),
+            wireframe: Some(true),
+            ..small()
+        },
+    ];
+    assert_steady(
+        "every lighting model, shading mode, tone map, supersampling and AOVs",
+        &mut renderer,
+        |renderer, i| {
+            let options = &variants[i as usize % variants.len()];
+            renderer.render(&scene, options, Readback::Ldr8).unwrap();
+        },
+    );
+    assert_clean(&renderer);
+}
+
+#[test]
+#[should_panic(expected = "frames later")]
+fn a_loop_that_keeps_an_object_a_frame_fails_the_check() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner());
+    let mut renderer = owned_renderer();
+    let scene = builtin::load("teapot-unlit").unwrap();
+    let mut kept = Vec::new();
+    assert_steady("a leaking loop", &mut renderer, |renderer, _| {
+        renderer.render(&scene, &small(), Readback::Ldr8).unwrap();
+        let desc = ashlight::device::BufferDesc {
+            name: "leaked",
+            size: 256,
+            usage: vk::BufferUsageFlags::STORAGE_BUFFER,
+            location: ashlight::device::MemoryLocation::GpuOnly,
+        };
+        kept.push(ashlight::device::Buffer::new(renderer.context(), &desc).unwrap());
+    });
 }
 
 /// A host with its own device and a 48×48 image, and ashlight embedded in it.

@@ -880,7 +880,6 @@ impl Context {
     }
 
     /// Counts an object destroyed without the deferred queue (which counts its own).
-    #[cfg_attr(not(feature = "window"), allow(dead_code))]
     pub(crate) fn destroyed(&self, kind: ObjectKind) {
         self.shared.deferred.live.destroyed(kind);
     }

@@ -85,11 +85,13 @@ impl DeferredQueue {
         let info = vk::SemaphoreCreateInfo::default().push_next(&mut kind);
         // SAFETY: `device` is live; the semaphore is destroyed in `destroy_semaphore`.
         let timeline = unsafe { device.create_semaphore(&info, None) }.vk("vkCreateSemaphore")?;
+        let live = LiveCounters::default();
+        live.created(ObjectKind::Semaphore);
         Ok(Self {
             timeline,
             submitted: AtomicU64::new(0),
             pending: Mutex::new(Vec::new()),
-            live: LiveCounters::default(),
+            live,
         })
     }
 
@@ -196,5 +198,6 @@ impl DeferredQueue {
     /// No submission may signal or wait on the semaphore any more.
     pub(crate) unsafe fn destroy_semaphore(&self, device: &ash::Device) {
         device.destroy_semaphore(self.timeline, None);
+        self.live.destroyed(ObjectKind::Semaphore);
     }
 }

@@ -264,6 +264,7 @@ impl<'c> TempModule<'c> {
         // SAFETY: `spirv` is a SPIR-V module (magic checked; naga validated it).
         let raw =
             unsafe { ctx.device().create_shader_module(&info, None) }.vk("vkCreateShaderModule")?;
+        ctx.created(ObjectKind::ShaderModule);
         Ok(Self { ctx, raw })
     }
 }
@@ -272,6 +273,7 @@ impl Drop for TempModule<'_> {
     fn drop(&mut self) {
         // SAFETY: modules may be destroyed once the pipelines using them are created.
         unsafe { self.ctx.device().destroy_shader_module(self.raw, None) };
+        self.ctx.destroyed(ObjectKind::ShaderModule);
     }
 }
 

@@ -13,6 +13,7 @@
 
 use crate::context::Context;
 use crate::error::{Result, VkResultExt};
+use crate::live::ObjectKind;
 use ash::vk;
 use std::sync::RwLockReadGuard;
 
@@ -118,11 +119,13 @@ impl Context {
                 .device()
                 .create_pipeline_cache(&info, None)
                 .vk("vkCreatePipelineCache")?;
+            self.created(ObjectKind::PipelineCache);
             let merged = self
                 .device()
                 .merge_pipeline_caches(self.shared.pipeline_cache, &[loaded])
                 .vk("vkMergePipelineCaches");
             self.device().destroy_pipeline_cache(loaded, None);
+            self.destroyed(ObjectKind::PipelineCache);
             merged?;
         }
         Ok(true)

@@ -287,7 +287,8 @@ impl TestHost {
                     .command_pool(self.pool)
                     .level(vk::CommandBufferLevel::PRIMARY)
                     .command_buffer_count(1);
-                // SAFETY: the pool is the host's and used from this thread only.
+                // SAFETY: the pool is the host's; the host is used from one thread at a time
+                // (its methods are not meant to be called concurrently).
                 unsafe { self.device.allocate_command_buffers(&alloc) }
                     .map_err(vk_err("vkAllocateCommandBuffers"))?[0]
             }

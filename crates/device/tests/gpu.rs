@@ -4,7 +4,7 @@
 
 use ashlight_device::{
     vk, Access, Buffer, BufferDesc, Context, ContextDesc, DeviceError, DeviceSelector, FrameRing,
-    Image, ImageDesc, MemoryLocation,
+    Image, ImageDesc, MemoryLocation, ObjectKind, Sampler, SamplerDesc, TimestampPool,
 };
 
 use ashlight_device::testing::with_clean_context;
@@ -356,6 +356,66 @@ fn frames_in_flight_ring_and_deferred_destruction() {
             .read_image(&target, Access::TransferWrite, 0, 0)
             .unwrap();
         assert_eq!(back.rgba_f32(1, 1), [5.0, 0.0, 0.0, 1.0]);
+    });
+}
+
+#[test]
+fn live_objects_count_what_is_created_and_destroyed() {
+    with_clean_context(|ctx| {
+        let start = ctx.live_objects();
+        assert_eq!(
+            start.count(ObjectKind::Semaphore),
+            1,
+            "the context's timeline"
+        );
+        let buffer = Buffer::new(
+            ctx,
+            &BufferDesc {
+                name: "counted",
+                size: 64,
+                usage: vk::BufferUsageFlags::TRANSFER_DST,
+                location: MemoryLocation::GpuOnly,
+            },
+        )
+        .unwrap();
+        let usage = COPY | vk::ImageUsageFlags::SAMPLED;
+        let image = Image::new(
+            ctx,
+            &ImageDesc::d2("counted", vk::Format::R8G8B8A8_UNORM, 4, 4, usage),
+        )
+        .unwrap();
+        let sampler = Sampler::new(ctx, &SamplerDesc::default()).unwrap();
+        let queries = TimestampPool::new(ctx, 4).unwrap();
+        let ring = FrameRing::new(ctx, 2).unwrap();
+        let held = ctx.live_objects();
+        for (kind, more) in [
+            (ObjectKind::Buffer, 1),
+            (ObjectKind::Image, 1),
+            (ObjectKind::ImageView, 1),
+            (ObjectKind::Sampler, 1),
+            (ObjectKind::QueryPool, 1),
+            (ObjectKind::CommandPool, 2),
+        ] {
+            assert_eq!(held.count(kind), start.count(kind) + more, "{kind:?}");
+        }
+        assert!(held.grew_since(&start) && held.allocations >= start.allocations + 2);
+        drop((buffer, image, sampler, queries, ring));
+        let dropped = ctx.live_objects();
+        assert_eq!(
+            dropped.pending_destruction, 7,
+            "dropped objects wait for the GPU"
+        );
+        ctx.wait_idle().unwrap();
+        let end = ctx.live_objects();
+        assert_eq!(end.pending_destruction, 0);
+        // gpu-allocator keeps the memory block it made for reuse; everything else is gone.
+        assert_eq!(
+            (end.total(), end.allocations),
+            (start.total(), start.allocations)
+        );
+        for kind in ObjectKind::ALL {
+            assert_eq!(end.count(kind), start.count(kind), "{kind:?}");
+        }
     });
 }
 

@@ -10,15 +10,16 @@ pub const MEASURED: u64 = 500;
 /// The most resident memory those frames may add.
 pub const MAX_GROWTH_BYTES: u64 = 2 << 20;
 
-/// The process's resident memory (Linux `VmRSS`).
+/// The process's resident anonymous memory (Linux `RssAnon`): the heap and the driver's
+/// allocations, without the pages of libraries read in late (LLVM, the validation layer).
 pub fn resident_bytes() -> u64 {
     let status = std::fs::read_to_string("/proc/self/status").expect("/proc/self/status");
     let kb: u64 = status
         .lines()
-        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .find_map(|l| l.strip_prefix("RssAnon:"))
         .and_then(|v| v.split_whitespace().next())
         .and_then(|v| v.parse().ok())
-        .expect("VmRSS in /proc/self/status");
+        .expect("RssAnon in /proc/self/status");
     kb * 1024
 }
 

@@ -234,14 +234,14 @@ fn shade_kind(
     let material = scene.group_materials[g as usize];
     PipelineKind::DeferredShade {
         surface_passes,
-        constants: ForwardConstants {
+        constants: ForwardConstants::new(
             frame,
-            material: scene
+            scene
                 .material_constants
                 .get(material as usize)
                 .copied()
                 .unwrap_or_default(),
-        },
+        ),
     }
 }
 

@@ -319,14 +319,14 @@ pub(super) fn forward_kind(
         wireframe: settings.wireframe,
         blend: draw.blended,
         overlay: overlay && draw.blended,
-        constants: ForwardConstants {
+        constants: ForwardConstants::new(
             frame,
-            material: scene
+            scene
                 .material_constants
                 .get(draw.material as usize)
                 .copied()
                 .unwrap_or_default(),
-        },
+        ),
     }
 }
 

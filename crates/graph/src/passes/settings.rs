@@ -15,6 +15,17 @@ pub enum ShadingModel {
     Gltf,
 }
 
+impl ShadingModel {
+    /// Its id in frame.wgsl (`MODEL_*`).
+    pub fn id(self) -> u32 {
+        match self {
+            ShadingModel::Phong => 0,
+            ShadingModel::CookTorrance => 1,
+            ShadingModel::Gltf => 2,
+        }
+    }
+}
+
 /// Where lighting is evaluated (S3.11).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum PhongMode {
@@ -209,10 +220,6 @@ impl LightingSettings {
 
     /// The model id of frame.wgsl.
     pub fn model_id(&self) -> u32 {
-        match self.model {
-            ShadingModel::Phong => 0,
-            ShadingModel::CookTorrance => 1,
-            ShadingModel::Gltf => 2,
-        }
+        self.model.id()
     }
 }

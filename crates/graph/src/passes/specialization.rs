@@ -8,6 +8,7 @@
 //! shader under an execution mask.
 
 use super::gpu_types::{GpuFrame, GpuMaterial, MAX_LIGHTS};
+use super::settings::ShadingModel;
 
 /// What one frame fixes in the forward shaders: the first four from `GpuFrame::settings`,
 /// the light and shadow kinds from `GpuFrame::lights`, the environment from
@@ -37,7 +38,10 @@ impl FrameConstants {
         for (i, light) in frame.lights.iter().take(light_count as usize).enumerate() {
             light_kinds |= (light.position[3] as u32 & 3) << (2 * i);
             shadow_kinds |= (light.attenuation[3] as u32 & 3) << (2 * i);
-            attenuated |= u32::from(light.diffuse[3] > 0.5) << i;
+            // Only positional lights attenuate (a directional light ignores the bit: no
+            // pipeline variant for it).
+            let positional = light.position[3] as u32 & 3 != 0;
+            attenuated |= u32::from(positional && light.diffuse[3] > 0.5) << i;
         }
         Self {
             model: frame.settings[0],
@@ -100,6 +104,15 @@ pub(crate) struct ForwardConstants {
 }
 
 impl ForwardConstants {
+    /// The constants of a pipeline drawing `material` in a frame of `frame`: a choice only
+    /// one lighting model makes (the Fresnel mode of Cook-Torrance) is dropped under the
+    /// others, so they share a pipeline.
+    pub(crate) fn new(frame: FrameConstants, material: MaterialConstants) -> Self {
+        let mut material = material;
+        material.schlick &= frame.model == ShadingModel::CookTorrance.id();
+        Self { frame, material }
+    }
+
     /// The `override` names of specialization.wgsl with their values.
     pub(crate) fn values(&self) -> [(&'static str, f64); 13] {
         let (f, m) = (&self.frame, &self.material);
@@ -149,7 +162,7 @@ fn bool_value(b: bool) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::passes::gpu_types::GpuLight;
+    use crate::passes::gpu_types::{GpuLight, GpuMaterial};
     use bytemuck::Zeroable;
 
     #[test]
@@ -169,12 +182,32 @@ mod tests {
         // Light 3 is past the count: not part of the key.
         assert_eq!(c.light_kinds, 0b10_01_00);
         assert_eq!(c.shadow_kinds, 0b00_10_01);
+        // Light 1 is a point light; light 3 is past the count.
         assert_eq!(c.attenuated, 0b010);
+        frame.lights[0].diffuse[3] = 1.0;
+        assert_eq!(
+            FrameConstants::of(&frame).attenuated,
+            0b010,
+            "light 0 is directional: no attenuation bit"
+        );
         assert_eq!(
             (c.model, c.flags, c.light_count, c.pcf_radius),
             (2, 0x45, 3, 1)
         );
         assert!(c.environment);
+    }
+
+    #[test]
+    fn the_fresnel_mode_counts_only_for_cook_torrance() {
+        let mut material = GpuMaterial::zeroed();
+        material.specular[3] = 1.0;
+        let m = MaterialConstants::of(&material);
+        let mut frame = GpuFrame::zeroed();
+        for (model, schlick) in [(0, false), (1, true), (2, false)] {
+            frame.settings[0] = model;
+            let c = ForwardConstants::new(FrameConstants::of(&frame), m);
+            assert_eq!(c.material.schlick, schlick, "model {model}");
+        }
     }
 
     #[test]

@@ -13,10 +13,12 @@
 //! or shader inputs, but not on uniform data alone. [`uniform_branches`] finds the ones that
 //! do, and a test keeps every built-in shader free of them.
 //!
-//! The analysis is deliberately a superset of the driver's: every value is classified as a
-//! constant (literals, constants and overrides), *uniform* (computed from uniform-buffer or
-//! push-constant loads and constants) or *varying* (anything else), through local
-//! variables, function arguments and return values, to a fixed point.
+//! Every value is classified as a constant (literals, constants and overrides), *uniform*
+//! (computed from uniform-buffer or push-constant loads and constants) or *varying*
+//! (anything else), through local variables, function arguments and return values, to a
+//! fixed point. It looks wider than the driver (any offset, any shader size) but is not a
+//! proof: where a uniform and a varying value meet, varying wins (docs/lavapipe.md lists
+//! what it misses; the steady-state tests catch those in the loops they run).
 
 use naga::valid::{FunctionInfo, ModuleInfo};
 use naga::{AddressSpace, Expression, Function, Handle, Module, Span, Statement};
@@ -60,14 +62,19 @@ struct Walk<'a> {
 ///
 /// Pipeline constants pick a shader's code paths, and a value is often uniform on one path
 /// only (a material's shininess, say, until a texture replaces it). The analysis is made
-/// three times: over every path, and assuming every branch on pipeline constants takes its
-/// `if` side, then its `else` side; a branch found by any of them is reported.
+/// for each entry point on its own (the driver inlines every call, so one entry point's
+/// varying argument does not hide another's uniform one), three times: over every path,
+/// and assuming every branch on pipeline constants takes its `if` side, then its `else`
+/// side; a branch found by any of them is reported.
 pub fn uniform_branches(module: &Module, info: &ModuleInfo) -> Vec<UniformBranch> {
     let mut found: Vec<UniformBranch> = Vec::new();
-    for assume in [Assume::EveryPath, Assume::Accepted, Assume::Rejected] {
-        for branch in branches_assuming(module, info, assume) {
-            if !found.contains(&branch) {
-                found.push(branch);
+    let first_entry = module.functions.len();
+    for entry in first_entry..first_entry + module.entry_points.len() {
+        for assume in [Assume::EveryPath, Assume::Accepted, Assume::Rejected] {
+            for branch in branches_assuming(module, info, entry, assume) {
+                if !found.contains(&branch) {
+                    found.push(branch);
+                }
             }
         }
     }
@@ -85,8 +92,67 @@ enum Assume {
     Rejected,
 }
 
-/// [`uniform_branches`] under one assumption.
-fn branches_assuming(module: &Module, info: &ModuleInfo, assume: Assume) -> Vec<UniformBranch> {
+/// One function's statements the assumption follows, with the values they see.
+struct Followed<'a> {
+    walk: Walk<'a>,
+    values: Vec<Value>,
+    statements: Vec<&'a Statement>,
+}
+
+/// What every function follows under the current facts.
+fn follow_all<'a>(
+    module: &'a Module,
+    info: &'a ModuleInfo,
+    facts: &Facts,
+    assume: Assume,
+) -> Vec<Followed<'a>> {
+    walks(module, info)
+        .map(|walk| {
+            let values = evaluate(module, &walk, facts);
+            let mut statements = Vec::new();
+            follow(&walk.function.body, &values, assume, &mut statements);
+            Followed {
+                walk,
+                values,
+                statements,
+            }
+        })
+        .collect()
+}
+
+/// Which functions (by [`Walk::slot`]) the entry point in `entry` calls, directly or not,
+/// through the statements followed.
+fn reached_from(entry: usize, followed: &[Followed<'_>]) -> Vec<bool> {
+    let mut reached = vec![false; followed.len()];
+    reached[entry] = true;
+    let mut more = true;
+    while more {
+        more = false;
+        for f in followed {
+            if !reached[f.walk.slot] {
+                continue;
+            }
+            for statement in &f.statements {
+                if let Statement::Call { function, .. } = statement {
+                    if !reached[function.index()] {
+                        reached[function.index()] = true;
+                        more = true;
+                    }
+                }
+            }
+        }
+    }
+    reached
+}
+
+/// [`uniform_branches`] of the entry point in `entry` (a [`Walk::slot`]) under one
+/// assumption.
+fn branches_assuming(
+    module: &Module,
+    info: &ModuleInfo,
+    entry: usize,
+    assume: Assume,
+) -> Vec<UniformBranch> {
     let mut facts = Facts {
         arguments: module
             .functions
@@ -102,64 +168,37 @@ fn branches_assuming(module: &Module, info: &ModuleInfo, assume: Assume) -> Vec<
             .map(|f| vec![Value::CONSTANT; f.local_variables.len()])
             .collect(),
     };
-    // Facts only rise, and there are finitely many: this ends. Each round walks every
-    // function, so it takes about as many rounds as the call graph is deep.
-    loop {
+    // Facts only rise, and there are finitely many: this ends. Only functions the entry
+    // point reaches contribute (an unreached caller's arguments are not the driver's).
+    let followed = loop {
+        let followed = follow_all(module, info, &facts, assume);
+        let reached = reached_from(entry, &followed);
         let mut changed = false;
-        for walk in walks(module, info) {
-            changed |= propagate(module, &walk, &mut facts, assume);
+        for f in followed.iter().filter(|f| reached[f.walk.slot]) {
+            changed |= propagate(f, &mut facts);
         }
         if !changed {
-            break;
+            break followed;
         }
-    }
-    // Only the functions the assumption reaches from an entry point: the others have no
-    // arguments to speak of.
-    let followed: Vec<(Walk<'_>, Vec<Value>, Vec<&Statement>)> = walks(module, info)
-        .map(|walk| {
-            let values = evaluate(module, &walk, &facts);
-            let mut statements = Vec::new();
-            follow(&walk.function.body, &values, assume, &mut statements);
-            (walk, values, statements)
-        })
-        .collect();
-    let mut reached: Vec<bool> = followed.iter().map(|(w, ..)| w.handle.is_none()).collect();
-    loop {
-        let mut more = false;
-        for (caller, (_, _, statements)) in followed.iter().enumerate() {
-            if !reached[caller] {
-                continue;
-            }
-            for statement in statements {
-                if let Statement::Call { function, .. } = statement {
-                    if !reached[function.index()] {
-                        reached[function.index()] = true;
-                        more = true;
-                    }
-                }
-            }
-        }
-        if !more {
-            break;
-        }
-    }
+    };
+    let reached = reached_from(entry, &followed);
     let mut found = Vec::new();
-    for (walk, values, statements) in followed.iter().filter(|(w, ..)| reached[w.slot]) {
-        let name = walk.function.name.clone().unwrap_or_default();
-        for statement in statements {
-            let condition = match *statement {
-                Statement::If { condition, .. } => *condition,
-                Statement::Switch { selector, .. } => *selector,
+    for f in followed.iter().filter(|f| reached[f.walk.slot]) {
+        let name = f.walk.function.name.clone().unwrap_or_default();
+        for statement in &f.statements {
+            let condition = match **statement {
+                Statement::If { condition, .. } => condition,
+                Statement::Switch { selector, .. } => selector,
                 Statement::Loop {
                     break_if: Some(condition),
                     ..
-                } => *condition,
+                } => condition,
                 _ => continue,
             };
-            if values[condition.index()].flat() == Class::Uniform {
+            if f.values[condition.index()].flat() == Class::Uniform {
                 found.push(UniformBranch {
                     function: name.clone(),
-                    span: walk.function.expressions.get_span(condition),
+                    span: f.walk.function.expressions.get_span(condition),
                 });
             }
         }
@@ -194,9 +233,10 @@ fn raise(place: &mut Value, value: &Value) -> bool {
     changed
 }
 
-/// Raises the facts with what `walk`'s statements store, pass and return; whether any rose.
-fn propagate(module: &Module, walk: &Walk<'_>, facts: &mut Facts, assume: Assume) -> bool {
-    let values = evaluate(module, walk, facts);
+/// Raises the facts with what a function's followed statements store, pass and return;
+/// whether any rose.
+fn propagate(f: &Followed<'_>, facts: &mut Facts) -> bool {
+    let (walk, values) = (&f.walk, &f.values);
     let mut changed = false;
     for (local, variable) in walk.function.local_variables.iter() {
         if let Some(init) = variable.init {
@@ -204,10 +244,8 @@ fn propagate(module: &Module, walk: &Walk<'_>, facts: &mut Facts, assume: Assume
             changed |= raise(&mut facts.locals[walk.slot][local.index()], &value);
         }
     }
-    let mut followed = Vec::new();
-    follow(&walk.function.body, &values, assume, &mut followed);
-    for statement in followed {
-        match *statement {
+    for statement in &f.statements {
+        match **statement {
             Statement::Store { pointer, value } => {
                 let mut path = Vec::new();
                 if let Some(local) = local_path(walk.function, pointer, &mut path) {
