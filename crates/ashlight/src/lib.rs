@@ -25,7 +25,6 @@ mod options;
 mod output;
 mod render_scene;
 mod renderer;
-pub mod suite;
 
 pub use embed::{FrameToken, HostTarget};
 pub use error::{Error, Result};

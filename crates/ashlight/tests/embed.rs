@@ -5,9 +5,9 @@
 //! the renderer, keeps using its device, and finally destroys device and instance with its
 //! messenger alive: it must have received no message at all (leaked objects included).
 
-use ashlight::device::test_host::{HostImage, TestHost, COLOUR_RANGE};
 use ashlight::device::{vk, Access, Requirements};
 use ashlight::{Error, HostTarget, RenderOptions, Renderer, Tonemap};
+use ashlight_testkit::test_host::{HostImage, TestHost, COLOUR_RANGE};
 
 const SIZE: vk::Extent2D = vk::Extent2D {
     width: 64,

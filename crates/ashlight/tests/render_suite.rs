@@ -4,7 +4,9 @@
 //! bless behaviour.
 
 use ashlight::device::{Context, ContextDesc};
-use ashlight::suite::{DriverRecord, Manifest, Outcome, Rgba8Image, RunConfig, Runner, TestCase};
+use ashlight_testkit::suite::{
+    DriverRecord, Manifest, Outcome, Rgba8Image, RunConfig, Runner, TestCase,
+};
 use std::path::{Path, PathBuf};
 
 /// Set in the child process of the determinism test: where it writes its PNG.

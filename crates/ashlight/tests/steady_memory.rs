@@ -8,13 +8,13 @@
 //!
 //! The tests take turns (one lock): each measures the whole process's resident memory.
 
-use ashlight::device::test_host::TestHost;
 use ashlight::device::{vk, Access, Context, ContextDesc, Requirements};
 use ashlight::{
     builtin, Aov, HostTarget, MsaaShading, PhongMode, Readback, RenderOptions, RenderScene,
     Renderer, ShadingModel, ShadowMode, Tonemap,
 };
 use ashlight_graph::passes::{LightDesc, LightKind};
+use ashlight_testkit::test_host::TestHost;
 use glam::Vec3;
 use std::path::Path;
 use std::sync::Mutex;
@@ -261,7 +261,7 @@ fn a_loop_that_keeps_an_object_a_frame_fails_the_check() {
 }
 
 /// A host with its own device and a 48×48 image, and ashlight embedded in it.
-fn embedded() -> (TestHost, ashlight::device::test_host::HostImage, Renderer) {
+fn embedded() -> (TestHost, ashlight_testkit::test_host::HostImage, Renderer) {
     let requirements = Requirements::get();
     let host = TestHost::new(&requirements.renderer_extensions, None)
         .unwrap_or_else(|e| panic!("GPU tests need a Vulkan 1.3 device with validation: {e}"));
@@ -280,7 +280,7 @@ fn embedded() -> (TestHost, ashlight::device::test_host::HostImage, Renderer) {
     (host, image, renderer)
 }
 
-fn target(host: &TestHost, image: &ashlight::device::test_host::HostImage) -> HostTarget {
+fn target(host: &TestHost, image: &ashlight_testkit::test_host::HostImage) -> HostTarget {
     HostTarget {
         image: image.image,
         view: image.view,
@@ -293,7 +293,7 @@ fn target(host: &TestHost, image: &ashlight::device::test_host::HostImage) -> Ho
 }
 
 /// Drops the renderer, then checks the host's messages (leaks at device destruction too).
-fn finish(host: TestHost, image: ashlight::device::test_host::HostImage, renderer: Renderer) {
+fn finish(host: TestHost, image: ashlight_testkit::test_host::HostImage, renderer: Renderer) {
     assert_clean(&renderer);
     drop(renderer);
     host.destroy_image(image);

@@ -2,7 +2,7 @@
 //! heat-map of it.
 
 use crate::failure::{self, Failure};
-use ashlight::suite::FlipResult;
+use ashlight_testkit::suite::FlipResult;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `ashlight compare`.
@@ -32,7 +32,7 @@ fn load_rgb8(path: &Path) -> Result<image::RgbImage, Failure> {
 /// Compares two RGB8 images of the same size (the suite's FLIP implementation).
 pub fn flip(reference: &image::RgbImage, test: &image::RgbImage, percentile: f32) -> FlipResult {
     let (w, h) = reference.dimensions();
-    ashlight::suite::flip(w, h, reference.as_raw(), test.as_raw(), percentile)
+    ashlight_testkit::suite::flip(w, h, reference.as_raw(), test.as_raw(), percentile)
 }
 
 /// Runs `ashlight compare`.

@@ -3,9 +3,9 @@
 //! (`, N missing` when there are any); exit code 0 when all pass, 3 otherwise.
 
 use crate::failure::{self, Failure};
-use ashlight::suite::{Manifest, RunConfig, Runner, SuiteError};
 use ashlight::Renderer;
 use ashlight_device::{Context, ContextDesc, DeviceSelector};
+use ashlight_testkit::suite::{Manifest, RunConfig, Runner, SuiteError};
 use std::path::PathBuf;
 
 /// Arguments of `ashlight test`.

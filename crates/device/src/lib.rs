@@ -40,7 +40,6 @@ mod selection;
 mod submit;
 #[cfg(feature = "window")]
 mod swapchain;
-pub mod test_host;
 pub mod testing;
 mod transfer;
 

@@ -3,10 +3,10 @@
 //! and keeps using its device after ashlight is gone. The host's messenger must report
 //! nothing — in particular no object of ashlight's left behind at `vkDestroyDevice`.
 
-use ashlight_device::test_host::{HostImage, TestHost};
 use ashlight_device::{
     vk, Access, Context, DeviceError, DeviceFeatures, Image, ImageDesc, Ownership, Requirements,
 };
+use ashlight_testkit::test_host::{HostImage, TestHost};
 
 fn host(extensions: &[&std::ffi::CStr], features: Option<DeviceFeatures>) -> TestHost {
     let _ = tracing_subscriber::fmt().with_test_writer().try_init();
@@ -47,7 +47,7 @@ fn host_clear_and_read(host: &TestHost, image: &HostImage, colour: [f32; 4]) -> 
             image.image,
             vk::ImageLayout::TRANSFER_DST_OPTIMAL,
             &vk::ClearColorValue { float32: colour },
-            &[ashlight_device::test_host::COLOUR_RANGE],
+            &[ashlight_testkit::test_host::COLOUR_RANGE],
         )
     };
     host.barrier(

@@ -4,7 +4,7 @@
 //! compares without writing goldens.
 
 use ashlight::device::{Context, ContextDesc};
-use ashlight::suite::{Manifest, RunConfig, Runner};
+use ashlight_testkit::suite::{Manifest, RunConfig, Runner};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 

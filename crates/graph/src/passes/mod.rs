@@ -18,6 +18,7 @@ mod settings;
 mod shadow_maps;
 mod specialization;
 mod tonemap;
+mod tonemap_curves;
 
 pub use frame::{AovTargets, Camera, FrameTargets, LightingRenderer, PreparedFrame};
 pub use gpu_types::{GpuDraw, GpuFrame, GpuLight, GpuMaterial, MAX_LIGHTS};

@@ -13,12 +13,12 @@ use super::pipelines::LDR_FORMAT;
 use super::scene::GpuScene;
 use super::screen::screen_rect;
 use super::settings::Tonemap;
+use super::tonemap_curves;
 use crate::graph::{Graph, PassKind};
 use crate::handle::{Handle, Image};
 use crate::resource::ImageInfo;
 use ash::vk;
 use ashlight_device::ShaderStages;
-use ashlight_reference::tonemap::{FinalPass, OutputEncoding, ToneMap};
 use glam::DVec3;
 
 /// Where the tone-map pass writes.
@@ -69,16 +69,6 @@ struct TonemapPush {
     background: [f32; 4],
 }
 
-/// The reference's form of an operator (tonemap.wgsl's "none" clamps).
-fn reference_operator(op: Tonemap) -> ToneMap {
-    match op {
-        Tonemap::None => ToneMap::Clamp,
-        Tonemap::Reinhard => ToneMap::Reinhard,
-        Tonemap::Aces => ToneMap::AcesFitted,
-        Tonemap::PbrNeutral => ToneMap::KhronosPbrNeutral,
-    }
-}
-
 /// What the pass writes for `background` (as a half-float HDR image stores it): the
 /// shader's `final_colour` evaluated on the CPU, and for 8-bit output rounded to the value
 /// the texel will hold, so that clearing to it and storing it give the same texel.
@@ -88,12 +78,8 @@ pub(super) fn mapped_background(params: &TonemapParams, background: [f32; 4]) ->
     if params.unpremultiply && a > 0.0 {
         rgb /= a;
     }
-    let pass = FinalPass {
-        exposure: f64::from(params.exposure_ev.exp2()),
-        tone_map: reference_operator(params.operator),
-        encoding: OutputEncoding::Srgb,
-    };
-    let encoded = pass.encoded(rgb.max(DVec3::ZERO));
+    let exposure = f64::from(params.exposure_ev.exp2());
+    let encoded = tonemap_curves::encoded(params.operator, exposure, rgb);
     let out = [encoded.x, encoded.y, encoded.z, a.clamp(0.0, 1.0)];
     out.map(|v| match params.output {
         TonemapOutput::Unorm8 => ((v * 255.0).round() / 255.0) as f32,
@@ -234,7 +220,7 @@ mod tests {
     }
 
     #[test]
-    fn the_mapped_background_is_the_reference_value_and_a_whole_8_bit_step() {
+    fn the_mapped_background_is_the_shaders_value_and_a_whole_8_bit_step() {
         let p = params(Tonemap::None, TonemapOutput::Unorm8);
         // 0.5 in sRGB is 0.7354 → 188/255; alpha carried.
         let [r, g, b, a] = mapped_background(&p, [0.5, 0.5, 0.5, 1.0]);

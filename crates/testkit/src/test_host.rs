@@ -1,15 +1,14 @@
 //! A minimal host application for embedding tests and examples: it creates its own instance
 //! (with the Khronos validation layer, synchronization validation and `VK_EXT_debug_utils`
 //! with its **own** messenger, independent of ashlight's), its own device with what
-//! [`crate::Context::requirements`] lists, images, a command pool and readback — everything a
-//! host does before handing its handles to [`crate::Context::from_external`].
+//! [`ashlight_device::Context::requirements`] lists, images, a command pool and readback — everything a
+//! host does before handing its handles to [`ashlight_device::Context::from_external`].
 //!
 //! It deliberately uses none of ashlight's helpers for its own objects, so that what its
 //! messenger reports is the host's view of the validation layer.
 
-use crate::context::ExternalDevice;
-use crate::requirements::{DeviceFeatures, Requirements};
 use ash::vk;
+use ashlight_device::{DeviceFeatures, ExternalDevice, Requirements};
 use std::ffi::{c_void, CStr, CString};
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::Mutex;
@@ -255,7 +254,7 @@ impl TestHost {
         })
     }
 
-    /// The host's handles, for [`crate::Context::from_external`].
+    /// The host's handles, for [`ashlight_device::Context::from_external`].
     pub fn external(&self) -> ExternalDevice {
         ExternalDevice {
             entry: self.entry.clone(),

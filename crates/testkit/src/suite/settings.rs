@@ -3,7 +3,7 @@
 //! place where manifest keys meet render options.
 
 use super::compare::Thresholds;
-use crate::{
+use ashlight::{
     CameraOptions, MsaaShading, PhongMode, RenderOptions, ShadingModel, ShadowMode, Tonemap, UpAxis,
 };
 use glam::Vec3;

@@ -35,7 +35,7 @@ pub enum SuiteError {
     },
     /// The renderer could not be created or failed outside a test.
     #[error(transparent)]
-    Render(#[from] crate::Error),
+    Render(#[from] ashlight::Error),
 }
 
 impl SuiteError {

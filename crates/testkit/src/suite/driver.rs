@@ -2,7 +2,7 @@
 //! `DRIVER.txt` beside them, so a run on another driver says why its images may differ.
 
 use super::SuiteError;
-use crate::device::AdapterInfo;
+use ashlight::device::AdapterInfo;
 use std::path::Path;
 
 /// The file in the goldens folder that records the driver.
@@ -65,7 +65,7 @@ impl DriverRecord {
     /// Writes `DRIVER.txt` in `dir`.
     pub fn write(&self, dir: &Path) -> Result<(), SuiteError> {
         let path = dir.join(DRIVER_FILE);
-        crate::write_atomically(&path, |f| {
+        ashlight::write_atomically(&path, |f| {
             std::io::Write::write_all(f, self.to_text().as_bytes())
         })?;
         Ok(())

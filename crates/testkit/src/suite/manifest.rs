@@ -5,7 +5,7 @@
 use super::compare::Thresholds;
 use super::settings::Settings;
 use super::SuiteError;
-use crate::{builtin, RenderOptions};
+use ashlight::{builtin, RenderOptions};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -251,8 +251,8 @@ max_abs_diff = 4
         let t = &m.tests[0];
         assert_eq!(t.scene, SceneSource::Builtin("teapot-flat".into()));
         assert_eq!((t.options.width, t.options.height), (64, 48));
-        assert_eq!(t.options.shading, Some(crate::ShadingModel::Phong));
-        assert_eq!(t.options.phong_mode, Some(crate::PhongMode::Gouraud));
+        assert_eq!(t.options.shading, Some(ashlight::ShadingModel::Phong));
+        assert_eq!(t.options.phong_mode, Some(ashlight::PhongMode::Gouraud));
         assert_eq!(t.thresholds.flip_mean, 0.002);
         assert_eq!(t.line, 7, "the line of its [[test]] header");
         assert_eq!(m.tests[1].thresholds.max_abs_diff, Some(4));

@@ -2,7 +2,7 @@
 //! PNG (any bit depth or colour type, normalised to RGBA8), to PNG bytes.
 
 use super::SuiteError;
-use crate::RenderOutput;
+use ashlight::RenderOutput;
 use std::path::Path;
 
 /// An 8-bit RGBA image (straight alpha, sRGB), row-major, top row first.
@@ -48,11 +48,11 @@ impl Rgba8Image {
         if !bytes.starts_with(b"\x89PNG") {
             return Err(png_error(path, "not a PNG file"));
         }
-        let limits = ashlight_scene::image_decode::DecodeLimits {
+        let limits = ashlight::scene::image_decode::DecodeLimits {
             max_dimension: 1 << 14,
             max_bytes: 1 << 30,
         };
-        let image = ashlight_scene::image_decode::decode_rgba8(bytes, limits)
+        let image = ashlight::scene::image_decode::decode_rgba8(bytes, limits)
             .map_err(|e| png_error(path, e))?;
         Ok(Self {
             width: image.width,

@@ -8,7 +8,7 @@ use super::image::{encode_rgb_png, Rgba8Image};
 use super::manifest::{Manifest, SceneSource, TestCase};
 use super::report::{Outcome, Report, TestResult};
 use super::SuiteError;
-use crate::{RenderScene, Renderer};
+use ashlight::{RenderScene, Renderer};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -54,7 +54,7 @@ fn write_file(path: &Path, bytes: &[u8]) -> Result<(), SuiteError> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(SuiteError::io(dir))?;
     }
-    crate::write_atomically(path, |f| std::io::Write::write_all(f, bytes))?;
+    ashlight::write_atomically(path, |f| std::io::Write::write_all(f, bytes))?;
     Ok(())
 }
 
@@ -77,11 +77,11 @@ impl Runner {
         DriverRecord::of(self.renderer.context().adapter())
     }
 
-    fn cached_scene(&mut self, source: &SceneSource) -> crate::Result<&RenderScene> {
+    fn cached_scene(&mut self, source: &SceneSource) -> ashlight::Result<&RenderScene> {
         if !self.scenes.contains_key(source) {
             let scene = match source {
-                SceneSource::Builtin(name) => crate::builtin::load(name)?,
-                SceneSource::File(path) => crate::load_scene(path)?,
+                SceneSource::Builtin(name) => ashlight::builtin::load(name)?,
+                SceneSource::File(path) => ashlight::load_scene(path)?,
             };
             self.scenes.insert(source.clone(), scene);
         }
@@ -89,7 +89,7 @@ impl Runner {
     }
 
     /// A copy of a test's scene, to change before [`Runner::render`].
-    pub fn scene(&mut self, test: &TestCase) -> crate::Result<RenderScene> {
+    pub fn scene(&mut self, test: &TestCase) -> ashlight::Result<RenderScene> {
         self.cached_scene(&test.scene).cloned()
     }
 
@@ -98,19 +98,19 @@ impl Runner {
         &mut self,
         test: &TestCase,
         scene: &RenderScene,
-    ) -> crate::Result<(Rgba8Image, Vec<u8>)> {
+    ) -> ashlight::Result<(Rgba8Image, Vec<u8>)> {
         let out = self
             .renderer
-            .render(scene, &test.options, crate::Readback::Ldr8)?;
+            .render(scene, &test.options, ashlight::Readback::Ldr8)?;
         Ok((Rgba8Image::from_output(&out), out.encode_png()?))
     }
 
-    fn render_cached(&mut self, test: &TestCase) -> crate::Result<(Rgba8Image, Vec<u8>)> {
+    fn render_cached(&mut self, test: &TestCase) -> ashlight::Result<(Rgba8Image, Vec<u8>)> {
         self.cached_scene(&test.scene)?;
         let scene = &self.scenes[&test.scene];
         let out = self
             .renderer
-            .render(scene, &test.options, crate::Readback::Ldr8)?;
+            .render(scene, &test.options, ashlight::Readback::Ldr8)?;
         Ok((Rgba8Image::from_output(&out), out.encode_png()?))
     }
 

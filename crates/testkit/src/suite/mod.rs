@@ -1,6 +1,6 @@
 //! The render-test suite: a TOML manifest of scenes, render settings and per-test
 //! thresholds; goldens as PNGs beside it; a [`Runner`] that renders every test with one
-//! [`Renderer`](crate::Renderer), compares it with its golden by FLIP (and, where a test asks
+//! [`Renderer`](ashlight::Renderer), compares it with its golden by FLIP (and, where a test asks
 //! for it, an exact per-pixel check), blesses new goldens, writes the actual and difference
 //! images of a failing test, and a [`Report`] with one line per test and a summary.
 //!
@@ -9,7 +9,7 @@
 //! (`ashlight test SUITE.toml`).
 //!
 //! ```no_run
-//! use ashlight::suite::{Manifest, RunConfig, Runner};
+//! use ashlight_testkit::suite::{Manifest, RunConfig, Runner};
 //! let manifest = Manifest::load(std::path::Path::new("tests/render/manifest.toml"))?;
 //! let mut runner = Runner::new(ashlight::Renderer::new()?);
 //! let report = runner.run(&manifest, &RunConfig::new("target/render-tests"))?;
