@@ -93,6 +93,45 @@ pub enum GraphError {
         /// What is wrong.
         detail: String,
     },
+    /// The device lacks an extension the passes need.
+    #[error("{what} need {extension}, which the device does not offer")]
+    MissingExtension {
+        /// The passes.
+        what: &'static str,
+        /// The extension.
+        extension: &'static str,
+    },
+    /// A built-in shader does not have what a pass expects of it (a build problem).
+    #[error("built-in shader {shader}: {detail}")]
+    BuiltinShader {
+        /// The shader.
+        shader: String,
+        /// What is missing or wrong.
+        detail: String,
+    },
+    /// The scene cannot be drawn as given.
+    #[error("the scene cannot be drawn: {detail}")]
+    Scene {
+        /// Why.
+        detail: String,
+    },
+    /// The passes were used out of order (a bug in the caller, reported rather than
+    /// panicking).
+    #[error("{what} used out of order: {detail}")]
+    OutOfOrder {
+        /// What was used.
+        what: String,
+        /// What should have come first.
+        detail: String,
+    },
+    /// Reading or writing a file failed.
+    #[error("{path}: {detail}")]
+    File {
+        /// The file.
+        path: String,
+        /// What failed.
+        detail: String,
+    },
     /// A pass's execute closure failed.
     #[error("pass {pass:?} failed: {source}")]
     Pass {

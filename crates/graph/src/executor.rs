@@ -574,7 +574,7 @@ impl Executor {
                     LoadOp::Clear(v) => (vk::AttachmentLoadOp::CLEAR, v),
                     LoadOp::DontCare => (vk::AttachmentLoadOp::DONT_CARE, [0.0; 4]),
                 };
-                let mut info = vk::RenderingAttachmentInfo::default()
+                vk::RenderingAttachmentInfo::default()
                     .image_view(image_view)
                     .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
                     .load_op(load_op)
@@ -585,14 +585,7 @@ impl Executor {
                     })
                     .clear_value(vk::ClearValue {
                         color: vk::ClearColorValue { float32: clear },
-                    });
-                if let Some(t) = c.resolve {
-                    info = info
-                        .resolve_mode(vk::ResolveModeFlags::AVERAGE)
-                        .resolve_image_view(view(t.0).0)
-                        .resolve_image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL);
-                }
-                info
+                    })
             })
             .collect();
         let depth = pass.depth.as_ref().map(|d| {

@@ -1,6 +1,5 @@
 //! [`Graph`] and [`PassBuilder`]: declaring resources and passes.
 
-use crate::blackboard::Blackboard;
 use crate::error::GraphError;
 use crate::executor::PassContext;
 use crate::handle::{Buffer, Handle, Image, ResourceType};
@@ -51,7 +50,6 @@ pub(crate) struct ColorAttachment {
     pub resource: u32,
     pub layer: Option<u32>,
     pub load: LoadOp<[f32; 4]>,
-    pub resolve: Option<u32>,
 }
 
 #[derive(Clone, Debug)]
@@ -90,7 +88,6 @@ pub struct Graph<'a> {
     pub(crate) resources: Vec<ResourceNode>,
     pub(crate) passes: Vec<PassNode<'a>>,
     pub(crate) errors: Vec<GraphError>,
-    blackboard: Blackboard,
 }
 
 impl Default for Graph<'_> {
@@ -107,7 +104,6 @@ impl<'a> Graph<'a> {
             resources: Vec::new(),
             passes: Vec::new(),
             errors: Vec::new(),
-            blackboard: Blackboard::default(),
         }
     }
 
@@ -184,16 +180,6 @@ impl<'a> Graph<'a> {
         });
         let pass = self.passes.len() - 1;
         PassBuilder { graph: self, pass }
-    }
-
-    /// Values passes publish for each other.
-    pub fn blackboard(&self) -> &Blackboard {
-        &self.blackboard
-    }
-
-    /// Values passes publish for each other, writable.
-    pub fn blackboard_mut(&mut self) -> &mut Blackboard {
-        &mut self.blackboard
     }
 
     /// The name of a resource.
@@ -382,37 +368,7 @@ impl<'a> PassBuilder<'_, 'a> {
                 resource: h.index,
                 layer: None,
                 load,
-                resolve: None,
             });
-        }
-        next
-    }
-
-    /// Resolves the multisampled colour attachment `source` (declared in this pass) into
-    /// `target`; returns `target`'s new version.
-    pub fn resolve_attachment(
-        &mut self,
-        source: Handle<Image>,
-        target: Handle<Image>,
-    ) -> Handle<Image> {
-        let next = self.write(target, Access::ColorAttachmentWrite);
-        if next == target {
-            return next;
-        }
-        let pass = &mut self.graph.passes[self.pass];
-        match pass.colors.iter_mut().find(|c| c.resource == source.index) {
-            Some(c) => c.resolve = Some(target.index),
-            None => {
-                let (p, resource) = (
-                    pass.name.clone(),
-                    self.graph.resources[source.index as usize].name.clone(),
-                );
-                self.graph.errors.push(GraphError::AttachmentConflict {
-                    pass: p,
-                    resource,
-                    detail: "resolve source is not a colour attachment of this pass".into(),
-                });
-            }
         }
         next
     }
@@ -501,10 +457,5 @@ impl<'a> PassBuilder<'_, 'a> {
     ) -> &mut Self {
         self.graph.passes[self.pass].execute = Some(Box::new(record));
         self
-    }
-
-    /// The graph's blackboard (publish outputs for later passes).
-    pub fn blackboard_mut(&mut self) -> &mut Blackboard {
-        self.graph.blackboard_mut()
     }
 }

@@ -10,7 +10,6 @@
 //! after frame, reusing pooled transients, with per-pass GPU timestamps and CPU record times.
 #![deny(missing_docs)]
 
-mod blackboard;
 mod dot;
 mod error;
 mod executor;
@@ -23,7 +22,6 @@ mod resource;
 mod sync;
 pub mod textures;
 
-pub use blackboard::Blackboard;
 pub use error::GraphError;
 pub use executor::{
     Executor, FrameOutputs, PassContext, PassTiming, PoolStats, ResolvedBuffer, ResolvedImage,

@@ -152,8 +152,8 @@ impl PipelineCacheFile {
         if data.len() <= HEADER_LEN || self.written == Some(checksum) {
             return Ok(false);
         }
-        store(path, &encode(&data)).map_err(|e| GraphError::InvalidResource {
-            resource: path.display().to_string(),
+        store(path, &encode(&data)).map_err(|e| GraphError::File {
+            path: path.display().to_string(),
             detail: format!("writing the pipeline cache: {e}"),
         })?;
         self.written = Some(checksum);

@@ -63,8 +63,6 @@ pub struct PlannedColor {
     pub load: LoadOp<[f32; 4]>,
     /// Whether the contents are stored (a later pass or the frame's outputs need them).
     pub store: bool,
-    /// Resolve target.
-    pub resolve: Option<ResourceId>,
 }
 
 /// A depth attachment as recorded.
@@ -314,19 +312,14 @@ fn check_attachments(
     pass: &PassNode<'_>,
     resources: &[ResourceNode],
 ) -> Result<Option<vk::Extent2D>, GraphError> {
-    // (resource, is a resolve target, renders into one layer)
-    let mut ids: Vec<(usize, bool, bool)> = pass
+    // (resource, renders into one layer)
+    let mut ids: Vec<(usize, bool)> = pass
         .colors
         .iter()
-        .map(|c| (c.resource as usize, false, c.layer.is_some()))
+        .map(|c| (c.resource as usize, c.layer.is_some()))
         .collect();
-    ids.extend(
-        pass.colors
-            .iter()
-            .filter_map(|c| c.resolve.map(|r| (r as usize, true, false))),
-    );
     if let Some(d) = &pass.depth {
-        ids.push((d.resource as usize, false, d.layer.is_some()));
+        ids.push((d.resource as usize, d.layer.is_some()));
     }
     if ids.is_empty() {
         return Ok(None);
@@ -339,7 +332,7 @@ fn check_attachments(
     }
     let mut extent: Option<vk::Extent2D> = None;
     let mut samples: Option<u32> = None;
-    for (r, is_resolve, layered) in ids {
+    for (r, layered) in ids {
         let node = &resources[r];
         let Some((_, e, s, mips, layers)) = node.origin.image_shape() else {
             continue;
@@ -366,48 +359,12 @@ fn check_attachments(
             }
             _ => extent = Some(e),
         }
-        if is_resolve {
-            if s != 1 {
-                return Err(conflict(format!(
-                    "a resolve target must have 1 sample, not {s}"
-                )));
-            }
-        } else {
-            match samples {
-                Some(x) if x != s => return Err(conflict(format!("{s} samples differ from {x}"))),
-                _ => samples = Some(s),
-            }
-        }
-    }
-    for c in &pass.colors {
-        if let Some(t) = c.resolve {
-            let (sf, _, ss, _, _) = resources[c.resource as usize]
-                .origin
-                .image_shape()
-                .unwrap_or_default_shape();
-            let (tf, _, _, _, _) = resources[t as usize]
-                .origin
-                .image_shape()
-                .unwrap_or_default_shape();
-            if ss == 1 || sf != tf {
-                return Err(GraphError::AttachmentConflict {
-                    pass: pass.name.clone(),
-                    resource: resources[t as usize].name.clone(),
-                    detail: format!("resolving needs a multisampled source of the same format ({sf:?}, {ss} samples → {tf:?})"),
-                });
-            }
+        match samples {
+            Some(x) if x != s => return Err(conflict(format!("{s} samples differ from {x}"))),
+            _ => samples = Some(s),
         }
     }
     Ok(extent)
-}
-
-trait ShapeOrDefault {
-    fn unwrap_or_default_shape(self) -> (vk::Format, vk::Extent2D, u32, u32, u32);
-}
-impl ShapeOrDefault for Option<(vk::Format, vk::Extent2D, u32, u32, u32)> {
-    fn unwrap_or_default_shape(self) -> (vk::Format, vk::Extent2D, u32, u32, u32) {
-        self.unwrap_or((vk::Format::UNDEFINED, vk::Extent2D::default(), 1, 1, 1))
-    }
 }
 
 impl<'a> Graph<'a> {
@@ -683,7 +640,6 @@ impl<'a> Graph<'a> {
                         resource: ResourceId(c.resource),
                         load: c.load,
                         store: is_read_later(c.resource as usize),
-                        resolve: c.resolve.map(ResourceId),
                     })
                     .collect(),
                 depth: pass.depth.as_ref().map(|d| PlannedDepth {

@@ -709,9 +709,9 @@ impl LightingRenderer {
         self.blank_overlay
             .as_ref()
             .map(|i| i.view())
-            .ok_or_else(|| GraphError::InvalidResource {
-                resource: "blank overlay".into(),
-                detail: "deferred frame recorded before prepare_frame made it".into(),
+            .ok_or_else(|| GraphError::OutOfOrder {
+                what: "a deferred frame".into(),
+                detail: "recorded before prepare_frame made its blank overlay".into(),
             })
     }
 
@@ -736,9 +736,9 @@ impl LightingRenderer {
         let geometry = scene
             .deferred
             .as_ref()
-            .ok_or_else(|| GraphError::InvalidResource {
-                resource: "scene".into(),
-                detail: "deferred shading of a scene without its geometry textures".into(),
+            .ok_or_else(|| GraphError::OutOfOrder {
+                what: "deferred shading".into(),
+                detail: "the scene was uploaded without its geometry textures".into(),
             })?;
         let [vertices, triangles] =
             [&geometry.vertices, &geometry.triangles].map(|i| image(i.view()));

@@ -436,8 +436,7 @@ impl LightingRenderer {
         settings: &LightingSettings,
     ) -> Result<PreparedFrame, GraphError> {
         if lights.len() > MAX_LIGHTS {
-            return Err(GraphError::InvalidResource {
-                resource: "lights".into(),
+            return Err(GraphError::Scene {
                 detail: format!(
                     "{} lights; at most {MAX_LIGHTS} are supported",
                     lights.len()
@@ -964,9 +963,9 @@ impl LightingRenderer {
     ) -> Result<&ash::khr::push_descriptor::Device, GraphError> {
         self.ctx
             .push_descriptor()
-            .ok_or_else(|| GraphError::InvalidResource {
-                resource: "device".into(),
-                detail: "VK_KHR_push_descriptor is required by the lighting passes".into(),
+            .ok_or(GraphError::MissingExtension {
+                what: "the lighting passes",
+                extension: "VK_KHR_push_descriptor",
             })
     }
 
@@ -1274,9 +1273,9 @@ impl LightingRenderer {
         let push_fns = self
             .ctx
             .push_descriptor()
-            .ok_or_else(|| GraphError::InvalidResource {
-                resource: "device".into(),
-                detail: "VK_KHR_push_descriptor is required by the compute passes".into(),
+            .ok_or(GraphError::MissingExtension {
+                what: "the compute passes",
+                extension: "VK_KHR_push_descriptor",
             })?;
         let src = [vk::DescriptorImageInfo {
             sampler: vk::Sampler::null(),

@@ -143,18 +143,18 @@ fn creation_cost(kind: &PipelineKind) -> u32 {
 fn entry<'m>(module: &'m ShaderModule, name: &str) -> Result<&'m EntryPoint, GraphError> {
     module
         .entry_point(name)
-        .ok_or_else(|| GraphError::InvalidResource {
-            resource: module.name.to_string(),
-            detail: format!("built-in shader has no entry point {name:?}"),
+        .ok_or_else(|| GraphError::BuiltinShader {
+            shader: module.name.to_string(),
+            detail: format!("no entry point {name:?}"),
         })
 }
 
+/// The sample count of a pipeline: 4 with MSAA, else 1 (the only counts options allow).
 fn sample_flags(samples: u32) -> vk::SampleCountFlags {
-    match samples {
-        4 => vk::SampleCountFlags::TYPE_4,
-        2 => vk::SampleCountFlags::TYPE_2,
-        8 => vk::SampleCountFlags::TYPE_8,
-        _ => vk::SampleCountFlags::TYPE_1,
+    if samples == 4 {
+        vk::SampleCountFlags::TYPE_4
+    } else {
+        vk::SampleCountFlags::TYPE_1
     }
 }
 
@@ -169,8 +169,8 @@ impl LightingPipelines {
             for b in module.set_layout_bindings(0) {
                 match bindings.iter().find(|have| have.binding == b.binding) {
                     Some(have) if have.descriptor_type != b.descriptor_type => {
-                        return Err(GraphError::InvalidResource {
-                            resource: module.name.to_string(),
+                        return Err(GraphError::BuiltinShader {
+                            shader: module.name.to_string(),
                             detail: format!(
                                 "binding {} is a {:?} here but a {:?} in another scene shader",
                                 b.binding, b.descriptor_type, have.descriptor_type
@@ -309,8 +309,8 @@ impl LightingPipelines {
                 .collect();
             let mut created = Vec::with_capacity(missing_ref.len());
             for worker in workers {
-                created.extend(worker.join().map_err(|_| GraphError::InvalidResource {
-                    resource: "pipelines".into(),
+                created.extend(worker.join().map_err(|_| GraphError::OutOfOrder {
+                    what: "pipeline creation".into(),
                     detail: "a pipeline-creation thread panicked".into(),
                 })?);
             }
@@ -331,9 +331,9 @@ impl LightingPipelines {
     pub(crate) fn get(&self, kind: PipelineKind, samples: u32) -> Result<&Pipeline, GraphError> {
         self.cache
             .get(&(kind, samples))
-            .ok_or_else(|| GraphError::InvalidResource {
-                resource: format!("{kind:?}"),
-                detail: "pipeline used before it was prepared".into(),
+            .ok_or_else(|| GraphError::OutOfOrder {
+                what: format!("pipeline {kind:?}"),
+                detail: "it is made by preparing the frame".into(),
             })
     }
 

@@ -600,9 +600,8 @@ impl GpuScene {
             });
         }
         if vertices.is_empty() || indices.is_empty() {
-            return Err(GraphError::InvalidResource {
-                resource: "scene".into(),
-                detail: "the scene has no triangles to draw".into(),
+            return Err(GraphError::Scene {
+                detail: "it has no triangles to draw".into(),
             });
         }
         let deferred_geometry = may_defer
@@ -690,9 +689,8 @@ impl PendingScene {
         // Textures last: their copies are submitted without waiting, so they run while the
         // caller goes on (no later upload here waits for them).
         let texture_set =
-            TextureSet::from_textures(ctx, textures).map_err(|e| GraphError::InvalidResource {
-                resource: "textures".into(),
-                detail: e.to_string(),
+            TextureSet::from_textures(ctx, textures).map_err(|e| GraphError::Scene {
+                detail: format!("its textures: {e}"),
             })?;
         let bindings = |slots: &[Option<usize>; 6]| -> [TextureBinding; 6] {
             std::array::from_fn(|i| {

@@ -176,8 +176,8 @@ impl LightingRenderer {
         let shape = (key.map_size, frame.layers_2d, frame.cubes);
         let mut state = self.shadow_cache.lock(frame.slot);
         if state.graph == Some(graph.id) {
-            return Err(GraphError::InvalidResource {
-                resource: "shadow maps".into(),
+            return Err(GraphError::OutOfOrder {
+                what: "shadow maps".into(),
                 detail: "a graph holds one lit frame per frame slot".into(),
             });
         }
