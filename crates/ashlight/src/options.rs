@@ -30,17 +30,18 @@ pub enum Aov {
     Instance,
 }
 
-impl Aov {
-    /// The lowercase name used on the command line and in file names.
-    pub fn name(self) -> &'static str {
-        match self {
-            Aov::Depth => "depth",
-            Aov::Normal => "normal",
-            Aov::Albedo => "albedo",
-            Aov::Instance => "instance",
-        }
-    }
-}
+ashlight_graph::option_enum!(ShadowMode {
+    Off => "off",
+    Map => "map",
+    Planar => "planar",
+    Both => "both",
+});
+ashlight_graph::option_enum!(Aov {
+    Depth => "depth",
+    Normal => "normal",
+    Albedo => "albedo",
+    Instance => "instance",
+});
 
 /// A world axis used as "up".
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -3,59 +3,14 @@
 use crate::failure::{self, Failure};
 use crate::parse;
 use ashlight::{
-    builtin, camera_meta, Aov, CameraOptions, Readback, RenderOptions, RenderScene, Renderer,
-    ShadowMode, UpAxis,
+    builtin, camera_meta, Aov, CameraOptions, MsaaShading, PhongMode, Readback, RenderOptions,
+    RenderScene, Renderer, ShadingModel, ShadowMode, Tonemap, UpAxis,
 };
 use ashlight_device::{Context, ContextDesc, DeviceSelector};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum Shading {
-    Phong,
-    CookTorrance,
-    Gltf,
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum Mode {
-    Flat,
-    Gouraud,
-    Phong,
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum Shadows {
-    Off,
-    Map,
-    Planar,
-    Both,
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum MsaaShadingArg {
-    Auto,
-    Deferred,
-    Forward,
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum ToneMapping {
-    None,
-    Reinhard,
-    Aces,
-    PbrNeutral,
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum AovArg {
-    Depth,
-    Normal,
-    Albedo,
-    Instance,
-}
 
 /// Arguments of `ashlight render`.
 #[derive(Args, Debug)]
@@ -87,8 +42,8 @@ pub struct RenderArgs {
     msaa: u32,
     /// With --msaa 4: shade every sample in the forward pass, or once per pixel from a
     /// visibility buffer (deferred); auto picks deferred for heavily textured scenes
-    #[arg(long, value_enum, default_value_t = MsaaShadingArg::Auto)]
-    msaa_shading: MsaaShadingArg,
+    #[arg(long, value_enum, default_value_t = MsaaShading::Auto)]
+    msaa_shading: MsaaShading,
     /// Supersampling: render N× larger and average (the course's anti-aliasing).
     #[arg(long, default_value_t = 1)]
     ssaa: u32,
@@ -100,16 +55,16 @@ pub struct RenderArgs {
     no_background: bool,
     /// Lighting model (default: the scene's; glTF files use the glTF BRDF).
     #[arg(long, value_enum)]
-    shading: Option<Shading>,
+    shading: Option<ShadingModel>,
     /// Shading mode: flat, Gouraud or Phong shading.
     #[arg(long, value_enum)]
-    phong_mode: Option<Mode>,
+    phong_mode: Option<PhongMode>,
     /// Draw edges only.
     #[arg(long)]
     wireframe: bool,
     /// Shadow technique (default: the scene's; glTF files use shadow maps).
     #[arg(long, value_enum)]
-    shadows: Option<Shadows>,
+    shadows: Option<ShadowMode>,
     /// Shadow-map size in texels.
     #[arg(long, default_value_t = 1024)]
     shadow_map_size: u32,
@@ -148,7 +103,7 @@ pub struct RenderArgs {
     ambient: Option<glam::Vec3>,
     /// Tone-map operator.
     #[arg(long, value_enum, default_value = "pbr-neutral")]
-    tonemap: ToneMapping,
+    tonemap: Tonemap,
     /// Exposure in EV (the image is scaled by 2^EV before tone mapping).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     exposure: f32,
@@ -161,7 +116,7 @@ pub struct RenderArgs {
     hdri_intensity: f32,
     /// Auxiliary outputs, comma separated: EXR channels, or extra files beside a PNG.
     #[arg(long, value_enum, value_delimiter = ',')]
-    aov: Vec<AovArg>,
+    aov: Vec<Aov>,
     /// Write a JSON file with device, options, timings and the camera.
     #[arg(long)]
     meta: Option<PathBuf>,
@@ -209,31 +164,14 @@ pub(crate) fn options(args: &RenderArgs, scene: &RenderScene) -> RenderOptions {
         width,
         height,
         msaa: args.msaa,
-        msaa_shading: match args.msaa_shading {
-            MsaaShadingArg::Auto => ashlight::MsaaShading::Auto,
-            MsaaShadingArg::Deferred => ashlight::MsaaShading::Deferred,
-            MsaaShadingArg::Forward => ashlight::MsaaShading::Forward,
-        },
+        msaa_shading: args.msaa_shading,
         ssaa: args.ssaa,
         background: args.background.unwrap_or(defaults.background),
         transparent: args.no_background,
-        shading: args.shading.map(|s| match s {
-            Shading::Phong => ashlight::ShadingModel::Phong,
-            Shading::CookTorrance => ashlight::ShadingModel::CookTorrance,
-            Shading::Gltf => ashlight::ShadingModel::Gltf,
-        }),
-        phong_mode: args.phong_mode.map(|m| match m {
-            Mode::Flat => ashlight::PhongMode::Flat,
-            Mode::Gouraud => ashlight::PhongMode::Gouraud,
-            Mode::Phong => ashlight::PhongMode::Phong,
-        }),
+        shading: args.shading,
+        phong_mode: args.phong_mode,
         wireframe: args.wireframe.then_some(true),
-        shadows: args.shadows.map(|s| match s {
-            Shadows::Off => ShadowMode::Off,
-            Shadows::Map => ShadowMode::Map,
-            Shadows::Planar => ShadowMode::Planar,
-            Shadows::Both => ShadowMode::Both,
-        }),
+        shadows: args.shadows,
         shadow_map_size: args.shadow_map_size,
         pcf: args.pcf,
         camera: CameraOptions {
@@ -248,23 +186,9 @@ pub(crate) fn options(args: &RenderArgs, scene: &RenderScene) -> RenderOptions {
         },
         light_scale: args.light_scale,
         ambient: args.ambient,
-        tonemap: match args.tonemap {
-            ToneMapping::None => ashlight::Tonemap::None,
-            ToneMapping::Reinhard => ashlight::Tonemap::Reinhard,
-            ToneMapping::Aces => ashlight::Tonemap::Aces,
-            ToneMapping::PbrNeutral => ashlight::Tonemap::PbrNeutral,
-        },
+        tonemap: args.tonemap,
         exposure: args.exposure,
-        aovs: args
-            .aov
-            .iter()
-            .map(|a| match a {
-                AovArg::Depth => Aov::Depth,
-                AovArg::Normal => Aov::Normal,
-                AovArg::Albedo => Aov::Albedo,
-                AovArg::Instance => Aov::Instance,
-            })
-            .collect(),
+        aovs: args.aov.clone(),
         hdri: args.hdri.clone(),
         hdri_intensity: args.hdri_intensity,
     }

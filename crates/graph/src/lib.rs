@@ -15,6 +15,7 @@ mod error;
 mod executor;
 mod graph;
 mod handle;
+mod option_enum;
 pub mod passes;
 pub mod pipeline_cache;
 mod plan;

@@ -15,6 +15,28 @@ pub enum ShadingModel {
     Gltf,
 }
 
+crate::option_enum!(ShadingModel {
+    Phong => "phong",
+    CookTorrance => "cook-torrance",
+    Gltf => "gltf",
+});
+crate::option_enum!(PhongMode {
+    Flat => "flat",
+    Gouraud => "gouraud",
+    Phong => "phong",
+});
+crate::option_enum!(Tonemap {
+    None => "none",
+    Reinhard => "reinhard",
+    Aces => "aces",
+    PbrNeutral => "pbr-neutral",
+});
+crate::option_enum!(MsaaShading {
+    Auto => "auto",
+    Deferred => "deferred",
+    Forward => "forward",
+});
+
 impl ShadingModel {
     /// Its id in frame.wgsl (`MODEL_*`).
     pub fn id(self) -> u32 {
@@ -221,5 +243,31 @@ impl LightingSettings {
     /// The model id of frame.wgsl.
     pub fn model_id(&self) -> u32 {
         self.model.id()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_option_value_parses_back_from_its_name_and_a_wrong_name_lists_the_right_ones() {
+        for v in ShadingModel::ALL {
+            assert_eq!(v.name().parse::<ShadingModel>(), Ok(*v));
+        }
+        for v in PhongMode::ALL {
+            assert_eq!(v.name().parse::<PhongMode>(), Ok(*v));
+        }
+        for v in Tonemap::ALL {
+            assert_eq!(v.name().parse::<Tonemap>(), Ok(*v));
+        }
+        for v in MsaaShading::ALL {
+            assert_eq!(v.name().parse::<MsaaShading>(), Ok(*v));
+        }
+        assert_eq!(ShadingModel::CookTorrance.name(), "cook-torrance");
+        assert_eq!(
+            "blinn".parse::<ShadingModel>(),
+            Err("\"blinn\" is not one of phong, cook-torrance, gltf".to_owned())
+        );
     }
 }

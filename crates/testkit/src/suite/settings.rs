@@ -13,71 +13,6 @@ use serde::Deserialize;
 pub const DEFAULT_SIZE: [u32; 2] = [128, 128];
 
 /// `msaa_shading = "auto" | "deferred" | "forward"`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum MsaaShadingKey {
-    /// Deferred for heavily textured scenes (the default).
-    Auto,
-    /// Deferred wherever the frame allows it.
-    Deferred,
-    /// Always forward.
-    Forward,
-}
-
-/// `shading = "phong" | "cook-torrance" | "gltf"`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Shading {
-    /// The course's Phong model.
-    Phong,
-    /// The course's Cook-Torrance model.
-    CookTorrance,
-    /// The glTF 2.0 metallic-roughness BRDF.
-    Gltf,
-}
-
-/// `phong_mode = "flat" | "gouraud" | "phong"`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Mode {
-    /// One colour per triangle.
-    Flat,
-    /// Colours interpolated from the vertices.
-    Gouraud,
-    /// Normals interpolated, lit per pixel.
-    Phong,
-}
-
-/// `shadows = "off" | "map" | "planar" | "both"`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Shadows {
-    /// No shadows.
-    Off,
-    /// Shadow maps.
-    Map,
-    /// Planar projected shadows.
-    Planar,
-    /// Both.
-    Both,
-}
-
-/// `tonemap = "none" | "reinhard" | "aces" | "pbr-neutral"`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ToneMapping {
-    /// Clamp.
-    None,
-    /// Reinhard.
-    Reinhard,
-    /// ACES filmic.
-    Aces,
-    /// Khronos PBR Neutral (the default).
-    PbrNeutral,
-}
-
-/// Every key a test or preset table may hold; all optional. `name`, `scene` and `preset`
-/// belong to tests only. Unknown keys are errors.
 #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Settings {
@@ -90,13 +25,13 @@ pub struct Settings {
     /// `[width, height]`, each at most 256 (default `[128, 128]`).
     pub size: Option<[u32; 2]>,
     /// Lighting model (default: the scene's).
-    pub shading: Option<Shading>,
+    pub shading: Option<ShadingModel>,
     /// Shading mode (default: the scene's).
-    pub phong_mode: Option<Mode>,
+    pub phong_mode: Option<PhongMode>,
     /// Draw edges only.
     pub wireframe: Option<bool>,
     /// Shadow techniques (default: the scene's).
-    pub shadows: Option<Shadows>,
+    pub shadows: Option<ShadowMode>,
     /// Shadow-map size in texels (default 1024).
     pub shadow_map_size: Option<u32>,
     /// PCF radius (default 1).
@@ -104,7 +39,7 @@ pub struct Settings {
     /// MSAA samples, 1 or 4.
     pub msaa: Option<u32>,
     /// How multisampled frames are shaded (default auto).
-    pub msaa_shading: Option<MsaaShadingKey>,
+    pub msaa_shading: Option<MsaaShading>,
     /// Supersampling factor.
     pub ssaa: Option<u32>,
     /// Background, linear `[r, g, b]` or `[r, g, b, a]`.
@@ -132,7 +67,7 @@ pub struct Settings {
     /// Global ambient `[r, g, b]`.
     pub ambient: Option<[f32; 3]>,
     /// Tone-map operator (default `pbr-neutral`).
-    pub tonemap: Option<ToneMapping>,
+    pub tonemap: Option<Tonemap>,
     /// Exposure in EV.
     pub exposure: Option<f32>,
     /// Largest accepted mean FLIP error (default 0.01).
@@ -193,32 +128,14 @@ impl Settings {
             width,
             height,
             msaa: self.msaa.unwrap_or(d.msaa),
-            msaa_shading: match self.msaa_shading {
-                None => d.msaa_shading,
-                Some(MsaaShadingKey::Auto) => MsaaShading::Auto,
-                Some(MsaaShadingKey::Deferred) => MsaaShading::Deferred,
-                Some(MsaaShadingKey::Forward) => MsaaShading::Forward,
-            },
+            msaa_shading: self.msaa_shading.unwrap_or(d.msaa_shading),
             ssaa: self.ssaa.unwrap_or(d.ssaa),
             background,
             transparent: self.transparent.unwrap_or(d.transparent),
-            shading: self.shading.map(|s| match s {
-                Shading::Phong => ShadingModel::Phong,
-                Shading::CookTorrance => ShadingModel::CookTorrance,
-                Shading::Gltf => ShadingModel::Gltf,
-            }),
-            phong_mode: self.phong_mode.map(|m| match m {
-                Mode::Flat => PhongMode::Flat,
-                Mode::Gouraud => PhongMode::Gouraud,
-                Mode::Phong => PhongMode::Phong,
-            }),
+            shading: self.shading,
+            phong_mode: self.phong_mode,
             wireframe: self.wireframe,
-            shadows: self.shadows.map(|s| match s {
-                Shadows::Off => ShadowMode::Off,
-                Shadows::Map => ShadowMode::Map,
-                Shadows::Planar => ShadowMode::Planar,
-                Shadows::Both => ShadowMode::Both,
-            }),
+            shadows: self.shadows,
             shadow_map_size: self.shadow_map_size.unwrap_or(d.shadow_map_size),
             pcf: self.pcf.unwrap_or(d.pcf),
             camera: CameraOptions {
@@ -233,13 +150,7 @@ impl Settings {
             },
             light_scale: self.light_scale.unwrap_or(d.light_scale),
             ambient: self.ambient.map(Vec3::from),
-            tonemap: match self.tonemap {
-                None => d.tonemap,
-                Some(ToneMapping::None) => Tonemap::None,
-                Some(ToneMapping::Reinhard) => Tonemap::Reinhard,
-                Some(ToneMapping::Aces) => Tonemap::Aces,
-                Some(ToneMapping::PbrNeutral) => Tonemap::PbrNeutral,
-            },
+            tonemap: self.tonemap.unwrap_or(d.tonemap),
             exposure: self.exposure.unwrap_or(d.exposure),
             aovs: Vec::new(),
             hdri: None,
@@ -285,12 +196,12 @@ mod tests {
     fn a_test_overrides_its_preset_key_by_key_and_maps_onto_render_options() {
         let preset = Settings {
             size: Some([64, 32]),
-            shading: Some(Shading::Phong),
+            shading: Some(ShadingModel::Phong),
             flip_mean: Some(0.002),
             ..Settings::default()
         };
         let test = Settings {
-            shading: Some(Shading::Gltf),
+            shading: Some(ShadingModel::Gltf),
             camera_position: Some([0.0, 1.0, 5.0]),
             up: Some("+Z".into()),
             background: Some(vec![0.1, 0.2, 0.3]),
