@@ -19,7 +19,6 @@
 pub mod bench;
 pub mod builtin;
 pub mod camera;
-pub mod embed;
 mod error;
 mod options;
 mod output;
@@ -31,6 +30,7 @@ pub use error::{Error, Result};
 pub use options::{Aov, CameraOptions, RenderOptions, ShadowMode, UpAxis};
 pub use output::{sibling, write_atomically, AovImage, Readback, RenderOutput, Timings};
 pub use render_scene::{default_light_rig, LookAt, Object, Preset, RenderScene, SceneCamera};
+pub use renderer::embed;
 pub use renderer::{camera_meta, effective_settings, Renderer};
 
 pub use ashlight_device as device;

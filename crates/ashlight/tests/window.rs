@@ -1,7 +1,7 @@
 //! ashlight into a window (feature `window`): a winit window on an X display, ashlight-device's
 //! swapchain, and the unlit teapot rendered into every acquired image with
-//! `Renderer::record_into` — 60 frames, then 500 frames that must add no Vulkan object and at
-//! most 2 MiB of resident memory, then 10 resizes (the swapchain recreated exactly once
+//! `Renderer::record_into` — 60 frames, then 50 more and 500 that must add no Vulkan object
+//! and at most 2 MiB of resident memory, then 10 resizes (the swapchain recreated exactly once
 //! each, ashlight rendering at each new size). Every frame the presented image is also copied
 //! to a buffer and its centre and corner checked (the teapot's and the background's colour).
 //! The validation layer (synchronization validation on) must report nothing, leaks included.
@@ -234,17 +234,14 @@ fn run() {
         checked += 1;
     };
 
-    while swapchain.presented() < FRAMES.max(steady::WARM_UP) {
+    while swapchain.presented() < FRAMES {
         frame(&mut window, &mut swapchain);
     }
-    // The window loop holds steady: 500 more frames add no Vulkan object (the swapchain's
-    // included) and at most 2 MiB of resident memory.
-    let before = steady::Held::now(&ctx);
-    let steady_end = swapchain.presented() + steady::MEASURED;
-    while swapchain.presented() < steady_end {
-        frame(&mut window, &mut swapchain);
-    }
-    before.assert_no_growth_to(&steady::Held::now(&ctx), "the window loop");
+    // The window loop holds steady: after a warm-up, 500 more frames add no Vulkan object
+    // (the swapchain's included) and at most 2 MiB of resident memory.
+    steady::assert_steady("the window loop", &ctx, |_| {
+        frame(&mut window, &mut swapchain)
+    });
     let recreations_before = swapchain.recreations();
     window.resize_repeatedly(
         &mut swapchain,

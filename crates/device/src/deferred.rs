@@ -74,8 +74,14 @@ pub(crate) struct DeferredQueue {
     timeline: vk::Semaphore,
     submitted: AtomicU64,
     pending: Mutex<Vec<(u64, Garbage)>>,
+    /// Command pools (each with its one command buffer) kept for reuse, with the timeline
+    /// value of their last submission (`Context::submit_recorded`).
+    spare_pools: Mutex<Vec<(u64, vk::CommandPool, vk::CommandBuffer)>>,
     pub(crate) live: LiveCounters,
 }
+
+/// How many command pools the queue keeps for reuse; more are destroyed.
+const SPARE_POOLS: usize = 4;
 
 impl DeferredQueue {
     pub(crate) fn new(device: &ash::Device) -> Result<Self> {
@@ -91,6 +97,7 @@ impl DeferredQueue {
             timeline,
             submitted: AtomicU64::new(0),
             pending: Mutex::new(Vec::new()),
+            spare_pools: Mutex::new(Vec::new()),
             live,
         })
     }
@@ -140,6 +147,35 @@ impl DeferredQueue {
         self.pending.lock().unwrap_or_else(|p| p.into_inner()).len() as u64
     }
 
+    /// A kept command pool (and its command buffer) whose last submission the GPU has
+    /// passed (`completed`), for reuse after a reset.
+    pub(crate) fn take_spare_pool(
+        &self,
+        completed: u64,
+    ) -> Option<(vk::CommandPool, vk::CommandBuffer)> {
+        let mut spare = self.spare_pools.lock().unwrap_or_else(|p| p.into_inner());
+        let ready = spare.iter().position(|(value, ..)| *value <= completed)?;
+        let (_, pool, cmd) = spare.swap_remove(ready);
+        Some((pool, cmd))
+    }
+
+    /// Keeps `pool`, last submitted with timeline `value`, for reuse — or, when enough are
+    /// kept, queues it for destruction.
+    pub(crate) fn keep_spare_pool(
+        &self,
+        value: u64,
+        pool: vk::CommandPool,
+        cmd: vk::CommandBuffer,
+    ) {
+        let mut spare = self.spare_pools.lock().unwrap_or_else(|p| p.into_inner());
+        if spare.len() < SPARE_POOLS {
+            spare.push((value, pool, cmd));
+        } else {
+            drop(spare);
+            self.push(Garbage::CommandPool(pool));
+        }
+    }
+
     /// Queues `garbage` behind everything submitted so far.
     pub(crate) fn push(&self, garbage: Garbage) {
         let value = self.last_submitted();
@@ -187,6 +223,12 @@ impl DeferredQueue {
     /// # Safety
     /// The GPU has finished all work ([`Self::wait_all`]).
     pub(crate) unsafe fn destroy_all(&self, device: &ash::Device, allocator: &mut Allocator) {
+        let spare =
+            std::mem::take(&mut *self.spare_pools.lock().unwrap_or_else(|p| p.into_inner()));
+        for (_, pool, _) in spare {
+            self.live.destroyed(ObjectKind::CommandPool);
+            device.destroy_command_pool(pool, None);
+        }
         let pending = std::mem::take(&mut *self.pending.lock().unwrap_or_else(|p| p.into_inner()));
         for (_, garbage) in pending {
             self.live.destroyed(garbage.kind());

@@ -143,7 +143,7 @@ impl Context {
         &self,
         record: impl FnOnce(vk::CommandBuffer) -> Result<()>,
     ) -> Result<u64> {
-        let pb = PoolAndBuffer::new(self, true)?;
+        let pb = self.take_one_shot_pool()?;
         let result = (|| {
             pb.begin(self)?;
             record(pb.cmd)?;
@@ -151,9 +151,39 @@ impl Context {
             unsafe { self.device().end_command_buffer(pb.cmd) }.vk("vkEndCommandBuffer")?;
             self.submit(pb.cmd, &[], &[])
         })();
-        // Destroyed once the submission (or, on failure, everything before it) has finished.
-        self.defer(Garbage::CommandPool(pb.pool));
+        // Reused once the submission (or, on failure, everything before it) has finished.
+        let value = *result
+            .as_ref()
+            .unwrap_or(&self.shared.deferred.last_submitted());
+        self.keep_one_shot_pool(value, pb);
         result
+    }
+
+    /// A one-shot pool whose last submission the GPU has finished (reset), or a new one.
+    /// Reusing them spares a pool per upload and readback — and, under the validation layer
+    /// of Vulkan SDK 1.3.239, the 3 KiB it keeps of every command buffer ever allocated.
+    fn take_one_shot_pool(&self) -> Result<PoolAndBuffer> {
+        let deferred = &self.shared.deferred;
+        let Some((pool, cmd)) = deferred.take_spare_pool(deferred.completed(self.device())?) else {
+            return PoolAndBuffer::new(self, true);
+        };
+        let pb = PoolAndBuffer { pool, cmd };
+        // SAFETY: the GPU has finished the pool's last submission (its value has passed).
+        let reset = unsafe {
+            self.device()
+                .reset_command_pool(pb.pool, vk::CommandPoolResetFlags::empty())
+        };
+        if let Err(e) = reset {
+            self.defer(Garbage::CommandPool(pb.pool));
+            return Err(e).vk("vkResetCommandPool");
+        }
+        Ok(pb)
+    }
+
+    /// Keeps `pb`, last submitted with timeline `value`, for a later one-shot submission
+    /// (or destroys it once the GPU has passed `value`, when enough are kept).
+    fn keep_one_shot_pool(&self, value: u64, pb: PoolAndBuffer) {
+        self.shared.deferred.keep_spare_pool(value, pb.pool, pb.cmd);
     }
 }
 

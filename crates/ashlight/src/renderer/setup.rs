@@ -1,66 +1,25 @@
-//! [`Renderer`]: one Vulkan context, the lighting passes, and everything needed to turn a
-//! [`RenderScene`] and [`RenderOptions`] into a [`RenderOutput`]. Several renders reuse the
-//! same device, pipelines and pooled transients.
+//! A frame worked out on the CPU and uploaded: the settings a render uses, the scene's
+//! upload (kept for the next frame of the same scene), the environment, and the colour passes
+//! every way of rendering adds.
 
+use super::Renderer;
 use crate::camera::{self, ResolvedCamera};
-use crate::embed::RecordedFrame;
-use crate::options::{Aov, RenderOptions, ShadowMode};
-use crate::output::{AovImage, Readback, RenderOutput, Timings};
+use crate::options::{RenderOptions, ShadowMode};
 use crate::render_scene::{default_light_rig, Object, RenderScene};
 use crate::{Error, Result};
 use ash::vk;
-use ashlight_device::{Access, Context, ContextDesc, FrameRing, ReadbackImage};
 use ashlight_graph::passes::{
     Camera, GpuScene, LightDesc, LightingRenderer, LightingSettings, PreparedFrame, SceneObject,
     ShadowTechniques, TonemapOutput, TonemapParams,
 };
-use ashlight_graph::pipeline_cache::{PipelineCacheFile, PipelineCacheStatus};
-use ashlight_graph::textures::{CacheDir, EnvironmentMaps, EnvironmentOptions};
-use ashlight_graph::{Executor, Graph, Handle, Image};
+use ashlight_graph::textures::{EnvironmentMaps, EnvironmentOptions};
+use ashlight_graph::{Graph, Handle, Image};
 use ashlight_scene::{Material, Texture};
-use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::Instant;
 
-/// Renders scenes: to memory ([`Renderer::render`]), or into an image a host application
-/// owns ([`Renderer::record_into`], [`Renderer::submit_into`]).
-///
-/// Dropping it frees every Vulkan object it created (through the context's deferred
-/// destruction) and nothing else.
-pub struct Renderer {
-    pub(crate) ctx: Context,
-    pub(crate) lighting: LightingRenderer,
-    pub(crate) executor: Executor,
-    pub(crate) ring: FrameRing,
-    /// The frame [`Renderer::record_into`] recorded for the host, until
-    /// [`Renderer::frame_finished`].
-    pub(crate) recorded: Option<RecordedFrame>,
-    /// Identifies recorded frames.
-    pub(crate) frames_recorded: u64,
-    /// Environment maps loaded for `--hdri`, by path (loading one reads the disk cache or
-    /// runs the precomputation).
-    environments: std::collections::HashMap<std::path::PathBuf, std::sync::Arc<EnvironmentMaps>>,
-    /// The last scene uploaded, kept for the next render of the same scene (a host or the
-    /// viewer renders one scene frame after frame).
-    uploaded: Option<UploadedScene>,
-    /// The context's pipeline cache on disk: loaded before the first pipeline is made,
-    /// saved when the renderer is dropped ([`Renderer::save_pipeline_cache`]).
-    pipeline_cache: PipelineCacheFile,
-}
-
-impl Drop for Renderer {
-    /// Releases a recorded frame the host did not, then saves the pipeline cache (a failure
-    /// is logged: the next start compiles again).
-    fn drop(&mut self) {
-        self.release_unfinished_frame();
-        if let Err(e) = self.save_pipeline_cache() {
-            tracing::warn!("pipeline cache not saved: {e}");
-        }
-    }
-}
-
 /// A scene on the GPU with what it was made from, to recognise the same scene again.
-struct UploadedScene {
+pub(super) struct UploadedScene {
     objects: Vec<Object>,
     materials: Vec<Material>,
     textures: Vec<Texture>,
@@ -196,82 +155,7 @@ pub fn effective_settings(scene: &RenderScene, options: &RenderOptions) -> Light
     s
 }
 
-fn texels(image: &ReadbackImage, channels: usize) -> Vec<f32> {
-    let bytes = image.tight();
-    match image.format {
-        vk::Format::R32_UINT => bytes
-            .chunks_exact(4)
-            .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]) as f32)
-            .collect(),
-        vk::Format::R32_SFLOAT => bytes
-            .chunks_exact(4)
-            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
-            .collect(),
-        _ => (0..image.height)
-            .flat_map(|y| (0..image.width).map(move |x| (x, y)))
-            .flat_map(|(x, y)| image.rgba_f32(x, y).into_iter().take(channels))
-            .collect(),
-    }
-}
-
 impl Renderer {
-    /// A renderer on the device `ASHLIGHT_DEVICE` names (or the best one), validation as
-    /// `ASHLIGHT_VALIDATION` says.
-    pub fn new() -> Result<Self> {
-        Self::with_context(Context::new(ContextDesc::default())?)
-    }
-
-    /// A renderer on an existing context. Pipelines come from, and go to, the pipeline
-    /// cache file of the context's device in the default cache folder (see
-    /// [`CacheDir::Default`]; [`Renderer::with_context_and_cache`] names another).
-    pub fn with_context(ctx: Context) -> Result<Self> {
-        Self::with_context_and_cache(ctx, &CacheDir::Default)
-    }
-
-    /// A renderer on an existing context whose pipeline cache file is in `cache`
-    /// ([`CacheDir::Disabled`]: none).
-    pub fn with_context_and_cache(ctx: Context, cache: &CacheDir) -> Result<Self> {
-        crate::embed::check_renderer_requirements(&ctx)?;
-        let pipeline_cache = PipelineCacheFile::load(&ctx, cache);
-        Ok(Self {
-            pipeline_cache,
-            lighting: LightingRenderer::new(&ctx, 1)?,
-            executor: Executor::new(&ctx, 1),
-            ring: FrameRing::new(&ctx, 1)?,
-            recorded: None,
-            frames_recorded: 0,
-            environments: std::collections::HashMap::new(),
-            uploaded: None,
-            ctx,
-        })
-    }
-
-    /// The Vulkan context.
-    pub fn context(&self) -> &Context {
-        &self.ctx
-    }
-
-    /// Writes the context's pipeline cache to its file now (dropping the renderer does it
-    /// too), when it holds something new. Returns whether it wrote.
-    pub fn save_pipeline_cache(&mut self) -> Result<bool> {
-        Ok(self.pipeline_cache.save(&self.ctx)?)
-    }
-
-    /// What loading the pipeline cache file found.
-    pub fn pipeline_cache_status(&self) -> &PipelineCacheStatus {
-        self.pipeline_cache.status()
-    }
-
-    /// Lets go of the last scene's upload, which the renderer keeps so that the next render
-    /// of the same scene (compared by value) skips uploading it: its buffers, textures
-    /// and mip chains, the renderer's references to the scene's images, and the kept shadow
-    /// maps. The next render uploads its scene anew. (GPU memory a recorded frame still uses
-    /// goes once the frame is released.)
-    pub fn release_scene(&mut self) {
-        self.uploaded = None;
-        self.lighting.release_shadow_maps();
-    }
-
     /// Works out a frame of `scene` with `options` on the CPU, uploads its geometry and
     /// writes frame slot 0's uniforms: the part of a render that [`Renderer::render`] and the
     /// embedding API ([`Renderer::record_into`], [`Renderer::submit_into`]) share. The
@@ -464,160 +348,4 @@ impl Renderer {
             .set_environment(Some(maps), options.hdri_intensity, !options.transparent);
         Ok(())
     }
-
-    /// Renders `scene` and reads back the images `readback` names.
-    pub fn render(
-        &mut self,
-        scene: &RenderScene,
-        options: &RenderOptions,
-        readback: Readback,
-    ) -> Result<RenderOutput> {
-        self.begin_frame()?;
-        let setup = self.setup_frame(scene, options)?;
-        let (w, h) = (options.width, options.height);
-        let FrameSetup {
-            ref camera,
-            ref settings,
-            ref lights,
-            scene: ref gpu_scene,
-            upload_ms,
-            scene_reused,
-            ..
-        } = setup;
-        let v = camera.viewport;
-        // AOVs at the output size, never supersampled.
-        let aov_frame = if options.aovs.is_empty() {
-            None
-        } else {
-            self.lighting.prepare_aovs()?;
-            let small = vk::Extent2D {
-                width: w,
-                height: h,
-            };
-            let mut f = self.lighting.prepare_frame(
-                0,
-                small,
-                gpu_scene,
-                &camera.camera,
-                lights,
-                settings,
-            )?;
-            if v.extent.width != w || v.extent.height != h {
-                f.set_viewport(v);
-            }
-            Some(f)
-        };
-
-        let compile_start = Instant::now();
-        let cmd = self.ring.begin()?;
-        let mut graph = Graph::new();
-        let sixteen_bit = readback == Readback::Ldr16;
-        let output = if sixteen_bit {
-            TonemapOutput::Float32
-        } else {
-            TonemapOutput::Unorm8
-        };
-        let (hdr, ldr) = add_colour(&self.lighting, &mut graph, &setup, output)?;
-        let read_hdr = readback == Readback::Hdr;
-        if read_hdr {
-            graph.export(hdr, Access::TransferRead);
-        }
-        graph.export(ldr, Access::TransferRead);
-        let aov_targets = if let Some(aov_frame) = &aov_frame {
-            let t = self.lighting.add_aovs(&mut graph, aov_frame, gpu_scene)?;
-            for h in [t.depth, t.normal, t.albedo, t.instance] {
-                graph.export(h, Access::TransferRead);
-            }
-            Some(t)
-        } else {
-            None
-        };
-        let compiled = graph.compile()?;
-        let compile_ms = compile_start.elapsed().as_secs_f64() * 1e3;
-        let slot = self.ring.slot();
-        let outputs = self.executor.execute(compiled, cmd, slot)?;
-        let wait_start = Instant::now();
-        self.ring.end(&[], &[])?;
-        self.ring.wait_all()?;
-        self.lighting.frame_finished(setup.prepared.slot());
-
-        let read = |h| -> Result<ReadbackImage> {
-            let image = outputs
-                .image(h)
-                .ok_or_else(|| Error::InvalidOption("an output image was not exported".into()))?;
-            Ok(self.ctx.read_image(&image, Access::TransferRead, 0, 0)?)
-        };
-        let hdr_image = read_hdr.then(|| read(hdr)).transpose()?;
-        let ldr_image = read(ldr)?;
-        let mut aovs = BTreeMap::new();
-        if let Some(t) = aov_targets {
-            for (aov, handle, channels) in [
-                (Aov::Depth, t.depth, 1),
-                (Aov::Normal, t.normal, 3),
-                (Aov::Albedo, t.albedo, 3),
-                (Aov::Instance, t.instance, 1),
-            ] {
-                if options.aovs.contains(&aov) {
-                    aovs.insert(
-                        aov.name(),
-                        AovImage {
-                            channels,
-                            data: texels(&read(handle)?, channels),
-                        },
-                    );
-                }
-            }
-        }
-        let gpu_wait_ms = wait_start.elapsed().as_secs_f64() * 1e3;
-        let passes = self
-            .executor
-            .timings(slot)?
-            .into_iter()
-            .map(|t| (t.name, t.gpu_ns.map(|n| n * 1e-6), t.cpu_record_ns * 1e-6))
-            .collect();
-        let (ldr8, ldr16) = if sixteen_bit {
-            let texels = ldr_image.rgba_f32_texels();
-            let quantized = texels
-                .iter()
-                .map(|c| c.map(|v| (v.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16));
-            (None, Some(quantized.collect()))
-        } else {
-            (Some(ldr_image.rgba8_texels()), None)
-        };
-        Ok(RenderOutput {
-            width: w,
-            height: h,
-            hdr: hdr_image.map(|image| image.rgba_f32_texels()),
-            ldr8,
-            ldr16,
-            aovs,
-            camera: setup.camera,
-            timings: Timings {
-                passes,
-                upload_ms,
-                scene_reused,
-                compile_ms,
-                gpu_wait_ms,
-            },
-        })
-    }
-}
-
-/// What `--meta` writes about a camera: intrinsics and extrinsics with the convention stated.
-pub fn camera_meta(c: &ResolvedCamera) -> serde_json::Value {
-    let world_from_camera = camera::world_from_camera(c);
-    serde_json::json!({
-        "convention": "right-handed world; the camera looks down its local -Z with +Y up; image row 0 is the top; matrices are column-major arrays of 16",
-        "projection": if c.fov_y.is_some() { "perspective" } else { "orthographic" },
-        "position": c.eye.to_array(),
-        "fov_y_degrees": c.fov_y.map(|f| f.to_degrees()),
-        "ortho_half_height": c.half_height,
-        "near": c.near,
-        "far": c.far,
-        "intrinsics": c.intrinsics().map(|[fx, fy, cx, cy]| serde_json::json!({ "fx": fx, "fy": fy, "cx": cx, "cy": cy })),
-        "viewport": [c.viewport.offset.x, c.viewport.offset.y, c.viewport.extent.width, c.viewport.extent.height],
-        "world_from_camera": world_from_camera.to_cols_array(),
-        "camera_from_world": c.camera.view_from_world.to_cols_array(),
-        "clip_from_camera": c.camera.clip_from_view.to_cols_array(),
-    })
 }

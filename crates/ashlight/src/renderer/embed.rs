@@ -67,7 +67,7 @@
 //! blitted), one mip level and one array layer, and `options.width × options.height` is
 //! replaced by its extent. Auxiliary outputs (`options.aovs`) are not produced.
 
-use crate::renderer::{add_colour, FrameSetup};
+use super::{add_colour, FrameSetup};
 use crate::{Error, RenderOptions, RenderScene, Renderer, Result};
 use ash::vk;
 use ashlight_device::{Access, Context, DeviceError, ExternalDevice, ExternalSubmission};
