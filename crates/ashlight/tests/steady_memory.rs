@@ -44,7 +44,11 @@ fn alone(name: &str, scenario: impl FnOnce()) -> Option<(bool, String)> {
         .env(SCENARIO, name)
         .output()
         .expect("the test binary runs again");
-    let printed = String::from_utf8_lossy(&out.stderr).into_owned();
+    let printed = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
     eprint!("{printed}");
     Some((out.status.success(), printed))
 }
