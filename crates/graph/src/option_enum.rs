@@ -6,8 +6,17 @@
 /// `serde::Deserialize` from the name and, when the calling crate's `clap` feature is on,
 /// `clap::ValueEnum` (plain possible values: the enum's doc comments stay the library's).
 ///
-/// ```ignore
-/// option_enum!(ShadingModel { Phong => "phong", CookTorrance => "cook-torrance" });
+/// ```
+/// #[derive(Clone, Copy, Debug, PartialEq)]
+/// pub enum Fruit {
+///     Apple,
+///     BloodOrange,
+/// }
+/// ashlight_graph::option_enum!(Fruit { Apple => "apple", BloodOrange => "blood-orange" });
+///
+/// assert_eq!("blood-orange".parse::<Fruit>(), Ok(Fruit::BloodOrange));
+/// assert_eq!(Fruit::ALL, [Fruit::Apple, Fruit::BloodOrange]);
+/// assert!("pear".parse::<Fruit>().unwrap_err().contains("apple, blood-orange"));
 /// ```
 #[macro_export]
 macro_rules! option_enum {

@@ -6,6 +6,11 @@ use bytemuck::{Pod, Zeroable};
 /// The most lights one frame evaluates (`MAX_LIGHTS` in the WGSL).
 pub const MAX_LIGHTS: usize = 16;
 
+/// The bit of `GpuMaterial::textures[0]` (besides the slots' bits) that says the occlusion
+/// texture is the metallic-roughness texture (`TEX_OCCLUSION_IN_METALLIC_ROUGHNESS` in
+/// frame.wgsl).
+pub const OCCLUSION_IN_METALLIC_ROUGHNESS_BIT: u32 = 8;
+
 /// `Light` in frame.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]

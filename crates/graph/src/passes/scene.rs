@@ -1,7 +1,7 @@
 //! The scene on the GPU: one vertex and one index buffer for every primitive, a storage
 //! buffer of per-draw transforms and one of materials.
 
-use super::gpu_types::{GpuDraw, GpuMaterial};
+use super::gpu_types::{GpuDraw, GpuMaterial, OCCLUSION_IN_METALLIC_ROUGHNESS_BIT};
 use super::settings::{LightingSettings, MsaaShading};
 use super::specialization::MaterialConstants;
 use crate::error::GraphError;
@@ -427,11 +427,6 @@ pub fn gpu_material(m: &Material, vertex_colours: bool) -> GpuMaterial {
         mirror: m.mirror.extend(0.0).to_array(),
     }
 }
-
-/// The bit of `GpuMaterial::textures[0]` (besides the slots' bits) that says the occlusion
-/// texture is the metallic-roughness texture (`TEX_OCCLUSION_IN_METALLIC_ROUGHNESS` in
-/// frame.wgsl).
-pub const OCCLUSION_IN_METALLIC_ROUGHNESS_BIT: u32 = 8;
 
 /// Whether the occlusion and metallic-roughness textures are one and the same reference
 /// (image, sampler, coordinate set and transform): glTF's packed occlusion-roughness-metalness

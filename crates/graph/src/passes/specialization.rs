@@ -7,7 +7,7 @@
 //! lighting pass: Mesa folds the constant branches away instead of running every path of the
 //! shader under an execution mask.
 
-use super::gpu_types::{GpuFrame, GpuMaterial, MAX_LIGHTS};
+use super::gpu_types::{GpuFrame, GpuMaterial, MAX_LIGHTS, OCCLUSION_IN_METALLIC_ROUGHNESS_BIT};
 use super::settings::ShadingModel;
 
 /// What one frame fixes in the forward shaders: the first four from `GpuFrame::settings`,
@@ -77,7 +77,7 @@ impl MaterialConstants {
     /// occlusion-roughness-metalness texture counts once).
     pub(crate) fn texture_samples(&self) -> u32 {
         let slots = (self.textures & 0x3f).count_ones();
-        let shared = 1 << super::scene::OCCLUSION_IN_METALLIC_ROUGHNESS_BIT;
+        let shared = 1 << OCCLUSION_IN_METALLIC_ROUGHNESS_BIT;
         slots - u32::from(self.textures & shared != 0)
     }
 

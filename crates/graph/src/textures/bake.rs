@@ -33,6 +33,11 @@ use ashlight_device::{
 };
 use ashlight_shaders::{builtin, ShaderModule};
 
+/// The format of the environment, irradiance and prefiltered cubes.
+pub const ENVIRONMENT_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// The format of the BRDF lookup table (R = scale A, G = bias B).
+pub const BRDF_LUT_FORMAT: vk::Format = vk::Format::R16G16_SFLOAT;
+
 /// The largest finite half float: brighter texels are clamped to it.
 const HALF_MAX: f32 = 65504.0;
 
@@ -113,7 +118,7 @@ pub(crate) fn bake(
         ctx,
         &ImageDesc::d2(
             "equirect",
-            super::environment::ENVIRONMENT_FORMAT,
+            ENVIRONMENT_FORMAT,
             source.width(),
             source.height(),
             vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,

@@ -3,6 +3,7 @@
 //! by compute passes once and then taken from the disk cache.
 
 use super::bake::{bake, shader_hash};
+pub use super::bake::{BRDF_LUT_FORMAT, ENVIRONMENT_FORMAT};
 use super::cache::{cache_file, decode, encode, store, CacheDir, CachedImage, FORMAT_VERSION};
 use super::equirect::EquirectImage;
 use super::error::TextureError;
@@ -18,11 +19,6 @@ use ashlight_device::{
 };
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-
-/// The format of the environment, irradiance and prefiltered cubes.
-pub const ENVIRONMENT_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
-/// The format of the BRDF lookup table (R = scale A, G = bias B).
-pub const BRDF_LUT_FORMAT: vk::Format = vk::Format::R16G16_SFLOAT;
 
 /// How to load an environment.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
