@@ -1,14 +1,21 @@
 //! Graphviz DOT export of a compiled frame: passes as boxes, resources as ellipses, an edge
 //! for each read (resource → pass) and write (pass → resource).
 
-use crate::plan::Plan;
+use crate::plan::{CompiledGraph, Plan};
 use std::fmt::Write;
 
 fn escape(s: &str) -> String {
     s.replace('\\', "\\\\").replace('"', "\\\"")
 }
 
-pub(crate) fn to_dot(plan: &Plan) -> String {
+impl CompiledGraph<'_> {
+    /// Graphviz DOT of the frame: passes, resources, reads and writes.
+    pub fn to_dot(&self) -> String {
+        to_dot(self.plan())
+    }
+}
+
+fn to_dot(plan: &Plan) -> String {
     let mut out =
         String::from("digraph frame {\n  rankdir=LR;\n  node [fontname=\"sans-serif\"];\n");
     for (i, r) in plan.resources.iter().enumerate() {

@@ -5,6 +5,7 @@
 use crate::error::GraphError;
 use crate::graph::LoadOp;
 use crate::handle::{Buffer, Handle, Image};
+use crate::pass_context::{PassContext, Resolved, ResolvedBuffer, ResolvedImage};
 use crate::plan::{CompiledGraph, PlannedBarrier, PlannedPass, SlotDesc};
 use crate::resource::Origin;
 use crate::sync::SyncState;
@@ -18,98 +19,6 @@ use std::time::Instant;
 
 /// How many frames an unused pooled resource is kept before it is freed.
 const POOL_KEEP_FRAMES: u64 = 8;
-
-/// An image as a pass sees it.
-#[derive(Clone, Copy, Debug)]
-pub struct ResolvedImage {
-    /// The image.
-    pub image: vk::Image,
-    /// A view of all of it.
-    pub view: vk::ImageView,
-    /// Its format.
-    pub format: vk::Format,
-    /// Its extent.
-    pub extent: vk::Extent2D,
-}
-
-/// A buffer as a pass sees it.
-#[derive(Clone, Copy, Debug)]
-pub struct ResolvedBuffer {
-    /// The buffer.
-    pub buffer: vk::Buffer,
-    /// Its size.
-    pub size: u64,
-}
-
-#[derive(Clone, Copy, Debug)]
-enum Resolved {
-    Image(ResolvedImage),
-    Buffer(ResolvedBuffer),
-    Unused,
-}
-
-/// What a pass's closure gets: the command buffer, the context and its resources.
-pub struct PassContext<'r> {
-    /// The command buffer being recorded. For graphics passes, dynamic rendering has begun
-    /// on the declared attachments, with the viewport set to their extent and the scissor to
-    /// the render area (all of them unless the pass was confined: `PassBuilder::render_area`).
-    pub cmd: vk::CommandBuffer,
-    ctx: &'r Context,
-    resolved: &'r [Resolved],
-    graph: u32,
-    pass: &'r str,
-    extent: Option<vk::Extent2D>,
-}
-
-impl PassContext<'_> {
-    /// The Vulkan context.
-    pub fn context(&self) -> &Context {
-        self.ctx
-    }
-
-    /// The device functions.
-    pub fn device(&self) -> &ash::Device {
-        self.ctx.device()
-    }
-
-    /// The pass's name.
-    pub fn name(&self) -> &str {
-        self.pass
-    }
-
-    /// The render area of a graphics pass.
-    pub fn extent(&self) -> Option<vk::Extent2D> {
-        self.extent
-    }
-
-    fn foreign(&self) -> GraphError {
-        GraphError::ForeignHandle {
-            pass: self.pass.to_owned(),
-        }
-    }
-
-    /// The physical image behind `h`.
-    pub fn image(&self, h: Handle<Image>) -> Result<ResolvedImage, GraphError> {
-        match (h.graph == self.graph)
-            .then(|| self.resolved.get(h.index as usize))
-            .flatten()
-        {
-            Some(Resolved::Image(i)) => Ok(*i),
-            _ => Err(self.foreign()),
-        }
-    }
-
-    /// The physical buffer behind `h`.
-    pub fn buffer(&self, h: Handle<Buffer>) -> Result<ResolvedBuffer, GraphError> {
-        match (h.graph == self.graph)
-            .then(|| self.resolved.get(h.index as usize))
-            .flatten()
-        {
-            Some(Resolved::Buffer(b)) => Ok(*b),
-            _ => Err(self.foreign()),
-        }
-    }
-}
 
 /// A pooled physical resource.
 enum Physical {

@@ -1,8 +1,8 @@
 //! [`Graph`] and [`PassBuilder`]: declaring resources and passes.
 
 use crate::error::GraphError;
-use crate::executor::PassContext;
 use crate::handle::{Buffer, Handle, Image, ResourceType};
+use crate::pass_context::PassContext;
 use crate::resource::{BufferInfo, ImageInfo, ImportedBuffer, ImportedImage, Origin};
 use ash::vk;
 use ashlight_device::{Access, ShaderStages};

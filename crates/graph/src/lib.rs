@@ -16,6 +16,7 @@ mod executor;
 mod graph;
 mod handle;
 mod option_enum;
+mod pass_context;
 pub mod passes;
 pub mod pipeline_cache;
 mod plan;
@@ -24,11 +25,10 @@ mod sync;
 pub mod textures;
 
 pub use error::GraphError;
-pub use executor::{
-    Executor, FrameOutputs, PassContext, PassTiming, PoolStats, ResolvedBuffer, ResolvedImage,
-};
+pub use executor::{Executor, FrameOutputs, PassTiming, PoolStats};
 pub use graph::{Graph, LoadOp, PassBuilder, PassKind};
 pub use handle::{Buffer, Handle, Image, ResourceId, ResourceType};
+pub use pass_context::{PassContext, ResolvedBuffer, ResolvedImage};
 pub use plan::{
     CompiledGraph, Plan, PlannedBarrier, PlannedColor, PlannedDepth, PlannedPass, PlannedResource,
     Slot, SlotDesc,

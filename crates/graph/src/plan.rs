@@ -212,11 +212,6 @@ impl CompiledGraph<'_> {
     pub fn plan(&self) -> &Plan {
         &self.plan
     }
-
-    /// Graphviz DOT of the frame: passes, resources, reads and writes.
-    pub fn to_dot(&self) -> String {
-        crate::dot::to_dot(&self.plan)
-    }
 }
 
 /// How one pass uses one resource, merged over its declarations.
