@@ -1,4 +1,4 @@
-// Equirectangular environment → cube map (textures.md §6): every texel centre's direction
+// Equirectangular environment → cube map (docs/textures.md §6): every texel centre's direction
 // looks up the equirectangular image bilinearly at level 0.
 
 #include "ibl_common.wgsl"

@@ -1,6 +1,6 @@
 // The forward lighting pass: Phong shading (per-fragment lighting with the interpolated
 // normal), Gouraud shading (lighting per vertex, colour interpolated) and flat shading (per
-// fragment with the true face normal), for all three lighting models (lighting.md S3.11),
+// fragment with the true face normal), for all three lighting models (docs/equations.md S3.11),
 // with the material's textures (base colour modulates the non-specular part, S3.9), normal
 // and bump maps, and alpha mask/blend.
 

@@ -1,4 +1,4 @@
-// One mip level of an 8-bit colour texture from the level above it (textures.md §3): each
+// One mip level of an 8-bit colour texture from the level above it (docs/textures.md §3): each
 // texel is the mean of the texels of the level above that its footprint covers — the 2×2
 // block for even sizes, up to 3×3 (clamped) for odd ones — averaged in linear light: for sRGB
 // textures (push.srgb = 1) the UNORM views are decoded on load and encoded on store, because

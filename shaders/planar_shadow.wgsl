@@ -1,4 +1,4 @@
-// Planar projected shadows (lighting.md S2.1): the caster is drawn through the shadow matrix
+// Planar projected shadows (docs/equations.md S2.1): the caster is drawn through the shadow matrix
 // S that flattens it onto the receiver plane along rays from the light, in a shadow colour.
 // The stencil test (set up by the pass) keeps each pixel from darkening twice.
 

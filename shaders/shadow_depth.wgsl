@@ -1,4 +1,4 @@
-// Depth from a light's point of view, for shadow maps (lighting.md S2.2). Depth only: no
+// Depth from a light's point of view, for shadow maps (docs/equations.md S2.2). Depth only: no
 // fragment shader. Depth bias is rasteriser state. The CPU multiplies the light's
 // clip-from-world by each draw's world matrix, so no vertex reads a buffer.
 

@@ -1,5 +1,5 @@
 // The final pass: HDR (linear, scene-referred) in, exposure, a tone-map operator, sRGB
-// encoding, 8-bit out (lighting.md S5).
+// encoding, 8-bit out (docs/equations.md S5).
 
 #include "color.wgsl"
 

@@ -1,5 +1,5 @@
 // Colour-space conversions shared by every shader that reads or writes display colours.
-// The sRGB transfer function, IEC 61966-2-1 (spec/lighting.md, sRGB section).
+// The sRGB transfer function, IEC 61966-2-1 (docs/equations.md, sRGB section).
 
 fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
     let low = c / 12.92;

@@ -1,6 +1,6 @@
 // The data every lighting shader sees: the frame (camera, global settings, lights),
 // materials and per-draw transforms. Mirrored byte for byte by
-// crates/graph/src/passes/gpu_types.rs; lighting is evaluated in view space (lighting.md S0).
+// crates/graph/src/passes/gpu_types.rs; lighting is evaluated in view space (docs/equations.md S0).
 
 const MAX_LIGHTS: u32 = 16u;
 

@@ -1,11 +1,11 @@
-// Shared code of the environment-map compute passes (textures.md §6) and of image-based
+// Shared code of the environment-map compute passes (docs/textures.md §6) and of image-based
 // lighting (split-sum). Every name starts with `ibl_`/`IBL_` so this file can be included
 // beside lighting.wgsl.
 
 const IBL_PI: f32 = 3.14159265358979;
 
 // The direction through the point (s, t) ∈ [0,1]² of cube face `face` (layer order +X, −X,
-// +Y, −Y, +Z, −Z), Vulkan's cube-map convention (textures.md §6), normalised.
+// +Y, −Y, +Z, −Z), Vulkan's cube-map convention (docs/textures.md §6), normalised.
 fn ibl_cube_direction(face: u32, st: vec2<f32>) -> vec3<f32> {
     let sc = 2.0 * st.x - 1.0;
     let tc = 2.0 * st.y - 1.0;

@@ -1,4 +1,4 @@
-// The course's lighting models, line by line from spec/lighting.md: Phong (S3.9),
+// The course's lighting models, line by line from docs/equations.md: Phong (S3.9),
 // Cook-Torrance as the book states it (S4.2-S4.5), and the glTF 2.0 metallic-roughness BRDF.
 // Shadow visibility V_i comes from shadows.wgsl, evaluated per light inside the loop.
 
@@ -275,7 +275,7 @@ fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, n_geom: vec3<f32>) -> Sha
     for (var i = 0u; i < min(LIGHT_COUNT, MAX_LIGHTS); i = i + 1u) {
         out = add_light(out, i, p, n, v, mat, n_geom);
     }
-    // The environment: a mirror term for Phong (textures.md §6), split-sum image-based
+    // The environment: a mirror term for Phong (docs/textures.md §6), split-sum image-based
     // lighting for Cook-Torrance and the glTF BRDF.
     if HAS_ENVIRONMENT {
         let r_world = view_to_world(2.0 * dot(v, n) * n - v);

@@ -130,7 +130,7 @@ fn sample_normal_map(mat: Material, uv0: vec2<f32>, uv1: vec2<f32>, d: Derivativ
     return vec3<f32>(0.0, 0.0, 1.0);
 }
 
-// The shading normal after normal or bump mapping (textures.md §5). `n` is the
+// The shading normal after normal or bump mapping (docs/textures.md §5). `n` is the
 // interpolated unit normal, `t` the tangent (w: handedness), `ts` what sample_normal_map
 // gave.
 fn perturbed_normal(mat: Material, n: vec3<f32>, t: vec4<f32>, ts: vec3<f32>, d: Derivatives, uv0: vec2<f32>, uv1: vec2<f32>) -> vec3<f32> {

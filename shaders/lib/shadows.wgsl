@@ -1,4 +1,4 @@
-// Shadow-map visibility V_i (lighting.md S2.2): 2D maps (directional and spot lights) in one
+// Shadow-map visibility V_i (docs/equations.md S2.2): 2D maps (directional and spot lights) in one
 // depth array, cube maps (point lights) in one depth cube array; comparison sampler with
 // LESS_OR_EQUAL and a white border; percentage-closer filtering over a (2r+1)^2 kernel of
 // comparison results. Requires frame.wgsl.

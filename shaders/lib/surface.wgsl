@@ -1,6 +1,6 @@
 // What the forward and deferred Phong-mode shaders share: a vertex in view space, and the
 // whole per-fragment computation from interpolated attributes and their screen-space
-// derivatives to the lit colour (S3.11, textures.md). The forward pass interpolates with the
+// derivatives to the lit colour (S3.11, docs/textures.md). The forward pass interpolates with the
 // rasterizer; the deferred pass (deferred.wgsl) reconstructs the same attributes from the
 // visibility buffer.
 

@@ -1,4 +1,4 @@
-//! The built-in scenes: the course's figures (spec/reference-scenes.md) with the set-ups
+//! The built-in scenes: the course's figures (docs/scenes.md) with the set-ups
 //! proposed there — the six teapots (RS-06), the two cubes (RS-07), the Cook-Torrance
 //! metallic tori (RS-08), the planar and mapped shadow footprint (RS-S1) and the spotlight on
 //! a wall (RS-S3).
@@ -531,7 +531,7 @@ fn blue_room() -> EquirectImage {
         for x in 0..w {
             let u = (x as f32 + 0.5) / w as f32;
             let v = (y as f32 + 0.5) / h as f32;
-            // Inverse of textures.md's u = atan2(x, −z)/2π + ½, v = acos(y)/π.
+            // Inverse of docs/textures.md's u = atan2(x, −z)/2π + ½, v = acos(y)/π.
             let (phi, theta) = ((u - 0.5) * std::f32::consts::TAU, v * std::f32::consts::PI);
             let d = Vec3::new(
                 theta.sin() * phi.sin(),

@@ -110,7 +110,7 @@ impl RenderScene {
 
     /// Converts an imported glTF scene: every triangle primitive becomes an object (flat
     /// ones also receive planar shadows), `KHR_lights_punctual` lights are mapped to the
-    /// course's light model (lighting.md S3.8: colour × intensity as diffuse and specular,
+    /// course's light model (docs/equations.md S3.8: colour × intensity as diffuse and specular,
     /// inverse-square attenuation, the spot cone's outer angle as the cut-off), and the
     /// preset is the glTF BRDF with shadow maps.
     pub fn from_gltf(scene: &Scene, name: &str) -> Self {

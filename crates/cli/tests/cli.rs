@@ -123,7 +123,7 @@ fn exr_holds_the_analytic_linear_colours_of_the_face_normal_cube() {
     );
     let (w, h, ch) = read_exr(&exr);
     assert_eq!((w, h), (128, 128));
-    // Project the face centres with the scene's camera (reference-scenes.md RS-07).
+    // Project the face centres with the scene's camera (docs/scenes.md RS-07).
     let scene = ashlight::builtin::load("cube-face-normals").unwrap();
     let cam = ashlight::camera::resolve(&scene, &Default::default(), 128, 128).unwrap();
     let clip = cam.camera.clip_from_view * cam.camera.view_from_world;

@@ -125,7 +125,7 @@ fn a_mirror_sphere_shows_the_environment_where_the_reflection_vector_points() {
                 let Some((p, n)) = pixel_to_sphere(x, y) else {
                     continue;
                 };
-                // The local viewer: v toward the eye (lighting.md S3.1), r = 2(v·n)n − v.
+                // The local viewer: v toward the eye (docs/equations.md S3.1), r = 2(v·n)n − v.
                 let v = (eye - p).normalize();
                 let refl = 2.0 * v.dot(n) * n - v;
                 let want = image.radiance(refl);

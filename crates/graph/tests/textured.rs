@@ -316,7 +316,7 @@ fn a_constant_tilted_normal_map_lights_a_flat_quad_like_a_tilted_one() {
 fn bump_mapping_tilts_the_normal_by_the_height_slope() {
     with_clean_context(|ctx| {
         // A height ramp along u: d = scale · u, slope d_u = scale (texture space), the
-        // plane's p_u has length 2 (u spans 2 units): n* ∝ n − (d_u/|p_u|)·T (textures.md §5).
+        // plane's p_u has length 2 (u spans 2 units): n* ∝ n − (d_u/|p_u|)·T (docs/textures.md §5).
         let ramp: Vec<u8> = (0..64 * 64)
             .flat_map(|i| {
                 let v = ((i % 64) as f32 / 63.0 * 255.0).round() as u8;

@@ -1,5 +1,5 @@
 //! Texture upload on lavapipe (validation on): mip chains of every generator (host, compute,
-//! blits) in the right colour space (textures.md §3: sRGB averaged in linear light), every
+//! blits) in the right colour space (docs/textures.md §3: sRGB averaged in linear light), every
 //! level the box average of the one above, the texture set's defaults, and the timing of a
 //! 1024² chain.
 

@@ -17,7 +17,7 @@ pub enum ReferenceError {
     /// A matrix that must be inverted is singular.
     #[error("{0} is singular")]
     SingularMatrix(&'static str),
-    /// Light attenuation coefficients are negative or all zero (lighting.md S3.5).
+    /// Light attenuation coefficients are negative or all zero (docs/equations.md S3.5).
     #[error("attenuation coefficients must be >= 0 and not all zero (got {0}, {1}, {2})")]
     InvalidAttenuation(f64, f64, f64),
     /// A spot exponent is negative or a cut-off angle is outside [0, pi].
@@ -32,7 +32,7 @@ pub enum ReferenceError {
     /// Image dimensions of zero.
     #[error("image size must be non-zero (got {0}x{1})")]
     EmptyImage(u32, u32),
-    /// The planar shadow matrix is degenerate (`pi.L = 0`, lighting.md S2.1 edge case 1).
+    /// The planar shadow matrix is degenerate (`pi.L = 0`, docs/equations.md S2.1 edge case 1).
     #[error(
         "planar shadow is degenerate: the light lies in (or is parallel to) the receiver plane"
     )]

@@ -1,8 +1,8 @@
 //! # ashlight-reference — an f64 CPU reference of ashlight's lighting equations
 //!
-//! Written from `spec/lighting.md` (S-numbers below refer to it), independently of any WGSL.
+//! Written from `docs/equations.md` (S-numbers below refer to it), independently of any WGSL.
 //! GPU tests render analytic scenes and compare each pixel with this crate's evaluation,
-//! using the tolerances of the spec header (absolute 1e-5 / relative 1e-4 for geometry and
+//! using the tolerances of docs/equations.md S6 (absolute 1e-5 / relative 1e-4 for geometry and
 //! linear lighting, relative 1e-3 where `pow` has exponents above 10, ±1 LSB for 8-bit).
 //!
 //! ## Modules
@@ -15,7 +15,7 @@
 //!   result.
 //! * [`phong`] — the complete Phong equation S3.9; [`gouraud`] — Gouraud helper (S3.11).
 //! * [`microfacet`], [`fresnel`], [`cook_torrance`] — the book's Cook–Torrance (S4).
-//! * [`metallic_roughness`] — glTF 2.0 metallic-roughness BRDF (not in lighting.md).
+//! * [`metallic_roughness`] — glTF 2.0 metallic-roughness BRDF (not in docs/equations.md).
 //! * [`material`] — the per-object model selector.
 //! * [`shadow`] — planar projected shadows (S2.1) and analytic occlusion.
 //! * [`colour`] — sRGB / gamma / UNORM8 (S5.1); [`tonemap`] — exposure, operators, final pass.
@@ -44,7 +44,7 @@
 //! // one) into an RGBA32F target; for every pixel that is not near an edge:
 //! if scene.silhouette(32, 32, w, h, 1) == Silhouette::Interior {
 //!     let expected = scene.shade_pixel(32, 32, w, h).expect("sphere covers the centre");
-//!     // compare with the GPU value within the spec tolerances
+//!     // compare with the GPU value within the tolerances of docs/equations.md S6
 //!     assert!(expected.x > 0.0);
 //! }
 //! // Tessellated meshes: evaluate at the position/normal the GPU wrote to its auxiliary
@@ -59,7 +59,7 @@
 //! single formulas call the model functions directly with [`surface::Viewer::view_space_local`].
 //!
 //! ## Spec choices made here (the shaders must match these)
-//! Where lighting.md fixes a rule it is quoted by section; where it is silent the choice is
+//! Where docs/equations.md fixes a rule it is quoted by section; where it is silent the choice is
 //! marked **(choice)**.
 //! 1. **Two-sided N (S3.7/S3.9):** the shading normal is `normalize(n)` negated when
 //!    `two_sided && !front_facing`, where `front_facing` is the *primitive's* facing
@@ -95,7 +95,7 @@
 //!    (`𝓕₀` clamped to `[0, 0.99999]`), `c = ℓ·h` clamped to `[0,1]`, TIR → 1,
 //!    `|η−1| < 1e-6` → 0, result clamped to `[0,1]`. Schlick option uses `𝓕₀ = ((η−1)/(η+1))²`
 //!    and `c = ℓ·h`; `s` is an RGB `specular_scale`.
-//! 10. **glTF metallic-roughness (choice: not in lighting.md)**: glTF 2.0 Appendix B with the
+//! 10. **glTF metallic-roughness (choice: not in docs/equations.md)**: glTF 2.0 Appendix B with the
 //!     height-correlated Smith `V` (as the brief asks; the glTF spec's own text shows the
 //!     separable form), `α = max(roughness², 1e-3)`, `F` Schlick at `v·h`,
 //!     `f_diffuse = (1−F)·c_diff/π` (Lambert with `1/π`), radiance `(f_d + f_s)·E·(n·ℓ)`,
@@ -103,7 +103,7 @@
 //!     `ρ_a = baseColor·(1−metallic)`). Lights use the S3.8 glTF mapping: `colour·intensity`
 //!     into diffuse and specular, attenuation `(0,0,1)` with the `1e-8` guard (no `range`
 //!     window), spot = hard cut-off at the outer cone angle with exponent 0.
-//! 11. **Tone mapping (choice: not in lighting.md)**: exposure is a linear multiplier (`2^EV`
+//! 11. **Tone mapping (choice: not in docs/equations.md)**: exposure is a linear multiplier (`2^EV`
 //!     helper); operators None (identity), Clamp, Reinhard `x/(1+x)` per channel, ACES
 //!     Narkowicz fit `x(2.51x+.03)/(x(2.43x+.59)+.14)` clamped, **no** 0.6 pre-scale, Khronos
 //!     PBR Neutral (reference GLSL: `K_s = 0.8−0.04`, `K_d = 0.15`, final mix toward

@@ -13,7 +13,7 @@ pub enum Material {
     Phong(PhongMaterial),
     /// The book's Cook–Torrance (S4.2).
     CookTorrance(CookTorranceMaterial),
-    /// glTF 2.0 metallic-roughness (not in lighting.md; see crate docs).
+    /// glTF 2.0 metallic-roughness (not in docs/equations.md; see crate docs).
     MetallicRoughness(MetallicRoughnessMaterial),
 }
 

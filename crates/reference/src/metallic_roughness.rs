@@ -1,5 +1,5 @@
 //! The glTF 2.0 metallic-roughness BRDF (glTF 2.0 specification, Appendix B). **Not defined
-//! by lighting.md**; see the crate docs for the provenance and the choices made here.
+//! by docs/equations.md**; see the crate docs for the provenance and the choices made here.
 //!
 //! `α = roughness²`, GGX/Trowbridge–Reitz `D = α²/(π((n·h)²(α²−1)+1)²)`, height-correlated
 //! Smith visibility `V = 0.5/((n·ℓ)√((n·v)²(1−α²)+α²) + (n·v)√((n·ℓ)²(1−α²)+α²))`,

@@ -30,7 +30,7 @@ pub enum Viewer {
 }
 
 impl Viewer {
-    /// Local viewer at the view-space origin (the spec's reference setting).
+    /// Local viewer at the view-space origin (the reference setting of docs/equations.md S3.10).
     pub fn view_space_local() -> Self {
         Self::Local { eye: DVec3::ZERO }
     }

@@ -1,5 +1,5 @@
 //! The final pass: exposure, tone-map operator, optional sRGB encode and 8-bit quantisation.
-//! **The operators are not defined by lighting.md** (which only says tone mapping happens at
+//! **The operators are not defined by docs/equations.md** (which only says tone mapping happens at
 //! encode time, S3.9/S5); they follow their published reference definitions, see crate docs.
 
 use glam::DVec3;

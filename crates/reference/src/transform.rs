@@ -1,4 +1,4 @@
-//! Transforms of lighting.md S1: rotation, LookAt, the OpenGL projections of the book, their
+//! Transforms of docs/equations.md S1: rotation, LookAt, the OpenGL projections of the book, their
 //! Vulkan form `P_vk = F·Dz·P_gl` (S1.6), NDC → framebuffer mapping, normal matrices (S1.7)
 //! and perspective-correct interpolation weights (S1.8). All in f64.
 
@@ -6,12 +6,12 @@ use glam::{DMat3, DMat4, DVec3, DVec4};
 
 use crate::error::ReferenceError;
 
-/// Builds a matrix from rows written as in the spec (`rows[r][c]` = row `r`, column `c`).
+/// Builds a matrix from rows written as in docs/equations.md (`rows[r][c]` = row `r`, column `c`).
 pub fn from_rows(rows: [[f64; 4]; 4]) -> DMat4 {
     DMat4::from_cols_array_2d(&rows).transpose()
 }
 
-/// The element in row `r`, column `c` of `m` (the spec's `P[r][c]`).
+/// The element in row `r`, column `c` of `m` (`P[r][c]` in docs/equations.md).
 pub fn element(m: &DMat4, r: usize, c: usize) -> f64 {
     m.col(c)[r]
 }

@@ -32,7 +32,7 @@
 //!
 //! Missing normals: flat per-face normals by default (glTF 2.0 requires them), or averaged
 //! around shared vertices with [`LoadOptions::flat_normals`] `= false` (weighting per
-//! [`NormalWeighting`], lighting.md §S3.12). Missing tangents of normal-mapped primitives come
+//! [`NormalWeighting`], docs/equations.md §S3.12). Missing tangents of normal-mapped primitives come
 //! from MikkTSpace.
 //!
 //! Bad input never panics: every problem is a [`SceneError`] naming the file and the glTF
@@ -42,7 +42,7 @@
 //! ## Material mapping
 //!
 //! Each [`Material`] keeps the glTF metallic-roughness factors and textures and derives, by
-//! [`Material::derive_lighting_params`] (lighting.md §S3.8 "ASHLIGHT" note and §S4.6), with
+//! [`Material::derive_lighting_params`] (docs/equations.md §S3.8 "ASHLIGHT" note and §S4.6), with
 //! `base` = base colour factor (RGB), `metallic`, `roughness` clamped to `[0, 1]` and
 //! `α = roughness²`:
 //!

@@ -1,4 +1,4 @@
-//! Vertex normals from faces (lighting.md §S3.12).
+//! Vertex normals from faces (docs/equations.md §S3.12).
 //!
 //! * [`NormalWeighting::Equal`] — `n = normalize(Σ nᵢ)` of the unit face normals (book IV.16).
 //! * [`NormalWeighting::InverseArea`] — `n = normalize(Σ nᵢ / Aᵢ)`, the book's optional
@@ -16,7 +16,7 @@ use crate::model::Primitive;
 /// How face normals are weighted when averaged at a vertex.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum NormalWeighting {
-    /// Every incident face counts the same (lighting.md default).
+    /// Every incident face counts the same (docs/equations.md default).
     #[default]
     Equal,
     /// Each face's unit normal is divided by its area (the book's weighting).
@@ -41,7 +41,7 @@ pub fn normalize_or(v: DVec3, fallback: Vec3) -> Vec3 {
 }
 
 /// Averages unit face normals `normals[i]` with areas `areas[i]` by `weighting`
-/// (the vertex-level formula, exposed for tests against the spec's worked example).
+/// (the vertex-level formula, exposed for tests against the worked example of docs/equations.md S3.12).
 pub fn average_normals(normals: &[Vec3], areas: &[f32], weighting: NormalWeighting) -> Vec3 {
     let mut sum = DVec3::ZERO;
     for (n, a) in normals.iter().zip(areas) {

@@ -10,7 +10,7 @@ pub struct LoadOptions {
     /// first scene, else every parentless node.
     pub scene: Option<usize>,
     /// How to compute normals for triangle primitives that have none. `true` (the default,
-    /// as glTF 2.0 requires and lighting.md §S3.12 repeats) gives flat per-face normals by
+    /// as glTF 2.0 requires and docs/equations.md §S3.12 repeats) gives flat per-face normals by
     /// splitting every triangle into its own vertices; `false` averages the face normals
     /// around each shared vertex index with [`LoadOptions::normal_weighting`].
     pub flat_normals: bool,

@@ -1,4 +1,4 @@
-//! The sRGB transfer function (IEC 61966-2-1; lighting.md, sRGB section) in `f32`, computed
+//! The sRGB transfer function (IEC 61966-2-1; docs/equations.md, sRGB section) in `f32`, computed
 //! as the shaders compute it (`shaders/lib/color.wgsl`): for host work that must agree with
 //! them, such as mip chains made on the host and 8-bit auxiliary images.
 
@@ -27,7 +27,7 @@ mod tests {
 
     #[test]
     fn the_worked_values_and_a_round_trip() {
-        // lighting.md: sRGB 128/255 is linear 0.2159; the two pieces meet at the threshold.
+        // docs/equations.md: sRGB 128/255 is linear 0.2159; the two pieces meet at the threshold.
         assert!((srgb_to_linear(128.0 / 255.0) - 0.2159).abs() < 5e-5);
         assert!((linear_to_srgb(0.003_130_8) - 0.040_45).abs() < 1e-5);
         for i in 0..=100 {

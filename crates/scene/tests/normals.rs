@@ -1,6 +1,6 @@
-//! Averaged vertex normals against the worked examples of lighting.md §S3.12.
+//! Averaged vertex normals against the worked examples of docs/equations.md §S3.12.
 
-// The expected values are the figures printed in the spec, kept verbatim.
+// The expected values are the worked figures of docs/equations.md S3.12, kept verbatim.
 #![allow(clippy::approx_constant)]
 
 use ashlight_scene::normals::{

@@ -48,7 +48,7 @@ fn torus_counts_normals_bounds_and_spec_point() {
     outward_winding(&p);
     assert!(close(p.bounds.min, Vec3::new(-1.25, -0.25, -1.25), 1e-5));
     assert!(close(p.bounds.max, Vec3::new(1.25, 0.25, 1.25), 1e-5));
-    // lighting.md §S3.12: R=1, r=0.25, θ=30°, φ=60°.
+    // docs/equations.md §S3.12: R=1, r=0.25, θ=30°, φ=60°.
     let (x, n) = torus_point(1.0, 0.25, 30f32.to_radians(), 60f32.to_radians());
     assert!(close(x, Vec3::new(0.5625, 0.216506, 0.974279), 1e-6), "{x}");
     assert!(close(n, Vec3::new(0.25, 0.866025, 0.433013), 1e-6), "{n}");

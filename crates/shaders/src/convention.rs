@@ -1,4 +1,4 @@
-//! ashlight's one clip-space convention, written down once (spec/lighting.md §S1.6).
+//! ashlight's one clip-space convention, written down once (docs/equations.md §S1.6).
 //!
 //! - Vulkan clip volume: `−w ≤ x, y ≤ w`, **`0 ≤ z ≤ w`** — NDC depth 0 (near) to 1 (far).
 //! - Framebuffer row 0 is the **top** of the image; NDC `y = −1` maps to row 0 with the
@@ -37,7 +37,7 @@ pub fn orthographic(left: f32, right: f32, bottom: f32, top: f32, near: f32, far
 }
 
 /// The view-projection of each face of a point light's cube shadow map at `position`, in
-/// Vulkan's cube layer order (+X, −X, +Y, −Y, +Z, −Z). Per lighting.md S2.2 these use
+/// Vulkan's cube layer order (+X, −X, +Y, −Y, +Z, −Z). Per docs/equations.md S2.2 these use
 /// `perspective_rh(90°, 1, n, f)` **without** [`Y_FLIP`] and the table's up vectors, so the
 /// texel a face writes for a direction is the texel cube sampling reads for it. (Without the
 /// flip the winding seen on screen is reversed: shadow passes draw without culling.)
@@ -71,7 +71,7 @@ mod tests {
 
     #[test]
     fn perspective_matches_the_spec_worked_example() {
-        // spec/lighting.md S1.6 [TEST]: Perspective_vk(90°, 1, 1, 10).
+        // docs/equations.md S1.6, worked example: Perspective_vk(90°, 1, 1, 10).
         let p = perspective(90f32.to_radians(), 1.0, 1.0, 10.0);
         let rows = [
             [1.0, 0.0, 0.0, 0.0],
@@ -120,7 +120,7 @@ mod tests {
 
     #[test]
     fn cube_faces_match_the_spec_worked_example() {
-        // S2.2 [TEST]: light at the origin, n = 0.1, f = 10, p = (2, 0.5, −0.3) on face +X.
+        // S2.2, worked example: light at the origin, n = 0.1, f = 10, p = (2, 0.5, −0.3) on face +X.
         let faces = cube_face_views(Vec3::ZERO, 0.1, 10.0);
         close(
             ndc(faces[0], Vec3::new(2.0, 0.5, -0.3)),

@@ -1,4 +1,4 @@
-//! The course's lighting as explicit graph passes (lighting.md): shadow maps, planar
+//! The course's lighting as explicit graph passes (docs/equations.md): shadow maps, planar
 //! projected shadows, Phong (flat, Gouraud, Phong shading), Cook-Torrance, the glTF BRDF,
 //! MSAA and the tone-map compute pass.
 //!

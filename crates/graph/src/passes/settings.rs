@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 
-/// The lighting model (lighting.md S3, S4).
+/// The lighting model (docs/equations.md S3, S4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum ShadingModel {
     /// Phong (S3.9).

@@ -1,4 +1,4 @@
-//! The frame's shadow maps (lighting.md S2.2): one depth pass per 2D layer (directional and
+//! The frame's shadow maps (docs/equations.md S2.2): one depth pass per 2D layer (directional and
 //! spot lights) or cube face (point lights), into two images the renderer keeps from frame
 //! to frame. A frame whose shadow maps would come out as the last finished frame's — the
 //! same uploaded scene, the same light cameras, map size and depth bias — samples those

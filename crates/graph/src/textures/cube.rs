@@ -1,4 +1,4 @@
-//! The cube-map face convention (textures.md §6; Vulkan's): layers +X, −X, +Y, −Y, +Z, −Z;
+//! The cube-map face convention (docs/textures.md §6; Vulkan's): layers +X, −X, +Y, −Y, +Z, −Z;
 //! the face is the direction's largest-magnitude component (ties: z beats y beats x), and
 //! `s = (sc/|ma| + 1)/2`, `t = (tc/|ma| + 1)/2` with
 //!

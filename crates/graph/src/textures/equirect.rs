@@ -1,7 +1,7 @@
 //! Equirectangular environments: Radiance `.hdr` loading (the `image` crate), the direction ↔
 //! texture-coordinate convention and a CPU bilinear lookup that filters the way Vulkan does.
 //!
-//! Convention (textures.md §6, y-up world): `u = atan2(d_x, −d_z)/2π + ½`, `v = acos(d_y)/π`
+//! Convention (docs/textures.md §6, y-up world): `u = atan2(d_x, −d_z)/2π + ½`, `v = acos(d_y)/π`
 //! — the top row is up, the image centre looks along −z, `u` grows towards +x.
 
 use super::error::TextureError;
@@ -127,7 +127,7 @@ impl EquirectImage {
         ]
     }
 
-    /// Bilinear lookup at `uv` as Vulkan filters (textures.md §3): `REPEAT` in u,
+    /// Bilinear lookup at `uv` as Vulkan filters (docs/textures.md §3): `REPEAT` in u,
     /// `CLAMP_TO_EDGE` in v — the sampler the equirect → cube pass uses.
     pub fn sample(&self, uv: Vec2) -> Vec3 {
         let u = uv.x * self.width as f32 - 0.5;
@@ -188,7 +188,7 @@ mod tests {
             .flat_map(|&v| [v, v, v, 1.0])
             .collect();
         let img = EquirectImage::from_rgba_f32(4, 1, rgba, "row").unwrap();
-        // textures.md §3 table, REPEAT column.
+        // docs/textures.md §3 table, REPEAT column.
         for (s, want) in [(0.0, 25.0), (0.125, 10.0), (0.3, 17.0), (1.0, 25.0)] {
             let got = img.sample(Vec2::new(s, 0.5)).x;
             assert!((got - want).abs() < 1e-4, "s = {s}: {got}");

@@ -1,7 +1,7 @@
 //! Mip chains made on the host, for CPU devices such as lavapipe: there the compute
 //! generator (`mipmap.wgsl`) runs on the same cores as everything else, several times slower
 //! than this native loop (FlightHelmet's fifteen 512² textures: about 100 ms of CPU time by
-//! compute against about 10 ms here). The filter is the compute shader's (textures.md §3):
+//! compute against about 10 ms here). The filter is the compute shader's (docs/textures.md §3):
 //! each texel is the mean of its footprint in the level above — the 2×2 block for even sizes,
 //! up to 3×3 for odd ones — in linear light for the colour channels of sRGB textures.
 

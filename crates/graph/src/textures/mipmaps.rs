@@ -1,4 +1,4 @@
-//! Mip chains generated on the GPU, level by level (textures.md §3, §7), in one of two ways:
+//! Mip chains generated on the GPU, level by level (docs/textures.md §3, §7), in one of two ways:
 //!
 //! - [`cmd_generate_mips_compute`]: 8-bit RGBA textures, by the compute shader
 //!   `shaders/mipmap.wgsl` (the mean of each texel's footprint in the level above, in linear

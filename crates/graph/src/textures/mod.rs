@@ -1,4 +1,4 @@
-//! Textures and environment maps on the GPU (textures.md §3, §6, §7; issue 6).
+//! Textures and environment maps on the GPU (docs/textures.md §3, §6, §7).
 //!
 //! - **Textures**: [`upload_textures`] / [`TextureSet`] turn scene textures into
 //!   `R8G8B8A8_SRGB` (sRGB colour) or `R8G8B8A8_UNORM` (linear data) images whose mip chain

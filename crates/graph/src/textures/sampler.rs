@@ -1,4 +1,4 @@
-//! glTF sampler state → Vulkan sampler state (textures.md §7).
+//! glTF sampler state → Vulkan sampler state (docs/textures.md §7).
 //!
 //! | glTF | Vulkan |
 //! |---|---|

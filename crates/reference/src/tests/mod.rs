@@ -1,8 +1,8 @@
-//! Unit tests against the worked examples (\[TEST\] lines) of spec/lighting.md, plus property
-//! tests. Spec numbers are quoted to 6 decimals, so value checks use an absolute tolerance of
+//! Unit tests against the worked examples of the course and of docs/equations.md, plus property
+//! tests. The worked numbers are quoted to 6 decimals, so value checks use an absolute tolerance of
 //! `SPEC_TOL = 1.5e-6` unless stated.
 
-// The spec's numbers (e.g. 0.707107) are quoted verbatim on purpose.
+// The worked numbers (e.g. 0.707107) are quoted verbatim on purpose.
 #![allow(clippy::approx_constant)]
 
 mod colour_tonemap;
@@ -15,7 +15,7 @@ mod transform;
 
 use glam::DVec3;
 
-/// Tolerance for numbers the spec quotes to 6 decimals (rounding ±5e-7 plus slack).
+/// Tolerance for worked numbers quoted to 6 decimals (rounding ±5e-7 plus slack).
 pub(crate) const SPEC_TOL: f64 = 1.5e-6;
 
 #[track_caller]

@@ -69,7 +69,7 @@ pub struct TextureRef {
     pub transform: Option<TextureTransform>,
 }
 
-/// Phong parameters (lighting.md §S3.8 names in brackets).
+/// Phong parameters (docs/equations.md §S3.8 names in brackets).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PhongParams {
     /// Ambient reflectivity `ρ_a` (linear RGB).
@@ -87,7 +87,7 @@ pub struct PhongParams {
 }
 
 impl Default for PhongParams {
-    /// The defaults of lighting.md §S3.8 (with shininess 1 as scene files should set).
+    /// The defaults of docs/equations.md §S3.8 (with shininess 1 as scene files should set).
     fn default() -> Self {
         PhongParams {
             ambient: Vec3::splat(0.2),
@@ -110,7 +110,7 @@ pub enum FresnelMode {
     Schlick,
 }
 
-/// Cook-Torrance parameters (lighting.md §S4.6).
+/// Cook-Torrance parameters (docs/equations.md §S4.6).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CookTorranceParams {
     /// Ambient reflectivity `ρ_a`.
@@ -132,7 +132,7 @@ pub struct CookTorranceParams {
 }
 
 impl Default for CookTorranceParams {
-    /// The defaults of lighting.md §S4.6 (`m` 0.2, `η` 1.3).
+    /// The defaults of docs/equations.md §S4.6 (`m` 0.2, `η` 1.3).
     fn default() -> Self {
         let ior = Vec3::splat(1.3);
         CookTorranceParams {
@@ -148,7 +148,7 @@ impl Default for CookTorranceParams {
     }
 }
 
-/// `F0 = ((η − 1)/(η + 1))²` per channel (lighting.md IV.32).
+/// `F0 = ((η − 1)/(η + 1))²` per channel (docs/equations.md IV.32).
 pub fn f0_from_ior(ior: Vec3) -> Vec3 {
     let r = (ior - Vec3::ONE) / (ior + Vec3::ONE);
     r * r
@@ -200,14 +200,14 @@ pub struct Material {
     pub phong: PhongParams,
     /// Cook-Torrance parameters.
     pub cook_torrance: CookTorranceParams,
-    /// The course's bump map (textures.md §5): a height texture (red channel, linear) whose
+    /// The course's bump map (docs/textures.md §5): a height texture (red channel, linear) whose
     /// slopes perturb the normal by Blinn's formula (VI.5). Not a glTF field: set it in code
     /// or through `extras.ashlight`. A normal texture takes precedence.
     pub height_texture: Option<TextureRef>,
     /// Height (in scene units) of a texel value of 1 in [`Material::height_texture`].
     pub height_scale: f32,
     /// Mirror reflectivity of the environment map for Phong materials: `k_m · env(r)` is
-    /// added, with `r` the view reflection direction (textures.md §6).
+    /// added, with `r` the view reflection direction (docs/textures.md §6).
     pub mirror: Vec3,
 }
 

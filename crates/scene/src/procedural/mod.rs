@@ -42,7 +42,7 @@ pub fn sphere(radius: f32, sectors: u32, stacks: u32) -> Primitive {
 }
 
 /// A point of the torus `f(θ,φ) = ⟨(R + r cos φ) sin θ, r sin φ, (R + r cos φ) cos θ⟩`
-/// (lighting.md IV.18) and its unit normal `⟨sin θ cos φ, sin φ, cos θ cos φ⟩` (IV.19).
+/// (docs/equations.md IV.18) and its unit normal `⟨sin θ cos φ, sin φ, cos θ cos φ⟩` (IV.19).
 pub fn torus_point(major: f32, minor: f32, theta: f32, phi: f32) -> (Vec3, Vec3) {
     let ring = major + minor * phi.cos();
     let p = Vec3::new(ring * theta.sin(), minor * phi.sin(), ring * theta.cos());
