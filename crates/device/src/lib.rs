@@ -36,6 +36,7 @@ pub mod pipeline_cache;
 mod query;
 mod requirements;
 mod resources;
+mod sampler;
 mod selection;
 mod submit;
 #[cfg(feature = "window")]
@@ -59,10 +60,8 @@ pub use pipeline::{
 };
 pub use query::TimestampPool;
 pub use requirements::{DeviceFeatures, Requirements};
-pub use resources::{
-    Buffer, BufferDesc, Image, ImageDesc, ImageKind, ImageView, MemoryLocation, Sampler,
-    SamplerDesc,
-};
+pub use resources::{Buffer, BufferDesc, Image, ImageDesc, ImageKind, ImageView, MemoryLocation};
+pub use sampler::{Sampler, SamplerDesc};
 pub use selection::{choose, AdapterInfo, DeviceSelector};
 pub use submit::FrameRing;
 #[cfg(feature = "window")]

@@ -20,6 +20,7 @@ mod pass_context;
 pub mod passes;
 pub mod pipeline_cache;
 mod plan;
+mod rendering;
 mod resource;
 mod sync;
 pub mod textures;

@@ -139,7 +139,7 @@ fn rect_between(x0: i32, y0: i32, x1: i32, y1: i32) -> vk::Rect2D {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::executor::rect;
+    use crate::rendering::rect;
     use ashlight_scene::Aabb;
     use glam::Vec4;
 

@@ -1,0 +1,195 @@
+//! The `ashlight` command's other subcommands and its exit codes: `inspect`, `compare`, bad
+//! input (4), a missing device or extension (4, 5) and usage errors (2), on lavapipe with the
+//! validation layer on.
+
+mod support;
+
+use support::{ashlight, assets, read_png};
+
+#[test]
+fn inspect_reports_counts_without_rendering() {
+    let out = ashlight()
+        .arg("inspect")
+        .arg(assets().join("Box/Box.glb"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["mesh_count"], 1);
+    assert_eq!(v["primitive_count"], 1);
+    assert_eq!(v["vertex_count"], 24);
+    assert_eq!(v["triangle_count"], 12);
+    assert_eq!(v["materials"].as_array().unwrap().len(), 1);
+    let text = ashlight()
+        .arg("inspect")
+        .arg(assets().join("Box/Box.glb"))
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&text.stdout).contains("12 triangles"));
+}
+
+#[test]
+fn bad_input_exits_4_with_one_line_and_leaves_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.gltf");
+    std::fs::write(&bad, b"{ this is not json").unwrap();
+    let png = dir.path().join("out.png");
+    let out = ashlight()
+        .arg("render")
+        .arg(&bad)
+        .arg("-o")
+        .arg(&png)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(4),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("bad.gltf"), "{stderr}");
+    assert!(!png.exists());
+    assert!(std::fs::read_dir(dir.path()).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .contains("tmp")));
+
+    let missing = ashlight()
+        .args(["render", "no-such-file.glb"])
+        .output()
+        .unwrap();
+    assert_eq!(missing.status.code(), Some(4));
+}
+
+#[test]
+fn a_required_unsupported_extension_exits_4_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("draco.gltf");
+    std::fs::write(
+        &file,
+        br#"{"asset":{"version":"2.0"},"extensionsUsed":["KHR_draco_mesh_compression"],"extensionsRequired":["KHR_draco_mesh_compression"],"scenes":[{"nodes":[]}],"scene":0}"#,
+    )
+    .unwrap();
+    let out = ashlight()
+        .arg("render")
+        .arg(&file)
+        .arg("-o")
+        .arg(dir.path().join("o.png"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(4));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("KHR_draco_mesh_compression"));
+}
+
+#[test]
+fn no_matching_device_exits_5() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = ashlight()
+        .env("ASHLIGHT_DEVICE", "no-such-gpu")
+        .args(["render", "--size", "16x16", "-o"])
+        .arg(dir.path().join("o.png"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(5),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("llvmpipe"));
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(
+        ashlight()
+            .args(["render", "--msaa", "3"])
+            .output()
+            .unwrap()
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(
+        ashlight()
+            .args(["render", "--size", "abc"])
+            .output()
+            .unwrap()
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(
+        ashlight()
+            .args(["render", "--builtin", "nope"])
+            .output()
+            .unwrap()
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(
+        ashlight()
+            .args(["render", "-o", "out.bmp"])
+            .output()
+            .unwrap()
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(
+        ashlight().arg("frobnicate").output().unwrap().status.code(),
+        Some(2)
+    );
+}
+
+#[test]
+fn compare_passes_identical_images_and_exits_3_over_the_threshold() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("a.png");
+    let b = dir.path().join("b.png");
+    for (path, mode) in [(&a, "phong"), (&b, "flat")] {
+        let out = ashlight()
+            .args([
+                "render",
+                "--builtin",
+                "teapot-gouraud-specular",
+                "--size",
+                "64x64",
+                "--phong-mode",
+                mode,
+                "-o",
+            ])
+            .arg(path)
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+    }
+    let same = ashlight().arg("compare").arg(&a).arg(&a).output().unwrap();
+    assert!(same.status.success());
+    assert!(String::from_utf8_lossy(&same.stdout).contains("FLIP mean 0.000000"));
+    let diff = dir.path().join("diff.png");
+    let different = ashlight()
+        .arg("compare")
+        .arg(&a)
+        .arg(&b)
+        .args(["--threshold", "0.0001", "--diff"])
+        .arg(&diff)
+        .output()
+        .unwrap();
+    assert_eq!(
+        different.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&different.stdout)
+    );
+    assert_eq!(read_png(&diff).0, 64);
+}
