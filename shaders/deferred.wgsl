@@ -1,46 +1,7 @@
-// Deferred multisampled shading from a visibility buffer (Burns & Hunt 2013).
-//
-// Why: lavapipe runs a fragment shader once per *sample* under multisampling and skips no
-// occluded fragment, so forward shading at 4× MSAA costs four to five times the lighting of
-// every fragment drawn. Here the multisampled pass (visibility.wgsl) only records which
-// triangle each sample sees; lighting then runs once per pixel and surface, in a pass
-// without multisampling where the depth test does skip work:
-//
-// 1. `fs_classify` (full-screen, a pass of its own) writes, per pixel, the shading groups its
-//    samples see — the lowest as a depth code (`group_depth`); in the stencil value's low
-//    six bits a bit per group where the frame's opaque groups are all below six
-//    (GROUP_BITS), else the highest (saturated at MAX_STENCIL_GROUP = 63); and in its top
-//    two how many surfaces of the lowest group its samples show past the first (at most
-//    SURFACE_PASSES - 1) — the part of the pixel's colour that needs no lighting (blended
-//    draws and the background), and its samples' transmittance.
-// 2. Per shading group g, SURFACE_PASSES full-screen triangles at g's depth code: triangle
-//    k shades the k-th surface of g in each pixel, the last all that are left. The first
-//    tests g's stencil bit (GROUP_BITS), or else depth GREATER_OR_EQUAL (lowest ≤ g) and
-//    the stencil's low bits LESS_OR_EQUAL against min(g, 63) (g ≤ highest); pass k > 0
-//    depth EQUAL (g is the lowest) and the count bits (k ≤ the count), so that they reach
-//    only the few pixels with more surfaces of g. (A group above the lowest, where materials meet, is shaded as one
-//    surface.) The fixed-function tests reject everything else before shading, which is the
-//    only work lavapipe can skip: it runs both sides of every branch, and a loop around the
-//    shading (the earlier design) made the pass half as slow again even where it ran once.
-//    Each pass still costs a full-screen triangle of rejected fragments, so a frame takes
-//    two (a third and fourth surface share the second's shading) unless its triangles are
-//    much smaller than its pixels (deferred.rs `surface_passes`). A pixel is reached by the
-//    first passes of its own groups — with the highest in the stencil, of all from its
-//    lowest to its highest: a group in between that it lacks costs one shading that is
-//    discarded. `fs_shade` rebuilds the attributes of a surface at the pixel centre — where
-//    a multisampled forward pass evaluates them — with their screen-space derivatives, runs
-//    the forward pass's own shading (surface.wgsl) and adds the result, weighted by the
-//    samples it covers, to the pixel (additive blending).
-//
-// A pixel's first surface of a group is the triangle its first sample of the group sees and
-// the samples on triangles that share a corner with it and do not fold away from it by more
-// than a crease angle (neighbours on one smooth surface of the draw: one shading serves a
-// smooth mesh's samples); its second surface is the same of the first sample left, and so
-// on — a hard edge, a seam, a crease or a fold of the same mesh, another draw of the same
-// material. Blended draws were drawn over the
-// multisampled depth by the forward pipelines into `overlay`: rgb the blended colour over
-// black, a the transmittance left for what lies below. So a sample's final colour is
-// overlay.rgb + overlay.a · opaque colour.
+// Deferred multisampled shading from a visibility buffer (Burns & Hunt 2013): the
+// classification (`fs_classify`) and the shading groups' passes (`fs_shade`). The design —
+// why, the passes, the depth and stencil codes, the surfaces, how many passes — is written
+// up once, in docs/deferred-msaa.md; crates/graph/src/passes/deferred/ records the passes.
 
 #include "frame.wgsl"
 #include "lighting.wgsl"
@@ -70,7 +31,7 @@ var<immediate> push: DeferredPush;
 // branch would skip, so reading it only to find nothing costs as much as using it).
 override HAS_OVERLAY: bool = true;
 // Whether the stencil's low bits hold a bit per shading group the pixel shows (frames whose
-// opaque groups are all below SURFACE_SHIFT: deferred.rs `GroupStencil`) rather than its
+// opaque groups are all below SURFACE_SHIFT: deferred/groups.rs `GroupStencil`) rather than its
 // highest group.
 override GROUP_BITS: bool = false;
 // Samples per pixel of the visibility buffer: the deferred path runs at 4× MSAA only (a
@@ -82,7 +43,7 @@ const MAX_SURFACE_PASSES: u32 = 4u;
 // pass k lights each pixel's k-th surface of the group, the last all the surfaces left (one
 // shading at the first of them). Each pass costs a full-screen triangle of rejected
 // fragments, so a frame takes two unless its triangles are much smaller than its pixels
-// (deferred.rs `surface_passes`). A constant, so that the work of the passes a frame does
+// (deferred/groups.rs `surface_passes`). A constant, so that the work of the passes a frame does
 // not take is dead code.
 override SURFACE_PASSES: u32 = 2u;
 // Where the stencil value holds a pixel's count of surfaces past the first (at most

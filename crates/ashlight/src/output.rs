@@ -68,6 +68,10 @@ pub struct RenderOutput {
     pub camera: ResolvedCamera,
     /// Timings.
     pub timings: Timings,
+    /// The frame's compiled render graph in Graphviz DOT: its passes in execution order,
+    /// the images between them, their barriers (`ashlight render --graph FILE` writes it;
+    /// docs/architecture.md shows one).
+    pub frame_graph: String,
 }
 
 /// Writes `bytes` produced by `write` to `path` through a temporary file in the same folder.

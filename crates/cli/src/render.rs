@@ -120,6 +120,9 @@ pub struct RenderArgs {
     /// Write a JSON file with device, options, timings and the camera.
     #[arg(long)]
     meta: Option<PathBuf>,
+    /// Write the frame's render graph (passes, images, barriers) as a Graphviz DOT file.
+    #[arg(long)]
+    graph: Option<PathBuf>,
     /// 16-bit PNG.
     #[arg(long)]
     png16: bool,
@@ -378,6 +381,15 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
             };
             let text = serde_json::to_string_pretty(&json).unwrap_or_default();
             ashlight::write_atomically(&meta_path, |f| f.write_all(text.as_bytes()))?;
+        }
+        if let Some(graph) = &args.graph {
+            let graph_path = if jobs.len() > 1 {
+                ashlight::sibling(graph, &n.to_string(), "dot")
+            } else {
+                graph.clone()
+            };
+            let text = out.frame_graph.as_bytes();
+            ashlight::write_atomically(&graph_path, |f| f.write_all(text))?;
         }
         if let Some(p) = &progress {
             p.inc(1);

@@ -164,10 +164,11 @@ fn aov_depth_equals_the_analytic_depth_of_the_wall() {
 }
 
 #[test]
-fn msaa_shading_picks_the_deferred_or_the_forward_passes() {
+fn msaa_shading_picks_the_deferred_or_the_forward_passes_and_graph_writes_them_as_dot() {
     let dir = tempfile::tempdir().unwrap();
     let passes = |shading: &str| -> Vec<String> {
         let meta = dir.path().join(format!("{shading}.json"));
+        let graph = dir.path().join(format!("{shading}.dot"));
         let out = ashlight()
             .args([
                 "render",
@@ -180,6 +181,8 @@ fn msaa_shading_picks_the_deferred_or_the_forward_passes() {
             ])
             .args(["--msaa-shading", shading, "--meta"])
             .arg(&meta)
+            .arg("--graph")
+            .arg(&graph)
             .arg("-o")
             .arg(dir.path().join(format!("{shading}.png")))
             .output()
@@ -190,12 +193,25 @@ fn msaa_shading_picks_the_deferred_or_the_forward_passes() {
             String::from_utf8_lossy(&out.stderr)
         );
         let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&meta).unwrap()).unwrap();
-        m["timings_ms"]["passes"]
+        let names: Vec<String> = m["timings_ms"]["passes"]
             .as_array()
             .unwrap()
             .iter()
             .map(|p| p["name"].as_str().unwrap().to_owned())
-            .collect()
+            .collect();
+        // The DOT file holds every pass that ran, as a box, and is a whole digraph.
+        let dot = std::fs::read_to_string(&graph).unwrap();
+        assert!(
+            dot.starts_with("digraph frame {") && dot.ends_with("}\n"),
+            "{dot}"
+        );
+        for name in &names {
+            assert!(
+                dot.contains(&format!("label=\"{name}\\n")),
+                "{name} in {dot}"
+            );
+        }
+        names
     };
     let deferred = passes("deferred");
     assert!(

@@ -47,7 +47,8 @@ pub fn module_literal(module: &ShaderModule) -> String {
             let stages: Vec<String> = b.stages.iter().map(|s| format!("Stage::{s:?}")).collect();
             let _ = write!(
                 s,
-                "Binding {{ group: {}, binding: {}, kind: {kind}, count: {}, stages: Cow::Borrowed(&[{}]) }},",
+                "Binding {{ name: Cow::Borrowed({:?}), group: {}, binding: {}, kind: {kind}, count: {}, stages: Cow::Borrowed(&[{}]) }},",
+                b.name,
                 b.group,
                 b.binding,
                 b.count,

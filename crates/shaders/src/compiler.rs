@@ -329,6 +329,7 @@ pub fn compile(
             let Some(rb) = &var.binding else { continue };
             if let Some((kind, count)) = binding_kind(module, var) {
                 bindings.push(Binding {
+                    name: Cow::Owned(var.name.clone().unwrap_or_default()),
                     group: rb.group,
                     binding: rb.binding,
                     kind,

@@ -49,6 +49,9 @@ pub enum BindingKind {
 /// One resource binding of a shader.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Binding {
+    /// The WGSL variable's name: what Rust looks a binding up by
+    /// ([`ShaderModule::binding_named`]), so that no binding number is copied by hand.
+    pub name: Cow<'static, str>,
     /// `@group`: the descriptor set.
     pub group: u32,
     /// `@binding`.
@@ -142,6 +145,14 @@ impl ShaderModule {
         }
         out.sort_by_key(|b| (b.group, b.binding));
         out
+    }
+
+    /// The binding of the module's variable `name` (in any entry point).
+    pub fn binding_named(&self, name: &str) -> Option<&Binding> {
+        self.entry_points
+            .iter()
+            .flat_map(|e| e.bindings.iter())
+            .find(|b| b.name == name)
     }
 
     /// The largest push-constant block of any entry point.

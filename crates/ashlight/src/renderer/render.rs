@@ -100,6 +100,7 @@ impl Renderer {
             None
         };
         let compiled = graph.compile()?;
+        let frame_graph = compiled.to_dot();
         let compile_ms = compile_start.elapsed().as_secs_f64() * 1e3;
         let slot = self.ring.slot();
         let outputs = self.executor.execute(compiled, cmd, slot)?;
@@ -166,6 +167,7 @@ impl Renderer {
                 compile_ms,
                 gpu_wait_ms,
             },
+            frame_graph,
         })
     }
 }

@@ -1,6 +1,11 @@
 //! The lighting passes' pipelines, built on demand from the built-in shaders and cached.
 
+use super::formats::{
+    AOV_DEPTH_FORMAT, AOV_FORMATS, DEFERRED_DEPTH_FORMAT, DEPTH_FORMAT, GROUP_RANGE_FORMAT,
+    HDR_FORMAT, SHADOW_FORMAT, VISIBILITY_FORMAT,
+};
 use super::scene::MeshVertex;
+use super::scene_bindings::SceneBindings;
 use super::settings::PhongMode;
 use super::specialization::ForwardConstants;
 use crate::error::GraphError;
@@ -10,24 +15,6 @@ use ashlight_device::{
 };
 use ashlight_shaders::{builtin, EntryPoint, ShaderModule, Specializable, Stage};
 use std::collections::HashMap;
-
-/// The HDR colour format of the lighting pass.
-pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
-/// The depth/stencil format of the lighting pass (stencil for planar shadows).
-pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
-/// The shadow-map format.
-pub const SHADOW_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
-/// The visibility buffer of deferred shading: draw (+ facing) and triangle per sample.
-pub const VISIBILITY_FORMAT: vk::Format = vk::Format::R32_UINT;
-/// The depth format of deferred shading's visibility pass (no stencil: the deferred path
-/// draws no planar shadows) and of its overlay.
-pub const DEFERRED_DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
-/// The depth/stencil format of deferred shading's group ranges: each pixel's lowest shading
-/// group as a depth code, its highest and its count of surfaces in the stencil value
-/// (deferred.rs `surface_tests`).
-pub const GROUP_RANGE_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
-/// The 8-bit output of the tone-map pass.
-pub const LDR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 
 /// Which pipeline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -49,9 +36,9 @@ pub(crate) enum PipelineKind {
     /// visibility buffer of the cached sample count; `overlay`: it reads the blended draws'
     /// overlay (drawn over the overlay's region only; the rest of a frame's pixels take the
     /// variant without).
-    /// `surface_passes`: the passes each shading group takes (deferred.rs `surface_passes`);
+    /// `surface_passes`: the passes each shading group takes (deferred/groups.rs `surface_passes`);
     /// `group_bits`: the stencil names the groups a pixel shows a bit each, not by the
-    /// highest (deferred.rs `GroupStencil`).
+    /// highest (deferred/groups.rs `GroupStencil`).
     DeferredClassify {
         overlay: bool,
         surface_passes: u32,
@@ -61,7 +48,7 @@ pub(crate) enum PipelineKind {
     /// frame's and the group material's constants.
     DeferredShade {
         constants: ForwardConstants,
-        /// The passes each shading group takes (deferred.rs `surface_passes`).
+        /// The passes each shading group takes (deferred/groups.rs `surface_passes`).
         surface_passes: u32,
     },
     /// Planar projected shadows.
@@ -75,16 +62,6 @@ pub(crate) enum PipelineKind {
     /// The benchmarks' floor: depth test and a constant colour.
     Floor,
 }
-
-/// The formats of the auxiliary outputs: depth, normal, albedo, instance.
-pub const AOV_FORMATS: [vk::Format; 4] = [
-    vk::Format::R32_SFLOAT,
-    vk::Format::R16G16B16A16_SFLOAT,
-    vk::Format::R16G16B16A16_SFLOAT,
-    vk::Format::R32_UINT,
-];
-/// The depth format of the AOV pass.
-pub const AOV_DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
 const FORWARD_DYNAMIC: [vk::DynamicState; 9] = [
     vk::DynamicState::CULL_MODE,
@@ -115,14 +92,8 @@ pub struct LightingPipelines {
     ctx: Context,
     /// The layout every scene shader shares: set 0 (push descriptors) and push constants.
     pub(crate) scene_layout: PipelineLayout,
-    pub(crate) tonemap_layout: PipelineLayout,
-    pub(crate) tonemap: Pipeline,
-    pub(crate) tonemap_float_layout: PipelineLayout,
-    pub(crate) tonemap_float: Pipeline,
-    pub(crate) downsample_layout: PipelineLayout,
-    pub(crate) downsample: Pipeline,
-    pub(crate) resolve_layout: PipelineLayout,
-    pub(crate) resolve: Pipeline,
+    /// Where in set 0 each binding the scene passes push is.
+    pub(super) bindings: SceneBindings,
     cache: HashMap<(PipelineKind, u32), Pipeline>,
     /// forward.wgsl as naga IR, parsed on first use, for specialized forward pipelines.
     forward: std::sync::OnceLock<Specializable>,
@@ -159,7 +130,7 @@ fn sample_flags(samples: u32) -> vk::SampleCountFlags {
 }
 
 impl LightingPipelines {
-    /// The layouts and the tone-map pipeline; scene pipelines are made on first use.
+    /// The scene layout; the scene pipelines are made on first use.
     pub fn new(ctx: &Context) -> Result<Self, GraphError> {
         // One layout serves every scene shader: the union of their set-0 bindings, stages
         // widened to both graphics stages.
@@ -200,33 +171,10 @@ impl LightingPipelines {
                 size: push_size,
             }],
         )?;
-        let compute =
-            |module: &ShaderModule, name: &str| -> Result<(PipelineLayout, Pipeline), GraphError> {
-                let e = entry(module, name)?;
-                // One layout per entry point: the two tone-map entries bind different formats.
-                let single = ShaderModule {
-                    name: module.name.clone(),
-                    entry_points: std::borrow::Cow::Owned(vec![e.clone()]),
-                };
-                let layout = single.pipeline_layout(ctx, true)?;
-                let pipeline = Pipeline::compute(ctx, &layout, name, e.stage())?;
-                Ok((layout, pipeline))
-            };
-        let (tonemap_layout, tonemap) = compute(&builtin::TONEMAP, "main")?;
-        let (tonemap_float_layout, tonemap_float) = compute(&builtin::TONEMAP, "main_float")?;
-        let (downsample_layout, downsample) = compute(&builtin::DOWNSAMPLE, "main")?;
-        let (resolve_layout, resolve) = compute(&builtin::RESOLVE, "main")?;
         Ok(Self {
             ctx: ctx.clone(),
             scene_layout,
-            tonemap_layout,
-            tonemap,
-            tonemap_float_layout,
-            tonemap_float,
-            downsample_layout,
-            downsample,
-            resolve_layout,
-            resolve,
+            bindings: SceneBindings::resolve(&SCENE_SHADERS)?,
             cache: HashMap::new(),
             forward: std::sync::OnceLock::new(),
             deferred: std::sync::OnceLock::new(),
@@ -565,7 +513,7 @@ impl LightingPipelines {
             },
             // A group's pass: its code against the lowest and its stencil reference against
             // the pixel's value on the bits the mask keeps (all three dynamic:
-            // `deferred::surface_tests`).
+            // deferred/groups.rs `surface_tests`).
             PipelineKind::DeferredShade { .. } => GraphicsPipelineDesc {
                 name: &name,
                 vertex: vs_stage,

@@ -135,7 +135,7 @@ impl ForwardConstants {
 
     /// The values of deferred.wgsl: these, whether the frame has blended draws (an overlay
     /// to compose), the passes each shading group takes and whether the classification's
-    /// stencil holds a bit per group (deferred.rs `GroupStencil`).
+    /// stencil holds a bit per group (deferred/groups.rs `GroupStencil`).
     pub(crate) fn deferred_values(
         &self,
         overlay: bool,

@@ -8,8 +8,10 @@
 //! cleared to it, and the shader maps only the region — writing that same value for the
 //! texels inside it that hold the clear colour, so that no seam can tell the two apart.
 
-use super::frame::{ImagePipeline, LightingRenderer, PreparedFrame};
-use super::pipelines::LDR_FORMAT;
+use super::formats::LDR_FORMAT;
+use super::frame_plan::PreparedFrame;
+use super::frame_resources::FrameResources;
+use super::image_pass::{self, ImageDispatch, ImagePipeline};
 use super::scene::GpuScene;
 use super::screen::screen_rect;
 use super::settings::Tonemap;
@@ -47,7 +49,7 @@ pub struct TonemapParams {
 }
 
 /// The part of an HDR image a frame drew in: every texel outside `rect` is the clear colour
-/// (see [`LightingRenderer::drawn_region`]).
+/// (see `LightingRenderer::drawn_region`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DrawnRegion {
     /// The pixels anything can have been drawn in.
@@ -104,105 +106,122 @@ fn texel_outside(rect: vk::Rect2D, extent: vk::Extent2D) -> Option<[u32; 2]> {
         .find(|&[x, y]| !inside(x, y))
 }
 
-impl LightingRenderer {
-    /// The region of `frame`'s HDR image its draws can cover (their projected bounds, one
-    /// pixel wider, within the viewport); every other texel holds the clear colour. `None`
-    /// when the background is drawn too (an environment map shown behind the scene).
-    pub fn drawn_region(&self, frame: &PreparedFrame, scene: &GpuScene) -> Option<DrawnRegion> {
-        if self.environment.as_ref().is_some_and(|e| e.background) {
-            return None;
-        }
-        let rect = screen_rect(
-            &frame.draw_bounds,
-            0..scene.draws.len(),
-            frame.viewport_rect(),
-        );
-        Some(DrawnRegion {
-            rect,
-            background: frame.settings.background,
-        })
+/// The region of `frame`'s HDR image its draws can cover (their projected bounds, one pixel
+/// wider, within the viewport); every other texel holds the clear colour. `None` when the
+/// background is drawn too (an environment map shown behind the scene).
+pub(super) fn drawn_region(
+    resources: &FrameResources,
+    frame: &PreparedFrame,
+    scene: &GpuScene,
+) -> Option<DrawnRegion> {
+    if resources.background() {
+        return None;
     }
+    let rect = screen_rect(
+        &frame.draw_bounds,
+        0..scene.draws.len(),
+        frame.viewport_rect(),
+    );
+    Some(DrawnRegion {
+        rect,
+        background: frame.settings.background,
+    })
+}
 
-    /// Adds the tone-map compute pass: `hdr` (linear) scaled by 2^EV, mapped, clamped and
-    /// sRGB-encoded into a new image of `extent` — with a [`TonemapParams::drawn`] region,
-    /// a clear to the mapped background and the shader over the region only.
-    pub fn add_tonemap<'a>(
-        &'a self,
-        graph: &mut Graph<'a>,
-        hdr: Handle<Image>,
-        extent: vk::Extent2D,
-        params: TonemapParams,
-    ) -> Handle<Image> {
-        let format = match params.output {
-            TonemapOutput::Unorm8 => LDR_FORMAT,
-            TonemapOutput::Float32 => vk::Format::R32G32B32A32_SFLOAT,
+/// Adds the tone-map compute pass: `hdr` (linear) scaled by 2^EV, mapped, clamped and
+/// sRGB-encoded into a new image of `extent` — with a [`TonemapParams::drawn`] region, a
+/// clear to the mapped background and the shader over the region only.
+pub(super) fn add<'a>(
+    graph: &mut Graph<'a>,
+    resources: &'a FrameResources,
+    (hdr, extent): (Handle<Image>, vk::Extent2D),
+    params: TonemapParams,
+) -> Handle<Image> {
+    let format = match params.output {
+        TonemapOutput::Unorm8 => LDR_FORMAT,
+        TonemapOutput::Float32 => vk::Format::R32G32B32A32_SFLOAT,
+    };
+    let select: ImagePipeline = match params.output {
+        TonemapOutput::Unorm8 => |p| &p.tonemap,
+        TonemapOutput::Float32 => |p| &p.tonemap_float,
+    };
+    let mut push = TonemapPush {
+        op: params.operator.id(),
+        exposure: params.exposure_ev.exp2(),
+        unpremultiply: u32::from(params.unpremultiply),
+        has_background: 0,
+        origin: [0, 0],
+        background_texel: [0, 0],
+        background: [0.0; 4],
+    };
+    let info = ImageInfo::d2("ldr", format, extent.width, extent.height);
+    let drawn = params
+        .drawn
+        .and_then(|d| texel_outside(d.rect, extent).map(|texel| (d, texel)));
+    let Some((drawn, texel)) = drawn else {
+        let push = bytemuck::cast_slice(&[push]).to_vec();
+        return image_pass::add(graph, resources, "tonemap", (hdr, info), select, push);
+    };
+    let background = mapped_background(&params, drawn.background);
+    let target = add_background(graph, info, background);
+    push.has_background = 1;
+    push.origin = [drawn.rect.offset.x as u32, drawn.rect.offset.y as u32];
+    push.background_texel = texel;
+    push.background = background;
+    let push: Vec<u32> = bytemuck::cast_slice(&[push]).to_vec();
+    let region = drawn.rect.extent;
+    let mut pass = graph.add_pass("tonemap", PassKind::Compute);
+    pass.sampled(hdr, ShaderStages::COMPUTE);
+    let target = pass.storage_read_write(target, ShaderStages::COMPUTE);
+    pass.execute(move |pc| {
+        let (src, dst) = (pc.image(hdr)?, pc.image(target)?);
+        image_pass::dispatch(
+            pc,
+            resources,
+            &ImageDispatch {
+                select,
+                source: src.view,
+                target: dst.view,
+                extent: region,
+                push: &push,
+            },
+        )
+    });
+    target
+}
+
+/// Adds a new image `info` cleared to `background` (the mapped colour every texel outside
+/// the drawn region gets).
+fn add_background(graph: &mut Graph<'_>, info: ImageInfo, background: [f32; 4]) -> Handle<Image> {
+    let target = graph.create_image(info);
+    let mut clear = graph.add_pass("tonemap background", PassKind::Compute);
+    let target = clear.transfer_dst(target);
+    clear.execute(move |pc| {
+        let image = pc.image(target)?;
+        let range = vk::ImageSubresourceRange {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            base_mip_level: 0,
+            level_count: 1,
+            base_array_layer: 0,
+            layer_count: 1,
         };
-        let select: ImagePipeline = match params.output {
-            TonemapOutput::Unorm8 => |p| (&p.tonemap, &p.tonemap_layout),
-            TonemapOutput::Float32 => |p| (&p.tonemap_float, &p.tonemap_float_layout),
+        let value = vk::ClearColorValue {
+            float32: background,
         };
-        let mut push = TonemapPush {
-            op: params.operator.id(),
-            exposure: params.exposure_ev.exp2(),
-            unpremultiply: u32::from(params.unpremultiply),
-            has_background: 0,
-            origin: [0, 0],
-            background_texel: [0, 0],
-            background: [0.0; 4],
+        // SAFETY: recording outside rendering; the pass declared the image a transfer
+        // destination, so it is in TRANSFER_DST_OPTIMAL.
+        unsafe {
+            pc.device().cmd_clear_color_image(
+                pc.cmd,
+                image.image,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &value,
+                &[range],
+            )
         };
-        let info = ImageInfo::d2("ldr", format, extent.width, extent.height);
-        let drawn = params
-            .drawn
-            .and_then(|d| texel_outside(d.rect, extent).map(|texel| (d, texel)));
-        let Some((drawn, texel)) = drawn else {
-            let push = bytemuck::cast_slice(&[push]).to_vec();
-            return self.add_image_pass(graph, "tonemap", hdr, info, select, push);
-        };
-        let background = mapped_background(&params, drawn.background);
-        let target = graph.create_image(info);
-        let mut clear = graph.add_pass("tonemap background", PassKind::Compute);
-        let target = clear.transfer_dst(target);
-        clear.execute(move |pc| {
-            let image = pc.image(target)?;
-            let range = vk::ImageSubresourceRange {
-                aspect_mask: vk::ImageAspectFlags::COLOR,
-                base_mip_level: 0,
-                level_count: 1,
-                base_array_layer: 0,
-                layer_count: 1,
-            };
-            let value = vk::ClearColorValue {
-                float32: background,
-            };
-            // SAFETY: recording outside rendering; the pass declared the image a transfer
-            // destination, so it is in TRANSFER_DST_OPTIMAL.
-            unsafe {
-                pc.device().cmd_clear_color_image(
-                    pc.cmd,
-                    image.image,
-                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                    &value,
-                    &[range],
-                )
-            };
-            Ok(())
-        });
-        push.has_background = 1;
-        push.origin = [drawn.rect.offset.x as u32, drawn.rect.offset.y as u32];
-        push.background_texel = texel;
-        push.background = background;
-        let push: Vec<u32> = bytemuck::cast_slice(&[push]).to_vec();
-        let region = drawn.rect.extent;
-        let mut pass = graph.add_pass("tonemap", PassKind::Compute);
-        pass.sampled(hdr, ShaderStages::COMPUTE);
-        let target = pass.storage_read_write(target, ShaderStages::COMPUTE);
-        pass.execute(move |pc| {
-            let (src, dst) = (pc.image(hdr)?, pc.image(target)?);
-            let (pipeline, layout) = select(&self.pipelines);
-            self.dispatch_image_pass(pc, pipeline, layout, src.view, dst.view, region, &push)
-        });
-        target
-    }
+        Ok(())
+    });
+    target
 }
 
 #[cfg(test)]

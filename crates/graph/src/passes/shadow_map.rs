@@ -1,0 +1,380 @@
+//! The frame's shadow maps (docs/equations.md S2.2): one depth pass per 2D layer (directional and
+//! spot lights) or cube face (point lights), into two images the renderer keeps from frame
+//! to frame. A frame whose shadow maps would come out as the last finished frame's — the
+//! same uploaded scene, the same light cameras, map size and depth bias — samples those
+//! and draws none: a static scene under static lights draws its shadow maps once, as a
+//! viewer orbiting the camera or a host rendering frame after frame does. Each frame slot
+//! has images of its own.
+
+use super::draw::draw_indexed;
+use super::formats::SHADOW_FORMAT;
+use super::frame_resources::FrameResources;
+use super::gpu_types::GpuLight;
+use super::lights::{directional_shadow, point_shadow, spot_shadow, LightDesc, LightKind};
+use super::pipelines::PipelineKind;
+use super::scene::{GpuScene, SceneLayout};
+use super::scene_set::SceneSet;
+use super::settings::ShadowSettings;
+use crate::error::GraphError;
+use crate::graph::{Graph, LoadOp, PassKind};
+use crate::handle::{Handle, Image};
+use crate::pass_context::PassContext;
+use crate::resource::ImportedImage;
+use ash::vk;
+use ashlight_device::{Access, Context, ImageDesc, ImageKind, ShaderStages};
+use glam::Mat4;
+use std::sync::{Mutex, MutexGuard};
+
+/// A shadow map a light renders, planned on the CPU.
+#[derive(Clone, Debug)]
+pub(super) struct ShadowJob {
+    pub(super) name: String,
+    /// Layers of the 2D array, or cube faces (layer = 6·cube + face).
+    pub(super) layers: Vec<(u32, Mat4)>,
+    pub(super) cube: bool,
+}
+
+/// A frame's shadow maps: what each light draws, and how many layers and cubes they take.
+#[derive(Clone, Debug, Default)]
+pub(super) struct ShadowPlan {
+    pub(super) jobs: Vec<ShadowJob>,
+    pub(super) layers_2d: u32,
+    pub(super) cubes: u32,
+    /// The map size and depth bias (constant, slope) they are drawn with.
+    pub(super) map_size: u32,
+    pub(super) bias: (f32, f32),
+}
+
+impl ShadowPlan {
+    /// An empty plan for maps of `shadows`' size and bias.
+    pub(super) fn new(shadows: &ShadowSettings) -> Self {
+        Self {
+            map_size: shadows.map_size,
+            bias: (shadows.bias_constant, shadows.bias_slope),
+            ..Self::default()
+        }
+    }
+
+    /// Plans light `i`'s shadow map (a 2D layer for directional and spot lights, a cube for
+    /// point lights) fitted to the scene's bounds, and writes where it samples it into `gpu`:
+    /// the layer or cube index, the depth range, the texel size and `shadow_from_view`.
+    pub(super) fn add_light(
+        &mut self,
+        i: usize,
+        light: &LightDesc,
+        scene: &SceneLayout,
+        world_from_view: Mat4,
+        gpu: &mut GpuLight,
+    ) {
+        let size = self.map_size;
+        let (camera, layers, cube) = match light.kind {
+            LightKind::Directional { direction } => {
+                let c = directional_shadow(direction, &scene.bounds, size);
+                (c, vec![(self.layers_2d, c.clip_from_world)], false)
+            }
+            LightKind::Spot {
+                position,
+                axis,
+                cutoff,
+                ..
+            } => {
+                let c = spot_shadow(position, axis, cutoff, &scene.bounds, size);
+                (c, vec![(self.layers_2d, c.clip_from_world)], false)
+            }
+            LightKind::Point { position } => {
+                let (faces, c) = point_shadow(position, &scene.bounds, size);
+                let layers = faces
+                    .iter()
+                    .enumerate()
+                    .map(|(f, m)| (6 * self.cubes + f as u32, *m))
+                    .collect();
+                (c, layers, true)
+            }
+        };
+        let counter = if cube {
+            &mut self.cubes
+        } else {
+            &mut self.layers_2d
+        };
+        gpu.attenuation[3] = if cube { 2.0 } else { 1.0 };
+        gpu.shadow = [*counter as f32, camera.near, camera.far, camera.texel];
+        gpu.shadow_from_view = (camera.clip_from_world * world_from_view).to_cols_array_2d();
+        *counter += 1;
+        self.jobs.push(ShadowJob {
+            name: format!("shadow map {i}"),
+            layers,
+            cube,
+        });
+    }
+}
+
+/// How the lighting passes leave and find the shadow maps.
+const SAMPLED: Access = Access::DepthSampledRead(ShaderStages::GRAPHICS);
+
+/// What a frame's shadow maps depend on besides the images' shape (compared apart): equal
+/// keys draw identical maps into images of one shape.
+#[derive(Clone, Debug, PartialEq)]
+struct ShadowKey {
+    /// [`GpuScene::id`]: the casters, where they are, which cast.
+    scene: u64,
+    map_size: u32,
+    /// The depth bias (constant, slope), as bits.
+    bias: [u32; 2],
+    /// Per job: cube or not, and its layers.
+    jobs: Vec<(bool, Vec<LayerKey>)>,
+}
+
+/// A layer (or cube face) with its clip-from-world matrix, as bits.
+type LayerKey = (u32, [u32; 16]);
+
+impl ShadowKey {
+    fn of(plan: &ShadowPlan, scene: &GpuScene) -> Self {
+        let layer_bits =
+            |(layer, m): &(u32, glam::Mat4)| (*layer, m.to_cols_array().map(f32::to_bits));
+        Self {
+            scene: scene.id(),
+            map_size: plan.map_size,
+            bias: [plan.bias.0.to_bits(), plan.bias.1.to_bits()],
+            jobs: plan
+                .jobs
+                .iter()
+                .map(|j| (j.cube, j.layers.iter().map(layer_bits).collect()))
+                .collect(),
+        }
+    }
+}
+
+/// The two images and their edge lengths (1 where no light uses them).
+struct ShadowImages {
+    maps: ashlight_device::Image,
+    cubes: ashlight_device::Image,
+    /// (map size, 2D layers, cubes) they were made for.
+    shape: (u32, u32, u32),
+}
+
+impl ShadowImages {
+    fn new(ctx: &Context, shape: (u32, u32, u32)) -> Result<Self, GraphError> {
+        let (size, layers_2d, cubes) = shape;
+        let edge = |used: u32| if used > 0 { size } else { 1 };
+        let image = |name: &str, used: u32, layers: u32, kind| {
+            ashlight_device::Image::new(
+                ctx,
+                &ImageDesc {
+                    array_layers: layers,
+                    kind,
+                    ..ImageDesc::d2(
+                        name,
+                        SHADOW_FORMAT,
+                        edge(used),
+                        edge(used),
+                        vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+                            | vk::ImageUsageFlags::SAMPLED
+                            | vk::ImageUsageFlags::TRANSFER_DST,
+                    )
+                },
+            )
+        };
+        Ok(Self {
+            maps: image(
+                "shadow maps",
+                layers_2d,
+                layers_2d.max(1),
+                ImageKind::D2Array,
+            )?,
+            cubes: image(
+                "shadow cubes",
+                cubes,
+                6 * cubes.max(1),
+                ImageKind::CubeArray,
+            )?,
+            shape,
+        })
+    }
+}
+
+/// The kept shadow maps and what they hold, per frame slot: frames in flight at once use
+/// different slots, and a slot is reused only once its previous frame has finished (the
+/// contract of `LightingRenderer::prepare_frame`), so a frame that redraws a slot's maps
+/// overwrites nothing still in use.
+pub(super) struct ShadowCache {
+    slots: Vec<Mutex<SlotState>>,
+}
+
+#[derive(Default)]
+struct SlotState {
+    images: Option<ShadowImages>,
+    /// What the images hold: set once the frame that drew them has finished.
+    valid: Option<ShadowKey>,
+    /// What the last recorded frame draws into them.
+    pending: Option<ShadowKey>,
+    /// The graph that last imported them: a graph imports a slot's maps once.
+    graph: Option<u32>,
+}
+
+impl ShadowCache {
+    /// A cache for `slots` frame slots.
+    pub(super) fn new(slots: usize) -> Self {
+        Self {
+            slots: (0..slots.max(1)).map(|_| Mutex::default()).collect(),
+        }
+    }
+
+    fn lock(&self, slot: usize) -> MutexGuard<'_, SlotState> {
+        // A panic elsewhere with the lock held leaves nothing half-written that matters:
+        // the keys are replaced whole.
+        self.slots[slot % self.slots.len()]
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// The last frame recorded for `slot` has finished on the GPU: what it drew can be
+    /// reused (a frame that drew nothing leaves what the images hold as it was).
+    pub(super) fn frame_finished(&self, slot: usize) {
+        let mut state = self.lock(slot);
+        if let Some(drawn) = state.pending.take() {
+            state.valid = Some(drawn);
+        }
+    }
+
+    /// Forgets what every slot's images hold (`release`: and frees the images); the next
+    /// frames draw their shadow maps.
+    pub(super) fn forget(&self, release: bool) {
+        for slot in 0..self.slots.len() {
+            let mut state = self.lock(slot);
+            state.valid = None;
+            state.pending = None;
+            if release {
+                state.images = None;
+            }
+        }
+    }
+}
+
+/// Adds the frame's shadow passes (none when the last finished frame of its slot drew the
+/// same maps); returns the 2D map array and the cube array, ready to be sampled. Errors
+/// when `graph` already has this slot's shadow maps (one lit frame per graph and slot).
+pub(super) fn add<'a>(
+    resources: &'a FrameResources,
+    cache: &ShadowCache,
+    graph: &mut Graph<'a>,
+    (plan, slot): (&ShadowPlan, usize),
+    scene: &'a GpuScene,
+) -> Result<(Handle<Image>, Handle<Image>), GraphError> {
+    let key = ShadowKey::of(plan, scene);
+    // The images' shape is not part of the key: new images hold nothing to reuse.
+    let shape = (key.map_size, plan.layers_2d, plan.cubes);
+    let mut state = cache.lock(slot);
+    if state.graph == Some(graph.id) {
+        return Err(GraphError::OutOfOrder {
+            what: "shadow maps".into(),
+            detail: "a graph holds one lit frame per frame slot".into(),
+        });
+    }
+    state.graph = Some(graph.id);
+    if state.images.as_ref().is_none_or(|i| i.shape != shape) {
+        // Images a frame in flight still uses are destroyed once it has finished.
+        state.images = Some(ShadowImages::new(&resources.ctx, shape)?);
+        state.valid = None;
+    }
+    let reuse = state.valid.as_ref() == Some(&key);
+    let images = state.images.as_ref().expect("made above");
+    // Redrawn maps start from nothing: the slot's previous frame has finished.
+    let before = if reuse { SAMPLED } else { Access::Nothing };
+    let mut maps = graph.import_image(ImportedImage::from_image(&images.maps, before, SAMPLED));
+    let mut cubes = graph.import_image(ImportedImage::from_image(&images.cubes, before, SAMPLED));
+    if reuse {
+        tracing::trace!("shadow maps unchanged: the last frame's are sampled");
+        return Ok((maps, cubes));
+    }
+    // Until this frame has finished, the images hold nothing anyone can reuse.
+    state.valid = None;
+    state.pending = Some(key);
+    drop(state);
+
+    let set = SceneSet::graphics(resources, scene, 0);
+    for job in &plan.jobs {
+        add_job(graph, job, set, plan.bias, (&mut maps, &mut cubes));
+    }
+    // Images no light renders into still get defined contents (depth 1: lit).
+    for (used, target, name) in [
+        (plan.layers_2d, &mut maps, "clear shadow maps"),
+        (plan.cubes, &mut cubes, "clear shadow cubes"),
+    ] {
+        if used == 0 {
+            *target = add_clear(graph, name, *target);
+        }
+    }
+    Ok((maps, cubes))
+}
+
+/// One light's shadow passes, one per layer or face.
+fn add_job<'a>(
+    graph: &mut Graph<'a>,
+    job: &ShadowJob,
+    set: SceneSet<'a>,
+    bias: (f32, f32),
+    (maps, cubes): (&mut Handle<Image>, &mut Handle<Image>),
+) {
+    for (layer, clip_from_world) in &job.layers {
+        let target = if job.cube { &mut *cubes } else { &mut *maps };
+        let mut pass = graph.add_pass(&format!("{} layer {layer}", job.name), PassKind::Graphics);
+        *target = pass.depth_attachment_layer(*target, *layer, LoadOp::Clear((1.0, 0)));
+        let clip_from_world = *clip_from_world;
+        pass.execute(move |pc| record(pc, set, clip_from_world, bias));
+    }
+}
+
+/// Draws the shadow casters' depth from a light camera (shadow_depth.wgsl), with the depth
+/// bias (constant, slope).
+fn record(
+    pc: &mut PassContext<'_>,
+    set: SceneSet<'_>,
+    clip_from_world: Mat4,
+    bias: (f32, f32),
+) -> Result<(), GraphError> {
+    let pipeline = set.resources.pipelines.get(PipelineKind::ShadowDepth, 1)?;
+    let d = pc.device();
+    // SAFETY: recording inside a shadow pass; the depth-bias values are dynamic.
+    unsafe {
+        d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw());
+        d.cmd_set_depth_bias(pc.cmd, bias.0, 0.0, bias.1);
+    }
+    set.bind(pc, None)?;
+    for draw in set.scene.draws.iter().filter(|d| d.casts_shadows) {
+        let clip_from_local = clip_from_world * draw.world;
+        set.push_constants(pc, bytemuck::cast_slice(&clip_from_local.to_cols_array()));
+        draw_indexed(pc, draw);
+    }
+    Ok(())
+}
+
+/// Clears every layer of `target` to depth 1.
+fn add_clear(graph: &mut Graph<'_>, name: &str, target: Handle<Image>) -> Handle<Image> {
+    let mut pass = graph.add_pass(name, PassKind::Compute);
+    let h = pass.transfer_dst(target);
+    pass.execute(move |pc| {
+        let image = pc.image(h)?;
+        let range = vk::ImageSubresourceRange {
+            aspect_mask: vk::ImageAspectFlags::DEPTH,
+            base_mip_level: 0,
+            level_count: 1,
+            base_array_layer: 0,
+            layer_count: vk::REMAINING_ARRAY_LAYERS,
+        };
+        // SAFETY: the image is in TRANSFER_DST_OPTIMAL (the pass declared it).
+        unsafe {
+            pc.device().cmd_clear_depth_stencil_image(
+                pc.cmd,
+                image.image,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &vk::ClearDepthStencilValue {
+                    depth: 1.0,
+                    stencil: 0,
+                },
+                &[range],
+            )
+        };
+        Ok(())
+    });
+    h
+}
