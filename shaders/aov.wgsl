@@ -42,7 +42,7 @@ fn fs_main(in: Varyings, @builtin(front_facing) front_facing: bool) -> Targets {
     }
     // select(), not `if`: a branch on uniform data alone makes lavapipe 22.3 recompile the
     // shader at every bind (docs/lavapipe.md).
-    let model = frame.settings.x;
+    let model = frame.model;
     var albedo = select(mat.diffuse.rgb, mat.ct_diffuse.rgb, model == MODEL_COOK_TORRANCE);
     albedo = select(albedo, mat.base_color.rgb, model == MODEL_GLTF);
     var out: Targets;

@@ -1,6 +1,7 @@
 //! Translates every `shaders/*.wgsl` of the workspace with naga (validated with
 //! `ValidationFlags::all()`) and writes `$OUT_DIR/builtin_shaders.rs`: one
-//! `pub static NAME: ShaderModule` per file, and the sources of `shaders/lib/*.wgsl`
+//! `pub static NAME: ShaderModule` per file, and the sources of `shaders/lib/*.wgsl` and
+//! `shaders/lib/*/*.wgsl`
 //! (include-only files) for run-time `#include`. A WGSL error fails the build with
 //! `file:line:col` and naga's message.
 
@@ -34,6 +35,18 @@ fn wgsl_files(dir: &Path) -> Vec<PathBuf> {
     files
 }
 
+fn subfolders(dir: &Path) -> Vec<PathBuf> {
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.is_dir())
+                .collect()
+        })
+        .unwrap_or_default();
+    dirs.sort();
+    dirs
+}
+
 fn file_name(p: &Path) -> String {
     p.file_name()
         .unwrap_or_default()
@@ -61,10 +74,19 @@ fn main() {
         println!("cargo:rerun-if-changed={}", p.display());
         std::fs::read_to_string(p).unwrap_or_else(|e| panic!("reading {}: {e}", p.display()))
     };
-    let library: Vec<(String, String)> = wgsl_files(&lib)
+    // Include-only files: shaders/lib/*.wgsl by file name, and one folder deeper
+    // (shaders/lib/brdf/phong.wgsl is "brdf/phong.wgsl").
+    let mut library: Vec<(String, String)> = wgsl_files(&lib)
         .iter()
         .map(|p| (file_name(p), read(p)))
         .collect();
+    for dir in subfolders(&lib) {
+        println!("cargo:rerun-if-changed={}", dir.display());
+        let folder = file_name(&dir);
+        for p in wgsl_files(&dir) {
+            library.push((format!("{folder}/{}", file_name(&p)), read(&p)));
+        }
+    }
     let resolver = |name: &str| {
         library
             .iter()

@@ -13,7 +13,7 @@
 @group(0) @binding(23) var lut_sampler: sampler;
 
 fn has_environment() -> bool {
-    return frame.environment.x > 0.5;
+    return frame.environment_present > 0.5;
 }
 
 // View-space direction → world space.
@@ -22,16 +22,16 @@ fn view_to_world(d: vec3<f32>) -> vec3<f32> {
 }
 
 fn environment_radiance(dir_world: vec3<f32>) -> vec3<f32> {
-    return frame.environment.y * textureSampleLevel(environment_cube, environment_sampler, dir_world, 0.0).rgb;
+    return frame.environment_intensity * textureSampleLevel(environment_cube, environment_sampler, dir_world, 0.0).rgb;
 }
 
 fn environment_irradiance(n_world: vec3<f32>) -> vec3<f32> {
-    return frame.environment.y * textureSampleLevel(irradiance_cube, environment_sampler, n_world, 0.0).rgb;
+    return frame.environment_intensity * textureSampleLevel(irradiance_cube, environment_sampler, n_world, 0.0).rgb;
 }
 
 fn environment_prefiltered(r_world: vec3<f32>, roughness: f32) -> vec3<f32> {
-    let lod = clamp(roughness, 0.0, 1.0) * frame.environment.z;
-    return frame.environment.y * textureSampleLevel(prefiltered_cube, environment_sampler, r_world, lod).rgb;
+    let lod = clamp(roughness, 0.0, 1.0) * frame.prefiltered_max_lod;
+    return frame.environment_intensity * textureSampleLevel(prefiltered_cube, environment_sampler, r_world, lod).rgb;
 }
 
 fn environment_brdf(n_dot_v: f32, roughness: f32) -> vec2<f32> {

@@ -1,6 +1,6 @@
 // The data every lighting shader sees: the frame (camera, global settings, lights),
-// materials and per-draw transforms. Mirrored byte for byte by
-// crates/graph/src/passes/gpu_types.rs; lighting is evaluated in view space (docs/equations.md S0).
+// materials and per-draw transforms. Lighting is evaluated in view space (docs/equations.md
+// S0).
 
 const MAX_LIGHTS: u32 = 16u;
 
@@ -12,7 +12,7 @@ const SHADOW_NONE: u32 = 0u;
 const SHADOW_MAP_2D: u32 = 1u;
 const SHADOW_MAP_CUBE: u32 = 2u;
 
-// Frame.settings.y bits.
+// Frame.flags bits.
 const FLAG_LOCAL_VIEWER: u32 = 1u;
 const FLAG_HALFWAY: u32 = 2u;
 const FLAG_TWO_SIDED: u32 = 4u;
@@ -21,28 +21,45 @@ const FLAG_AMBIENT: u32 = 16u;
 const FLAG_DIFFUSE: u32 = 32u;
 const FLAG_SPECULAR: u32 = 64u;
 
-// Frame.settings.x: the lighting model.
+// Frame.model: the lighting model.
 const MODEL_PHONG: u32 = 0u;
 const MODEL_COOK_TORRANCE: u32 = 1u;
 const MODEL_GLTF: u32 = 2u;
 
+// Every struct below is mirrored field for field by crates/graph/src/passes/gpu_types.rs
+// (a test compares the two by name and offset). A vec3 followed by a scalar shares its 16
+// bytes, in WGSL's uniform layout as in `#[repr(C)]`.
+
 struct Light {
-    // xyz: view-space position; w: kind (LIGHT_*).
-    position: vec4<f32>,
-    // xyz: view-space travel direction (directional) or spot axis; w: cos of the spot cut-off.
-    direction: vec4<f32>,
-    // rgb: ambient intensity; w: spot exponent c.
-    ambient: vec4<f32>,
-    // rgb: diffuse intensity; w: 1 if distance attenuation applies.
-    diffuse: vec4<f32>,
-    // rgb: specular intensity; w: 1 if the light is a spotlight.
-    specular: vec4<f32>,
-    // xyz: k_c, k_l, k_q; w: shadow kind (SHADOW_*).
-    attenuation: vec4<f32>,
-    // x: shadow layer (2D array layer or cube index); y: near; z: far; w: world size of one
-    // shadow texel per unit distance (perspective) or absolute (orthographic), for the
-    // normal offset.
-    shadow: vec4<f32>,
+    // View-space position (point and spot lights).
+    position: vec3<f32>,
+    // LIGHT_*, as a float.
+    kind: f32,
+    // View-space travel direction (directional) or spot axis.
+    direction: vec3<f32>,
+    // Cosine of the spot cut-off angle.
+    cos_cutoff: f32,
+    ambient: vec3<f32>,
+    // Spot exponent c (eq. IV.14).
+    spot_exponent: f32,
+    diffuse: vec3<f32>,
+    // 1 if distance attenuation applies.
+    attenuated: f32,
+    specular: vec3<f32>,
+    // 1 if the light is a spotlight.
+    spotlight: f32,
+    // k_c, k_l, k_q (eq. IV.13).
+    attenuation: vec3<f32>,
+    // SHADOW_*, as a float.
+    shadow_kind: f32,
+    // The shadow map's 2D array layer or cube index.
+    shadow_layer: f32,
+    // The shadow camera's near and far planes.
+    shadow_near: f32,
+    shadow_far: f32,
+    // World size of one shadow texel per unit distance (perspective) or absolute
+    // (orthographic), for the normal offset.
+    shadow_texel: f32,
     // View space -> the light's clip space (2D shadow maps).
     shadow_from_view: mat4x4<f32>,
 }
@@ -51,51 +68,92 @@ struct Frame {
     view_from_world: mat4x4<f32>,
     clip_from_view: mat4x4<f32>,
     world_from_view: mat4x4<f32>,
-    // rgb: global ambient; w: unused.
-    global_ambient: vec4<f32>,
-    // x: model (MODEL_*), y: flags (FLAG_*), z: light count, w: PCF kernel radius in texels.
-    settings: vec4<u32>,
-    // x: 2D shadow map size in texels, y: cube shadow map size, z: receiver bias, w: normal
-    // offset factor k_n.
-    shadow_params: vec4<f32>,
-    // x: 1 with an environment map, y: its intensity, z: the prefiltered map's largest LOD,
-    // w: 1 to draw it as the background.
-    environment: vec4<f32>,
-    // Clip → view (the skybox's view rays).
+    global_ambient: vec3<f32>,
+    // The lighting model (MODEL_*).
+    model: u32,
+    // FLAG_* bits.
+    flags: u32,
+    light_count: u32,
+    // PCF kernel radius in texels.
+    pcf_radius: u32,
+    // 2D shadow map size in texels.
+    shadow_map_size: f32,
+    // Cube shadow map size in texels.
+    shadow_cube_size: f32,
+    // Receiver bias.
+    receiver_bias: f32,
+    // Normal offset factor k_n.
+    normal_offset: f32,
+    // 1 with an environment map.
+    environment_present: f32,
+    // What the environment's radiance is scaled by.
+    environment_intensity: f32,
+    // The prefiltered map's largest LOD.
+    prefiltered_max_lod: f32,
+    // 1 to draw the environment as the background.
+    environment_background: f32,
+    // Rounds the scalars up to 16 bytes (the next member is a matrix).
+    padding: u32,
+    // Clip -> view (the skybox's view rays).
     view_from_clip: mat4x4<f32>,
     lights: array<Light, 16>,
 }
 
 struct Material {
-    // rgb: emissive I_e; w: Phong specular exponent f.
-    emissive: vec4<f32>,
-    // rgb: ambient reflectivity rho_a; w: use-Fresnel u_F (Phong).
-    ambient: vec4<f32>,
-    // rgb: diffuse reflectivity rho_d; w: Beckmann roughness m (Cook-Torrance).
-    diffuse: vec4<f32>,
-    // rgb: specular reflectivity rho_s (Phong); w: 1 for Schlick's Fresnel (Cook-Torrance).
-    specular: vec4<f32>,
-    // rgb: index of refraction per channel (Cook-Torrance); w: glTF metallic.
-    ior: vec4<f32>,
-    // rgb: Cook-Torrance specular scale s; w: glTF perceptual roughness.
-    specular_scale: vec4<f32>,
-    // rgba: glTF base colour (linear).
+    // Emissive I_e (Phong and the glTF BRDF).
+    emissive: vec3<f32>,
+    // Phong specular exponent f.
+    shininess: f32,
+    // Ambient reflectivity rho_a.
+    ambient: vec3<f32>,
+    // 1 to use Schlick's Fresnel in Phong's specular term (docs/equations.md S3.4).
+    phong_fresnel: f32,
+    // Diffuse reflectivity rho_d.
+    diffuse: vec3<f32>,
+    // Cook-Torrance's Beckmann roughness m.
+    beckmann_m: f32,
+    // Specular reflectivity rho_s (Phong).
+    specular: vec3<f32>,
+    // 1 for Schlick's Fresnel in Cook-Torrance, 0 for the full equation.
+    schlick_fresnel: f32,
+    // Index of refraction per channel (Cook-Torrance).
+    ior: vec3<f32>,
+    // glTF metallic.
+    metallic: f32,
+    // Cook-Torrance specular scale s.
+    specular_scale: vec3<f32>,
+    // glTF perceptual roughness.
+    roughness: f32,
+    // glTF base colour (linear), with alpha.
     base_color: vec4<f32>,
-    // rgb: F0 (Cook-Torrance Schlick); w: 1 if double-sided.
-    f0: vec4<f32>,
-    // Cook-Torrance's own emissive, ambient and diffuse (rgb).
-    ct_emissive: vec4<f32>,
-    ct_ambient: vec4<f32>,
-    ct_diffuse: vec4<f32>,
-    // x: present textures (TEX_* bits), y: texture coordinate set 1 bits (per slot), z: alpha
-    // mode (ALPHA_*), w: 1 to multiply by vertex colours.
-    textures: vec4<u32>,
-    // x: alpha cut-off, y: normal scale, z: occlusion strength, w: bump height scale.
-    texture_params: vec4<f32>,
-    // Per texture slot, two rows of the 2×3 KHR_texture_transform matrix.
+    // F0 (Cook-Torrance with Schlick's Fresnel).
+    f0: vec3<f32>,
+    // 1 if double-sided.
+    double_sided: f32,
+    // Cook-Torrance's own emissive.
+    ct_emissive: vec3<f32>,
+    // 1 to multiply the base colour by the vertex colours.
+    vertex_colors: u32,
+    // Cook-Torrance's own ambient reflectivity.
+    ct_ambient: vec3<f32>,
+    // ALPHA_*.
+    alpha_mode: u32,
+    // Cook-Torrance's own diffuse reflectivity.
+    ct_diffuse: vec3<f32>,
+    // Alpha cut-off (ALPHA_MASK).
+    alpha_cutoff: f32,
+    // Present textures (1 << TEX_*), and TEX_OCCLUSION_IN_METALLIC_ROUGHNESS.
+    texture_bits: u32,
+    // Per slot, 1 << TEX_* if it reads texture coordinate set 1.
+    uv1_bits: u32,
+    normal_scale: f32,
+    occlusion_strength: f32,
+    // Per texture slot, two rows of the 2×3 KHR_texture_transform matrix (xyz; w unused).
     uv_transform: array<vec4<f32>, 12>,
-    // rgb: mirror reflectivity of the environment (Phong).
-    mirror: vec4<f32>,
+    // Mirror reflectivity of the environment (Phong).
+    mirror: vec3<f32>,
+    // Bump-map height scale.
+    height_scale: f32,
 }
 
 const TEX_BASE_COLOR: u32 = 0u;
@@ -117,9 +175,14 @@ struct Draw {
     world_from_local: mat4x4<f32>,
     // Inverse transpose of the upper 3x3 of world_from_local (columns 0..2).
     normal_from_local: mat4x4<f32>,
-    // x: material index, y: shading group (GpuScene::shading_groups), z: first index in the
-    // scene's index buffer, w: vertex offset (an i32).
-    material: vec4<u32>,
+    // The material's index.
+    material: u32,
+    // The shading group (GpuScene::shading_groups).
+    shading_group: u32,
+    // The first index in the scene's index buffer.
+    first_index: u32,
+    // The vertex offset (an i32's bits).
+    vertex_offset: u32,
 }
 
 // In the visibility buffer (visibility.wgsl): the sample saw a front face.

@@ -1,29 +1,17 @@
-// The course's lighting models, line by line from docs/equations.md: Phong (S3.9),
-// Cook-Torrance as the book states it (S4.2-S4.5), and the glTF 2.0 metallic-roughness BRDF.
-// Shadow visibility V_i comes from shadows.wgsl, evaluated per light inside the loop.
+// Lighting a point (docs/equations.md S3.3, S3.5, S3.9): every light's ambient term and
+// its diffuse and specular terms from the frame's model — brdf/phong.wgsl,
+// brdf/cook_torrance.wgsl or brdf/gltf.wgsl, a pipeline constant picks — with distance
+// attenuation, the spot factor and the shadow visibility V_i (shadows.wgsl), then the
+// global ambient, emission and the environment.
 
 #include "frame.wgsl"
 #include "specialization.wgsl"
 #include "environment.wgsl"
 #include "shadows.wgsl"
-
-const PI: f32 = 3.14159265358979;
-
-// pow(x, f) with the robust rules of S3.9: 1 when f = 0, 0 when x <= 0. (f is a material's:
-// it picks with select(), never a branch, docs/lavapipe.md.)
-fn safe_pow(x: f32, f: f32) -> f32 {
-    if x <= 0.0 {
-        return select(0.0, 1.0, f == 0.0);
-    }
-    return select(pow(x, f), 1.0, f == 0.0);
-}
-
-// x^5 by multiplication (Schlick's Fresnel): pow() costs an exp2 and a log2 per lane on a
-// software rasterizer.
-fn pow5(x: f32) -> f32 {
-    let x2 = x * x;
-    return x2 * x2 * x;
-}
+#include "brdf/terms.wgsl"
+#include "brdf/phong.wgsl"
+#include "brdf/cook_torrance.wgsl"
+#include "brdf/gltf.wgsl"
 
 struct LightSample {
     // Unit vector from the point toward the light.
@@ -53,9 +41,9 @@ fn sample_light(light: Light, kind: u32, attenuated: bool, p: vec3<f32>) -> Ligh
     var delta_spot = 1.0;
     if kind == LIGHT_SPOT {
         let cos_phi = dot(-out.l, normalize(light.direction.xyz));
-        if cos_phi >= light.direction.w {
+        if cos_phi >= light.cos_cutoff {
             // Exponent 0: a uniform cone (pow(0, 0) is undefined).
-            let c = light.ambient.w;
+            let c = light.spot_exponent;
             delta_spot = select(pow(max(cos_phi, 0.0), c), 1.0, c == 0.0);
         } else {
             delta_spot = 0.0;
@@ -63,13 +51,6 @@ fn sample_light(light: Light, kind: u32, attenuated: bool, p: vec3<f32>) -> Ligh
     }
     out.factor = delta * delta_spot;
     return out;
-}
-
-struct Shaded {
-    // Emissive + ambient + diffuse: what a colour texture modulates.
-    nonspec: vec3<f32>,
-    // Specular.
-    spec: vec3<f32>,
 }
 
 fn flag(bit: u32) -> f32 {
@@ -82,125 +63,6 @@ fn view_vector(p: vec3<f32>) -> vec3<f32> {
         return normalize(-p);
     }
     return vec3<f32>(0.0, 0.0, 1.0);
-}
-
-// Phong's specular factor S_i for one light (S3.9).
-fn phong_specular_factor(l: vec3<f32>, n: vec3<f32>, v: vec3<f32>, ln: f32, f: f32) -> f32 {
-    var base = 0.0;
-    if lighting_flag(FLAG_HALFWAY) {
-        let hh = l + v;
-        if length(hh) >= 1e-6 {
-            base = max(dot(normalize(hh), n), 0.0);
-        }
-    } else {
-        base = max(dot(2.0 * ln * n - l, v), 0.0);
-    }
-    return safe_pow(base, f);
-}
-
-// Beckmann D (S4.3).
-fn beckmann(cos_psi: f32, m_in: f32) -> f32 {
-    let m = max(m_in, 1e-3);
-    if cos_psi < 1e-4 {
-        return 0.0;
-    }
-    let c2 = cos_psi * cos_psi;
-    let tan2 = (1.0 - c2) / c2;
-    return exp(-tan2 / (m * m)) / (PI * m * m * c2 * c2);
-}
-
-// G/(n·v), the robust closed forms of S4.4 (ComputeG with the non-coplanar fix).
-fn g_over_nv(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> f32 {
-    let nl = dot(n, l);
-    let nv = dot(n, v);
-    if nv <= 1e-6 || nl <= 1e-6 {
-        return 0.0;
-    }
-    let lv = l + v;
-    if length(lv) == 0.0 {
-        return 1.0 / nv;
-    }
-    let h = normalize(lv);
-    let vl = dot(v, l);
-    let n0 = nl * l + nv * v - vl * nv * l - vl * nl * v;
-    let n0_len = length(n0);
-    if n0_len <= 1e-12 {
-        // m = h: use G/(n·v) directly (G = 1 in practice).
-        return 1.0 / nv;
-    }
-    let m = n0 / n0_len;
-    let h_opp = 2.0 * dot(m, h) * m - h;
-    if dot(v, h_opp) >= 0.0 || dot(m, v) >= dot(m, l) {
-        return 1.0 / nv;
-    }
-    if dot(l, h_opp) >= 0.0 {
-        return 2.0 * dot(m, h) / (dot(h, v) * dot(n, m));
-    }
-    return 1.0 / nl;
-}
-
-// The full unpolarised Fresnel equation (IV.29) for one channel, with the guards of S4.5
-// (η = 1 picked with select(): η is a material's, docs/lavapipe.md).
-fn fresnel_full(c_in: f32, eta: f32) -> f32 {
-    let c = clamp(c_in, 0.0, 1.0);
-    let g2 = eta * eta + c * c - 1.0;
-    if g2 <= 0.0 {
-        return select(1.0, 0.0, abs(eta - 1.0) < 1e-6);
-    }
-    let g = sqrt(g2);
-    let a = (g - c) / (g + c);
-    let b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0);
-    return select(clamp(0.5 * a * a * (1.0 + b * b), 0.0, 1.0), 0.0, abs(eta - 1.0) < 1e-6);
-}
-
-// Schlick's approximation or the full equation, as the material says (a pipeline constant).
-fn cook_torrance_fresnel(mat: Material, c: f32) -> vec3<f32> {
-    if MATERIAL_SCHLICK {
-        let f0 = mat.f0.rgb;
-        return f0 + (vec3<f32>(1.0) - f0) * pow5(1.0 - clamp(c, 0.0, 1.0));
-    }
-    return vec3<f32>(
-        fresnel_full(c, mat.ior.r),
-        fresnel_full(c, mat.ior.g),
-        fresnel_full(c, mat.ior.b),
-    );
-}
-
-// glTF 2.0 metallic-roughness BRDF (glTF 2.0 Appendix B): GGX D, height-correlated Smith
-// visibility, Schlick F at v·h, Lambertian diffuse weighted by 1 − F; times n·l. Returns
-// (diffuse, specular) factors per unit light intensity; alpha = max(roughness², 1e-3).
-fn gltf_brdf(mat: Material, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> Shaded {
-    var out: Shaded;
-    out.nonspec = vec3<f32>(0.0);
-    out.spec = vec3<f32>(0.0);
-    let nl = dot(n, l);
-    let nv = dot(n, v);
-    if nl <= 0.0 {
-        return out;
-    }
-    let lv = l + v;
-    var h = vec3<f32>(0.0);
-    if length(lv) > 0.0 {
-        h = normalize(lv);
-    }
-    let metallic = mat.ior.w;
-    let roughness = mat.specular_scale.w;
-    let alpha = max(roughness * roughness, 1e-3);
-    let a2 = alpha * alpha;
-    let base = mat.base_color.rgb;
-    let f0 = mix(vec3<f32>(0.04), base, metallic);
-    let f = f0 + (vec3<f32>(1.0) - f0) * pow5(clamp(1.0 - dot(v, h), 0.0, 1.0));
-    let c_diff = base * (1.0 - metallic);
-    out.nonspec = (vec3<f32>(1.0) - f) * c_diff / PI * nl;
-    let nh = dot(n, h);
-    if nv > 0.0 && nh > 0.0 {
-        let t = nh * nh * (a2 - 1.0) + 1.0;
-        let d = a2 / (PI * t * t);
-        let gv = nl * sqrt(nv * nv * (1.0 - a2) + a2);
-        let gl = nv * sqrt(nl * nl * (1.0 - a2) + a2);
-        out.spec = f * d * (0.5 / (gv + gl)) * nl;
-    }
-    return out;
 }
 
 // Light i's ambient, diffuse and specular terms (S3.9, S4.2) added to `acc`, with its
@@ -219,27 +81,16 @@ fn add_light(acc: Shaded, i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, mat:
     var d_i = vec3<f32>(0.0);
     var s_i = vec3<f32>(0.0);
     if ln > 0.0 {
+        var b: Shaded;
         if model == MODEL_GLTF {
-            let b = gltf_brdf(mat, n, l, v);
-            d_i = e_d * b.nonspec * light.diffuse.rgb;
-            s_i = e_s * b.spec * light.specular.rgb;
+            b = gltf_brdf(mat, n, l, v);
+        } else if model == MODEL_COOK_TORRANCE {
+            b = cook_torrance_brdf(mat, l, n, v, ln);
         } else {
-            d_i = e_d * mat.diffuse.rgb * light.diffuse.rgb * ln;
-            if model == MODEL_COOK_TORRANCE {
-                let nv = dot(n, v);
-                if nv > 0.0 {
-                    let h = normalize(l + v);
-                    let d = beckmann(dot(n, h), mat.diffuse.w);
-                    let f = cook_torrance_fresnel(mat, dot(l, h));
-                    s_i = e_s * mat.specular_scale.rgb * f * light.specular.rgb * (d * ln * g_over_nv(n, l, v));
-                }
-            } else {
-                let sf = phong_specular_factor(l, n, v, ln, mat.emissive.w);
-                let beta = mat.ambient.w * pow5(1.0 - ln);
-                let rs = mix(mat.specular.rgb, vec3<f32>(1.0), beta);
-                s_i = e_s * rs * light.specular.rgb * sf;
-            }
+            b = phong_brdf(mat, l, n, v, ln);
         }
+        d_i = e_d * b.nonspec * light.diffuse;
+        s_i = e_s * b.spec * light.specular;
     }
     // Only lights that can add something are looked up in their shadow map.
     var vis = 1.0;
@@ -258,13 +109,13 @@ fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, n_geom: vec3<f32>) -> Sha
     let model = LIGHTING_MODEL;
     var mat = mat_in;
     if model == MODEL_COOK_TORRANCE {
-        mat.emissive = vec4<f32>(mat.ct_emissive.rgb, mat.emissive.w);
-        mat.ambient = vec4<f32>(mat.ct_ambient.rgb, mat.ambient.w);
-        mat.diffuse = vec4<f32>(mat.ct_diffuse.rgb, mat.diffuse.w);
+        mat.emissive = mat.ct_emissive;
+        mat.ambient = mat.ct_ambient;
+        mat.diffuse = mat.ct_diffuse;
     }
     if model == MODEL_GLTF {
         // glTF has no ambient reflectivity: the diffuse colour stands in (S3.8 mapping).
-        mat.ambient = vec4<f32>(mat.base_color.rgb * (1.0 - mat.ior.w), mat.ambient.w);
+        mat.ambient = mat.base_color.rgb * (1.0 - mat.metallic);
     }
     let e_a = flag(FLAG_AMBIENT);
     let e_d = flag(FLAG_DIFFUSE);
@@ -287,15 +138,15 @@ fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, n_geom: vec3<f32>) -> Sha
             var roughness = 0.0;
             var scale = mat.specular_scale.rgb;
             if model == MODEL_GLTF {
-                let metallic = mat.ior.w;
+                let metallic = mat.metallic;
                 f0 = mix(vec3<f32>(0.04), mat.base_color.rgb, metallic);
                 c_diff = mat.base_color.rgb * (1.0 - metallic);
-                roughness = mat.specular_scale.w;
+                roughness = mat.roughness;
                 scale = vec3<f32>(1.0);
             } else {
                 // Beckmann m ≈ √2·α of GGX, and the maps are indexed by perceptual
                 // roughness √α.
-                roughness = sqrt(max(mat.diffuse.w, 1e-3) / sqrt(2.0));
+                roughness = sqrt(max(mat.beckmann_m, 1e-3) / sqrt(2.0));
             }
             let ab = environment_brdf(max(dot(n, v), 1e-4), roughness);
             out.spec = out.spec + e_s * scale * environment_prefiltered(r_world, roughness) * (f0 * ab.x + vec3<f32>(ab.y));

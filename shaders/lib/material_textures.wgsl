@@ -98,8 +98,8 @@ fn sample_surface(mat: Material, uv0: vec2<f32>, uv1: vec2<f32>, vertex_color: v
     }
     out.texture = tex;
     out.color = mat.base_color * tex;
-    out.metallic = mat.ior.w;
-    out.roughness = mat.specular_scale.w;
+    out.metallic = mat.metallic;
+    out.roughness = mat.roughness;
     var mr = vec4<f32>(1.0);
     if has_texture(mat, TEX_METALLIC_ROUGHNESS) {
         mr = sample_slot(metallic_roughness_texture, metallic_roughness_sampler, mat, TEX_METALLIC_ROUGHNESS, uv0, uv1, d);
@@ -112,7 +112,7 @@ fn sample_surface(mat: Material, uv0: vec2<f32>, uv1: vec2<f32>, vertex_color: v
         if !has_texture(mat, TEX_OCCLUSION_IN_METALLIC_ROUGHNESS) {
             o = sample_slot(occlusion_texture, occlusion_sampler, mat, TEX_OCCLUSION, uv0, uv1, d).r;
         }
-        out.occlusion = 1.0 + mat.texture_params.z * (o - 1.0);
+        out.occlusion = 1.0 + mat.occlusion_strength * (o - 1.0);
     }
     out.emissive = vec3<f32>(1.0);
     if has_texture(mat, TEX_EMISSIVE) {
@@ -125,7 +125,7 @@ fn sample_surface(mat: Material, uv0: vec2<f32>, uv1: vec2<f32>, vertex_color: v
 fn sample_normal_map(mat: Material, uv0: vec2<f32>, uv1: vec2<f32>, d: Derivatives) -> vec3<f32> {
     if has_texture(mat, TEX_NORMAL) {
         let ts = sample_slot(normal_texture, normal_sampler, mat, TEX_NORMAL, uv0, uv1, d).xyz * 2.0 - vec3<f32>(1.0);
-        return vec3<f32>(ts.xy * mat.texture_params.y, ts.z);
+        return vec3<f32>(ts.xy * mat.normal_scale, ts.z);
     }
     return vec3<f32>(0.0, 0.0, 1.0);
 }
@@ -154,7 +154,7 @@ fn perturbed_normal(mat: Material, n: vec3<f32>, t: vec4<f32>, ts: vec3<f32>, d:
         let p_v = (d.dp_dy * duv_dx.x - d.dp_dx * duv_dy.x) / det;
         let size = vec2<f32>(textureDimensions(height_texture));
         let h = 1.0 / size;
-        let scale = mat.texture_params.w;
+        let scale = mat.height_scale;
         let d0 = textureSampleGrad(height_texture, height_sampler, uv, duv_dx, duv_dy).r;
         let d_u = scale * (textureSampleGrad(height_texture, height_sampler, uv + vec2<f32>(h.x, 0.0), duv_dx, duv_dy).r - d0) / h.x;
         let d_v = scale * (textureSampleGrad(height_texture, height_sampler, uv + vec2<f32>(0.0, h.y), duv_dx, duv_dy).r - d0) / h.y;

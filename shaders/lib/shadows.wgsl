@@ -13,9 +13,9 @@
 // The world size of one shadow texel at p, for the normal offset.
 fn shadow_texel_size(light: Light, light_kind: u32, p: vec3<f32>) -> f32 {
     if light_kind == LIGHT_DIRECTIONAL {
-        return light.shadow.w;
+        return light.shadow_texel;
     }
-    return light.shadow.w * length(light.position.xyz - p);
+    return light.shadow_texel * length(light.position - p);
 }
 
 // Percentage-closer filtering (S2.2): the mean of the depth comparisons of the
@@ -23,7 +23,7 @@ fn shadow_texel_size(light: Light, light_kind: u32, p: vec3<f32>) -> f32 {
 // four at a time by gathers (each returns the comparisons of a 2x2 block), not one at a
 // time: the same comparisons in about half the texture operations.
 fn pcf_2d(uv: vec2<f32>, layer: i32, depth_ref: f32) -> f32 {
-    let size = frame.shadow_params.x;
+    let size = frame.shadow_map_size;
     let r = i32(PCF_RADIUS);
     let base = floor(uv * size);
     var sum = 0.0;
@@ -50,9 +50,9 @@ fn shadow_visibility(light: Light, light_kind: u32, kind: u32, p: vec3<f32>, n_g
     if kind == SHADOW_NONE {
         return 1.0;
     }
-    let layer = i32(light.shadow.x);
-    let bias = frame.shadow_params.z;
-    let lookup = p + n_geom * (frame.shadow_params.w * shadow_texel_size(light, light_kind, p));
+    let layer = i32(light.shadow_layer);
+    let bias = frame.receiver_bias;
+    let lookup = p + n_geom * (frame.normal_offset * shadow_texel_size(light, light_kind, p));
     if kind == SHADOW_MAP_2D {
         let c = light.shadow_from_view * vec4<f32>(lookup, 1.0);
         if c.w <= 0.0 {
@@ -69,8 +69,8 @@ fn shadow_visibility(light: Light, light_kind: u32, kind: u32, p: vec3<f32>, n_g
     let rotation = mat3x3<f32>(frame.world_from_view[0].xyz, frame.world_from_view[1].xyz, frame.world_from_view[2].xyz);
     let r = rotation * (lookup - light.position.xyz);
     let m = max(abs(r.x), max(abs(r.y), abs(r.z)));
-    let near = light.shadow.y;
-    let far = light.shadow.z;
+    let near = light.shadow_near;
+    let far = light.shadow_far;
     if m > far || m <= near {
         return 1.0;
     }

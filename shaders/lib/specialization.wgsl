@@ -17,7 +17,7 @@ override LIGHT_COUNT: u32 = 0u;
 override LIGHT_KINDS: u32 = 0u;
 // SHADOW_* of light i in bits 2i and 2i + 1.
 override SHADOW_KINDS: u32 = 0u;
-// Bit i: light i's intensity falls off with distance (`Light.diffuse.w` = 1).
+// Bit i: light i's intensity falls off with distance (`Light.attenuated` = 1).
 override LIGHT_ATTENUATED: u32 = 0u;
 // Percentage-closer filtering over (2r + 1)^2 shadow-map texels.
 override PCF_RADIUS: u32 = 1u;
@@ -31,7 +31,7 @@ override MATERIAL_TEXCOORD1: u32 = 0u;
 override MATERIAL_ALPHA_MODE: u32 = 0u;
 // Whether vertex colours multiply the base colour.
 override MATERIAL_VERTEX_COLORS: bool = false;
-// Cook-Torrance with Schlick's Fresnel, not the full equation (`Material.specular.w` = 1).
+// Cook-Torrance with Schlick's Fresnel, not the full equation (`Material.schlick_fresnel` = 1).
 override MATERIAL_SCHLICK: bool = false;
 
 fn light_kind(i: u32) -> u32 {

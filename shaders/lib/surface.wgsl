@@ -57,32 +57,32 @@ fn two_sided() -> bool {
 fn textured_material(mat_in: Material, surface: Surface) -> Material {
     var mat = mat_in;
     mat.base_color = surface.color;
-    mat.ior.w = surface.metallic;
-    mat.specular_scale.w = surface.roughness;
+    mat.metallic = surface.metallic;
+    mat.roughness = surface.roughness;
     // Occlusion darkens the ambient terms of every model.
-    mat.ambient = vec4<f32>(mat.ambient.rgb * surface.occlusion, mat.ambient.w);
-    mat.ct_ambient = vec4<f32>(mat.ct_ambient.rgb * surface.occlusion, 0.0);
-    mat.emissive = vec4<f32>(mat.emissive.rgb * surface.emissive, mat.emissive.w);
-    mat.ct_emissive = vec4<f32>(mat.ct_emissive.rgb * surface.emissive, 0.0);
+    mat.ambient = mat.ambient * surface.occlusion;
+    mat.ct_ambient = mat.ct_ambient * surface.occlusion;
+    mat.emissive = mat.emissive * surface.emissive;
+    mat.ct_emissive = mat.ct_emissive * surface.emissive;
     if has_texture(mat_in, TEX_METALLIC_ROUGHNESS) {
         // Metalness and roughness vary per texel: redo the S3.8 mapping here (the colour
         // texture still modulates the non-specular part, so the factor stands for it).
         let m = surface.metallic;
         let base = mat_in.base_color.rgb;
         let diffuse = base * (1.0 - m) * surface.occlusion;
-        mat.diffuse = vec4<f32>(base * (1.0 - m), mat.diffuse.w);
-        mat.ambient = vec4<f32>(diffuse, mat.ambient.w);
-        mat.ct_diffuse = vec4<f32>(base * (1.0 - m), 0.0);
-        mat.ct_ambient = vec4<f32>(diffuse, 0.0);
+        mat.diffuse = base * (1.0 - m);
+        mat.ambient = diffuse;
+        mat.ct_diffuse = base * (1.0 - m);
+        mat.ct_ambient = diffuse;
         let alpha = max(surface.roughness * surface.roughness, 1e-2);
         let f0 = mix(vec3<f32>(0.04), base * surface.texture.rgb, m);
-        mat.specular = vec4<f32>(f0, mat.specular.w);
-        mat.emissive = vec4<f32>(mat.emissive.rgb, 2.0 / (alpha * alpha) - 2.0);
+        mat.specular = f0;
+        mat.shininess = 2.0 / (alpha * alpha) - 2.0;
         // Cook-Torrance: F0 → η per channel (IV.32), Beckmann m ≈ √2·α.
         let s0 = sqrt(min(f0, vec3<f32>(0.99999)));
-        mat.f0 = vec4<f32>(f0, mat.f0.w);
-        mat.ior = vec4<f32>((vec3<f32>(1.0) + s0) / (vec3<f32>(1.0) - s0), mat.ior.w);
-        mat.diffuse.w = max(1.41421356 * alpha, 1e-3);
+        mat.f0 = f0;
+        mat.ior = (vec3<f32>(1.0) + s0) / (vec3<f32>(1.0) - s0);
+        mat.beckmann_m = max(1.41421356 * alpha, 1e-3);
     }
     return mat;
 }
@@ -102,7 +102,7 @@ fn compose(mat: Material, s: Shaded, surface: Surface) -> vec4<f32> {
 }
 
 fn alpha_test(mat: Material, surface: Surface) {
-    if MATERIAL_ALPHA_MODE == ALPHA_MASK && surface.color.a < mat.texture_params.x {
+    if MATERIAL_ALPHA_MODE == ALPHA_MASK && surface.color.a < mat.alpha_cutoff {
         discard;
     }
 }

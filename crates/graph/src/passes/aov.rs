@@ -5,13 +5,16 @@ use super::draw::{bind_graphics, draw_indexed, set_facing};
 use super::formats::{AOV_DEPTH_FORMAT, AOV_FORMATS};
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
-use super::pipelines::PipelineKind;
+use super::pipelines::{PipelineKey, PipelineRecipe};
 use super::scene::GpuScene;
 use super::scene_set::SceneSet;
 use crate::error::GraphError;
 use crate::graph::{Graph, LoadOp, PassKind};
 use crate::handle::{Handle, Image};
 use crate::resource::ImageInfo;
+use ash::vk;
+use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc};
+use ashlight_shaders::builtin;
 
 /// The auxiliary outputs of `LightingRenderer::add_aovs`.
 #[derive(Clone, Copy, Debug)]
@@ -24,6 +27,41 @@ pub struct AovTargets {
     pub albedo: Handle<Image>,
     /// `R32_UINT` draw index + 1.
     pub instance: Handle<Image>,
+}
+
+/// The pass's one pipeline (aov.wgsl), one sample per pixel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(super) struct AovPipeline;
+
+/// The four outputs, written as they are.
+const TARGETS: [(vk::Format, Blend); 4] = [
+    (AOV_FORMATS[0], Blend::Replace),
+    (AOV_FORMATS[1], Blend::Replace),
+    (AOV_FORMATS[2], Blend::Replace),
+    (AOV_FORMATS[3], Blend::Replace),
+];
+
+impl PipelineKey for AovPipeline {
+    fn recipe(&self) -> PipelineRecipe {
+        PipelineRecipe {
+            shader: &builtin::AOV,
+            vertex: "vs_main",
+            fragment: Some("fs_main"),
+            constants: None,
+            scene_vertices: true,
+            multisampled: false,
+            state: GraphicsPipelineDesc {
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS,
+                    write: true,
+                }),
+                color_attachments: &TARGETS,
+                depth_format: Some(AOV_DEPTH_FORMAT),
+                extra_dynamic_states: &[vk::DynamicState::CULL_MODE, vk::DynamicState::FRONT_FACE],
+                ..Default::default()
+            },
+        }
+    }
 }
 
 /// Adds the pass; returns its four images.
@@ -50,7 +88,7 @@ pub(super) fn add<'a>(
     let set = SceneSet::graphics(resources, scene, frame.slot);
     let viewport = frame.viewport;
     pass.execute(move |pc| -> Result<(), GraphError> {
-        bind_graphics(pc, resources.pipelines.get(PipelineKind::Aov, 1)?, viewport);
+        bind_graphics(pc, resources.pipelines.get(AovPipeline, 1)?, viewport);
         set.bind(pc, None)?;
         let mut material = None;
         for (i, draw) in scene.draws.iter().enumerate() {

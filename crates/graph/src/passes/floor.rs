@@ -6,13 +6,42 @@ use super::draw::{bind_graphics, draw_indexed, sample_count};
 use super::formats::{DEPTH_FORMAT, HDR_FORMAT};
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
-use super::pipelines::PipelineKind;
+use super::pipelines::{PipelineKey, PipelineRecipe};
 use super::scene::GpuScene;
 use super::scene_set::SceneSet;
 use crate::error::GraphError;
 use crate::graph::{Graph, LoadOp, PassKind};
 use crate::handle::{Handle, Image};
 use crate::resource::ImageInfo;
+use ash::vk;
+use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc};
+use ashlight_shaders::builtin;
+
+/// The floor's pipeline (floor.wgsl): depth test and write, a constant colour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(super) struct FloorPipeline;
+
+impl PipelineKey for FloorPipeline {
+    fn recipe(&self) -> PipelineRecipe {
+        PipelineRecipe {
+            shader: &builtin::FLOOR,
+            vertex: "vs_main",
+            fragment: Some("fs_main"),
+            constants: None,
+            scene_vertices: true,
+            multisampled: true,
+            state: GraphicsPipelineDesc {
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS,
+                    write: true,
+                }),
+                color_attachments: &[(HDR_FORMAT, Blend::Replace)],
+                depth_format: Some(DEPTH_FORMAT),
+                ..Default::default()
+            },
+        }
+    }
+}
 
 /// Adds the floor pass (kept even though nothing reads its image); returns its colour.
 pub(super) fn add<'a>(
@@ -33,11 +62,7 @@ pub(super) fn add<'a>(
     pass.side_effect();
     let set = SceneSet::graphics(resources, scene, frame.slot);
     pass.execute(move |pc| -> Result<(), GraphError> {
-        bind_graphics(
-            pc,
-            resources.pipelines.get(PipelineKind::Floor, samples)?,
-            None,
-        );
+        bind_graphics(pc, resources.pipelines.get(FloorPipeline, samples)?, None);
         set.bind(pc, None)?;
         for (i, draw) in scene.draws.iter().enumerate() {
             set.push_constants(pc, &(i as u32).to_le_bytes());

@@ -3,15 +3,19 @@
 //! The forward pass draws every draw this way; deferred shading's overlay its blended ones.
 
 use super::draw::{bind_graphics, draw_indexed, sample_count, set_facing};
-use super::pipelines::PipelineKind;
+use super::formats::{DEFERRED_DEPTH_FORMAT, DEPTH_FORMAT, HDR_FORMAT};
+use super::pipelines::{PipelineKey, PipelineRecipe, FORWARD_DYNAMIC};
 use super::scene::SceneLayout;
 use super::scene_set::{DrawSet, SceneSet};
 use super::settings::LightingSettings;
+use super::settings::PhongMode;
 use super::specialization::{ForwardConstants, FrameConstants};
 use crate::error::GraphError;
 use crate::pass_context::PassContext;
 use crate::textures::TextureBinding;
 use ash::vk;
+use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc};
+use ashlight_shaders::builtin;
 
 /// What every forward draw of one pass shares.
 pub(super) struct ForwardDraw<'a> {
@@ -32,8 +36,69 @@ pub(super) struct ForwardDraw<'a> {
 /// the pushed set.
 #[derive(Default)]
 pub(super) struct ForwardState {
-    bound: Option<PipelineKind>,
+    bound: Option<ForwardPipeline>,
     pushed: Option<([TextureBinding; 6], u32)>,
+}
+
+/// A forward pipeline (forward.wgsl): a shading mode, filled or as lines, opaque or
+/// alpha-blended (blended: no depth writes), compiled for one frame's and material's
+/// constants.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(super) struct ForwardPipeline {
+    mode: PhongMode,
+    wireframe: bool,
+    blend: bool,
+    /// Blended into deferred shading's overlay (`Blend::AlphaTransmittance`) instead of over
+    /// the opaque colour.
+    overlay: bool,
+    constants: ForwardConstants,
+}
+
+impl PipelineKey for ForwardPipeline {
+    fn recipe(&self) -> PipelineRecipe {
+        let (vertex, fragment) = match self.mode {
+            PhongMode::Phong => ("vs_main", "fs_phong"),
+            PhongMode::Flat => ("vs_main", "fs_flat"),
+            PhongMode::Gouraud => ("vs_gouraud", "fs_gouraud"),
+        };
+        let colour: &'static [(vk::Format, Blend)] = match (self.blend, self.overlay) {
+            (false, _) => &[(HDR_FORMAT, Blend::Replace)],
+            (true, false) => &[(HDR_FORMAT, Blend::Alpha)],
+            (true, true) => &[(HDR_FORMAT, Blend::AlphaTransmittance)],
+        };
+        PipelineRecipe {
+            shader: &builtin::FORWARD,
+            vertex,
+            fragment: Some(fragment),
+            constants: Some(self.constants.values().to_vec()),
+            scene_vertices: true,
+            multisampled: true,
+            state: GraphicsPipelineDesc {
+                polygon_mode: if self.wireframe {
+                    vk::PolygonMode::LINE
+                } else {
+                    vk::PolygonMode::FILL
+                },
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS,
+                    write: !self.blend,
+                }),
+                stencil: Some(vk::StencilOpState::default()),
+                color_attachments: colour,
+                depth_format: Some(if self.overlay {
+                    DEFERRED_DEPTH_FORMAT
+                } else {
+                    DEPTH_FORMAT
+                }),
+                extra_dynamic_states: &FORWARD_DYNAMIC,
+                ..Default::default()
+            },
+        }
+    }
+
+    fn creation_cost(&self) -> u32 {
+        2
+    }
 }
 
 /// The forward pipeline of draw `i`: the frame's shading mode and constants, the draw's
@@ -44,9 +109,9 @@ pub(super) fn forward_kind(
     scene: &SceneLayout,
     i: usize,
     overlay: bool,
-) -> PipelineKind {
+) -> ForwardPipeline {
     let draw = &scene.draws[i];
-    PipelineKind::Forward {
+    ForwardPipeline {
         mode: settings.mode,
         wireframe: settings.wireframe,
         blend: draw.blended,

@@ -85,30 +85,38 @@ impl LightDesc {
     /// The GPU form in view space (shadow fields filled in by the shadow setup).
     pub(crate) fn to_gpu(self, view_from_world: &Mat4) -> GpuLight {
         let mut g = GpuLight {
-            position: [0.0; 4],
-            direction: [0.0, 0.0, -1.0, -1.0],
-            ambient: self.ambient.extend(0.0).to_array(),
-            diffuse: self.diffuse.extend(0.0).to_array(),
-            specular: self.specular.extend(0.0).to_array(),
-            attenuation: [1.0, 0.0, 0.0, 0.0],
-            shadow: [0.0; 4],
+            position: [0.0; 3],
+            kind: 0.0,
+            direction: [0.0, 0.0, -1.0],
+            cos_cutoff: -1.0,
+            ambient: self.ambient.to_array(),
+            spot_exponent: 0.0,
+            diffuse: self.diffuse.to_array(),
+            attenuated: 0.0,
+            specular: self.specular.to_array(),
+            spotlight: 0.0,
+            attenuation: [1.0, 0.0, 0.0],
+            shadow_kind: 0.0,
+            shadow_layer: 0.0,
+            shadow_near: 0.0,
+            shadow_far: 0.0,
+            shadow_texel: 0.0,
             shadow_from_view: Mat4::IDENTITY.to_cols_array_2d(),
         };
         if let Some(k) = self.attenuation {
-            g.attenuation = k.extend(0.0).to_array();
-            g.diffuse[3] = 1.0;
+            g.attenuation = k.to_array();
+            g.attenuated = 1.0;
         }
         match self.kind {
             LightKind::Directional { direction } => {
-                g.position[3] = 0.0;
-                let d = view_from_world
+                g.direction = view_from_world
                     .transform_vector3(direction)
-                    .normalize_or_zero();
-                g.direction = [d.x, d.y, d.z, -1.0];
+                    .normalize_or_zero()
+                    .to_array();
             }
             LightKind::Point { position } => {
-                let p = view_from_world.transform_point3(position);
-                g.position = [p.x, p.y, p.z, 1.0];
+                g.position = view_from_world.transform_point3(position).to_array();
+                g.kind = 1.0;
             }
             LightKind::Spot {
                 position,
@@ -116,12 +124,15 @@ impl LightDesc {
                 cutoff,
                 exponent,
             } => {
-                let p = view_from_world.transform_point3(position);
-                g.position = [p.x, p.y, p.z, 2.0];
-                let s = view_from_world.transform_vector3(axis).normalize_or_zero();
-                g.direction = [s.x, s.y, s.z, cutoff.cos()];
-                g.ambient[3] = exponent;
-                g.specular[3] = 1.0;
+                g.position = view_from_world.transform_point3(position).to_array();
+                g.kind = 2.0;
+                g.direction = view_from_world
+                    .transform_vector3(axis)
+                    .normalize_or_zero()
+                    .to_array();
+                g.cos_cutoff = cutoff.cos();
+                g.spot_exponent = exponent;
+                g.spotlight = 1.0;
             }
         }
         g

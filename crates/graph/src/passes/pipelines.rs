@@ -1,69 +1,23 @@
-//! The lighting passes' pipelines, built on demand from the built-in shaders and cached.
+//! The scene passes' pipelines: each pass describes its own (a [`PipelineKey`] of its own
+//! type whose [`PipelineKey::recipe`] names the shader entry points and the fixed-function
+//! state); this module builds them on demand, several at a time, and caches them by key.
+//! Every scene pipeline shares one layout: set 0 (push descriptors, the union of the scene
+//! shaders' bindings) and one push-constant range.
 
-use super::formats::{
-    AOV_DEPTH_FORMAT, AOV_FORMATS, DEFERRED_DEPTH_FORMAT, DEPTH_FORMAT, GROUP_RANGE_FORMAT,
-    HDR_FORMAT, SHADOW_FORMAT, VISIBILITY_FORMAT,
-};
 use super::scene::MeshVertex;
 use super::scene_bindings::SceneBindings;
-use super::settings::PhongMode;
-use super::specialization::ForwardConstants;
 use crate::error::GraphError;
 use ash::vk;
-use ashlight_device::{
-    Blend, Context, DepthState, GraphicsPipelineDesc, Pipeline, PipelineLayout, SetLayoutDesc,
-};
+use ashlight_device::{Context, GraphicsPipelineDesc, Pipeline, PipelineLayout, SetLayoutDesc};
 use ashlight_shaders::{builtin, EntryPoint, ShaderModule, Specializable, Stage};
+use std::any::{Any, TypeId};
 use std::collections::HashMap;
+use std::hash::{Hash, Hasher};
+use std::sync::OnceLock;
 
-/// Which pipeline.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub(crate) enum PipelineKind {
-    /// Forward lighting in a shading mode, filled or as lines, opaque or alpha-blended
-    /// (blended: no depth writes), compiled for one frame's and material's constants.
-    Forward {
-        mode: PhongMode,
-        wireframe: bool,
-        blend: bool,
-        /// Blended into deferred shading's overlay (`Blend::AlphaTransmittance`) instead of
-        /// over the opaque colour.
-        overlay: bool,
-        constants: ForwardConstants,
-    },
-    /// Deferred shading's visibility pass (visibility.wgsl).
-    Visibility,
-    /// Deferred shading's per-pixel classification (deferred.wgsl `fs_classify`), for a
-    /// visibility buffer of the cached sample count; `overlay`: it reads the blended draws'
-    /// overlay (drawn over the overlay's region only; the rest of a frame's pixels take the
-    /// variant without).
-    /// `surface_passes`: the passes each shading group takes (deferred/groups.rs `surface_passes`);
-    /// `group_bits`: the stencil names the groups a pixel shows a bit each, not by the
-    /// highest (deferred/groups.rs `GroupStencil`).
-    DeferredClassify {
-        overlay: bool,
-        surface_passes: u32,
-        group_bits: bool,
-    },
-    /// Deferred shading of one shading group (deferred.wgsl `fs_shade`), compiled for the
-    /// frame's and the group material's constants.
-    DeferredShade {
-        constants: ForwardConstants,
-        /// The passes each shading group takes (deferred/groups.rs `surface_passes`).
-        surface_passes: u32,
-    },
-    /// Planar projected shadows.
-    Planar,
-    /// Shadow-map depth.
-    ShadowDepth,
-    /// Auxiliary outputs.
-    Aov,
-    /// The environment as the background.
-    Skybox,
-    /// The benchmarks' floor: depth test and a constant colour.
-    Floor,
-}
-
-const FORWARD_DYNAMIC: [vk::DynamicState; 9] = [
+/// The dynamic state of the pipelines drawn inside the forward pass (forward draws, planar
+/// shadows, the skybox), which set it draw by draw.
+pub(super) const FORWARD_DYNAMIC: [vk::DynamicState; 9] = [
     vk::DynamicState::CULL_MODE,
     vk::DynamicState::FRONT_FACE,
     vk::DynamicState::DEPTH_BIAS,
@@ -87,28 +41,106 @@ const SCENE_SHADERS: [&ShaderModule; 8] = [
     &builtin::FLOOR,
 ];
 
-/// Pipelines and layouts of the lighting passes.
+/// A scene pipeline as its pass describes it.
+pub(super) struct PipelineRecipe {
+    /// The built-in shader (one of the scene shaders).
+    pub(super) shader: &'static ShaderModule,
+    /// Its vertex entry point.
+    pub(super) vertex: &'static str,
+    /// Its fragment entry point (none for depth-only passes).
+    pub(super) fragment: Option<&'static str>,
+    /// Values of the shader's `override` constants, for which its SPIR-V is specialized
+    /// (`None`: the built-in SPIR-V with the defaults).
+    pub(super) constants: Option<Vec<(&'static str, f64)>>,
+    /// Reads the scene's vertex buffer (else it makes its vertices, e.g. a full-screen
+    /// triangle).
+    pub(super) scene_vertices: bool,
+    /// Has the frame's sample count (else one sample).
+    pub(super) multisampled: bool,
+    /// The fixed-function state; its name, shader stages, vertex input and samples are
+    /// filled in from the fields above.
+    pub(super) state: GraphicsPipelineDesc<'static>,
+}
+
+/// What a pass keys its pipelines by: every value that changes the pipeline.
+pub(super) trait PipelineKey:
+    Copy + Eq + Hash + std::fmt::Debug + Send + Sync + 'static
+{
+    /// The pipeline this key stands for.
+    fn recipe(&self) -> PipelineRecipe;
+
+    /// A rough rank of how long lavapipe takes to create it (for scheduling
+    /// `prepare_all`'s threads: the lighting fragment shaders dominate).
+    fn creation_cost(&self) -> u32 {
+        1
+    }
+}
+
+/// A [`PipelineKey`] of any pass, for lists of the pipelines a frame needs.
+pub(super) struct AnyKey(Box<dyn ErasedKey>);
+
+impl AnyKey {
+    /// `key`, erased.
+    pub(super) fn new(key: impl PipelineKey) -> Self {
+        Self(Box::new(key))
+    }
+}
+
+/// A [`PipelineKey`] behind a pointer: what the cache stores and compares.
+trait ErasedKey: Send + Sync {
+    fn as_any(&self) -> &dyn Any;
+    fn hash_code(&self) -> u64;
+    fn recipe(&self) -> PipelineRecipe;
+    fn creation_cost(&self) -> u32;
+    fn name(&self) -> String;
+    fn eq_dyn(&self, other: &dyn Any) -> bool;
+}
+
+impl<K: PipelineKey> ErasedKey for K {
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+    fn hash_code(&self) -> u64 {
+        hash_code(self)
+    }
+    fn recipe(&self) -> PipelineRecipe {
+        PipelineKey::recipe(self)
+    }
+    fn creation_cost(&self) -> u32 {
+        PipelineKey::creation_cost(self)
+    }
+    fn name(&self) -> String {
+        format!("{self:?}")
+    }
+    fn eq_dyn(&self, other: &dyn Any) -> bool {
+        other.downcast_ref::<K>() == Some(self)
+    }
+}
+
+fn hash_code<K: Hash>(key: &K) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    key.hash(&mut h);
+    h.finish()
+}
+
+/// Where a key's pipelines are: its type, its hash and the sample count (keys of equal hash
+/// share the bucket and are told apart by comparing them).
+type Bucket = (TypeId, u64, u32);
+
+/// The pipelines of one bucket, each with its key.
+type Keyed = Vec<(Box<dyn ErasedKey>, Pipeline)>;
+
+/// Pipelines of the scene passes, and the layout they share.
 pub struct LightingPipelines {
     ctx: Context,
     /// The layout every scene shader shares: set 0 (push descriptors) and push constants.
     pub(crate) scene_layout: PipelineLayout,
     /// Where in set 0 each binding the scene passes push is.
     pub(super) bindings: SceneBindings,
-    cache: HashMap<(PipelineKind, u32), Pipeline>,
-    /// forward.wgsl as naga IR, parsed on first use, for specialized forward pipelines.
-    forward: std::sync::OnceLock<Specializable>,
-    /// deferred.wgsl as naga IR, parsed on first use.
-    deferred: std::sync::OnceLock<Specializable>,
-}
-
-/// A rough rank of how long lavapipe takes to create a pipeline of `kind` (for scheduling
-/// `prepare_all`'s threads): the lighting fragment shaders dominate.
-fn creation_cost(kind: &PipelineKind) -> u32 {
-    match kind {
-        PipelineKind::DeferredShade { .. } => 3,
-        PipelineKind::Forward { .. } => 2,
-        _ => 1,
-    }
+    cache: HashMap<Bucket, Keyed>,
+    /// The scene shaders as naga IR (in `SCENE_SHADERS` order), parsed on first use, for
+    /// specialized pipelines.
+    specializable: [OnceLock<Specializable>; SCENE_SHADERS.len()],
 }
 
 fn entry<'m>(module: &'m ShaderModule, name: &str) -> Result<&'m EntryPoint, GraphError> {
@@ -130,7 +162,7 @@ fn sample_flags(samples: u32) -> vk::SampleCountFlags {
 }
 
 impl LightingPipelines {
-    /// The scene layout; the scene pipelines are made on first use.
+    /// The scene layout; the scene pipelines are made as frames need them.
     pub fn new(ctx: &Context) -> Result<Self, GraphError> {
         // One layout serves every scene shader: the union of their set-0 bindings, stages
         // widened to both graphics stages.
@@ -176,54 +208,66 @@ impl LightingPipelines {
             scene_layout,
             bindings: SceneBindings::resolve(&SCENE_SHADERS)?,
             cache: HashMap::new(),
-            forward: std::sync::OnceLock::new(),
-            deferred: std::sync::OnceLock::new(),
+            specializable: Default::default(),
         })
     }
 
-    /// Creates `kind` for `samples` if it is not cached yet.
-    pub(crate) fn prepare(&mut self, kind: PipelineKind, samples: u32) -> Result<(), GraphError> {
-        if self.cache.contains_key(&(kind, samples)) {
-            return Ok(());
-        }
-        let pipeline = self.create(kind, samples)?;
-        self.cache.insert((kind, samples), pipeline);
-        Ok(())
+    fn find(&self, key: &dyn ErasedKey, samples: u32) -> Option<&Pipeline> {
+        let bucket = (key.as_any().type_id(), key.hash_code(), samples);
+        self.cache
+            .get(&bucket)?
+            .iter()
+            .find(|(k, _)| same_key(k.as_ref(), key))
+            .map(|(_, p)| p)
     }
 
-    /// Creates every pipeline of `kinds` for `samples` that is not cached yet, several at a
-    /// time: creating a pipeline is mostly the driver compiling its shaders (about 45 ms for a
-    /// forward pipeline on lavapipe), and Vulkan lets threads do that concurrently.
-    pub(crate) fn prepare_all(
+    /// A prepared pipeline.
+    pub(super) fn get<K: PipelineKey>(
+        &self,
+        key: K,
+        samples: u32,
+    ) -> Result<&Pipeline, GraphError> {
+        self.find(&key, samples)
+            .ok_or_else(|| GraphError::OutOfOrder {
+                what: format!("pipeline {key:?}"),
+                detail: "it is made by preparing the frame".into(),
+            })
+    }
+
+    /// Creates `key`'s pipeline for `samples` if it is not cached yet.
+    pub(super) fn prepare(
         &mut self,
-        kinds: impl IntoIterator<Item = PipelineKind>,
+        key: impl PipelineKey,
         samples: u32,
     ) -> Result<(), GraphError> {
-        let mut missing: Vec<PipelineKind> = Vec::new();
-        for kind in kinds {
-            if !self.cache.contains_key(&(kind, samples)) && !missing.contains(&kind) {
-                missing.push(kind);
+        self.prepare_all(vec![AnyKey::new(key)], samples)
+    }
+
+    /// Creates every pipeline of `keys` for `samples` that is not cached yet, several at a
+    /// time: creating a pipeline is mostly the driver compiling its shaders (about 45 ms for a
+    /// forward pipeline on lavapipe), and Vulkan lets threads do that concurrently.
+    pub(super) fn prepare_all(
+        &mut self,
+        keys: Vec<AnyKey>,
+        samples: u32,
+    ) -> Result<(), GraphError> {
+        let mut missing: Vec<(Box<dyn ErasedKey>, PipelineRecipe)> = Vec::new();
+        for AnyKey(key) in keys {
+            let new = self.find(key.as_ref(), samples).is_none()
+                && !missing
+                    .iter()
+                    .any(|(m, _)| same_key(m.as_ref(), key.as_ref()));
+            if new {
+                let recipe = key.recipe();
+                missing.push((key, recipe));
             }
         }
-        if missing.len() < 2 {
-            return missing
-                .into_iter()
-                .try_for_each(|kind| self.prepare(kind, samples));
+        if missing.is_empty() {
+            return Ok(());
         }
-        // Parse the specialized modules once, before the threads need them.
-        if missing
-            .iter()
-            .any(|k| matches!(k, PipelineKind::Forward { .. }))
-        {
-            self.forward_module()?;
-        }
-        if missing.iter().any(|k| {
-            matches!(
-                k,
-                PipelineKind::DeferredClassify { .. } | PipelineKind::DeferredShade { .. }
-            )
-        }) {
-            self.deferred_module()?;
+        // Parse the specialized shaders once, before the threads need them.
+        for (_, recipe) in missing.iter().filter(|(_, r)| r.constants.is_some()) {
+            self.specializable(recipe.shader)?;
         }
         let start = std::time::Instant::now();
         let threads = std::thread::available_parallelism()
@@ -232,41 +276,12 @@ impl LightingPipelines {
         // The costliest first (the big fragment shaders take lavapipe tens of milliseconds,
         // the small ones one or two), each thread taking the next one left: the longest
         // creations then run side by side.
-        missing.sort_by_key(|k| std::cmp::Reverse(creation_cost(k)));
-        let next = std::sync::atomic::AtomicUsize::new(0);
-        let (this, missing_ref, next) = (&*self, &missing, &next);
-        let created = std::thread::scope(|scope| {
-            let workers: Vec<_> = (0..threads)
-                .map(|_| {
-                    scope.spawn(move || {
-                        let mut made = Vec::new();
-                        loop {
-                            let n = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                            let Some(&kind) = missing_ref.get(n) else {
-                                return made;
-                            };
-                            let start = std::time::Instant::now();
-                            made.push((kind, this.create(kind, samples)));
-                            tracing::trace!(
-                                "pipeline {kind:?} x{samples} in {:.1} ms",
-                                start.elapsed().as_secs_f64() * 1e3
-                            );
-                        }
-                    })
-                })
-                .collect();
-            let mut created = Vec::with_capacity(missing_ref.len());
-            for worker in workers {
-                created.extend(worker.join().map_err(|_| GraphError::OutOfOrder {
-                    what: "pipeline creation".into(),
-                    detail: "a pipeline-creation thread panicked".into(),
-                })?);
-            }
-            Ok::<_, GraphError>(created)
-        })?;
+        missing.sort_by_key(|(k, _)| std::cmp::Reverse(k.creation_cost()));
+        let created = self.create_on_threads(&missing, samples, threads)?;
         let count = missing.len();
-        for (kind, pipeline) in created {
-            self.cache.insert((kind, samples), pipeline?);
+        for ((key, _), pipeline) in missing.into_iter().zip(created) {
+            let bucket = (key.as_any().type_id(), key.hash_code(), samples);
+            self.cache.entry(bucket).or_default().push((key, pipeline?));
         }
         tracing::debug!(
             "created {count} pipelines on {threads} threads in {:.1} ms",
@@ -275,104 +290,91 @@ impl LightingPipelines {
         Ok(())
     }
 
-    /// A prepared pipeline.
-    pub(crate) fn get(&self, kind: PipelineKind, samples: u32) -> Result<&Pipeline, GraphError> {
-        self.cache
-            .get(&(kind, samples))
-            .ok_or_else(|| GraphError::OutOfOrder {
-                what: format!("pipeline {kind:?}"),
-                detail: "it is made by preparing the frame".into(),
-            })
+    /// Creates `jobs`' pipelines on `threads` threads; returns them in `jobs`' order.
+    fn create_on_threads(
+        &self,
+        jobs: &[(Box<dyn ErasedKey>, PipelineRecipe)],
+        samples: u32,
+        threads: usize,
+    ) -> Result<Vec<Result<Pipeline, GraphError>>, GraphError> {
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let next = &next;
+        std::thread::scope(|scope| {
+            let workers: Vec<_> = (0..threads)
+                .map(|_| {
+                    scope.spawn(move || {
+                        let mut made = Vec::new();
+                        loop {
+                            let n = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                            let Some((key, recipe)) = jobs.get(n) else {
+                                return made;
+                            };
+                            let start = std::time::Instant::now();
+                            let name = format!("{} x{samples}", key.name());
+                            made.push((n, self.create(&name, recipe, samples)));
+                            tracing::trace!(
+                                "pipeline {name} in {:.1} ms",
+                                start.elapsed().as_secs_f64() * 1e3
+                            );
+                        }
+                    })
+                })
+                .collect();
+            let mut created: Vec<(usize, Result<Pipeline, GraphError>)> = Vec::new();
+            for worker in workers {
+                created.extend(worker.join().map_err(|_| GraphError::OutOfOrder {
+                    what: "pipeline creation".into(),
+                    detail: "a pipeline-creation thread panicked".into(),
+                })?);
+            }
+            created.sort_by_key(|(n, _)| *n);
+            Ok(created.into_iter().map(|(_, p)| p).collect())
+        })
     }
 
-    /// forward.wgsl ready to specialize.
-    fn forward_module(&self) -> Result<&Specializable, GraphError> {
-        if let Some(m) = self.forward.get() {
+    /// `shader` as naga IR, ready to specialize.
+    fn specializable(&self, shader: &ShaderModule) -> Result<&Specializable, GraphError> {
+        let index = SCENE_SHADERS
+            .iter()
+            .position(|s| s.name == shader.name)
+            .ok_or_else(|| GraphError::BuiltinShader {
+                shader: shader.name.to_string(),
+                detail: "not a scene shader (pipelines.rs SCENE_SHADERS)".into(),
+            })?;
+        let cell = &self.specializable[index];
+        if let Some(m) = cell.get() {
             return Ok(m);
         }
-        let module = Specializable::builtin("forward.wgsl")?;
-        Ok(self.forward.get_or_init(|| module))
+        let module = Specializable::builtin(&shader.name)?;
+        Ok(cell.get_or_init(|| module))
     }
 
-    /// deferred.wgsl ready to specialize.
-    fn deferred_module(&self) -> Result<&Specializable, GraphError> {
-        if let Some(m) = self.deferred.get() {
-            return Ok(m);
-        }
-        let module = Specializable::builtin("deferred.wgsl")?;
-        Ok(self.deferred.get_or_init(|| module))
-    }
-
-    fn create(&self, kind: PipelineKind, samples: u32) -> Result<Pipeline, GraphError> {
-        let bindings = [vk::VertexInputBindingDescription {
-            binding: 0,
-            stride: MeshVertex::STRIDE,
-            input_rate: vk::VertexInputRate::VERTEX,
-        }];
-        let (module, vs, fs) = match kind {
-            PipelineKind::Forward { mode, .. } => (
-                &builtin::FORWARD,
-                if mode == PhongMode::Gouraud {
-                    "vs_gouraud"
-                } else {
-                    "vs_main"
-                },
-                Some(match mode {
-                    PhongMode::Phong => "fs_phong",
-                    PhongMode::Flat => "fs_flat",
-                    PhongMode::Gouraud => "fs_gouraud",
-                }),
-            ),
-            PipelineKind::Planar => (&builtin::PLANAR_SHADOW, "vs_main", Some("fs_main")),
-            PipelineKind::ShadowDepth => (&builtin::SHADOW_DEPTH, "vs_main", None),
-            PipelineKind::Aov => (&builtin::AOV, "vs_main", Some("fs_main")),
-            PipelineKind::Skybox => (&builtin::SKYBOX, "vs_main", Some("fs_main")),
-            PipelineKind::Floor => (&builtin::FLOOR, "vs_main", Some("fs_main")),
-            PipelineKind::Visibility => (&builtin::VISIBILITY, "vs_main", Some("fs_main")),
-            PipelineKind::DeferredClassify { .. } => {
-                (&builtin::DEFERRED, "vs_fullscreen", Some("fs_classify"))
-            }
-            PipelineKind::DeferredShade { .. } => {
-                (&builtin::DEFERRED, "vs_fullscreen", Some("fs_shade"))
-            }
-        };
-        let vs = entry(module, vs)?;
-        let fs = fs.map(|f| entry(module, f)).transpose()?;
-        // Forward shaders: SPIR-V specialized for the pipeline's constants (the built-in
-        // module's reflection still describes their inputs and bindings).
-        let specialization = match kind {
-            PipelineKind::Forward { constants, .. } => {
-                Some((self.forward_module()?, constants.values().to_vec()))
-            }
-            PipelineKind::DeferredShade {
-                constants,
-                surface_passes,
-            } => Some((
-                self.deferred_module()?,
-                // The shading passes do not read the stencil layout: its default.
-                constants.deferred_values(false, surface_passes, false),
-            )),
-            PipelineKind::DeferredClassify {
-                overlay,
-                surface_passes,
-                group_bits,
-            } => Some((
-                self.deferred_module()?,
-                ForwardConstants::default().deferred_values(overlay, surface_passes, group_bits),
-            )),
-            _ => None,
-        };
-        let specialized = match specialization {
-            Some((module, values)) => {
-                let vs_spirv = module.spirv(Stage::Vertex, &vs.name, &values)?;
+    /// Builds `recipe` for `samples` samples.
+    fn create(
+        &self,
+        name: &str,
+        recipe: &PipelineRecipe,
+        samples: u32,
+    ) -> Result<Pipeline, GraphError> {
+        let vs = entry(recipe.shader, recipe.vertex)?;
+        let fs = recipe
+            .fragment
+            .map(|f| entry(recipe.shader, f))
+            .transpose()?;
+        // Specialized SPIR-V for the recipe's constants (the built-in module's reflection
+        // still describes the inputs and bindings).
+        let specialized = match &recipe.constants {
+            Some(values) => {
+                let module = self.specializable(recipe.shader)?;
+                let vs_spirv = module.spirv(Stage::Vertex, &vs.name, values)?;
                 let fs_spirv = fs
-                    .map(|f| module.spirv(Stage::Fragment, &f.name, &values))
+                    .map(|f| module.spirv(Stage::Fragment, &f.name, values))
                     .transpose()?;
                 Some((vs_spirv, fs_spirv))
             }
             None => None,
         };
-        let (vs_stage, fs_stage) = match &specialized {
+        let (vertex, fragment) = match &specialized {
             Some((v, f)) => (
                 ashlight_device::ShaderStage {
                     spirv: v,
@@ -386,209 +388,87 @@ impl LightingPipelines {
             ),
             None => (vs.stage(), fs.map(|f| f.stage())),
         };
+        let bindings = [vk::VertexInputBindingDescription {
+            binding: 0,
+            stride: MeshVertex::STRIDE,
+            input_rate: vk::VertexInputRate::VERTEX,
+        }];
         let attributes: Vec<_> = vs
             .vertex_inputs
             .iter()
             .filter_map(|v| MeshVertex::attribute(v.location))
             .collect();
-        let name = format!("{kind:?} x{samples}");
-        let hdr = [(HDR_FORMAT, Blend::Replace)];
-        let blended = [(HDR_FORMAT, Blend::Alpha)];
-        let overlaid = [(HDR_FORMAT, Blend::AlphaTransmittance)];
-        let added = [(HDR_FORMAT, Blend::Add)];
-        // The classification's outputs: the colour needing no lighting, and each sample's
-        // transmittance (one channel a sample).
-        let classified = [(HDR_FORMAT, Blend::Replace), (HDR_FORMAT, Blend::Replace)];
-        let visibility = [(VISIBILITY_FORMAT, Blend::Replace)];
-        let aov_targets = AOV_FORMATS.map(|f| (f, Blend::Replace));
-        let desc = match kind {
-            PipelineKind::Forward {
-                wireframe,
-                blend,
-                overlay,
-                ..
-            } => GraphicsPipelineDesc {
-                name: &name,
-                vertex: vs_stage,
-                fragment: fs_stage,
-                vertex_bindings: &bindings,
-                vertex_attributes: &attributes,
-                polygon_mode: if wireframe {
-                    vk::PolygonMode::LINE
-                } else {
-                    vk::PolygonMode::FILL
-                },
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::LESS,
-                    write: !blend,
-                }),
-                stencil: Some(vk::StencilOpState::default()),
-                color_attachments: match (blend, overlay) {
-                    (false, _) => &hdr,
-                    (true, false) => &blended,
-                    (true, true) => &overlaid,
-                },
-                depth_format: Some(if overlay {
-                    DEFERRED_DEPTH_FORMAT
-                } else {
-                    DEPTH_FORMAT
-                }),
-                samples: sample_flags(samples),
-                extra_dynamic_states: &FORWARD_DYNAMIC,
-                ..Default::default()
-            },
-            PipelineKind::Planar => GraphicsPipelineDesc {
-                name: &name,
-                vertex: vs.stage(),
-                fragment: fs.map(|f| f.stage()),
-                vertex_bindings: &bindings,
-                vertex_attributes: &attributes,
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::LESS_OR_EQUAL,
-                    write: false,
-                }),
-                stencil: Some(vk::StencilOpState::default()),
-                color_attachments: &blended,
-                depth_format: Some(DEPTH_FORMAT),
-                samples: sample_flags(samples),
-                extra_dynamic_states: &FORWARD_DYNAMIC,
-                ..Default::default()
-            },
-            PipelineKind::Floor => GraphicsPipelineDesc {
-                name: &name,
-                vertex: vs.stage(),
-                fragment: fs.map(|f| f.stage()),
-                vertex_bindings: &bindings,
-                vertex_attributes: &attributes,
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::LESS,
-                    write: true,
-                }),
-                color_attachments: &hdr,
-                depth_format: Some(DEPTH_FORMAT),
-                samples: sample_flags(samples),
-                ..Default::default()
-            },
-            PipelineKind::Visibility => GraphicsPipelineDesc {
-                name: &name,
-                vertex: vs.stage(),
-                fragment: fs.map(|f| f.stage()),
-                vertex_bindings: &bindings,
-                vertex_attributes: &attributes,
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::LESS,
-                    write: true,
-                }),
-                color_attachments: &visibility,
-                depth_format: Some(DEFERRED_DEPTH_FORMAT),
-                samples: sample_flags(samples),
-                extra_dynamic_states: &[vk::DynamicState::CULL_MODE, vk::DynamicState::FRONT_FACE],
-                ..Default::default()
-            },
-            // The per-pixel passes of deferred shading: one sample, each pixel's range of
-            // shading groups as depth (the lowest's code) and stencil (the highest, and the
-            // count of surfaces).
-            PipelineKind::DeferredClassify { .. } => GraphicsPipelineDesc {
-                name: &name,
-                vertex: vs_stage,
-                fragment: fs_stage,
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::ALWAYS,
-                    write: true,
-                }),
-                // The shader's stencil reference (its highest group and surface count)
-                // replaces the value.
-                stencil: Some(vk::StencilOpState {
-                    fail_op: vk::StencilOp::REPLACE,
-                    pass_op: vk::StencilOp::REPLACE,
-                    depth_fail_op: vk::StencilOp::REPLACE,
-                    compare_op: vk::CompareOp::ALWAYS,
-                    compare_mask: 0xff,
-                    write_mask: 0xff,
-                    reference: 0,
-                }),
-                color_attachments: &classified,
-                depth_format: Some(GROUP_RANGE_FORMAT),
-                ..Default::default()
-            },
-            // A group's pass: its code against the lowest and its stencil reference against
-            // the pixel's value on the bits the mask keeps (all three dynamic:
-            // deferred/groups.rs `surface_tests`).
-            PipelineKind::DeferredShade { .. } => GraphicsPipelineDesc {
-                name: &name,
-                vertex: vs_stage,
-                fragment: fs_stage,
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::GREATER_OR_EQUAL,
-                    write: false,
-                }),
-                stencil: Some(vk::StencilOpState {
-                    fail_op: vk::StencilOp::KEEP,
-                    pass_op: vk::StencilOp::KEEP,
-                    depth_fail_op: vk::StencilOp::KEEP,
-                    compare_op: vk::CompareOp::LESS_OR_EQUAL,
-                    compare_mask: 0xff,
-                    write_mask: 0,
-                    reference: 0,
-                }),
-                color_attachments: &added,
-                depth_format: Some(GROUP_RANGE_FORMAT),
-                extra_dynamic_states: &[
-                    vk::DynamicState::DEPTH_COMPARE_OP,
-                    vk::DynamicState::STENCIL_COMPARE_MASK,
-                    vk::DynamicState::STENCIL_REFERENCE,
-                ],
-                ..Default::default()
-            },
-            PipelineKind::Skybox => GraphicsPipelineDesc {
-                name: &name,
-                vertex: vs.stage(),
-                fragment: fs.map(|f| f.stage()),
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::LESS_OR_EQUAL,
-                    write: false,
-                }),
-                stencil: Some(vk::StencilOpState::default()),
-                color_attachments: &hdr,
-                depth_format: Some(DEPTH_FORMAT),
-                samples: sample_flags(samples),
-                extra_dynamic_states: &FORWARD_DYNAMIC,
-                ..Default::default()
-            },
-            PipelineKind::Aov => GraphicsPipelineDesc {
-                name: &name,
-                vertex: vs.stage(),
-                fragment: fs.map(|f| f.stage()),
-                vertex_bindings: &bindings,
-                vertex_attributes: &attributes,
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::LESS,
-                    write: true,
-                }),
-                color_attachments: &aov_targets,
-                depth_format: Some(AOV_DEPTH_FORMAT),
-                extra_dynamic_states: &[vk::DynamicState::CULL_MODE, vk::DynamicState::FRONT_FACE],
-                ..Default::default()
-            },
-            PipelineKind::ShadowDepth => GraphicsPipelineDesc {
-                name: &name,
-                vertex: vs.stage(),
-                fragment: None,
-                vertex_bindings: &bindings,
-                vertex_attributes: &attributes,
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::LESS_OR_EQUAL,
-                    write: true,
-                }),
-                depth_bias: Some(ashlight_device::DepthBias {
-                    constant: 0.0,
-                    slope: 0.0,
-                }),
-                depth_format: Some(SHADOW_FORMAT),
-                extra_dynamic_states: &[vk::DynamicState::DEPTH_BIAS],
-                ..Default::default()
-            },
+        let (vertex_bindings, vertex_attributes): (&[_], &[_]) = if recipe.scene_vertices {
+            (&bindings, &attributes)
+        } else {
+            (&[], &[])
+        };
+        let desc = GraphicsPipelineDesc {
+            name,
+            vertex,
+            fragment,
+            vertex_bindings,
+            vertex_attributes,
+            samples: sample_flags(if recipe.multisampled { samples } else { 1 }),
+            ..recipe.state
         };
         Ok(Pipeline::graphics(&self.ctx, &self.scene_layout, &desc)?)
+    }
+}
+
+/// Whether two erased keys are the same key (same type and equal).
+fn same_key(a: &dyn ErasedKey, b: &dyn ErasedKey) -> bool {
+    a.eq_dyn(b.as_any())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+    struct A(u32);
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+    struct B(u32);
+
+    fn recipe() -> PipelineRecipe {
+        PipelineRecipe {
+            shader: &builtin::FLOOR,
+            vertex: "vs_main",
+            fragment: None,
+            constants: None,
+            scene_vertices: true,
+            multisampled: false,
+            state: GraphicsPipelineDesc::default(),
+        }
+    }
+    impl PipelineKey for A {
+        fn recipe(&self) -> PipelineRecipe {
+            recipe()
+        }
+    }
+    impl PipelineKey for B {
+        fn recipe(&self) -> PipelineRecipe {
+            recipe()
+        }
+    }
+
+    #[test]
+    fn keys_are_the_same_only_with_the_same_type_and_value() {
+        // Equal values of two pass's key types hash alike but are different pipelines.
+        assert_eq!(hash_code(&A(1)), hash_code(&B(1)));
+        assert!(!same_key(&A(1), &B(1)));
+        assert!(!same_key(&A(1), &A(2)));
+        assert!(same_key(&A(7), AnyKey::new(A(7)).0.as_ref()));
+    }
+
+    #[test]
+    fn every_scene_shader_is_specializable_by_name() {
+        for shader in SCENE_SHADERS {
+            assert!(
+                Specializable::builtin(&shader.name).is_ok(),
+                "{}",
+                shader.name
+            );
+        }
     }
 }

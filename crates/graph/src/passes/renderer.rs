@@ -4,9 +4,11 @@
 //! the skybox inside it) and the MSAA resolve, or deferred shading — and the tone map. Each
 //! pass lives in a file of its own and knows nothing of the others.
 
+use super::aov::AovPipeline;
 use super::camera::Camera;
 use super::deferred;
 use super::draw::sample_count;
+use super::floor::FloorPipeline;
 use super::formats::HDR_FORMAT;
 use super::forward::{self, ForwardStep};
 use super::forward_draw::forward_kind;
@@ -14,12 +16,15 @@ use super::frame_plan::{gpu_frame, PreparedFrame};
 use super::frame_resources::{EnvironmentSetup, FrameResources};
 use super::gpu_types::{GpuLight, MAX_LIGHTS};
 use super::lights::LightDesc;
-use super::pipelines::PipelineKind;
+use super::pipelines::AnyKey;
 use super::scene::{GpuScene, SceneLayout};
 use super::scene_set::SceneSet;
 use super::screen::{ndc_bounds, NdcBounds};
 use super::settings::LightingSettings;
+use super::shadow_map::ShadowDepthPipeline;
 use super::shadow_map::{self, ShadowCache, ShadowPlan};
+use super::shadow_projection::PlanarPipeline;
+use super::skybox::SkyboxPipeline;
 use super::specialization::FrameConstants;
 use super::tonemap::{self, DrawnRegion, TonemapOutput, TonemapParams};
 use super::{aov, floor, image_pass, shadow_projection, skybox, AovTargets};
@@ -166,15 +171,13 @@ impl LightingRenderer {
         let samples = sample_count(settings);
         let mut kinds = Vec::new();
         if !frame.shadow.jobs.is_empty() {
-            self.resources
-                .pipelines
-                .prepare(PipelineKind::ShadowDepth, 1)?;
+            self.resources.pipelines.prepare(ShadowDepthPipeline, 1)?;
         }
         if !frame.planar_lights.is_empty() {
-            kinds.push(PipelineKind::Planar);
+            kinds.push(AnyKey::new(PlanarPipeline));
         }
         if self.resources.background() {
-            kinds.push(PipelineKind::Skybox);
+            kinds.push(AnyKey::new(SkyboxPipeline));
         }
         if frame.deferred {
             deferred::prepare(&mut self.resources, scene, samples)?;
@@ -187,7 +190,7 @@ impl LightingRenderer {
         } else {
             kinds.extend(
                 (0..scene.draws.len())
-                    .map(|i| forward_kind(settings, frame.forward, scene, i, false)),
+                    .map(|i| AnyKey::new(forward_kind(settings, frame.forward, scene, i, false))),
             );
         }
         self.resources.pipelines.prepare_all(kinds, samples)
@@ -268,9 +271,7 @@ impl LightingRenderer {
 
     /// Creates the pipeline of [`LightingRenderer::add_floor`] for `samples` samples.
     pub fn prepare_floor(&mut self, samples: u32) -> Result<(), GraphError> {
-        self.resources
-            .pipelines
-            .prepare(PipelineKind::Floor, samples)
+        self.resources.pipelines.prepare(FloorPipeline, samples)
     }
 
     /// Adds the benchmarks' floor pass (floor.rs): the frame's geometry from its camera with
@@ -287,7 +288,7 @@ impl LightingRenderer {
 
     /// Creates the pipeline of [`LightingRenderer::add_aovs`].
     pub fn prepare_aovs(&mut self) -> Result<(), GraphError> {
-        self.resources.pipelines.prepare(PipelineKind::Aov, 1)
+        self.resources.pipelines.prepare(AovPipeline, 1)
     }
 
     /// Adds the auxiliary-output pass (aov.rs, one sample per pixel): linear view-space

@@ -358,61 +358,54 @@ pub fn gpu_material(m: &Material, vertex_colours: bool) -> GpuMaterial {
     let p = &m.phong;
     let c = &m.cook_torrance;
     GpuMaterial {
-        emissive: p.emissive.extend(p.shininess).to_array(),
-        ambient: p
-            .ambient
-            .extend(if p.schlick { 1.0 } else { 0.0 })
-            .to_array(),
-        diffuse: p.diffuse.extend(c.m).to_array(),
-        specular: p
-            .specular
-            .extend(match c.fresnel {
-                ashlight_scene::FresnelMode::Full => 0.0,
-                ashlight_scene::FresnelMode::Schlick => 1.0,
-            })
-            .to_array(),
-        ior: c.ior.extend(m.metallic_factor).to_array(),
-        specular_scale: c.specular_scale.extend(m.roughness_factor).to_array(),
+        emissive: p.emissive.to_array(),
+        shininess: p.shininess,
+        ambient: p.ambient.to_array(),
+        phong_fresnel: f32::from(u8::from(p.schlick)),
+        diffuse: p.diffuse.to_array(),
+        beckmann_m: c.m,
+        specular: p.specular.to_array(),
+        schlick_fresnel: match c.fresnel {
+            ashlight_scene::FresnelMode::Full => 0.0,
+            ashlight_scene::FresnelMode::Schlick => 1.0,
+        },
+        ior: c.ior.to_array(),
+        metallic: m.metallic_factor,
+        specular_scale: c.specular_scale.to_array(),
+        roughness: m.roughness_factor,
         base_color: m.base_color_factor.to_array(),
-        f0: c
-            .f0
-            .extend(if m.double_sided { 1.0 } else { 0.0 })
-            .to_array(),
-        ct_emissive: c.emissive.extend(0.0).to_array(),
-        ct_ambient: c.ambient.extend(0.0).to_array(),
-        ct_diffuse: c.diffuse.extend(0.0).to_array(),
-        textures: [
-            slots
-                .iter()
-                .enumerate()
-                .filter(|(_, r)| r.is_some())
-                .fold(0, |bits, (i, _)| bits | 1 << i)
-                | if occlusion_in_metallic_roughness(m) {
-                    1 << OCCLUSION_IN_METALLIC_ROUGHNESS_BIT
-                } else {
-                    0
-                },
-            slots
-                .iter()
-                .enumerate()
-                .filter(|(_, r)| r.is_some_and(|r| r.tex_coord == 1))
-                .fold(0, |bits, (i, _)| bits | 1 << i),
-            match m.alpha_mode {
-                AlphaMode::Opaque => 0,
-                AlphaMode::Mask { .. } => 1,
-                AlphaMode::Blend => 2,
+        f0: c.f0.to_array(),
+        double_sided: f32::from(u8::from(m.double_sided)),
+        ct_emissive: c.emissive.to_array(),
+        vertex_colors: u32::from(vertex_colours),
+        ct_ambient: c.ambient.to_array(),
+        alpha_mode: match m.alpha_mode {
+            AlphaMode::Opaque => 0,
+            AlphaMode::Mask { .. } => 1,
+            AlphaMode::Blend => 2,
+        },
+        ct_diffuse: c.diffuse.to_array(),
+        alpha_cutoff: match m.alpha_mode {
+            AlphaMode::Mask { cutoff } => cutoff,
+            _ => 0.5,
+        },
+        texture_bits: slots
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.is_some())
+            .fold(0, |bits, (i, _)| bits | 1 << i)
+            | if occlusion_in_metallic_roughness(m) {
+                1 << OCCLUSION_IN_METALLIC_ROUGHNESS_BIT
+            } else {
+                0
             },
-            u32::from(vertex_colours),
-        ],
-        texture_params: [
-            match m.alpha_mode {
-                AlphaMode::Mask { cutoff } => cutoff,
-                _ => 0.5,
-            },
-            m.normal_scale,
-            m.occlusion_strength,
-            m.height_scale,
-        ],
+        uv1_bits: slots
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.is_some_and(|r| r.tex_coord == 1))
+            .fold(0, |bits, (i, _)| bits | 1 << i),
+        normal_scale: m.normal_scale,
+        occlusion_strength: m.occlusion_strength,
         uv_transform: {
             let mut rows = [[0.0; 4]; 12];
             for (i, r) in slots.iter().enumerate() {
@@ -424,7 +417,8 @@ pub fn gpu_material(m: &Material, vertex_colours: bool) -> GpuMaterial {
             }
             rows
         },
-        mirror: m.mirror.extend(0.0).to_array(),
+        mirror: m.mirror.to_array(),
+        height_scale: m.height_scale,
     }
 }
 
@@ -569,12 +563,10 @@ impl GpuScene {
             gpu_draws.push(GpuDraw {
                 world_from_local: o.world.to_cols_array_2d(),
                 normal_from_local: Mat4::from_mat3(normal).to_cols_array_2d(),
-                material: [
-                    material_index,
-                    group_index,
-                    first_index,
-                    vertex_offset as u32,
-                ],
+                material: material_index,
+                shading_group: group_index,
+                first_index,
+                vertex_offset: vertex_offset as u32,
             });
             draw_slots.push(slots);
             let world_bounds = prim.bounds.transformed(&o.world);
@@ -742,18 +734,18 @@ mod tests {
             occlusion_texture: reference(1),
             ..Material::default()
         };
-        assert_eq!(gpu_material(&m, true).textures[0] & bit, bit);
+        assert_eq!(gpu_material(&m, true).texture_bits & bit, bit);
         // Another image, another coordinate set, or no metallic-roughness texture: two samples.
         m.occlusion_texture = reference(2);
-        assert_eq!(gpu_material(&m, true).textures[0] & bit, 0);
+        assert_eq!(gpu_material(&m, true).texture_bits & bit, 0);
         m.occlusion_texture = Some(TextureRef {
             tex_coord: 1,
             ..reference(1).unwrap()
         });
-        assert_eq!(gpu_material(&m, true).textures[0] & bit, 0);
+        assert_eq!(gpu_material(&m, true).texture_bits & bit, 0);
         m.occlusion_texture = reference(1);
         m.metallic_roughness_texture = None;
-        assert_eq!(gpu_material(&m, true).textures[0] & bit, 0);
+        assert_eq!(gpu_material(&m, true).texture_bits & bit, 0);
     }
 
     /// The octahedral projection's inverse.

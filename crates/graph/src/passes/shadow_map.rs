@@ -11,7 +11,7 @@ use super::formats::SHADOW_FORMAT;
 use super::frame_resources::FrameResources;
 use super::gpu_types::GpuLight;
 use super::lights::{directional_shadow, point_shadow, spot_shadow, LightDesc, LightKind};
-use super::pipelines::PipelineKind;
+use super::pipelines::{PipelineKey, PipelineRecipe};
 use super::scene::{GpuScene, SceneLayout};
 use super::scene_set::SceneSet;
 use super::settings::ShadowSettings;
@@ -21,7 +21,11 @@ use crate::handle::{Handle, Image};
 use crate::pass_context::PassContext;
 use crate::resource::ImportedImage;
 use ash::vk;
-use ashlight_device::{Access, Context, ImageDesc, ImageKind, ShaderStages};
+use ashlight_device::{
+    Access, Context, DepthBias, DepthState, GraphicsPipelineDesc, ImageDesc, ImageKind,
+    ShaderStages,
+};
+use ashlight_shaders::builtin;
 use glam::Mat4;
 use std::sync::{Mutex, MutexGuard};
 
@@ -96,8 +100,11 @@ impl ShadowPlan {
         } else {
             &mut self.layers_2d
         };
-        gpu.attenuation[3] = if cube { 2.0 } else { 1.0 };
-        gpu.shadow = [*counter as f32, camera.near, camera.far, camera.texel];
+        gpu.shadow_kind = if cube { 2.0 } else { 1.0 };
+        gpu.shadow_layer = *counter as f32;
+        gpu.shadow_near = camera.near;
+        gpu.shadow_far = camera.far;
+        gpu.shadow_texel = camera.texel;
         gpu.shadow_from_view = (camera.clip_from_world * world_from_view).to_cols_array_2d();
         *counter += 1;
         self.jobs.push(ShadowJob {
@@ -324,6 +331,36 @@ fn add_job<'a>(
     }
 }
 
+/// The shadow passes' pipeline (shadow_depth.wgsl): depth only, with a dynamic bias.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(super) struct ShadowDepthPipeline;
+
+impl PipelineKey for ShadowDepthPipeline {
+    fn recipe(&self) -> PipelineRecipe {
+        PipelineRecipe {
+            shader: &builtin::SHADOW_DEPTH,
+            vertex: "vs_main",
+            fragment: None,
+            constants: None,
+            scene_vertices: true,
+            multisampled: false,
+            state: GraphicsPipelineDesc {
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS_OR_EQUAL,
+                    write: true,
+                }),
+                depth_bias: Some(DepthBias {
+                    constant: 0.0,
+                    slope: 0.0,
+                }),
+                depth_format: Some(SHADOW_FORMAT),
+                extra_dynamic_states: &[vk::DynamicState::DEPTH_BIAS],
+                ..Default::default()
+            },
+        }
+    }
+}
+
 /// Draws the shadow casters' depth from a light camera (shadow_depth.wgsl), with the depth
 /// bias (constant, slope).
 fn record(
@@ -332,7 +369,7 @@ fn record(
     clip_from_world: Mat4,
     bias: (f32, f32),
 ) -> Result<(), GraphError> {
-    let pipeline = set.resources.pipelines.get(PipelineKind::ShadowDepth, 1)?;
+    let pipeline = set.resources.pipelines.get(ShadowDepthPipeline, 1)?;
     let d = pc.device();
     // SAFETY: recording inside a shadow pass; the depth-bias values are dynamic.
     unsafe {

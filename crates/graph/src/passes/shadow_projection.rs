@@ -5,17 +5,49 @@
 //! on receiver pixels (bit 0x80, set by the forward draws of receivers).
 
 use super::draw::draw_indexed;
+use super::formats::{DEPTH_FORMAT, HDR_FORMAT};
 use super::lights::{planar_shadow_allowed, planar_shadow_matrix, LightDesc};
-use super::pipelines::PipelineKind;
+use super::pipelines::{PipelineKey, PipelineRecipe, FORWARD_DYNAMIC};
 use super::scene_set::SceneSet;
 use super::settings::LightingSettings;
 use crate::error::GraphError;
 use crate::pass_context::PassContext;
 use ash::vk;
+use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc};
+use ashlight_shaders::builtin;
 use glam::Vec4;
 
 /// The most lights with planar shadows: one stencil bit each below the receivers' 0x80.
 const MAX_PLANAR_LIGHTS: usize = 7;
+
+/// The projected shadows' pipeline (planar_shadow.wgsl): blended over the receivers,
+/// tested against their depth, never written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(super) struct PlanarPipeline;
+
+impl PipelineKey for PlanarPipeline {
+    fn recipe(&self) -> PipelineRecipe {
+        PipelineRecipe {
+            shader: &builtin::PLANAR_SHADOW,
+            vertex: "vs_main",
+            fragment: Some("fs_main"),
+            constants: None,
+            scene_vertices: true,
+            multisampled: true,
+            state: GraphicsPipelineDesc {
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS_OR_EQUAL,
+                    write: false,
+                }),
+                stencil: Some(vk::StencilOpState::default()),
+                color_attachments: &[(HDR_FORMAT, Blend::Alpha)],
+                depth_format: Some(DEPTH_FORMAT),
+                extra_dynamic_states: &FORWARD_DYNAMIC,
+                ..Default::default()
+            },
+        }
+    }
+}
 
 /// The homogeneous vectors of the lights whose shadows are projected (none unless the
 /// settings ask for planar shadows).
@@ -39,7 +71,7 @@ pub(super) fn record(
     planar: &[Vec4],
     samples: u32,
 ) -> Result<(), GraphError> {
-    let pipeline = set.resources.pipelines.get(PipelineKind::Planar, samples)?;
+    let pipeline = set.resources.pipelines.get(PlanarPipeline, samples)?;
     let d = pc.device();
     let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
     // SAFETY: recording inside the forward pass; the planar pipeline declares these dynamic.

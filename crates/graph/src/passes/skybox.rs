@@ -3,11 +3,42 @@
 //! it behind them.
 
 use super::draw::bind_graphics;
-use super::pipelines::PipelineKind;
+use super::formats::{DEPTH_FORMAT, HDR_FORMAT};
+use super::pipelines::{PipelineKey, PipelineRecipe, FORWARD_DYNAMIC};
 use super::scene_set::SceneSet;
 use crate::error::GraphError;
 use crate::pass_context::PassContext;
 use ash::vk;
+use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc};
+use ashlight_shaders::builtin;
+
+/// The skybox's pipeline (skybox.wgsl): at the far plane, behind what the depth holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(super) struct SkyboxPipeline;
+
+impl PipelineKey for SkyboxPipeline {
+    fn recipe(&self) -> PipelineRecipe {
+        PipelineRecipe {
+            shader: &builtin::SKYBOX,
+            vertex: "vs_main",
+            fragment: Some("fs_main"),
+            constants: None,
+            scene_vertices: false,
+            multisampled: true,
+            state: GraphicsPipelineDesc {
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS_OR_EQUAL,
+                    write: false,
+                }),
+                stencil: Some(vk::StencilOpState::default()),
+                color_attachments: &[(HDR_FORMAT, Blend::Replace)],
+                depth_format: Some(DEPTH_FORMAT),
+                extra_dynamic_states: &FORWARD_DYNAMIC,
+                ..Default::default()
+            },
+        }
+    }
+}
 
 /// Records the background with `samples` samples, into `viewport` when letterboxed. The
 /// scene set must be pushed with the environment (the forward pass pushes it).
@@ -19,7 +50,7 @@ pub(super) fn record(
 ) -> Result<(), GraphError> {
     bind_graphics(
         pc,
-        set.resources.pipelines.get(PipelineKind::Skybox, samples)?,
+        set.resources.pipelines.get(SkyboxPipeline, samples)?,
         viewport,
     );
     let d = pc.device();

@@ -31,33 +31,34 @@ pub(crate) struct FrameConstants {
 impl FrameConstants {
     /// The constants of a frame's uniforms.
     pub(crate) fn of(frame: &GpuFrame) -> Self {
-        let light_count = frame.settings[2].min(MAX_LIGHTS as u32);
+        let light_count = frame.light_count.min(MAX_LIGHTS as u32);
         let mut light_kinds = 0;
         let mut shadow_kinds = 0;
         let mut attenuated = 0;
         for (i, light) in frame.lights.iter().take(light_count as usize).enumerate() {
-            light_kinds |= (light.position[3] as u32 & 3) << (2 * i);
-            shadow_kinds |= (light.attenuation[3] as u32 & 3) << (2 * i);
+            light_kinds |= (light.kind as u32 & 3) << (2 * i);
+            shadow_kinds |= (light.shadow_kind as u32 & 3) << (2 * i);
             // Only positional lights attenuate (a directional light ignores the bit: no
             // pipeline variant for it).
-            let positional = light.position[3] as u32 & 3 != 0;
-            attenuated |= u32::from(positional && light.diffuse[3] > 0.5) << i;
+            let positional = light.kind as u32 & 3 != 0;
+            attenuated |= u32::from(positional && light.attenuated > 0.5) << i;
         }
         Self {
-            model: frame.settings[0],
-            flags: frame.settings[1],
+            model: frame.model,
+            flags: frame.flags,
             light_count,
-            pcf_radius: frame.settings[3],
+            pcf_radius: frame.pcf_radius,
             light_kinds,
             shadow_kinds,
             attenuated,
-            environment: frame.environment[0] > 0.5,
+            environment: frame.environment_present > 0.5,
         }
     }
 }
 
-/// What one material fixes in the forward shaders: `GpuMaterial::textures`, and its
-/// Cook-Torrance Fresnel mode (`GpuMaterial::specular` w).
+/// What one material fixes in the forward shaders: its textures, coordinate sets, alpha
+/// mode and vertex colours, and its Cook-Torrance Fresnel mode
+/// (`GpuMaterial::schlick_fresnel`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub(crate) struct MaterialConstants {
     textures: u32,
@@ -83,13 +84,12 @@ impl MaterialConstants {
 
     /// The constants of a material's GPU form.
     pub(crate) fn of(material: &GpuMaterial) -> Self {
-        let [textures, texcoord1, alpha_mode, vertex_colors] = material.textures;
         Self {
-            textures,
-            texcoord1,
-            alpha_mode,
-            vertex_colors: vertex_colors != 0,
-            schlick: material.specular[3] > 0.5,
+            textures: material.texture_bits,
+            texcoord1: material.uv1_bits,
+            alpha_mode: material.alpha_mode,
+            vertex_colors: material.vertex_colors != 0,
+            schlick: material.schlick_fresnel > 0.5,
         }
     }
 }
@@ -168,14 +168,19 @@ mod tests {
     #[test]
     fn light_and_shadow_kinds_are_packed_two_bits_per_light_and_attenuation_one() {
         let mut frame = GpuFrame::zeroed();
-        frame.settings = [2, 0x45, 3, 1];
-        frame.environment = [1.0, 1.0, 5.0, 0.0];
+        (
+            frame.model,
+            frame.flags,
+            frame.light_count,
+            frame.pcf_radius,
+        ) = (2, 0x45, 3, 1);
+        frame.environment_present = 1.0;
         let kinds = [(0.0, 1.0), (1.0, 2.0), (2.0, 0.0), (1.0, 2.0)];
         for (i, (kind, shadow)) in kinds.iter().enumerate() {
             let mut l = GpuLight::zeroed();
-            l.position[3] = *kind;
-            l.attenuation[3] = *shadow;
-            l.diffuse[3] = if i == 1 || i == 3 { 1.0 } else { 0.0 };
+            l.kind = *kind;
+            l.shadow_kind = *shadow;
+            l.attenuated = if i == 1 || i == 3 { 1.0 } else { 0.0 };
             frame.lights[i] = l;
         }
         let c = FrameConstants::of(&frame);
@@ -184,7 +189,7 @@ mod tests {
         assert_eq!(c.shadow_kinds, 0b00_10_01);
         // Light 1 is a point light; light 3 is past the count.
         assert_eq!(c.attenuated, 0b010);
-        frame.lights[0].diffuse[3] = 1.0;
+        frame.lights[0].attenuated = 1.0;
         assert_eq!(
             FrameConstants::of(&frame).attenuated,
             0b010,
@@ -200,11 +205,11 @@ mod tests {
     #[test]
     fn the_fresnel_mode_counts_only_for_cook_torrance() {
         let mut material = GpuMaterial::zeroed();
-        material.specular[3] = 1.0;
+        material.schlick_fresnel = 1.0;
         let m = MaterialConstants::of(&material);
         let mut frame = GpuFrame::zeroed();
         for (model, schlick) in [(0, false), (1, true), (2, false)] {
-            frame.settings[0] = model;
+            frame.model = model;
             let c = ForwardConstants::new(FrameConstants::of(&frame), m);
             assert_eq!(c.material.schlick, schlick, "model {model}");
         }

@@ -11,11 +11,69 @@ use crate::handle::{Handle, Image};
 use crate::pass_context::PassContext;
 use crate::passes::draw::set_scissor;
 use crate::passes::formats::{GROUP_RANGE_FORMAT, HDR_FORMAT};
-use crate::passes::pipelines::PipelineKind;
+use crate::passes::pipelines::{PipelineKey, PipelineRecipe};
 use crate::passes::scene_set::SceneSet;
 use crate::passes::screen::{difference, intersection};
+use crate::passes::specialization::ForwardConstants;
 use crate::resource::ImageInfo;
-use ashlight_device::ShaderStages;
+use ash::vk;
+use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc, ShaderStages};
+use ashlight_shaders::builtin;
+
+/// The classification's pipeline (deferred.wgsl `fs_classify`), one sample per pixel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(super) struct ClassifyPipeline {
+    /// It reads the blended draws' overlay (drawn over the overlay's region only; the rest
+    /// of a frame's pixels take the variant without).
+    pub(super) overlay: bool,
+    /// The passes each shading group takes (groups.rs `surface_passes`).
+    pub(super) surface_passes: u32,
+    /// The stencil names the groups a pixel shows a bit each, not by the highest
+    /// (groups.rs `GroupStencil`).
+    pub(super) group_bits: bool,
+}
+
+impl PipelineKey for ClassifyPipeline {
+    fn recipe(&self) -> PipelineRecipe {
+        let values = ForwardConstants::default().deferred_values(
+            self.overlay,
+            self.surface_passes,
+            self.group_bits,
+        );
+        PipelineRecipe {
+            shader: &builtin::DEFERRED,
+            vertex: "vs_fullscreen",
+            fragment: Some("fs_classify"),
+            constants: Some(values),
+            scene_vertices: false,
+            multisampled: false,
+            state: GraphicsPipelineDesc {
+                // Each pixel's range of shading groups as depth (the lowest's code) and
+                // stencil (the highest, and the count of surfaces).
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::ALWAYS,
+                    write: true,
+                }),
+                // The shader's stencil reference (its highest group and surface count)
+                // replaces the value.
+                stencil: Some(vk::StencilOpState {
+                    fail_op: vk::StencilOp::REPLACE,
+                    pass_op: vk::StencilOp::REPLACE,
+                    depth_fail_op: vk::StencilOp::REPLACE,
+                    compare_op: vk::CompareOp::ALWAYS,
+                    compare_mask: 0xff,
+                    write_mask: 0xff,
+                    reference: 0,
+                }),
+                // The colour needing no lighting, and each sample's transmittance (one
+                // channel a sample).
+                color_attachments: &[(HDR_FORMAT, Blend::Replace), (HDR_FORMAT, Blend::Replace)],
+                depth_format: Some(GROUP_RANGE_FORMAT),
+                ..Default::default()
+            },
+        }
+    }
+}
 
 /// The classification's outputs: the resolved colour so far, the samples' transmittance
 /// and each pixel's shading-group codes.
@@ -79,7 +137,7 @@ fn record(
     let full_screen = FullScreen::new(set, pc, frame);
     let all = frame.drawn;
     let region = frame.overlay_region.map(|r| intersection(all, r));
-    let kind = |overlay| PipelineKind::DeferredClassify {
+    let kind = |overlay| ClassifyPipeline {
         overlay,
         surface_passes: frame.surface_passes,
         group_bits: frame.group_stencil == GroupStencil::Bits,

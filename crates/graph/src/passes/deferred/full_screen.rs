@@ -6,7 +6,7 @@ use super::groups::GroupStencil;
 use crate::error::GraphError;
 use crate::pass_context::PassContext;
 use crate::passes::draw::set_viewport;
-use crate::passes::pipelines::PipelineKind;
+use crate::passes::pipelines::PipelineKey;
 use crate::passes::scene_set::{image_info, SceneSet};
 use crate::passes::screen::NdcBounds;
 use crate::passes::settings::LightingSettings;
@@ -101,7 +101,7 @@ impl<'s, 'p, 'c> FullScreen<'s, 'p, 'c> {
     }
 
     /// Binds `kind` and sets the viewport.
-    pub(super) fn bind(&self, kind: PipelineKind) -> Result<(), GraphError> {
+    pub(super) fn bind(&self, kind: impl PipelineKey) -> Result<(), GraphError> {
         let pipeline = self.set.resources.pipelines.get(kind, self.samples)?;
         // SAFETY: recording inside a deferred graphics pass.
         unsafe {

@@ -29,7 +29,7 @@ use super::draw::sample_count;
 use super::forward_draw::forward_kind;
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
-use super::pipelines::PipelineKind;
+use super::pipelines::AnyKey;
 use super::scene::{GpuScene, SceneLayout};
 use super::scene_set::SceneSet;
 use super::screen::screen_rect;
@@ -38,9 +38,11 @@ use super::specialization::FrameConstants;
 use crate::error::GraphError;
 use crate::graph::Graph;
 use crate::handle::{Handle, Image};
+use classify::ClassifyPipeline;
 use full_screen::DeferredFrame;
 use groups::{has_overlay, mean_texture_samples, opaque_draws_by_group, GroupStencil};
 use shade::ShadeInputs;
+use visibility::VisibilityPipeline;
 
 /// Whether a frame with `settings` of `scene` takes the deferred path: asked for (see
 /// [`MsaaShading`]), MSAA, Phong shading of filled triangles, no alpha-masked material (the
@@ -86,26 +88,28 @@ pub(super) fn pipelines(
     frame: FrameConstants,
     scene: &SceneLayout,
     surface_passes: u32,
-) -> Vec<PipelineKind> {
+) -> Vec<AnyKey> {
     let group_bits = GroupStencil::of(scene) == GroupStencil::Bits;
-    let classify = |overlay| PipelineKind::DeferredClassify {
-        overlay,
-        surface_passes,
-        group_bits,
+    let classify = |overlay| {
+        AnyKey::new(ClassifyPipeline {
+            overlay,
+            surface_passes,
+            group_bits,
+        })
     };
-    let mut kinds = vec![PipelineKind::Visibility, classify(false)];
+    let mut kinds = vec![AnyKey::new(VisibilityPipeline), classify(false)];
     if has_overlay(scene) {
         kinds.push(classify(true));
     }
     kinds.extend(
         opaque_draws_by_group(scene)
             .into_iter()
-            .map(|(g, _)| shade::shade_kind(scene, frame, g, surface_passes)),
+            .map(|(g, _)| AnyKey::new(shade::shade_kind(scene, frame, g, surface_passes))),
     );
     kinds.extend(
         (0..scene.draws.len())
             .filter(|&i| scene.draws[i].blended)
-            .map(|i| forward_kind(settings, frame, scene, i, true)),
+            .map(|i| AnyKey::new(forward_kind(settings, frame, scene, i, true))),
     );
     kinds
 }

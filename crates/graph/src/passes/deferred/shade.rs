@@ -12,13 +12,71 @@ use crate::graph::{Graph, LoadOp, PassKind};
 use crate::handle::{Handle, Image};
 use crate::pass_context::PassContext;
 use crate::passes::draw::set_scissor;
-use crate::passes::pipelines::PipelineKind;
+use crate::passes::formats::{GROUP_RANGE_FORMAT, HDR_FORMAT};
+use crate::passes::pipelines::{PipelineKey, PipelineRecipe};
 use crate::passes::scene::SceneLayout;
 use crate::passes::scene_set::{DrawSet, SceneSet};
 use crate::passes::screen::screen_rect;
 use crate::passes::specialization::{ForwardConstants, FrameConstants};
 use ash::vk;
-use ashlight_device::ShaderStages;
+use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc, ShaderStages};
+use ashlight_shaders::builtin;
+
+/// A shading group's pipeline (deferred.wgsl `fs_shade`), compiled for the frame's and the
+/// group material's constants.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(super) struct ShadePipeline {
+    constants: ForwardConstants,
+    /// The passes each shading group takes (groups.rs `surface_passes`).
+    surface_passes: u32,
+}
+
+impl PipelineKey for ShadePipeline {
+    fn recipe(&self) -> PipelineRecipe {
+        PipelineRecipe {
+            shader: &builtin::DEFERRED,
+            vertex: "vs_fullscreen",
+            fragment: Some("fs_shade"),
+            // The shading passes do not read the stencil layout: its default.
+            constants: Some(
+                self.constants
+                    .deferred_values(false, self.surface_passes, false),
+            ),
+            scene_vertices: false,
+            multisampled: false,
+            state: GraphicsPipelineDesc {
+                // A group's pass: its code against the lowest and its stencil reference
+                // against the pixel's value on the bits the mask keeps (all three dynamic:
+                // groups.rs `surface_tests`).
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::GREATER_OR_EQUAL,
+                    write: false,
+                }),
+                stencil: Some(vk::StencilOpState {
+                    fail_op: vk::StencilOp::KEEP,
+                    pass_op: vk::StencilOp::KEEP,
+                    depth_fail_op: vk::StencilOp::KEEP,
+                    compare_op: vk::CompareOp::LESS_OR_EQUAL,
+                    compare_mask: 0xff,
+                    write_mask: 0,
+                    reference: 0,
+                }),
+                color_attachments: &[(HDR_FORMAT, Blend::Add)],
+                depth_format: Some(GROUP_RANGE_FORMAT),
+                extra_dynamic_states: &[
+                    vk::DynamicState::DEPTH_COMPARE_OP,
+                    vk::DynamicState::STENCIL_COMPARE_MASK,
+                    vk::DynamicState::STENCIL_REFERENCE,
+                ],
+                ..Default::default()
+            },
+        }
+    }
+
+    fn creation_cost(&self) -> u32 {
+        3
+    }
+}
 
 /// The pipeline of shading group `g`'s passes.
 pub(super) fn shade_kind(
@@ -26,9 +84,9 @@ pub(super) fn shade_kind(
     frame: FrameConstants,
     g: u32,
     surface_passes: u32,
-) -> PipelineKind {
+) -> ShadePipeline {
     let material = scene.group_materials[g as usize];
-    PipelineKind::DeferredShade {
+    ShadePipeline {
         surface_passes,
         constants: ForwardConstants::new(
             frame,

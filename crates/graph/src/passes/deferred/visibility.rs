@@ -7,10 +7,39 @@ use crate::handle::{Handle, Image};
 use crate::pass_context::PassContext;
 use crate::passes::draw::{bind_graphics, draw_indexed, set_facing};
 use crate::passes::formats::{DEFERRED_DEPTH_FORMAT, VISIBILITY_FORMAT};
-use crate::passes::pipelines::PipelineKind;
+use crate::passes::pipelines::{PipelineKey, PipelineRecipe};
 use crate::passes::scene_set::SceneSet;
 use crate::resource::ImageInfo;
 use ash::vk;
+use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc};
+use ashlight_shaders::builtin;
+
+/// The visibility pass's pipeline (visibility.wgsl), multisampled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(super) struct VisibilityPipeline;
+
+impl PipelineKey for VisibilityPipeline {
+    fn recipe(&self) -> PipelineRecipe {
+        PipelineRecipe {
+            shader: &builtin::VISIBILITY,
+            vertex: "vs_main",
+            fragment: Some("fs_main"),
+            constants: None,
+            scene_vertices: true,
+            multisampled: true,
+            state: GraphicsPipelineDesc {
+                depth: Some(DepthState {
+                    compare: vk::CompareOp::LESS,
+                    write: true,
+                }),
+                color_attachments: &[(VISIBILITY_FORMAT, Blend::Replace)],
+                depth_format: Some(DEFERRED_DEPTH_FORMAT),
+                extra_dynamic_states: &[vk::DynamicState::CULL_MODE, vk::DynamicState::FRONT_FACE],
+                ..Default::default()
+            },
+        }
+    }
+}
 
 /// Adds the pass over `drawn` of an `extent` frame with `samples` samples (the draws go
 /// through `viewport` when letterboxed); returns the visibility buffer and its depth.
@@ -42,10 +71,7 @@ fn record(
     samples: u32,
     viewport: Option<vk::Rect2D>,
 ) -> Result<(), GraphError> {
-    let pipeline = set
-        .resources
-        .pipelines
-        .get(PipelineKind::Visibility, samples)?;
+    let pipeline = set.resources.pipelines.get(VisibilityPipeline, samples)?;
     bind_graphics(pc, pipeline, viewport);
     set.bind(pc, None)?;
     for (i, draw) in set
