@@ -164,6 +164,7 @@ enum FrameKind {
 /// frames and as many of the floor, after one warm-up frame of each: interleaved (one of each
 /// kind per round), so that a shared machine's drift in speed touches every kind alike and
 /// the ratios to the floor hold even where the absolute times wander.
+#[expect(clippy::too_many_lines, reason = "to be split")]
 pub fn run(
     renderer: &mut Renderer,
     scene: &RenderScene,

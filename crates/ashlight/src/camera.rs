@@ -86,6 +86,7 @@ fn orbit(target: Vec3, up: Vec3, distance: f32, azimuth_deg: f32, elevation_deg:
 }
 
 /// Resolves the camera for a `width`×`height` output.
+#[expect(clippy::too_many_lines, reason = "to be split")]
 pub fn resolve(
     scene: &RenderScene,
     options: &CameraOptions,

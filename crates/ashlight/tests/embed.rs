@@ -97,6 +97,7 @@ fn semaphore(host: &TestHost, timeline: bool) -> vk::Semaphore {
 }
 
 #[test]
+#[expect(clippy::too_many_lines, reason = "to be split")]
 fn a_host_renders_into_its_own_images_in_both_modes_and_keeps_its_device() {
     let requirements = Requirements::get();
     let host = TestHost::new(&requirements.renderer_extensions, None)

@@ -21,7 +21,7 @@ use ashlight::device::{
 };
 use ashlight::{HostTarget, RenderOptions, Renderer, Tonemap};
 use std::time::Duration;
-use test_window::TestWindow;
+use test_window::{Resizes, TestWindow};
 
 const FRAMES: u64 = 60;
 const RESIZES: u32 = 10;
@@ -243,16 +243,13 @@ fn run() {
         frame(&mut window, &mut swapchain)
     });
     let recreations_before = swapchain.recreations();
-    window.resize_repeatedly(
-        &mut swapchain,
-        RESIZES,
-        |i| (160 + 16 * i, 120 + 8 * i),
-        FRAMES_PER_RESIZE,
-        Duration::from_secs(30),
-        |s| s.presented(),
-        |s| (s.extent().width, s.extent().height),
-        &mut frame,
-    );
+    let plan = Resizes {
+        count: RESIZES,
+        size: |i: u32| (160 + 16 * i, 120 + 8 * i),
+        frames_each: FRAMES_PER_RESIZE,
+        timeout: Duration::from_secs(30),
+    };
+    window.resize_repeatedly(&mut swapchain, plan, &mut frame);
     let recreations = swapchain.recreations() - recreations_before;
     let presented = swapchain.presented();
     drop(swapchain);

@@ -251,6 +251,7 @@ pub fn list_builtins() {
 }
 
 /// Runs `ashlight render`.
+#[expect(clippy::too_many_lines, reason = "to be split")]
 pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     let started = Instant::now();
     if args.list_builtins {

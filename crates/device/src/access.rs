@@ -333,6 +333,7 @@ mod tests {
     }
 
     #[test]
+    #[expect(clippy::too_many_lines, reason = "to be split")]
     fn every_entry_of_the_table() {
         let fs = ShaderStages::FRAGMENT;
         let cs = ShaderStages::COMPUTE;

@@ -588,6 +588,7 @@ impl Context {
     /// - The extension and feature lists are exactly what the host enabled (or a subset).
     /// - The instance and the device outlive the context and every object made from it, and
     ///   the host keeps to the queue rules above.
+    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub unsafe fn from_external(external: ExternalDevice) -> Result<Self> {
         let ExternalDevice {
             entry,

@@ -281,6 +281,7 @@ impl std::fmt::Debug for Image {
 
 impl Image {
     /// Creates an image, binds device-local memory and creates its default view.
+    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub fn new(ctx: &Context, desc: &ImageDesc) -> Result<Self> {
         if desc.width == 0 || desc.height == 0 || desc.mip_levels == 0 || desc.array_layers == 0 {
             return Err(DeviceError::InvalidArgument(format!(

@@ -348,6 +348,7 @@ impl Swapchain {
     /// (Re)creates the swapchain for the surface's current extent, replacing the old one.
     /// Leaves `needs_recreate` set (and the old swapchain in place) while the surface has a
     /// zero extent (a minimised window).
+    #[expect(clippy::too_many_lines, reason = "to be split")]
     fn build(&mut self) -> Result<()> {
         let caps = self.surface.capabilities()?;
         let extent = choose_extent(&caps, self.desc.extent);

@@ -13,7 +13,7 @@ mod test_window;
 
 use ashlight_device::{vk, Context, ContextDesc, Frame, Surface, Swapchain, SwapchainDesc};
 use std::time::Duration;
-use test_window::TestWindow;
+use test_window::{Resizes, TestWindow};
 
 const FRAMES: u64 = 60;
 const RESIZES: u32 = 10;
@@ -141,18 +141,15 @@ fn run() {
     }
     let recreations_before = swapchain.recreations();
 
-    window.resize_repeatedly(
-        &mut swapchain,
-        RESIZES,
-        |i| (320 + 24 * i, 240 + 16 * i),
-        FRAMES_PER_RESIZE,
-        Duration::from_secs(20),
-        |s| s.presented(),
-        |s| (s.extent().width, s.extent().height),
-        |w, s| {
-            frame(w, &ctx, s);
-        },
-    );
+    let plan = Resizes {
+        count: RESIZES,
+        size: |i: u32| (320 + 24 * i, 240 + 16 * i),
+        frames_each: FRAMES_PER_RESIZE,
+        timeout: Duration::from_secs(20),
+    };
+    window.resize_repeatedly(&mut swapchain, plan, |w, s| {
+        frame(w, &ctx, s);
+    });
     let recreations = swapchain.recreations() - recreations_before;
     let presented = swapchain.presented();
     drop(swapchain);

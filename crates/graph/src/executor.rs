@@ -183,6 +183,7 @@ impl Executor {
     /// Records `graph` into `cmd` (a command buffer in the recording state) as frame slot
     /// `ring_slot` (`0..frames_in_flight`). Read the slot's GPU timings with
     /// [`Executor::timings`] once its submission has finished.
+    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub fn execute(
         &mut self,
         graph: CompiledGraph<'_>,

@@ -10,6 +10,7 @@
 //! after frame, reusing pooled transients, with per-pass GPU timestamps and CPU record times.
 #![deny(missing_docs)]
 
+mod compile;
 mod dot;
 mod error;
 mod executor;

@@ -70,11 +70,13 @@ fn both_ways(
             ctx,
             objects,
             textures,
-            camera,
-            lights,
-            s,
-            SIZE,
-            SIZE,
+            common::Frame {
+                camera,
+                lights,
+                settings: s,
+                width: SIZE,
+                height: SIZE,
+            },
             |_| {},
             viewport,
         )
@@ -170,15 +172,8 @@ fn object<'a>(primitive: &'a Primitive, world: Mat4, material: &'a Material) -> 
 }
 
 fn camera() -> Camera {
-    Camera::perspective(
-        Vec3::new(0.5, 2.5, 4.5),
-        Vec3::new(0.0, 0.3, 0.0),
-        Vec3::Y,
-        0.8,
-        1.0,
-        0.1,
-        50.0,
-    )
+    Camera::look_at(Vec3::new(0.5, 2.5, 4.5), Vec3::new(0.0, 0.3, 0.0), Vec3::Y)
+        .perspective(0.8, 1.0, 0.1, 50.0)
 }
 
 fn lights() -> Vec<LightDesc> {
@@ -523,11 +518,13 @@ fn frames_the_deferred_path_does_not_cover_take_the_forward_pass() {
             ctx,
             &heavy,
             &[checker(2)],
-            &camera(),
-            &lights(),
-            &auto,
-            32,
-            32,
+            common::Frame {
+                camera: &camera(),
+                lights: &lights(),
+                settings: &auto,
+                width: 32,
+                height: 32,
+            },
         );
         assert!(rendered.deferred, "auto, three textures");
         assert!(!render(&opaque, LightingSettings::default()), "one sample");

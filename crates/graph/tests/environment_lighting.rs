@@ -61,14 +61,9 @@ fn render_sphere(
         casts_shadows: false,
         planar_receiver: None,
     }];
-    let camera = Camera::orthographic(
-        Vec3::new(0.0, 0.0, 5.0),
-        Vec3::ZERO,
-        Vec3::Y,
-        -1.2,
-        1.2,
-        -1.2,
-        1.2,
+    let camera = Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y).orthographic(
+        (-1.2, 1.2),
+        (-1.2, 1.2),
         0.1,
         20.0,
     );
@@ -82,11 +77,13 @@ fn render_sphere(
         ctx,
         &objects,
         &[],
-        &camera,
-        &[],
-        &settings,
-        SIZE,
-        SIZE,
+        common::Frame {
+            camera: &camera,
+            lights: &[],
+            settings: &settings,
+            width: SIZE,
+            height: SIZE,
+        },
         |r: &mut LightingRenderer| r.set_environment(Some(env.clone()), 1.0, background),
     )
 }

@@ -127,6 +127,7 @@ fn image_write(
 }
 
 #[test]
+#[expect(clippy::too_many_lines, reason = "to be split")]
 fn three_passes_over_several_frames_in_flight_give_the_expected_pixels() {
     with_clean_context(|ctx| {
         let p = pipelines(ctx);

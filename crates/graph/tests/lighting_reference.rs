@@ -228,22 +228,19 @@ const TARGET: Vec3 = Vec3::new(0.0, -0.3, 0.0);
 const BOX: f32 = 2.4;
 
 fn camera() -> Camera {
-    Camera::orthographic(EYE, TARGET, Vec3::Y, -BOX, BOX, -BOX, BOX, 0.1, 30.0)
+    Camera::look_at(EYE, TARGET, Vec3::Y).orthographic((-BOX, BOX), (-BOX, BOX), 0.1, 30.0)
 }
 
 fn reference_scene(setup: &Setup, shadows: bool) -> r::AnalyticScene {
-    let cam = r::Camera::orthographic(
-        d(EYE),
-        d(TARGET),
-        DVec3::Y,
-        -BOX as f64,
-        BOX as f64,
-        -BOX as f64,
-        BOX as f64,
-        0.1,
-        30.0,
-    )
-    .unwrap();
+    let cam = r::Camera::look_at(d(EYE), d(TARGET), DVec3::Y)
+        .unwrap()
+        .orthographic(
+            (-BOX as f64, BOX as f64),
+            (-BOX as f64, BOX as f64),
+            0.1,
+            30.0,
+        )
+        .unwrap();
     let mut objects = vec![
         r::Object::sphere(DVec3::ZERO, 1.0, setup.sphere.reference()).unwrap(),
         r::Object::plane(
@@ -869,14 +866,9 @@ fn back_faces_of_single_sided_materials_are_culled_and_wireframe_draws_edges_onl
         one_sided.double_sided = false;
         let two_sided = phong(20.0, 0.0).scene();
         // The plane faces +y; the camera looks up at it from below: its back.
-        let below = Camera::orthographic(
-            Vec3::new(0.0, -5.0, 0.01),
-            Vec3::ZERO,
-            Vec3::Z,
-            -2.0,
-            2.0,
-            -2.0,
-            2.0,
+        let below = Camera::look_at(Vec3::new(0.0, -5.0, 0.01), Vec3::ZERO, Vec3::Z).orthographic(
+            (-2.0, 2.0),
+            (-2.0, 2.0),
             0.1,
             20.0,
         );

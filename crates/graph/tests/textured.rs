@@ -78,14 +78,9 @@ fn unlit_textured(index: usize) -> Material {
 /// Looking straight down at the unit plane y = 0 ([−1, 1]²), orthographic, texture u along
 /// +x and v along +z as the procedural plane maps them.
 fn top_camera(half: f32) -> Camera {
-    Camera::orthographic(
-        Vec3::new(0.0, 5.0, 0.0),
-        Vec3::ZERO,
-        Vec3::NEG_Z,
-        -half,
-        half,
-        -half,
-        half,
+    Camera::look_at(Vec3::new(0.0, 5.0, 0.0), Vec3::ZERO, Vec3::NEG_Z).orthographic(
+        (-half, half),
+        (-half, half),
         0.1,
         20.0,
     )
@@ -138,11 +133,13 @@ fn a_checkerboard_reads_back_exactly_and_srgb_texels_are_decoded() {
             ctx,
             &objects,
             &[tex],
-            &top_camera(1.0),
-            &[],
-            &settings(),
-            SIZE,
-            SIZE,
+            common::Frame {
+                camera: &top_camera(1.0),
+                lights: &[],
+                settings: &settings(),
+                width: SIZE,
+                height: SIZE,
+            },
         );
         r.save("checker");
         // Each texel covers 16×16 pixels; sample texel centres and compare linear values.
@@ -200,11 +197,13 @@ fn minified_textures_read_the_averaged_mip_levels() {
             ctx,
             &objects,
             std::slice::from_ref(&tex),
-            &top_camera(0.25),
-            &[],
-            &settings(),
-            SIZE,
-            SIZE,
+            common::Frame {
+                camera: &top_camera(0.25),
+                lights: &[],
+                settings: &settings(),
+                width: SIZE,
+                height: SIZE,
+            },
         );
         // Level 0 is sharp: pixel centres fall 1/8 texel from texel centres at best, where
         // bilinear filtering of the checker gives 0.22 and 0.78; any coarser level is 0.5.
@@ -218,11 +217,13 @@ fn minified_textures_read_the_averaged_mip_levels() {
             ctx,
             &objects,
             &[tex],
-            &top_camera(4.0),
-            &[],
-            &settings(),
-            SIZE,
-            SIZE,
+            common::Frame {
+                camera: &top_camera(4.0),
+                lights: &[],
+                settings: &settings(),
+                width: SIZE,
+                height: SIZE,
+            },
         );
         far.save("mip_far");
         for (x, y) in [(26, 26), (32, 32), (37, 30)] {
@@ -287,11 +288,13 @@ fn a_constant_tilted_normal_map_lights_a_flat_quad_like_a_tilted_one() {
             ctx,
             &objects,
             &textures,
-            &top_camera(1.0),
-            &lights,
-            &settings(),
-            SIZE,
-            SIZE,
+            common::Frame {
+                camera: &top_camera(1.0),
+                lights: &lights,
+                settings: &settings(),
+                width: SIZE,
+                height: SIZE,
+            },
         );
         // CPU reference: the tilted normal in world space, Lambert.
         let n = Vec3::Y;
@@ -346,11 +349,13 @@ fn bump_mapping_tilts_the_normal_by_the_height_slope() {
             ctx,
             &objects,
             &[height],
-            &top_camera(1.0),
-            &lights,
-            &settings(),
-            SIZE,
-            SIZE,
+            common::Frame {
+                camera: &top_camera(1.0),
+                lights: &lights,
+                settings: &settings(),
+                width: SIZE,
+                height: SIZE,
+            },
         );
         r.save("bump_ramp");
         let flat = 0.8 * Vec3::Y.dot(-light_dir);
@@ -402,11 +407,13 @@ fn alpha_mask_cuts_and_blending_composites_back_to_front() {
             ctx,
             &objects,
             &[tex],
-            &top_camera(1.0),
-            &[],
-            &settings(),
-            SIZE,
-            SIZE,
+            common::Frame {
+                camera: &top_camera(1.0),
+                lights: &[],
+                settings: &settings(),
+                width: SIZE,
+                height: SIZE,
+            },
         );
         assert_eq!(r.ldr_at(10, 32), [0, 0, 0, 255], "masked out: background");
         assert_eq!(r.ldr_at(54, 32), [255, 255, 255, 255], "kept");
@@ -440,11 +447,13 @@ fn alpha_mask_cuts_and_blending_composites_back_to_front() {
             ctx,
             &objects,
             &[],
-            &top_camera(1.0),
-            &[],
-            &settings(),
-            SIZE,
-            SIZE,
+            common::Frame {
+                camera: &top_camera(1.0),
+                lights: &[],
+                settings: &settings(),
+                width: SIZE,
+                height: SIZE,
+            },
         );
         let c = r.hdr_at(32, 32);
         assert!(
@@ -498,11 +507,13 @@ fn vertex_colours_multiply_the_base_colour() {
                 ctx,
                 &objects,
                 &[],
-                &top_camera(1.0),
-                lights,
-                &s,
-                SIZE,
-                SIZE,
+                common::Frame {
+                    camera: &top_camera(1.0),
+                    lights,
+                    settings: &s,
+                    width: SIZE,
+                    height: SIZE,
+                },
             );
             let c = r.hdr_at(32, 32);
             if model == ShadingModel::Phong {

@@ -142,6 +142,7 @@ fn image_with_a_drawn_block(
 }
 
 #[test]
+#[expect(clippy::too_many_lines, reason = "to be split")]
 fn mapping_only_the_drawn_region_gives_the_image_mapping_every_texel_gives() {
     use ashlight_graph::passes::DrawnRegion;
     with_clean_context(|ctx| {

@@ -57,40 +57,12 @@ impl Camera {
         })
     }
 
-    /// `look_at(eye, target, up)` with `Perspective_vk(fovy, aspect, near, far)`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn perspective(
-        eye: DVec3,
-        target: DVec3,
-        up: DVec3,
-        fovy: f64,
-        aspect: f64,
-        near: f64,
-        far: f64,
-    ) -> Result<Self, ReferenceError> {
-        Self::from_matrices(
-            look_at(eye, target, up)?,
-            perspective_vk(fovy, aspect, near, far)?,
-        )
-    }
-
-    /// `look_at(eye, target, up)` with `Ortho_vk(left, right, bottom, top, near, far)`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn orthographic(
-        eye: DVec3,
-        target: DVec3,
-        up: DVec3,
-        left: f64,
-        right: f64,
-        bottom: f64,
-        top: f64,
-        near: f64,
-        far: f64,
-    ) -> Result<Self, ReferenceError> {
-        Self::from_matrices(
-            look_at(eye, target, up)?,
-            ortho_vk(left, right, bottom, top, near, far)?,
-        )
+    /// A camera at `eye` looking at `target` with `up` (`look_at`, S1.3); its projection
+    /// comes next ([`LookAt::perspective`], [`LookAt::orthographic`]).
+    pub fn look_at(eye: DVec3, target: DVec3, up: DVec3) -> Result<LookAt, ReferenceError> {
+        Ok(LookAt {
+            view: look_at(eye, target, up)?,
+        })
     }
 
     /// The view matrix.
@@ -173,5 +145,35 @@ impl Camera {
     ) -> Result<Ray, ReferenceError> {
         let (x, y) = pixel_centre(px, py);
         self.ray_through(x, y, width, height)
+    }
+}
+
+/// A camera's view matrix, waiting for its projection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LookAt {
+    view: DMat4,
+}
+
+impl LookAt {
+    /// With `Perspective_vk(fovy, aspect, near, far)` (S1.5–S1.6).
+    pub fn perspective(
+        self,
+        fovy: f64,
+        aspect: f64,
+        near: f64,
+        far: f64,
+    ) -> Result<Camera, ReferenceError> {
+        Camera::from_matrices(self.view, perspective_vk(fovy, aspect, near, far)?)
+    }
+
+    /// With `Ortho_vk(left, right, bottom, top, near, far)` (S1.4, S1.6).
+    pub fn orthographic(
+        self,
+        (left, right): (f64, f64),
+        (bottom, top): (f64, f64),
+        near: f64,
+        far: f64,
+    ) -> Result<Camera, ReferenceError> {
+        Camera::from_matrices(self.view, ortho_vk(left, right, bottom, top, near, far)?)
     }
 }

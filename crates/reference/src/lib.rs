@@ -27,9 +27,7 @@
 //! use glam::DVec3;
 //!
 //! # fn main() -> Result<(), ReferenceError> {
-//! let camera = Camera::orthographic(
-//!     DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y,
-//!     -2.0, 2.0, -2.0, 2.0, 0.1, 20.0)?;
+//! let camera = Camera::look_at(//!     DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y)?.orthographic((//!     -2.0, 2.0), (-2.0, 2.0), 0.1, 20.0)?;
 //! let material = Material::Phong(PhongMaterial {
 //!     specular: DVec3::splat(0.5), shininess: 20.0, ..PhongMaterial::default()
 //! });
@@ -148,7 +146,7 @@ pub use error::ReferenceError;
 
 /// The types a GPU test usually needs.
 pub mod prelude {
-    pub use crate::camera::{Camera, ProjectionKind};
+    pub use crate::camera::{Camera, LookAt, ProjectionKind};
     pub use crate::cook_torrance::{CookTorranceMaterial, FresnelMode, Metal};
     pub use crate::error::ReferenceError;
     pub use crate::geometry::{Hit, Plane, Ray, Sphere};

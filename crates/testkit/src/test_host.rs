@@ -116,6 +116,7 @@ impl TestHost {
     /// `Requirements::get().renderer_extensions` for a host that follows the requirements);
     /// `features` are enabled as given (pass `None` for the requirements' required features
     /// plus the supported optional ones).
+    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub fn new(device_extensions: &[&CStr], features: Option<DeviceFeatures>) -> HostResult<Self> {
         // SAFETY: loading the system loader; the entry outlives every handle made here.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| format!("no Vulkan loader: {e}"))?;
@@ -442,7 +443,6 @@ impl TestHost {
 
     /// Records a barrier of the whole colour image from `(old, src stage/access)` to
     /// `(new, dst stage/access)`.
-    #[allow(clippy::too_many_arguments)]
     pub fn barrier(
         &self,
         cmd: vk::CommandBuffer,

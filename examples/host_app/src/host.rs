@@ -82,6 +82,7 @@ impl Host {
     ///
     /// # Safety
     /// The handles belong to a live window that outlives the host.
+    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub unsafe fn new(
         display: RawDisplayHandle,
         window: RawWindowHandle,

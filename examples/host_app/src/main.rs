@@ -166,6 +166,7 @@ impl State {
 
     /// One frame: acquire, let ashlight record into the host's command buffer, submit,
     /// present.
+    #[expect(clippy::too_many_lines, reason = "to be split")]
     fn draw(&mut self) -> Result<()> {
         self.finish_previous_frame()?;
         let size = self.window.inner_size();

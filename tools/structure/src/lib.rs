@@ -1,6 +1,10 @@
 //! The repository's shape, read from its Rust sources as text:
 //!
 //! - [`long_files`]: source files of more than [`MAX_LINES`] lines;
+//! - [`long_functions`]: functions that say `#[expect(clippy::too_many_lines)]` (clippy holds
+//!   every other function to 100 lines, `clippy.toml`), counted per file;
+//! - [`forbidden_allows`]: `allow`s of `clippy::too_many_lines` or
+//!   `clippy::too_many_arguments`, which nothing may say;
 //! - [`sibling_cycles`]: modules of a crate that import each other in a circle — sibling
 //!   modules (children of one parent) whose code names items of one another through
 //!   `crate::…`, `super::…` or `self::…` paths, directly or around a longer loop. A child
@@ -25,9 +29,20 @@ pub fn findings(root: &Path) -> Vec<String> {
     for dir in ["crates", "tools", "examples", "fuzz"] {
         files.extend(rust_files(&root.join(dir)));
     }
+    let shown = |file: &Path| {
+        file.strip_prefix(root)
+            .unwrap_or(file)
+            .display()
+            .to_string()
+    };
     for (file, lines) in long_files(&files) {
-        let shown = file.strip_prefix(root).unwrap_or(&file);
-        out.push(format!("lines {} {lines}", shown.display()));
+        out.push(format!("lines {} {lines}", shown(&file)));
+    }
+    for (file, count) in long_functions(&files) {
+        out.push(format!("long-functions {} {count}", shown(&file)));
+    }
+    for (file, line) in forbidden_allows(&files) {
+        out.push(format!("forbidden-allow {}:{line}", shown(&file)));
     }
     let sources: BTreeSet<PathBuf> = rust_files(&root.join("crates"))
         .iter()
@@ -80,6 +95,56 @@ pub fn long_files(files: &[PathBuf]) -> Vec<(PathBuf, usize)> {
             (lines > MAX_LINES).then(|| (f.clone(), lines))
         })
         .collect()
+}
+
+/// The attribute that lets one function be longer than clippy's limit: an expectation, so
+/// that it fails once the function is short enough (`#[expect(` then, perhaps on the next
+/// line, this lint).
+const LONG_FUNCTION: (&str, &str) = ("#[expect(", "clippy::too_many_lines");
+
+/// The files of `files` with functions that expect `clippy::too_many_lines`, with how many.
+pub fn long_functions(files: &[PathBuf]) -> Vec<(PathBuf, usize)> {
+    files
+        .iter()
+        .filter_map(|f| {
+            let text = std::fs::read_to_string(f).ok()?;
+            let count = text
+                .match_indices(LONG_FUNCTION.0)
+                .filter(|(i, m)| {
+                    // An attribute (only whitespace before it on its line), not a mention.
+                    let line_start = text[..*i].rfind('\n').map_or(0, |n| n + 1);
+                    text[line_start..*i].trim().is_empty()
+                        && text[i + m.len()..]
+                            .trim_start()
+                            .starts_with(LONG_FUNCTION.1)
+                })
+                .count();
+            (count > 0).then(|| (f.clone(), count))
+        })
+        .collect()
+}
+
+/// The lints no code may `allow`: a long function or argument list is split instead.
+const FORBIDDEN_ALLOWS: [&str; 2] = [
+    "allow(clippy::too_many_lines",
+    "allow(clippy::too_many_arguments",
+];
+
+/// Where `files` allow a lint of [`FORBIDDEN_ALLOWS`]: (file, line number).
+pub fn forbidden_allows(files: &[PathBuf]) -> Vec<(PathBuf, usize)> {
+    let mut out = Vec::new();
+    for f in files {
+        let Ok(text) = std::fs::read_to_string(f) else {
+            continue;
+        };
+        for (i, line) in text.lines().enumerate() {
+            let code = line.trim_start();
+            if code.starts_with("#") && FORBIDDEN_ALLOWS.iter().any(|a| code.contains(a)) {
+                out.push((f.clone(), i + 1));
+            }
+        }
+    }
+    out
 }
 
 /// The module path of a source file of a crate whose sources are in `src`: `lib.rs` and

@@ -1,4 +1,6 @@
-//! The repository keeps its shape: no source file over 600 lines and no import cycle between
+//! The repository keeps its shape: no source file over 600 lines, no function over clippy's
+//! 100 lines (those that still are say `#[expect(clippy::too_many_lines)]`, counted per file),
+//! no `allow` of `too_many_lines` or `too_many_arguments`, and no import cycle between
 //! sibling modules, but for what `tools/structure/allowed.txt` still lists — and those may
 //! only shrink (a listed entry that improved must be lowered or deleted there, so the list
 //! stays a ratchet).
@@ -42,7 +44,8 @@ fn covers(allowed: &str, finding: &str) -> bool {
         finding.split_whitespace().collect(),
     );
     match (a.as_slice(), f.as_slice()) {
-        (["lines", path, max], ["lines", file, n]) => {
+        (["lines", path, max], ["lines", file, n])
+        | (["long-functions", path, max], ["long-functions", file, n]) => {
             path == file && n.parse::<usize>().ok() <= max.parse::<usize>().ok()
         }
         (["cycle", krate, modules @ ..], ["cycle", k, found @ ..]) => {
@@ -57,6 +60,10 @@ fn an_entry_covers_the_same_file_at_fewer_lines_and_a_smaller_cycle() {
     assert!(covers("lines a.rs 700", "lines a.rs 650"));
     assert!(!covers("lines a.rs 700", "lines a.rs 701"));
     assert!(!covers("lines a.rs 700", "lines b.rs 650"));
+    assert!(covers("long-functions a.rs 3", "long-functions a.rs 2"));
+    assert!(!covers("long-functions a.rs 3", "long-functions a.rs 4"));
+    assert!(!covers("lines a.rs 3", "long-functions a.rs 2"));
+    assert!(!covers("forbidden-allow a.rs:3", "forbidden-allow a.rs:3"));
     assert!(covers("cycle g a b c", "cycle g a c"));
     assert!(!covers("cycle g a b", "cycle g a d"));
     assert!(!covers("cycle g a b", "cycle h a b"));

@@ -33,6 +33,7 @@ fn texels(image: &ReadbackImage, channels: usize) -> Vec<f32> {
 
 impl Renderer {
     /// Renders `scene` and reads back the images `readback` names.
+    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub fn render(
         &mut self,
         scene: &RenderScene,

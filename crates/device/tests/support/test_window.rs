@@ -128,33 +128,29 @@ impl TestWindow {
             .request_inner_size(PhysicalSize::new(width, height));
     }
 
-    /// Resizes the window `count` times, to `size(i)` for i = 1..=count; after each request,
-    /// calls `frame` until `presented(target)` has grown by `frames_each` and
-    /// `extent(target)` is the new size. Panics when a resize takes longer than `timeout`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn resize_repeatedly<T>(
+    /// Resizes the window `plan.count` times, to `(plan.size)(i)` for i = 1..=count; after
+    /// each request, calls `frame` until the swapchain has presented `plan.frames_each` more
+    /// frames and has the new size. Panics when a resize takes longer than `plan.timeout`.
+    pub fn resize_repeatedly(
         &mut self,
-        target: &mut T,
-        count: u32,
-        size: impl Fn(u32) -> (u32, u32),
-        frames_each: u64,
-        timeout: Duration,
-        presented: impl Fn(&T) -> u64,
-        extent: impl Fn(&T) -> (u32, u32),
-        mut frame: impl FnMut(&mut Self, &mut T),
+        swapchain: &mut ashlight_device::Swapchain,
+        plan: Resizes<impl Fn(u32) -> (u32, u32)>,
+        mut frame: impl FnMut(&mut Self, &mut ashlight_device::Swapchain),
     ) {
-        for i in 1..=count {
-            let wanted = size(i);
+        let extent = |s: &ashlight_device::Swapchain| (s.extent().width, s.extent().height);
+        let timeout = plan.timeout;
+        for i in 1..=plan.count {
+            let wanted = (plan.size)(i);
             self.request_size(wanted.0, wanted.1);
-            let goal = presented(target) + frames_each;
+            let goal = swapchain.presented() + plan.frames_each;
             let start = Instant::now();
-            while presented(target) < goal || extent(target) != wanted {
+            while swapchain.presented() < goal || extent(swapchain) != wanted {
                 assert!(
                     start.elapsed() < timeout,
-                    "resize {i}: the target is {:?} after {timeout:?}, expected {wanted:?}",
-                    extent(target)
+                    "resize {i}: the swapchain is {:?} after {timeout:?}, expected {wanted:?}",
+                    extent(swapchain)
                 );
-                frame(self, target);
+                frame(self, swapchain);
             }
         }
     }
@@ -166,4 +162,13 @@ impl TestWindow {
             .event_loop
             .pump_app_events(Some(Duration::ZERO), &mut self.app);
     }
+}
+
+/// How [`TestWindow::resize_repeatedly`] resizes: `count` times, to `size(i)`, each time
+/// until `frames_each` more frames were presented, within `timeout`.
+pub struct Resizes<S> {
+    pub count: u32,
+    pub size: S,
+    pub frames_each: u64,
+    pub timeout: Duration,
 }

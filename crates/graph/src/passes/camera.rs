@@ -13,38 +13,45 @@ pub struct Camera {
 }
 
 impl Camera {
-    /// A perspective camera at `eye` looking at `target`.
-    pub fn perspective(
-        eye: Vec3,
-        target: Vec3,
-        up: Vec3,
-        fov_y: f32,
-        aspect: f32,
-        near: f32,
-        far: f32,
-    ) -> Self {
-        Self {
+    /// A camera at `eye` looking at `target` with `up` (LookAt, docs/equations.md S1.3);
+    /// its projection comes next ([`LookAt::perspective`], [`LookAt::orthographic`]).
+    pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> LookAt {
+        LookAt {
             view_from_world: ashlight_shaders::convention::look_at(eye, target, up),
+        }
+    }
+}
+
+/// A camera's placement, waiting for its projection.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LookAt {
+    view_from_world: Mat4,
+}
+
+impl LookAt {
+    /// With a perspective projection (S1.5–S1.6): vertical field of view `fov_y` (radians),
+    /// `aspect` = width / height.
+    pub fn perspective(self, fov_y: f32, aspect: f32, near: f32, far: f32) -> Camera {
+        Camera {
+            view_from_world: self.view_from_world,
             clip_from_view: ashlight_shaders::convention::perspective(fov_y, aspect, near, far),
         }
     }
 
-    /// An orthographic camera at `eye` looking at `target`, seeing `[l, r] × [b, t]`.
-    #[allow(clippy::too_many_arguments)]
+    /// With an orthographic projection of `[left, right] × [bottom, top]` in view space
+    /// (S1.4, S1.6).
     pub fn orthographic(
-        eye: Vec3,
-        target: Vec3,
-        up: Vec3,
-        l: f32,
-        r: f32,
-        b: f32,
-        t: f32,
+        self,
+        (left, right): (f32, f32),
+        (bottom, top): (f32, f32),
         near: f32,
         far: f32,
-    ) -> Self {
-        Self {
-            view_from_world: ashlight_shaders::convention::look_at(eye, target, up),
-            clip_from_view: ashlight_shaders::convention::orthographic(l, r, b, t, near, far),
+    ) -> Camera {
+        Camera {
+            view_from_world: self.view_from_world,
+            clip_from_view: ashlight_shaders::convention::orthographic(
+                left, right, bottom, top, near, far,
+            ),
         }
     }
 }

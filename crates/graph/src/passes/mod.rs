@@ -47,7 +47,7 @@ mod tonemap;
 mod tonemap_curves;
 
 pub use aov::AovTargets;
-pub use camera::Camera;
+pub use camera::{Camera, LookAt};
 pub use formats::{
     AOV_DEPTH_FORMAT, AOV_FORMATS, DEPTH_FORMAT, HDR_FORMAT, LDR_FORMAT, SHADOW_FORMAT,
 };

@@ -100,6 +100,7 @@ fn push_bytes(words: &[u32]) -> Vec<u8> {
 }
 
 /// Runs every pass; returns the number of compute dispatches recorded.
+#[expect(clippy::too_many_lines, reason = "to be split")]
 pub(crate) fn bake(
     ctx: &Context,
     t: &Targets<'_>,

@@ -194,6 +194,7 @@ enum Completion {
     Submit,
 }
 
+#[expect(clippy::too_many_lines, reason = "to be split")]
 fn upload(
     ctx: &Context,
     textures: &[&Texture],

@@ -58,66 +58,64 @@ pub fn render(
     width: u32,
     height: u32,
 ) -> Rendered {
-    render_textured(ctx, objects, &[], camera, lights, settings, width, height)
-}
-
-/// [`render`] with textures the materials refer to.
-#[allow(clippy::too_many_arguments)]
-pub fn render_textured(
-    ctx: &Context,
-    objects: &[SceneObject<'_>],
-    textures: &[ashlight_scene::Texture],
-    camera: &Camera,
-    lights: &[LightDesc],
-    settings: &LightingSettings,
-    width: u32,
-    height: u32,
-) -> Rendered {
-    render_with(
-        ctx,
-        objects,
-        textures,
+    let frame = Frame {
         camera,
         lights,
         settings,
         width,
         height,
-        |_| {},
-    )
+    };
+    render_textured(ctx, objects, &[], frame)
+}
+
+/// What a test frame is: seen from `camera`, lit by `lights` with `settings`, at
+/// `width`×`height`.
+#[derive(Clone, Copy)]
+pub struct Frame<'a> {
+    pub camera: &'a Camera,
+    pub lights: &'a [LightDesc],
+    pub settings: &'a LightingSettings,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// [`render`] with textures the materials refer to.
+pub fn render_textured(
+    ctx: &Context,
+    objects: &[SceneObject<'_>],
+    textures: &[ashlight_scene::Texture],
+    frame: Frame<'_>,
+) -> Rendered {
+    render_with(ctx, objects, textures, frame, |_| {})
 }
 
 /// [`render_textured`] with a chance to configure the renderer first (an environment).
-#[allow(clippy::too_many_arguments)]
 pub fn render_with(
     ctx: &Context,
     objects: &[SceneObject<'_>],
     textures: &[ashlight_scene::Texture],
-    camera: &Camera,
-    lights: &[LightDesc],
-    settings: &LightingSettings,
-    width: u32,
-    height: u32,
+    frame: Frame<'_>,
     configure: impl FnOnce(&mut LightingRenderer),
 ) -> Rendered {
-    render_in_viewport(
-        ctx, objects, textures, camera, lights, settings, width, height, configure, None,
-    )
+    render_in_viewport(ctx, objects, textures, frame, configure, None)
 }
 
 /// [`render_with`] into `viewport` only (letterboxing) when given.
-#[allow(clippy::too_many_arguments)]
 pub fn render_in_viewport(
     ctx: &Context,
     objects: &[SceneObject<'_>],
     textures: &[ashlight_scene::Texture],
-    camera: &Camera,
-    lights: &[LightDesc],
-    settings: &LightingSettings,
-    width: u32,
-    height: u32,
+    frame: Frame<'_>,
     configure: impl FnOnce(&mut LightingRenderer),
     viewport: Option<vk::Rect2D>,
 ) -> Rendered {
+    let Frame {
+        camera,
+        lights,
+        settings,
+        width,
+        height,
+    } = frame;
     let scene = GpuScene::upload(ctx, objects, textures).expect("upload");
     let mut renderer = LightingRenderer::new(ctx, 1).expect("renderer");
     configure(&mut renderer);

@@ -21,18 +21,10 @@ fn phong() -> PhongMaterial {
 }
 
 fn ortho_camera() -> Camera {
-    Camera::orthographic(
-        DVec3::new(0.0, 0.0, 5.0),
-        DVec3::ZERO,
-        DVec3::Y,
-        -2.0,
-        2.0,
-        -2.0,
-        2.0,
-        0.1,
-        20.0,
-    )
-    .unwrap()
+    Camera::look_at(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y)
+        .unwrap()
+        .orthographic((-2.0, 2.0), (-2.0, 2.0), 0.1, 20.0)
+        .unwrap()
 }
 
 fn sphere_scene(with_plane: bool) -> AnalyticScene {
@@ -118,15 +110,13 @@ fn scene_analytic_shadow_gives_ambient_only_floor() {
     let sun = Light::directional(-DVec3::Y, DVec3::ONE)
         .unwrap()
         .with_shadows(true);
-    let camera = Camera::perspective(
+    let camera = Camera::look_at(
         DVec3::new(0.0, 2.0, 6.0),
         DVec3::new(0.0, -1.0, 0.0),
         DVec3::Y,
-        deg(40.0),
-        1.0,
-        0.5,
-        50.0,
     )
+    .unwrap()
+    .perspective(deg(40.0), 1.0, 0.5, 50.0)
     .unwrap();
     let scene = AnalyticScene::new(
         camera,
@@ -165,16 +155,10 @@ fn scene_analytic_shadow_gives_ambient_only_floor() {
 #[test]
 fn scene_perspective_cook_torrance_and_viewer_modes() {
     let gold = CookTorranceMaterial::metal(Metal::Gold, 0.4).unwrap();
-    let camera = Camera::perspective(
-        DVec3::new(0.0, 0.0, 10.0),
-        DVec3::ZERO,
-        DVec3::Y,
-        deg(55.0),
-        0.75,
-        1.0,
-        50.0,
-    )
-    .unwrap();
+    let camera = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y)
+        .unwrap()
+        .perspective(deg(55.0), 0.75, 1.0, 50.0)
+        .unwrap();
     let lights = vec![
         Light::point(DVec3::new(-6.0, 6.0, 6.0), DVec3::splat(0.35)),
         Light::point(DVec3::new(0.0, 0.0, 10.0), DVec3::splat(0.35)),

@@ -371,28 +371,14 @@ fn s1_8_hyperbolic_interpolation_x_hyp() {
 #[test]
 fn camera_pixel_ray_round_trips_to_pixel_centre() {
     let cams = [
-        Camera::perspective(
-            DVec3::new(3.0, 4.0, 5.0),
-            DVec3::ZERO,
-            DVec3::Y,
-            deg(40.0),
-            1.5,
-            0.5,
-            50.0,
-        )
-        .unwrap(),
-        Camera::orthographic(
-            DVec3::new(0.0, 2.0, 6.0),
-            DVec3::ZERO,
-            DVec3::Y,
-            -3.0,
-            1.0,
-            -2.0,
-            2.5,
-            0.1,
-            20.0,
-        )
-        .unwrap(),
+        Camera::look_at(DVec3::new(3.0, 4.0, 5.0), DVec3::ZERO, DVec3::Y)
+            .unwrap()
+            .perspective(deg(40.0), 1.5, 0.5, 50.0)
+            .unwrap(),
+        Camera::look_at(DVec3::new(0.0, 2.0, 6.0), DVec3::ZERO, DVec3::Y)
+            .unwrap()
+            .orthographic((-3.0, 1.0), (-2.0, 2.5), 0.1, 20.0)
+            .unwrap(),
     ];
     for cam in cams {
         for (px, py) in [(0, 0), (17, 5), (63, 41)] {
@@ -403,18 +389,10 @@ fn camera_pixel_ray_round_trips_to_pixel_centre() {
             close(fb.y, f64::from(py) + 0.5, 1e-9);
         }
     }
-    let cam = Camera::orthographic(
-        DVec3::new(0.0, 0.0, 5.0),
-        DVec3::ZERO,
-        DVec3::Y,
-        -1.0,
-        1.0,
-        -1.0,
-        1.0,
-        1.0,
-        10.0,
-    )
-    .unwrap();
+    let cam = Camera::look_at(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y)
+        .unwrap()
+        .orthographic((-1.0, 1.0), (-1.0, 1.0), 1.0, 10.0)
+        .unwrap();
     // Row 0 is the top of the image: +y in the world.
     assert!(cam.pixel_ray(5, 0, 10, 10).unwrap().origin.y > 0.0);
     close3(cam.eye(), [0.0, 0.0, 5.0], 1e-12);

@@ -199,6 +199,7 @@ impl<'a> Reader<'a> {
         Ok(bytes)
     }
 
+    #[expect(clippy::too_many_lines, reason = "to be split")]
     fn read<T: Component>(&self, acc: &gltf::Accessor) -> Result<Vec<T>, SceneError> {
         let index = acc.index();
         let count = acc.count();

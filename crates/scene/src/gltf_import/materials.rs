@@ -215,6 +215,7 @@ struct CookTorranceOverride {
 
 /// Applies `extras.ashlight` (see the crate docs for the JSON form) to `mat`.
 /// Other keys of `extras` are left alone.
+#[expect(clippy::too_many_lines, reason = "to be split")]
 pub(crate) fn apply_override(
     mat: &mut Material,
     extras_json: &str,

@@ -52,6 +52,7 @@ fn topology(mode: Mode) -> Topology {
     }
 }
 
+#[expect(clippy::too_many_lines, reason = "to be split")]
 fn load_primitive(
     mi: usize,
     pi: usize,

@@ -92,6 +92,7 @@ impl Manifest {
     }
 
     /// Parses manifest `text` as if read from `path` (paths resolve against its folder).
+    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub fn parse(text: &str, path: &Path) -> Result<Self, SuiteError> {
         let error = |line: usize, message: String| SuiteError::Manifest {
             path: path.to_owned(),
