@@ -27,7 +27,8 @@
 //! use glam::DVec3;
 //!
 //! # fn main() -> Result<(), ReferenceError> {
-//! let camera = Camera::look_at(//!     DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y)?.orthographic((//!     -2.0, 2.0), (-2.0, 2.0), 0.1, 20.0)?;
+//! let camera = Camera::look_at(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y)?
+//!     .orthographic((-2.0, 2.0), (-2.0, 2.0), 0.1, 20.0)?;
 //! let material = Material::Phong(PhongMaterial {
 //!     specular: DVec3::splat(0.5), shininess: 20.0, ..PhongMaterial::default()
 //! });
