@@ -3,16 +3,12 @@
 
 mod support;
 
-use support::{ashlight, assets, read_exr, read_png};
+use support::{ashlight, assert_success, assets, read_exr, read_png};
 
 #[test]
 fn devices_lists_llvmpipe_as_chosen() {
     let out = ashlight().args(["devices", "--json"]).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let chosen: Vec<_> = v
         .as_array()
@@ -40,11 +36,7 @@ fn render_with_no_input_draws_the_default_scene_to_png_and_meta() {
         .arg(&meta)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let (w, h, px) = read_png(&png);
     assert_eq!((w, h), (96, 64));
     // The teapot covers the centre; the background the corners.
@@ -84,11 +76,7 @@ fn exr_holds_the_analytic_linear_colours_of_the_face_normal_cube() {
         .arg(&exr)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let (w, h, ch) = read_exr(&exr);
     assert_eq!((w, h), (128, 128));
     // Project the face centres with the scene's camera (docs/scenes.md RS-07).
@@ -146,11 +134,7 @@ fn aov_depth_equals_the_analytic_depth_of_the_wall() {
         .arg(&exr)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let (_, _, ch) = read_exr(&exr);
     // The wall z = −5 fills the 90° view of a camera at the origin looking down −z.
     let z = &ch["Z"];
@@ -187,11 +171,7 @@ fn msaa_shading_picks_the_deferred_or_the_forward_passes_and_graph_writes_them_a
             .arg(dir.path().join(format!("{shading}.png")))
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_success(&out);
         let m: serde_json::Value = serde_json::from_slice(&std::fs::read(&meta).unwrap()).unwrap();
         let names: Vec<String> = m["timings_ms"]["passes"]
             .as_array()
@@ -234,11 +214,7 @@ fn transparent_background_has_alpha_zero_where_nothing_is_drawn() {
         .arg(&png)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let (w, _, px) = read_png(&png);
     assert_eq!(px[3], 0, "corner alpha");
     let centre = ((32 * w + 32) * 4 + 3) as usize;
@@ -256,11 +232,7 @@ fn png16_holds_the_8_bit_render_in_16_bits() {
             .args(extra)
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_success(&out);
         read_png(&png)
     };
     let (_, _, eight) = render("8.png", &[]);
@@ -297,11 +269,7 @@ fn bench_measures_each_kind_of_frame_as_often_as_asked() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let passes = json["report"]["passes"].as_array().unwrap();
     let frames_of = |name: &str| {
@@ -350,11 +318,7 @@ fn png_goes_to_stdout_with_dash() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     assert_eq!(&out.stdout[..8], b"\x89PNG\r\n\x1a\n");
 }
 
@@ -370,11 +334,7 @@ fn several_inputs_share_a_device_and_fill_the_template() {
         .arg(&template)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     assert!(dir.path().join("Box-0.png").exists());
     assert!(dir.path().join("sphere-1.png").exists());
     // `{n}` is an alias of `{index}`.
@@ -386,11 +346,7 @@ fn several_inputs_share_a_device_and_fill_the_template() {
         .arg(dir.path().join("n{n}.png"))
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     assert!(dir.path().join("n0.png").exists() && dir.path().join("n1.png").exists());
     // Without a template, several inputs are a usage error.
     let out = ashlight()
@@ -415,11 +371,7 @@ fn hdri_lights_the_scene_and_fills_the_background_and_a_bad_one_exits_4() {
         .arg(&png)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let (w, _, px) = read_png(&png);
     // The corner shows the environment, not the dark default background.
     assert!(

@@ -4,7 +4,7 @@
 
 mod support;
 
-use support::{ashlight, assets, read_png};
+use support::{ashlight, assert_success, assets, read_png};
 
 #[test]
 fn inspect_reports_counts_without_rendering() {
@@ -14,11 +14,7 @@ fn inspect_reports_counts_without_rendering() {
         .arg("--json")
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["mesh_count"], 1);
     assert_eq!(v["primitive_count"], 1);
@@ -109,46 +105,17 @@ fn no_matching_device_exits_5() {
 
 #[test]
 fn usage_errors_exit_2() {
-    assert_eq!(
-        ashlight()
-            .args(["render", "--msaa", "3"])
-            .output()
-            .unwrap()
-            .status
-            .code(),
-        Some(2)
-    );
-    assert_eq!(
-        ashlight()
-            .args(["render", "--size", "abc"])
-            .output()
-            .unwrap()
-            .status
-            .code(),
-        Some(2)
-    );
-    assert_eq!(
-        ashlight()
-            .args(["render", "--builtin", "nope"])
-            .output()
-            .unwrap()
-            .status
-            .code(),
-        Some(2)
-    );
-    assert_eq!(
-        ashlight()
-            .args(["render", "-o", "out.bmp"])
-            .output()
-            .unwrap()
-            .status
-            .code(),
-        Some(2)
-    );
-    assert_eq!(
-        ashlight().arg("frobnicate").output().unwrap().status.code(),
-        Some(2)
-    );
+    let misuses: [&[&str]; 5] = [
+        &["render", "--msaa", "3"],
+        &["render", "--size", "abc"],
+        &["render", "--builtin", "nope"],
+        &["render", "-o", "out.bmp"],
+        &["frobnicate"],
+    ];
+    for args in misuses {
+        let code = ashlight().args(args).output().unwrap().status.code();
+        assert_eq!(code, Some(2), "ashlight {}", args.join(" "));
+    }
 }
 
 #[test]

@@ -86,6 +86,22 @@ fn top_camera(half: f32) -> Camera {
     )
 }
 
+/// `objects` with `textures`, unlit, seen from above by `top_camera(1.0)` at SIZE².
+fn render_from_above(
+    ctx: &ashlight_device::Context,
+    objects: &[SceneObject<'_>],
+    textures: &[ashlight_scene::Texture],
+) -> common::Rendered {
+    let frame = common::Frame {
+        camera: &top_camera(1.0),
+        lights: &[],
+        settings: &settings(),
+        width: SIZE,
+        height: SIZE,
+    };
+    common::render_textured(ctx, objects, textures, frame)
+}
+
 fn settings() -> LightingSettings {
     LightingSettings {
         tonemap: Tonemap::None,
@@ -129,18 +145,7 @@ fn a_checkerboard_reads_back_exactly_and_srgb_texels_are_decoded() {
             casts_shadows: false,
             planar_receiver: None,
         }];
-        let r = common::render_textured(
-            ctx,
-            &objects,
-            &[tex],
-            common::Frame {
-                camera: &top_camera(1.0),
-                lights: &[],
-                settings: &settings(),
-                width: SIZE,
-                height: SIZE,
-            },
-        );
+        let r = render_from_above(ctx, &objects, &[tex]);
         r.save("checker");
         // Each texel covers 16×16 pixels; sample texel centres and compare linear values.
         let mut checked = 0;
@@ -403,18 +408,7 @@ fn alpha_mask_cuts_and_blending_composites_back_to_front() {
             casts_shadows: false,
             planar_receiver: None,
         }];
-        let r = common::render_textured(
-            ctx,
-            &objects,
-            &[tex],
-            common::Frame {
-                camera: &top_camera(1.0),
-                lights: &[],
-                settings: &settings(),
-                width: SIZE,
-                height: SIZE,
-            },
-        );
+        let r = render_from_above(ctx, &objects, &[tex]);
         assert_eq!(r.ldr_at(10, 32), [0, 0, 0, 255], "masked out: background");
         assert_eq!(r.ldr_at(54, 32), [255, 255, 255, 255], "kept");
 
@@ -443,18 +437,7 @@ fn alpha_mask_cuts_and_blending_composites_back_to_front() {
                 planar_receiver: None,
             },
         ];
-        let r = common::render_textured(
-            ctx,
-            &objects,
-            &[],
-            common::Frame {
-                camera: &top_camera(1.0),
-                lights: &[],
-                settings: &settings(),
-                width: SIZE,
-                height: SIZE,
-            },
-        );
+        let r = render_from_above(ctx, &objects, &[]);
         let c = r.hdr_at(32, 32);
         assert!(
             (c[0] - 0.5).abs() < 2e-3 && (c[2] - 0.25).abs() < 2e-3,

@@ -6,9 +6,10 @@ use glam::DVec3;
 
 use crate::error::ReferenceError;
 use crate::fresnel::{eta_from_f0_rgb, f0_from_eta_rgb, fresnel_full_rgb, fresnel_schlick_rgb};
+use crate::light_sum::{sum_lights, Reflectivity};
 use crate::lights::Light;
 use crate::microfacet::{beckmann_d, compute_g, MIN_ROUGHNESS};
-use crate::surface::{shading_normal, Globals, Shaded, SurfacePoint, Viewer};
+use crate::surface::{Globals, Shaded, SurfacePoint, Viewer};
 
 /// Which Fresnel formula the specular term uses (S4.6).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -167,26 +168,21 @@ pub fn shade_cook_torrance(
     globals: &Globals,
     visibility: impl Fn(usize) -> f64,
 ) -> Shaded {
-    let n = shading_normal(point.normal, point.front_facing, globals.two_sided);
-    let p = point.position;
-    let v = viewer.v(p);
-    let e_a = Globals::flag(globals.enable_ambient);
-    let e_d = Globals::flag(globals.enable_diffuse);
-    let e_s = Globals::flag(globals.enable_specular);
-    let mut nonspec = Globals::flag(globals.enable_emissive) * material.emissive
-        + e_a * material.ambient * globals.global_ambient;
-    let mut spec = DVec3::ZERO;
-    for (i, light) in lights.iter().enumerate() {
-        let Some(sample) = light.sample(p) else {
-            continue;
-        };
-        nonspec += e_a * material.ambient * sample.ambient;
-        let ln = sample.l.dot(n);
-        if ln > 0.0 {
-            let vis = visibility(i);
-            nonspec += vis * e_d * material.diffuse * sample.diffuse * ln;
-            spec += vis * e_s * specular(n, sample.l, v, material, sample.specular);
-        }
-    }
-    Shaded { nonspec, spec }
+    let reflectivity = Reflectivity {
+        emissive: material.emissive,
+        ambient: material.ambient,
+    };
+    sum_lights(
+        (point, viewer),
+        reflectivity,
+        lights,
+        globals,
+        visibility,
+        |n, l, v, ln| {
+            (
+                material.diffuse * ln,
+                specular(n, l, v, material, DVec3::ONE),
+            )
+        },
+    )
 }

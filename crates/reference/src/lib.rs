@@ -129,6 +129,7 @@ pub mod error;
 pub mod fresnel;
 pub mod geometry;
 pub mod gouraud;
+pub mod light_sum;
 pub mod lights;
 pub mod material;
 pub mod metallic_roughness;

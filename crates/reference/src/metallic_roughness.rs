@@ -11,8 +11,9 @@ use glam::DVec3;
 
 use crate::error::ReferenceError;
 use crate::fresnel::fresnel_schlick_rgb;
+use crate::light_sum::{sum_lights, Reflectivity};
 use crate::lights::Light;
-use crate::surface::{shading_normal, Globals, Shaded, SurfacePoint, Viewer};
+use crate::surface::{Globals, Shaded, SurfacePoint, Viewer};
 
 /// Smallest `α = roughness²` used (avoids the delta-function limit).
 pub const MIN_ALPHA: f64 = 1e-3;
@@ -124,28 +125,19 @@ pub fn shade_metallic_roughness(
     globals: &Globals,
     visibility: impl Fn(usize) -> f64,
 ) -> Shaded {
-    let n = shading_normal(point.normal, point.front_facing, globals.two_sided);
-    let p = point.position;
-    let v = viewer.v(p);
-    let rho_a = material.diffuse_colour();
-    let e_a = Globals::flag(globals.enable_ambient);
-    let e_d = Globals::flag(globals.enable_diffuse);
-    let e_s = Globals::flag(globals.enable_specular);
-    let mut nonspec = Globals::flag(globals.enable_emissive) * material.emissive
-        + e_a * rho_a * globals.global_ambient;
-    let mut spec = DVec3::ZERO;
-    for (i, light) in lights.iter().enumerate() {
-        let Some(sample) = light.sample(p) else {
-            continue;
-        };
-        nonspec += e_a * rho_a * sample.ambient;
-        let nl = n.dot(sample.l);
-        if nl > 0.0 {
-            let vis = visibility(i);
-            let (fd, fs) = brdf(n, sample.l, v, material);
-            nonspec += vis * e_d * fd * sample.diffuse * nl;
-            spec += vis * e_s * fs * sample.specular * nl;
-        }
-    }
-    Shaded { nonspec, spec }
+    let reflectivity = Reflectivity {
+        emissive: material.emissive,
+        ambient: material.diffuse_colour(),
+    };
+    sum_lights(
+        (point, viewer),
+        reflectivity,
+        lights,
+        globals,
+        visibility,
+        |n, l, v, nl| {
+            let (fd, fs) = brdf(n, l, v, material);
+            (fd * nl, fs * nl)
+        },
+    )
 }

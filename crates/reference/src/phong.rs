@@ -4,10 +4,9 @@
 
 use glam::DVec3;
 
+use crate::light_sum::{sum_lights, Reflectivity};
 use crate::lights::Light;
-use crate::surface::{
-    guarded_pow, shading_normal, Globals, Shaded, SpecularForm, SurfacePoint, Viewer,
-};
+use crate::surface::{guarded_pow, Globals, Shaded, SpecularForm, SurfacePoint, Viewer};
 
 /// Phong material (S3.8).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,30 +84,21 @@ pub fn shade_phong(
     globals: &Globals,
     visibility: impl Fn(usize) -> f64,
 ) -> Shaded {
-    let n = shading_normal(point.normal, point.front_facing, globals.two_sided);
-    let p = point.position;
-    let v = viewer.v(p);
-    let e_e = Globals::flag(globals.enable_emissive);
-    let e_a = Globals::flag(globals.enable_ambient);
-    let e_d = Globals::flag(globals.enable_diffuse);
-    let e_s = Globals::flag(globals.enable_specular);
-    let mut nonspec = e_e * material.emissive + e_a * material.ambient * globals.global_ambient;
-    let mut spec = DVec3::ZERO;
-    for (i, light) in lights.iter().enumerate() {
-        let Some(sample) = light.sample(p) else {
-            continue;
-        };
-        // sample.{ambient,diffuse,specular} already carry δ·δ'.
-        nonspec += e_a * material.ambient * sample.ambient;
-        let ln = sample.l.dot(n);
-        if ln > 0.0 {
-            let vis = visibility(i);
-            nonspec += vis * e_d * material.diffuse * sample.diffuse * ln;
-            let base = specular_base(n, sample.l, v, globals.specular_form);
-            let sf = guarded_pow(base, material.shininess);
+    let reflectivity = Reflectivity {
+        emissive: material.emissive,
+        ambient: material.ambient,
+    };
+    let form = globals.specular_form;
+    sum_lights(
+        (point, viewer),
+        reflectivity,
+        lights,
+        globals,
+        visibility,
+        |n, l, v, ln| {
+            let sf = guarded_pow(specular_base(n, l, v, form), material.shininess);
             let rs = fresnel_specular_colour(material.specular, ln, material.use_fresnel);
-            spec += vis * e_s * rs * sample.specular * sf;
-        }
-    }
-    Shaded { nonspec, spec }
+            (material.diffuse * ln, rs * sf)
+        },
+    )
 }

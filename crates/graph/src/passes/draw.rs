@@ -120,3 +120,38 @@ pub(super) fn set_scissor(pc: &PassContext<'_>, rect: vk::Rect2D) {
     // SAFETY: recording inside a graphics pass whose pipeline has a dynamic scissor.
     unsafe { pc.device().cmd_set_scissor(pc.cmd, 0, &[rect]) };
 }
+
+/// Sets the forward pass's dynamic depth-bias and stencil state for the next draws: the
+/// bias on or off; the stencil test on or off, with `pass_op` on front and back faces where
+/// `compare` passes (failing fragments keep the value).
+pub(super) fn set_bias_and_stencil(
+    pc: &PassContext<'_>,
+    depth_bias: bool,
+    stencil_test: bool,
+    (pass_op, compare): (vk::StencilOp, vk::CompareOp),
+) {
+    let d = pc.device();
+    let keep = vk::StencilOp::KEEP;
+    // SAFETY: recording inside the forward pass, whose pipelines declare these states
+    // dynamic (pipelines.rs `FORWARD_DYNAMIC`).
+    unsafe {
+        d.cmd_set_depth_bias_enable(pc.cmd, depth_bias);
+        d.cmd_set_stencil_test_enable(pc.cmd, stencil_test);
+        d.cmd_set_stencil_op(
+            pc.cmd,
+            vk::StencilFaceFlags::FRONT_AND_BACK,
+            keep,
+            pass_op,
+            keep,
+            compare,
+        );
+    }
+}
+
+/// The first mip level of `layers` array layers (from 0) of an image's `aspect`.
+pub(super) fn first_level(aspect: vk::ImageAspectFlags, layers: u32) -> vk::ImageSubresourceRange {
+    vk::ImageSubresourceRange::default()
+        .aspect_mask(aspect)
+        .level_count(1)
+        .layer_count(layers)
+}

@@ -6,7 +6,7 @@ use super::draw::{bind_graphics, draw_indexed, sample_count};
 use super::formats::{DEPTH_FORMAT, HDR_FORMAT};
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
-use super::pipelines::{PipelineKey, PipelineRecipe};
+use super::pipelines::{depth_test, hdr_target, PipelineKey, PipelineRecipe};
 use super::scene::GpuScene;
 use super::scene_set::SceneSet;
 use crate::error::GraphError;
@@ -14,7 +14,7 @@ use crate::graph::{Graph, LoadOp, PassKind};
 use crate::handle::{Handle, Image};
 use crate::resource::ImageInfo;
 use ash::vk;
-use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc};
+use ashlight_device::{Blend, GraphicsPipelineDesc};
 use ashlight_shaders::builtin;
 
 /// The floor's pipeline (floor.wgsl): depth test and write, a constant colour.
@@ -23,23 +23,15 @@ pub(super) struct FloorPipeline;
 
 impl PipelineKey for FloorPipeline {
     fn recipe(&self) -> PipelineRecipe {
-        PipelineRecipe {
-            shader: &builtin::FLOOR,
-            vertex: "vs_main",
-            fragment: Some("fs_main"),
-            constants: None,
-            scene_vertices: true,
-            multisampled: true,
-            state: GraphicsPipelineDesc {
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::LESS,
-                    write: true,
-                }),
-                color_attachments: &[(HDR_FORMAT, Blend::Replace)],
+        PipelineRecipe::scene(
+            &builtin::FLOOR,
+            GraphicsPipelineDesc {
+                depth: depth_test(vk::CompareOp::LESS, true),
+                color_attachments: hdr_target(Blend::Replace),
                 depth_format: Some(DEPTH_FORMAT),
                 ..Default::default()
             },
-        }
+        )
     }
 }
 

@@ -5,7 +5,7 @@
 
 use super::draw::{blended_back_to_front, sample_count};
 use super::formats::{DEPTH_FORMAT, HDR_FORMAT};
-use super::forward_draw::{ForwardDraw, ForwardState};
+use super::forward_draw::{ForwardDraw, ForwardState, ForwardTarget};
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
 use super::scene::GpuScene;
@@ -45,19 +45,15 @@ pub(super) fn add<'a>(
     let set = SceneSet::graphics(resources, scene, frame.slot);
     let (viewport, view_from_world, forward) =
         (frame.viewport, frame.view_from_world, frame.forward);
-    let receivers = !frame.planar_lights.is_empty();
+    let target = ForwardTarget {
+        settings,
+        forward,
+        viewport,
+        overlay: false,
+        receivers: !frame.planar_lights.is_empty(),
+    };
     pass.execute(move |pc| {
-        let views = (pc.image(maps)?.view, pc.image(cubes)?.view);
-        set.bind(pc, Some(views))?;
-        let draws = ForwardDraw {
-            set,
-            views,
-            settings: &settings,
-            forward,
-            viewport,
-            overlay: false,
-            receivers,
-        };
+        let draws = ForwardDraw::bind(pc, set, (maps, cubes), target)?;
         // Opaque draws grouped by material (stably: equal materials keep the scene's order),
         // so that consecutive draws share their pipeline and pushed descriptors. The depth
         // test makes their order irrelevant except where equal depths tie.

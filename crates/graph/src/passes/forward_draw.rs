@@ -2,34 +2,69 @@
 //! constants with its material's — its pushed textures and material, and its dynamic state.
 //! The forward pass draws every draw this way; deferred shading's overlay its blended ones.
 
-use super::draw::{bind_graphics, draw_indexed, sample_count, set_facing};
-use super::formats::{DEFERRED_DEPTH_FORMAT, DEPTH_FORMAT, HDR_FORMAT};
-use super::pipelines::{PipelineKey, PipelineRecipe, FORWARD_DYNAMIC};
+use super::draw::{bind_graphics, draw_indexed, sample_count, set_bias_and_stencil, set_facing};
+use super::formats::{DEFERRED_DEPTH_FORMAT, DEPTH_FORMAT};
+use super::pipelines::{depth_test, forward_pass_state, PipelineKey, PipelineRecipe};
 use super::scene::SceneLayout;
 use super::scene_set::{DrawSet, SceneSet};
 use super::settings::LightingSettings;
 use super::settings::PhongMode;
 use super::specialization::{ForwardConstants, FrameConstants};
 use crate::error::GraphError;
+use crate::handle::{Handle, Image};
 use crate::pass_context::PassContext;
 use crate::textures::TextureBinding;
 use ash::vk;
-use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc};
+use ashlight_device::{Blend, GraphicsPipelineDesc};
 use ashlight_shaders::builtin;
 
 /// What every forward draw of one pass shares.
 pub(super) struct ForwardDraw<'a> {
     /// The scene, bound with the shadow maps.
-    pub(super) set: SceneSet<'a>,
+    set: SceneSet<'a>,
     /// The shadow maps' and cubes' views.
-    pub(super) views: (vk::ImageView, vk::ImageView),
-    pub(super) settings: &'a LightingSettings,
+    views: (vk::ImageView, vk::ImageView),
+    settings: LightingSettings,
+    forward: FrameConstants,
+    viewport: Option<vk::Rect2D>,
+    /// Blended into deferred shading's overlay.
+    overlay: bool,
+    /// Planar-shadow receivers get their depth bias and stencil mark.
+    receivers: bool,
+}
+
+/// Who a pass's forward draws are for: the frame's settings, pipeline constants and
+/// viewport, into deferred shading's overlay (`overlay`) or marking planar-shadow
+/// receivers (`receivers`).
+#[derive(Clone, Copy)]
+pub(super) struct ForwardTarget {
+    pub(super) settings: LightingSettings,
     pub(super) forward: FrameConstants,
     pub(super) viewport: Option<vk::Rect2D>,
-    /// Blended into deferred shading's overlay.
     pub(super) overlay: bool,
-    /// Planar-shadow receivers get their depth bias and stencil mark.
     pub(super) receivers: bool,
+}
+
+impl<'a> ForwardDraw<'a> {
+    /// Binds `set` for forward draws of `target` sampling the shadow maps `shadow`.
+    pub(super) fn bind(
+        pc: &PassContext<'_>,
+        set: SceneSet<'a>,
+        (maps, cubes): (Handle<Image>, Handle<Image>),
+        target: ForwardTarget,
+    ) -> Result<Self, GraphError> {
+        let views = (pc.image(maps)?.view, pc.image(cubes)?.view);
+        set.bind(pc, Some(views))?;
+        Ok(Self {
+            set,
+            views,
+            settings: target.settings,
+            forward: target.forward,
+            viewport: target.viewport,
+            overlay: target.overlay,
+            receivers: target.receivers,
+        })
+    }
 }
 
 /// What the last forward draw left bound: its pipeline, and the textures and material of
@@ -61,38 +96,33 @@ impl PipelineKey for ForwardPipeline {
             PhongMode::Flat => ("vs_main", "fs_flat"),
             PhongMode::Gouraud => ("vs_gouraud", "fs_gouraud"),
         };
-        let colour: &'static [(vk::Format, Blend)] = match (self.blend, self.overlay) {
-            (false, _) => &[(HDR_FORMAT, Blend::Replace)],
-            (true, false) => &[(HDR_FORMAT, Blend::Alpha)],
-            (true, true) => &[(HDR_FORMAT, Blend::AlphaTransmittance)],
+        let blend = match (self.blend, self.overlay) {
+            (false, _) => Blend::Replace,
+            (true, false) => Blend::Alpha,
+            (true, true) => Blend::AlphaTransmittance,
         };
+        let state = forward_pass_state(depth_test(vk::CompareOp::LESS, !self.blend), blend);
         PipelineRecipe {
-            shader: &builtin::FORWARD,
             vertex,
             fragment: Some(fragment),
             constants: Some(self.constants.values().to_vec()),
-            scene_vertices: true,
-            multisampled: true,
-            state: GraphicsPipelineDesc {
-                polygon_mode: if self.wireframe {
-                    vk::PolygonMode::LINE
-                } else {
-                    vk::PolygonMode::FILL
+            ..PipelineRecipe::scene(
+                &builtin::FORWARD,
+                GraphicsPipelineDesc {
+                    polygon_mode: if self.wireframe {
+                        vk::PolygonMode::LINE
+                    } else {
+                        vk::PolygonMode::FILL
+                    },
+                    // The overlay draws over deferred shading's visibility depth.
+                    depth_format: Some(if self.overlay {
+                        DEFERRED_DEPTH_FORMAT
+                    } else {
+                        DEPTH_FORMAT
+                    }),
+                    ..state
                 },
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::LESS,
-                    write: !self.blend,
-                }),
-                stencil: Some(vk::StencilOpState::default()),
-                color_attachments: colour,
-                depth_format: Some(if self.overlay {
-                    DEFERRED_DEPTH_FORMAT
-                } else {
-                    DEPTH_FORMAT
-                }),
-                extra_dynamic_states: &FORWARD_DYNAMIC,
-                ..Default::default()
-            },
+            )
         }
     }
 
@@ -138,12 +168,12 @@ impl ForwardDraw<'_> {
     ) -> Result<(), GraphError> {
         let scene = self.set.scene;
         let draw = &scene.draws[i];
-        let kind = forward_kind(self.settings, self.forward, scene, i, self.overlay);
+        let kind = forward_kind(&self.settings, self.forward, scene, i, self.overlay);
         if state.bound != Some(kind) {
             let pipelines = &self.set.resources.pipelines;
             bind_graphics(
                 pc,
-                pipelines.get(kind, sample_count(self.settings))?,
+                pipelines.get(kind, sample_count(&self.settings))?,
                 self.viewport,
             );
             state.bound = Some(kind);
@@ -181,18 +211,14 @@ fn set_receiver(pc: &PassContext<'_>, receiver: bool) {
     let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
     // SAFETY: recording inside a graphics pass with a forward pipeline bound; all of these
     // states are declared dynamic in it.
+    set_bias_and_stencil(
+        pc,
+        receiver,
+        receiver,
+        (vk::StencilOp::REPLACE, vk::CompareOp::ALWAYS),
+    );
     unsafe {
-        d.cmd_set_depth_bias_enable(pc.cmd, receiver);
         d.cmd_set_depth_bias(pc.cmd, 1.0, 0.0, 1.0);
-        d.cmd_set_stencil_test_enable(pc.cmd, receiver);
-        d.cmd_set_stencil_op(
-            pc.cmd,
-            faces,
-            vk::StencilOp::KEEP,
-            vk::StencilOp::REPLACE,
-            vk::StencilOp::KEEP,
-            vk::CompareOp::ALWAYS,
-        );
         d.cmd_set_stencil_compare_mask(pc.cmd, faces, 0xff);
         d.cmd_set_stencil_write_mask(pc.cmd, faces, 0xff);
         d.cmd_set_stencil_reference(pc.cmd, faces, 0x80);

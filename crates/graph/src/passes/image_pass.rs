@@ -3,6 +3,7 @@
 //! Their pipelines are in image_pipelines.rs, which checks that each shader's set 0 is
 //! exactly that.
 
+use super::formats::HDR_FORMAT;
 use super::frame_resources::FrameResources;
 use super::image_pipelines::{
     ImagePassPipeline, ImagePipelines, IMAGE_PASS_SOURCE, IMAGE_PASS_TARGET,
@@ -28,6 +29,16 @@ pub(super) struct ImageDispatch<'a> {
     pub(super) push: &'a [u32],
 }
 
+/// What an image pass runs: its pipeline, push constants, and the region of the target it
+/// covers from the origin its push constants give (`None`: all of it). With `keep`, the
+/// target's other texels keep what they hold (it is read and written).
+pub(super) struct ImageJob {
+    pub(super) select: ImagePipeline,
+    pub(super) push: Vec<u32>,
+    pub(super) region: Option<vk::Extent2D>,
+    pub(super) keep: bool,
+}
+
 /// Adds a compute pass `name` that reads `source` and writes a new image `target` with the
 /// pipeline `select` picks and `push` as push constants; returns the written image.
 pub(super) fn add<'a>(
@@ -39,24 +50,70 @@ pub(super) fn add<'a>(
     push: Vec<u32>,
 ) -> Handle<Image> {
     let target = graph.create_image(target);
+    let job = ImageJob {
+        select,
+        push,
+        region: None,
+        keep: false,
+    };
+    add_into(graph, resources, name, (source, target), job)
+}
+
+/// Adds a compute pass `name` that runs `job` from `source` into the existing `target`;
+/// returns the written image.
+pub(super) fn add_into<'a>(
+    graph: &mut Graph<'a>,
+    resources: &'a FrameResources,
+    name: &str,
+    (source, target): (Handle<Image>, Handle<Image>),
+    job: ImageJob,
+) -> Handle<Image> {
     let mut pass = graph.add_pass(name, PassKind::Compute);
     pass.sampled(source, ShaderStages::COMPUTE);
-    let target = pass.storage_write(target, ShaderStages::COMPUTE);
+    let target = if job.keep {
+        pass.storage_read_write(target, ShaderStages::COMPUTE)
+    } else {
+        pass.storage_write(target, ShaderStages::COMPUTE)
+    };
     pass.execute(move |pc| {
         let (src, dst) = (pc.image(source)?, pc.image(target)?);
         dispatch(
             pc,
             resources,
             &ImageDispatch {
-                select,
+                select: job.select,
                 source: src.view,
                 target: dst.view,
-                extent: dst.extent,
-                push: &push,
+                extent: job.region.unwrap_or(dst.extent),
+                push: &job.push,
             },
         )
     });
     target
+}
+
+/// The passes that average an HDR image into a smaller one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Average {
+    /// The MSAA resolve (resolve.wgsl says why it is a compute pass): a pixel's 4 samples.
+    Resolve,
+    /// Supersampling's resolve: blocks of the image (a whole multiple of the target).
+    Downsample,
+}
+
+/// Adds the `average` pass of `hdr` into a new HDR image of `extent`; returns it.
+pub(super) fn average<'a>(
+    graph: &mut Graph<'a>,
+    resources: &'a FrameResources,
+    hdr: Handle<Image>,
+    (average, extent): (Average, vk::Extent2D),
+) -> Handle<Image> {
+    let (name, target, select): (&str, &str, ImagePipeline) = match average {
+        Average::Resolve => ("resolve", "hdr resolved", |p| &p.resolve),
+        Average::Downsample => ("downsample", "hdr downsampled", |p| &p.downsample),
+    };
+    let target = ImageInfo::d2(target, HDR_FORMAT, extent.width, extent.height);
+    add(graph, resources, name, (hdr, target), select, Vec::new())
 }
 
 /// Binds the pipeline, pushes its two images and constants, and dispatches 8×8 groups over

@@ -4,11 +4,14 @@
 //! Every scene pipeline shares one layout: set 0 (push descriptors, the union of the scene
 //! shaders' bindings) and one push-constant range.
 
+use super::formats::{DEPTH_FORMAT, HDR_FORMAT};
 use super::scene::MeshVertex;
 use super::scene_bindings::SceneBindings;
 use crate::error::GraphError;
 use ash::vk;
-use ashlight_device::{Context, GraphicsPipelineDesc, Pipeline, PipelineLayout, SetLayoutDesc};
+use ashlight_device::{
+    Blend, Context, DepthState, GraphicsPipelineDesc, Pipeline, PipelineLayout, SetLayoutDesc,
+};
 use ashlight_shaders::{builtin, EntryPoint, ShaderModule, Specializable, Stage};
 use std::any::{Any, TypeId};
 use std::collections::HashMap;
@@ -60,6 +63,62 @@ pub(super) struct PipelineRecipe {
     /// The fixed-function state; its name, shader stages, vertex input and samples are
     /// filled in from the fields above.
     pub(super) state: GraphicsPipelineDesc<'static>,
+}
+
+/// The dynamic state of pipelines that set each draw's facing (cull mode, front face).
+pub(super) const FACING_DYNAMIC: [vk::DynamicState; 2] =
+    [vk::DynamicState::CULL_MODE, vk::DynamicState::FRONT_FACE];
+
+impl PipelineRecipe {
+    /// `shader`'s `vs_main` and `fs_main` over the scene's vertices, with the frame's
+    /// samples, the built-in SPIR-V and `state`.
+    pub(super) fn scene(
+        shader: &'static ShaderModule,
+        state: GraphicsPipelineDesc<'static>,
+    ) -> Self {
+        Self {
+            shader,
+            vertex: "vs_main",
+            fragment: Some("fs_main"),
+            constants: None,
+            scene_vertices: true,
+            multisampled: true,
+            state,
+        }
+    }
+}
+
+/// A depth test with `compare`, writing the depth when `write`.
+pub(super) fn depth_test(compare: vk::CompareOp, write: bool) -> Option<DepthState> {
+    Some(DepthState { compare, write })
+}
+
+/// The frame's HDR colour as a pipeline's one target, blended `blend`.
+pub(super) fn hdr_target(blend: Blend) -> &'static [(vk::Format, Blend)] {
+    match blend {
+        Blend::Replace => &[(HDR_FORMAT, Blend::Replace)],
+        Blend::Alpha => &[(HDR_FORMAT, Blend::Alpha)],
+        Blend::AlphaTransmittance => &[(HDR_FORMAT, Blend::AlphaTransmittance)],
+        Blend::Add => &[(HDR_FORMAT, Blend::Add)],
+        Blend::Premultiplied => &[(HDR_FORMAT, Blend::Premultiplied)],
+        Blend::Multiply => &[(HDR_FORMAT, Blend::Multiply)],
+    }
+}
+
+/// The state of a pipeline drawn inside the forward pass: `depth` against its depth and
+/// stencil attachment, its HDR colour blended `blend`, the forward pass's dynamic state.
+pub(super) fn forward_pass_state(
+    depth: Option<DepthState>,
+    blend: Blend,
+) -> GraphicsPipelineDesc<'static> {
+    GraphicsPipelineDesc {
+        depth,
+        stencil: Some(vk::StencilOpState::default()),
+        color_attachments: hdr_target(blend),
+        depth_format: Some(DEPTH_FORMAT),
+        extra_dynamic_states: &FORWARD_DYNAMIC,
+        ..Default::default()
+    }
 }
 
 /// What a pass keys its pipelines by: every value that changes the pipeline.

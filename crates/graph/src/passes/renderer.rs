@@ -9,12 +9,12 @@ use super::camera::Camera;
 use super::deferred;
 use super::draw::sample_count;
 use super::floor::FloorPipeline;
-use super::formats::HDR_FORMAT;
 use super::forward::{self, ForwardStep};
 use super::forward_draw::forward_kind;
 use super::frame_plan::{gpu_frame, PreparedFrame};
 use super::frame_resources::{EnvironmentSetup, FrameResources};
 use super::gpu_types::{GpuLight, MAX_LIGHTS};
+use super::image_pass::Average;
 use super::lights::LightDesc;
 use super::pipelines::AnyKey;
 use super::scene::{GpuScene, SceneLayout};
@@ -31,7 +31,6 @@ use super::{aov, floor, image_pass, shadow_projection, skybox, AovTargets};
 use crate::error::GraphError;
 use crate::graph::Graph;
 use crate::handle::{Handle, Image};
-use crate::resource::ImageInfo;
 use crate::textures::EnvironmentMaps;
 use ash::vk;
 use ashlight_device::Context;
@@ -255,17 +254,12 @@ impl LightingRenderer {
         if samples == 1 {
             return Ok(hdr);
         }
-        // The resolve, as a compute pass (resolve.wgsl says why); it reads 4 samples.
         debug_assert_eq!(samples, 4, "resolve.wgsl averages exactly 4 samples");
-        let (w, h) = (frame.extent.width, frame.extent.height);
-        let resolved = ImageInfo::d2("hdr resolved", HDR_FORMAT, w, h);
-        Ok(image_pass::add(
+        Ok(image_pass::average(
             graph,
             r,
-            "resolve",
-            (hdr, resolved),
-            |p| &p.resolve,
-            Vec::new(),
+            hdr,
+            (Average::Resolve, frame.extent),
         ))
     }
 
@@ -312,15 +306,7 @@ impl LightingRenderer {
         hdr: Handle<Image>,
         small: vk::Extent2D,
     ) -> Handle<Image> {
-        let target = ImageInfo::d2("hdr downsampled", HDR_FORMAT, small.width, small.height);
-        image_pass::add(
-            graph,
-            &self.resources,
-            "downsample",
-            (hdr, target),
-            |p| &p.downsample,
-            Vec::new(),
-        )
+        image_pass::average(graph, &self.resources, hdr, (Average::Downsample, small))
     }
 
     /// The region of `frame`'s HDR image its draws can cover (their projected bounds, one

@@ -6,12 +6,12 @@
 //! viewer orbiting the camera or a host rendering frame after frame does. Each frame slot
 //! has images of its own.
 
-use super::draw::draw_indexed;
+use super::draw::{draw_indexed, first_level};
 use super::formats::SHADOW_FORMAT;
 use super::frame_resources::FrameResources;
 use super::gpu_types::GpuLight;
 use super::lights::{directional_shadow, point_shadow, spot_shadow, LightDesc, LightKind};
-use super::pipelines::{PipelineKey, PipelineRecipe};
+use super::pipelines::{depth_test, PipelineKey, PipelineRecipe};
 use super::scene::{GpuScene, SceneLayout};
 use super::scene_set::SceneSet;
 use super::settings::ShadowSettings;
@@ -22,8 +22,7 @@ use crate::pass_context::PassContext;
 use crate::resource::ImportedImage;
 use ash::vk;
 use ashlight_device::{
-    Access, Context, DepthBias, DepthState, GraphicsPipelineDesc, ImageDesc, ImageKind,
-    ShaderStages,
+    Access, Context, DepthBias, GraphicsPipelineDesc, ImageDesc, ImageKind, ShaderStages,
 };
 use ashlight_shaders::builtin;
 use glam::Mat4;
@@ -338,25 +337,21 @@ pub(super) struct ShadowDepthPipeline;
 impl PipelineKey for ShadowDepthPipeline {
     fn recipe(&self) -> PipelineRecipe {
         PipelineRecipe {
-            shader: &builtin::SHADOW_DEPTH,
-            vertex: "vs_main",
             fragment: None,
-            constants: None,
-            scene_vertices: true,
             multisampled: false,
-            state: GraphicsPipelineDesc {
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::LESS_OR_EQUAL,
-                    write: true,
-                }),
-                depth_bias: Some(DepthBias {
-                    constant: 0.0,
-                    slope: 0.0,
-                }),
-                depth_format: Some(SHADOW_FORMAT),
-                extra_dynamic_states: &[vk::DynamicState::DEPTH_BIAS],
-                ..Default::default()
-            },
+            ..PipelineRecipe::scene(
+                &builtin::SHADOW_DEPTH,
+                GraphicsPipelineDesc {
+                    depth: depth_test(vk::CompareOp::LESS_OR_EQUAL, true),
+                    depth_bias: Some(DepthBias {
+                        constant: 0.0,
+                        slope: 0.0,
+                    }),
+                    depth_format: Some(SHADOW_FORMAT),
+                    extra_dynamic_states: &[vk::DynamicState::DEPTH_BIAS],
+                    ..Default::default()
+                },
+            )
         }
     }
 }
@@ -391,13 +386,7 @@ fn add_clear(graph: &mut Graph<'_>, name: &str, target: Handle<Image>) -> Handle
     let h = pass.transfer_dst(target);
     pass.execute(move |pc| {
         let image = pc.image(h)?;
-        let range = vk::ImageSubresourceRange {
-            aspect_mask: vk::ImageAspectFlags::DEPTH,
-            base_mip_level: 0,
-            level_count: 1,
-            base_array_layer: 0,
-            layer_count: vk::REMAINING_ARRAY_LAYERS,
-        };
+        let range = first_level(vk::ImageAspectFlags::DEPTH, vk::REMAINING_ARRAY_LAYERS);
         // SAFETY: the image is in TRANSFER_DST_OPTIMAL (the pass declared it).
         unsafe {
             pc.device().cmd_clear_depth_stencil_image(

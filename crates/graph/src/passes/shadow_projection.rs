@@ -4,16 +4,15 @@
 //! Light k owns stencil bit 1<<k, so a pixel is darkened at most once per light, and only
 //! on receiver pixels (bit 0x80, set by the forward draws of receivers).
 
-use super::draw::draw_indexed;
-use super::formats::{DEPTH_FORMAT, HDR_FORMAT};
+use super::draw::{draw_indexed, set_bias_and_stencil};
 use super::lights::{planar_shadow_allowed, planar_shadow_matrix, LightDesc};
-use super::pipelines::{PipelineKey, PipelineRecipe, FORWARD_DYNAMIC};
+use super::pipelines::{depth_test, forward_pass_state, PipelineKey, PipelineRecipe};
 use super::scene_set::SceneSet;
 use super::settings::LightingSettings;
 use crate::error::GraphError;
 use crate::pass_context::PassContext;
 use ash::vk;
-use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc};
+use ashlight_device::Blend;
 use ashlight_shaders::builtin;
 use glam::Vec4;
 
@@ -27,25 +26,13 @@ pub(super) struct PlanarPipeline;
 
 impl PipelineKey for PlanarPipeline {
     fn recipe(&self) -> PipelineRecipe {
-        PipelineRecipe {
-            shader: &builtin::PLANAR_SHADOW,
-            vertex: "vs_main",
-            fragment: Some("fs_main"),
-            constants: None,
-            scene_vertices: true,
-            multisampled: true,
-            state: GraphicsPipelineDesc {
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::LESS_OR_EQUAL,
-                    write: false,
-                }),
-                stencil: Some(vk::StencilOpState::default()),
-                color_attachments: &[(HDR_FORMAT, Blend::Alpha)],
-                depth_format: Some(DEPTH_FORMAT),
-                extra_dynamic_states: &FORWARD_DYNAMIC,
-                ..Default::default()
-            },
-        }
+        PipelineRecipe::scene(
+            &builtin::PLANAR_SHADOW,
+            forward_pass_state(
+                depth_test(vk::CompareOp::LESS_OR_EQUAL, false),
+                Blend::Alpha,
+            ),
+        )
     }
 }
 
@@ -79,18 +66,14 @@ pub(super) fn record(
         d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw());
         d.cmd_set_cull_mode(pc.cmd, vk::CullModeFlags::NONE);
         d.cmd_set_front_face(pc.cmd, vk::FrontFace::COUNTER_CLOCKWISE);
-        d.cmd_set_depth_bias_enable(pc.cmd, false);
-        d.cmd_set_stencil_test_enable(pc.cmd, true);
-        d.cmd_set_stencil_op(
-            pc.cmd,
-            faces,
-            vk::StencilOp::KEEP,
-            vk::StencilOp::INVERT,
-            vk::StencilOp::KEEP,
-            vk::CompareOp::EQUAL,
-        );
         d.cmd_set_stencil_reference(pc.cmd, faces, 0x80);
     }
+    set_bias_and_stencil(
+        pc,
+        false,
+        true,
+        (vk::StencilOp::INVERT, vk::CompareOp::EQUAL),
+    );
     let opacity = settings.shadows.planar_opacity.clamp(0.0, 1.0);
     let scene = set.scene;
     let mut planes: Vec<Vec4> = scene

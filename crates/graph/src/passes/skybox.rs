@@ -2,14 +2,13 @@
 //! plane, drawn inside the forward pass after the opaque draws so that the depth test keeps
 //! it behind them.
 
-use super::draw::bind_graphics;
-use super::formats::{DEPTH_FORMAT, HDR_FORMAT};
-use super::pipelines::{PipelineKey, PipelineRecipe, FORWARD_DYNAMIC};
+use super::draw::{bind_graphics, set_bias_and_stencil};
+use super::pipelines::{depth_test, forward_pass_state, PipelineKey, PipelineRecipe};
 use super::scene_set::SceneSet;
 use crate::error::GraphError;
 use crate::pass_context::PassContext;
 use ash::vk;
-use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc};
+use ashlight_device::Blend;
 use ashlight_shaders::builtin;
 
 /// The skybox's pipeline (skybox.wgsl): at the far plane, behind what the depth holds.
@@ -19,23 +18,14 @@ pub(super) struct SkyboxPipeline;
 impl PipelineKey for SkyboxPipeline {
     fn recipe(&self) -> PipelineRecipe {
         PipelineRecipe {
-            shader: &builtin::SKYBOX,
-            vertex: "vs_main",
-            fragment: Some("fs_main"),
-            constants: None,
             scene_vertices: false,
-            multisampled: true,
-            state: GraphicsPipelineDesc {
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::LESS_OR_EQUAL,
-                    write: false,
-                }),
-                stencil: Some(vk::StencilOpState::default()),
-                color_attachments: &[(HDR_FORMAT, Blend::Replace)],
-                depth_format: Some(DEPTH_FORMAT),
-                extra_dynamic_states: &FORWARD_DYNAMIC,
-                ..Default::default()
-            },
+            ..PipelineRecipe::scene(
+                &builtin::SKYBOX,
+                forward_pass_state(
+                    depth_test(vk::CompareOp::LESS_OR_EQUAL, false),
+                    Blend::Replace,
+                ),
+            )
         }
     }
 }
@@ -53,22 +43,17 @@ pub(super) fn record(
         set.resources.pipelines.get(SkyboxPipeline, samples)?,
         viewport,
     );
+    set_bias_and_stencil(
+        pc,
+        false,
+        false,
+        (vk::StencilOp::KEEP, vk::CompareOp::ALWAYS),
+    );
     let d = pc.device();
-    let faces = vk::StencilFaceFlags::FRONT_AND_BACK;
-    // SAFETY: recording inside the forward pass; these states are dynamic in the skybox
+    // SAFETY: recording inside the forward pass; the cull mode is dynamic in the skybox
     // pipeline, which draws three vertices from the vertex index.
     unsafe {
         d.cmd_set_cull_mode(pc.cmd, vk::CullModeFlags::NONE);
-        d.cmd_set_depth_bias_enable(pc.cmd, false);
-        d.cmd_set_stencil_test_enable(pc.cmd, false);
-        d.cmd_set_stencil_op(
-            pc.cmd,
-            faces,
-            vk::StencilOp::KEEP,
-            vk::StencilOp::KEEP,
-            vk::StencilOp::KEEP,
-            vk::CompareOp::ALWAYS,
-        );
         d.cmd_draw(pc.cmd, 3, 1, 0, 0);
     }
     Ok(())

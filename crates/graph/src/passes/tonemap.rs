@@ -8,10 +8,11 @@
 //! cleared to it, and the shader maps only the region — writing that same value for the
 //! texels inside it that hold the clear colour, so that no seam can tell the two apart.
 
+use super::draw::first_level;
 use super::formats::LDR_FORMAT;
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
-use super::image_pass::{self, ImageDispatch, ImagePipeline};
+use super::image_pass::{self, ImageJob, ImagePipeline};
 use super::scene::GpuScene;
 use super::screen::screen_rect;
 use super::settings::Tonemap;
@@ -20,7 +21,6 @@ use crate::graph::{Graph, PassKind};
 use crate::handle::{Handle, Image};
 use crate::resource::ImageInfo;
 use ash::vk;
-use ashlight_device::ShaderStages;
 use glam::DVec3;
 
 /// Where the tone-map pass writes.
@@ -168,26 +168,13 @@ pub(super) fn add<'a>(
     push.origin = [drawn.rect.offset.x as u32, drawn.rect.offset.y as u32];
     push.background_texel = texel;
     push.background = background;
-    let push: Vec<u32> = bytemuck::cast_slice(&[push]).to_vec();
-    let region = drawn.rect.extent;
-    let mut pass = graph.add_pass("tonemap", PassKind::Compute);
-    pass.sampled(hdr, ShaderStages::COMPUTE);
-    let target = pass.storage_read_write(target, ShaderStages::COMPUTE);
-    pass.execute(move |pc| {
-        let (src, dst) = (pc.image(hdr)?, pc.image(target)?);
-        image_pass::dispatch(
-            pc,
-            resources,
-            &ImageDispatch {
-                select,
-                source: src.view,
-                target: dst.view,
-                extent: region,
-                push: &push,
-            },
-        )
-    });
-    target
+    let job = ImageJob {
+        select,
+        push: bytemuck::cast_slice(&[push]).to_vec(),
+        region: Some(drawn.rect.extent),
+        keep: true,
+    };
+    image_pass::add_into(graph, resources, "tonemap", (hdr, target), job)
 }
 
 /// Adds a new image `info` cleared to `background` (the mapped colour every texel outside
@@ -198,13 +185,7 @@ fn add_background(graph: &mut Graph<'_>, info: ImageInfo, background: [f32; 4]) 
     let target = clear.transfer_dst(target);
     clear.execute(move |pc| {
         let image = pc.image(target)?;
-        let range = vk::ImageSubresourceRange {
-            aspect_mask: vk::ImageAspectFlags::COLOR,
-            base_mip_level: 0,
-            level_count: 1,
-            base_array_layer: 0,
-            layer_count: 1,
-        };
+        let range = first_level(vk::ImageAspectFlags::COLOR, 1);
         let value = vk::ClearColorValue {
             float32: background,
         };

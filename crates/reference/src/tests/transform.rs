@@ -22,6 +22,14 @@ fn s1_2_rotation_worked_example() {
     assert!(rotation(DVec3::ZERO, 1.0).is_err());
 }
 
+/// S1.3's third example: the view from (0, 10, 0) looking down at the origin.
+const LOOKING_DOWN_FROM_10: [[f64; 4]; 4] = [
+    [1., 0., 0., 0.],
+    [0., 0., -1., 0.],
+    [0., 1., 0., -10.],
+    [0., 0., 0., 1.],
+];
+
 #[test]
 fn s1_3_look_at_worked_examples() {
     let v = look_at(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y).unwrap();
@@ -62,32 +70,14 @@ fn s1_3_look_at_worked_examples() {
         DVec3::new(0.0, 0.0, -1.0),
     )
     .unwrap();
-    close_rows(
-        &v,
-        [
-            [1., 0., 0., 0.],
-            [0., 0., -1., 0.],
-            [0., 1., 0., -10.],
-            [0., 0., 0., 1.],
-        ],
-        1e-12,
-    );
+    close_rows(&v, LOOKING_DOWN_FROM_10, 1e-12);
 }
 
 #[test]
 fn s1_3_look_at_parallel_up_edge_case() {
     // Looking straight down with up = y: replaced by (0,0,-1), giving the third example.
     let v = look_at(DVec3::new(0.0, 10.0, 0.0), DVec3::ZERO, DVec3::Y).unwrap();
-    close_rows(
-        &v,
-        [
-            [1., 0., 0., 0.],
-            [0., 0., -1., 0.],
-            [0., 1., 0., -10.],
-            [0., 0., 0., 1.],
-        ],
-        1e-12,
-    );
+    close_rows(&v, LOOKING_DOWN_FROM_10, 1e-12);
     assert!(look_at(DVec3::ONE, DVec3::ONE, DVec3::Y).is_err());
 }
 

@@ -3,7 +3,7 @@
 //! transmittance (the overlay read once, and only over the overlay's region) and the range
 //! of shading groups it shows (as depth and stencil; groups.rs).
 
-use super::full_screen::{DeferredFrame, DeferredInputs, FullScreen};
+use super::full_screen::{full_screen_recipe, DeferredFrame, DeferredInputs, FullScreen};
 use super::groups::GroupStencil;
 use crate::error::GraphError;
 use crate::graph::{Graph, LoadOp, PassKind};
@@ -18,7 +18,6 @@ use crate::passes::specialization::ForwardConstants;
 use crate::resource::ImageInfo;
 use ash::vk;
 use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc, ShaderStages};
-use ashlight_shaders::builtin;
 
 /// The classification's pipeline (deferred.wgsl `fs_classify`), one sample per pixel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -40,14 +39,10 @@ impl PipelineKey for ClassifyPipeline {
             self.surface_passes,
             self.group_bits,
         );
-        PipelineRecipe {
-            shader: &builtin::DEFERRED,
-            vertex: "vs_fullscreen",
-            fragment: Some("fs_classify"),
-            constants: Some(values),
-            scene_vertices: false,
-            multisampled: false,
-            state: GraphicsPipelineDesc {
+        full_screen_recipe(
+            "fs_classify",
+            values,
+            GraphicsPipelineDesc {
                 // Each pixel's range of shading groups as depth (the lowest's code) and
                 // stencil (the highest, and the count of surfaces).
                 depth: Some(DepthState {
@@ -71,7 +66,7 @@ impl PipelineKey for ClassifyPipeline {
                 depth_format: Some(GROUP_RANGE_FORMAT),
                 ..Default::default()
             },
-        }
+        )
     }
 }
 
@@ -110,10 +105,7 @@ pub(super) fn add<'a>(
         let inputs = DeferredInputs {
             shadow_views: None,
             visibility: pc.image(visibility)?.view,
-            overlay: match overlay {
-                Some(overlay) => pc.image(overlay)?.view,
-                None => super::overlay::blank_view(set.resources)?,
-            },
+            overlay: super::overlay::view_or_blank(pc, set.resources, overlay)?,
             transmittance: None,
         };
         record(pc, set, &frame, &inputs)

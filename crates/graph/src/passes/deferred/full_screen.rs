@@ -6,12 +6,14 @@ use super::groups::GroupStencil;
 use crate::error::GraphError;
 use crate::pass_context::PassContext;
 use crate::passes::draw::set_viewport;
-use crate::passes::pipelines::PipelineKey;
+use crate::passes::pipelines::{PipelineKey, PipelineRecipe};
 use crate::passes::scene_set::{image_info, SceneSet};
 use crate::passes::screen::NdcBounds;
 use crate::passes::settings::LightingSettings;
 use crate::passes::specialization::FrameConstants;
 use ash::vk;
+use ashlight_device::GraphicsPipelineDesc;
+use ashlight_shaders::builtin;
 use bytemuck::{Pod, Zeroable};
 use std::sync::Arc;
 
@@ -30,6 +32,23 @@ pub(super) struct DeferredPush {
     pub(super) surface: u32,
     /// WGSL rounds the struct up to 16 bytes.
     _pad: [u32; 3],
+}
+
+/// A one-sample pipeline of deferred.wgsl: `vs_fullscreen` (no vertex buffer) and
+/// `fragment`, specialized for `constants`, with `state`.
+pub(super) fn full_screen_recipe(
+    fragment: &'static str,
+    constants: Vec<(&'static str, f64)>,
+    state: GraphicsPipelineDesc<'static>,
+) -> PipelineRecipe {
+    PipelineRecipe {
+        vertex: "vs_fullscreen",
+        fragment: Some(fragment),
+        constants: Some(constants),
+        scene_vertices: false,
+        multisampled: false,
+        ..PipelineRecipe::scene(&builtin::DEFERRED, state)
+    }
 }
 
 /// What recording the deferred shading passes needs of the frame.

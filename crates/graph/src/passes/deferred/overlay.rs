@@ -8,9 +8,10 @@ use super::groups::has_overlay;
 use crate::error::GraphError;
 use crate::graph::{Graph, LoadOp, PassKind};
 use crate::handle::{Handle, Image};
+use crate::pass_context::PassContext;
 use crate::passes::draw::blended_back_to_front;
 use crate::passes::formats::{DEFERRED_DEPTH_FORMAT, HDR_FORMAT};
-use crate::passes::forward_draw::{ForwardDraw, ForwardState};
+use crate::passes::forward_draw::{ForwardDraw, ForwardState, ForwardTarget};
 use crate::passes::frame_plan::PreparedFrame;
 use crate::passes::frame_resources::FrameResources;
 use crate::passes::scene::{GpuScene, SceneLayout};
@@ -65,18 +66,15 @@ pub(super) fn add<'a>(
     pass.depth_sampled(cubes, ShaderStages::GRAPHICS);
     let overlay = pass.color_attachment(overlay, LoadOp::Clear([0.0, 0.0, 0.0, 1.0]));
     pass.depth_read_only(region_depth);
+    let target = ForwardTarget {
+        settings,
+        forward,
+        viewport,
+        overlay: true,
+        receivers: false,
+    };
     pass.execute(move |pc| {
-        let views = (pc.image(maps)?.view, pc.image(cubes)?.view);
-        set.bind(pc, Some(views))?;
-        let draws = ForwardDraw {
-            set,
-            views,
-            settings: &settings,
-            forward,
-            viewport,
-            overlay: true,
-            receivers: false,
-        };
+        let draws = ForwardDraw::bind(pc, set, (maps, cubes), target)?;
         let mut state = ForwardState::default();
         for i in blended_back_to_front(set.scene, view_from_world) {
             draws.draw(pc, i, &mut state)?;
@@ -118,11 +116,7 @@ fn add_depth_copy(
             },
             dst_subresource: layers,
             dst_offset: vk::Offset3D::default(),
-            extent: vk::Extent3D {
-                width: w,
-                height: h,
-                depth: 1,
-            },
+            extent: vk::Extent3D::default().width(w).height(h).depth(1),
         };
         // SAFETY: recording outside rendering; both images are in the layouts the pass
         // declared (TRANSFER_SRC_OPTIMAL, TRANSFER_DST_OPTIMAL), have the same format and
@@ -188,4 +182,17 @@ pub(super) fn blank_view(resources: &FrameResources) -> Result<vk::ImageView, Gr
             what: "a deferred frame".into(),
             detail: "recorded before prepare_frame made its blank overlay".into(),
         })
+}
+
+/// The view a deferred pass binds as the overlay: `overlay`'s, or the blank stand-in's in a
+/// frame without one.
+pub(super) fn view_or_blank(
+    pc: &PassContext<'_>,
+    resources: &FrameResources,
+    overlay: Option<Handle<Image>>,
+) -> Result<vk::ImageView, GraphError> {
+    match overlay {
+        Some(overlay) => Ok(pc.image(overlay)?.view),
+        None => blank_view(resources),
+    }
 }

@@ -5,7 +5,7 @@
 //! surfaces, only where the classification counted more.
 
 use super::classify::Classified;
-use super::full_screen::{DeferredFrame, DeferredInputs, FullScreen};
+use super::full_screen::{full_screen_recipe, DeferredFrame, DeferredInputs, FullScreen};
 use super::groups::{group_depth, opaque_draws_by_group, surface_tests};
 use crate::error::GraphError;
 use crate::graph::{Graph, LoadOp, PassKind};
@@ -20,7 +20,6 @@ use crate::passes::screen::screen_rect;
 use crate::passes::specialization::{ForwardConstants, FrameConstants};
 use ash::vk;
 use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc, ShaderStages};
-use ashlight_shaders::builtin;
 
 /// A shading group's pipeline (deferred.wgsl `fs_shade`), compiled for the frame's and the
 /// group material's constants.
@@ -33,18 +32,12 @@ pub(super) struct ShadePipeline {
 
 impl PipelineKey for ShadePipeline {
     fn recipe(&self) -> PipelineRecipe {
-        PipelineRecipe {
-            shader: &builtin::DEFERRED,
-            vertex: "vs_fullscreen",
-            fragment: Some("fs_shade"),
-            // The shading passes do not read the stencil layout: its default.
-            constants: Some(
-                self.constants
-                    .deferred_values(false, self.surface_passes, false),
-            ),
-            scene_vertices: false,
-            multisampled: false,
-            state: GraphicsPipelineDesc {
+        // The shading passes do not read the stencil layout: its default.
+        full_screen_recipe(
+            "fs_shade",
+            self.constants
+                .deferred_values(false, self.surface_passes, false),
+            GraphicsPipelineDesc {
                 // A group's pass: its code against the lowest and its stencil reference
                 // against the pixel's value on the bits the mask keeps (all three dynamic:
                 // groups.rs `surface_tests`).
@@ -70,7 +63,7 @@ impl PipelineKey for ShadePipeline {
                 ],
                 ..Default::default()
             },
-        }
+        )
     }
 
     fn creation_cost(&self) -> u32 {
@@ -137,10 +130,7 @@ pub(super) fn add<'a>(
         let inputs = DeferredInputs {
             shadow_views: Some((pc.image(maps)?.view, pc.image(cubes)?.view)),
             visibility: pc.image(visibility)?.view,
-            overlay: match overlay {
-                Some(overlay) => pc.image(overlay)?.view,
-                None => super::overlay::blank_view(set.resources)?,
-            },
+            overlay: super::overlay::view_or_blank(pc, set.resources, overlay)?,
             transmittance: Some(pc.image(transmittance)?.view),
         };
         record(pc, set, &frame, &inputs)

@@ -7,11 +7,11 @@ use crate::handle::{Handle, Image};
 use crate::pass_context::PassContext;
 use crate::passes::draw::{bind_graphics, draw_indexed, set_facing};
 use crate::passes::formats::{DEFERRED_DEPTH_FORMAT, VISIBILITY_FORMAT};
-use crate::passes::pipelines::{PipelineKey, PipelineRecipe};
+use crate::passes::pipelines::{depth_test, PipelineKey, PipelineRecipe, FACING_DYNAMIC};
 use crate::passes::scene_set::SceneSet;
 use crate::resource::ImageInfo;
 use ash::vk;
-use ashlight_device::{Blend, DepthState, GraphicsPipelineDesc};
+use ashlight_device::{Blend, GraphicsPipelineDesc};
 use ashlight_shaders::builtin;
 
 /// The visibility pass's pipeline (visibility.wgsl), multisampled.
@@ -20,24 +20,16 @@ pub(super) struct VisibilityPipeline;
 
 impl PipelineKey for VisibilityPipeline {
     fn recipe(&self) -> PipelineRecipe {
-        PipelineRecipe {
-            shader: &builtin::VISIBILITY,
-            vertex: "vs_main",
-            fragment: Some("fs_main"),
-            constants: None,
-            scene_vertices: true,
-            multisampled: true,
-            state: GraphicsPipelineDesc {
-                depth: Some(DepthState {
-                    compare: vk::CompareOp::LESS,
-                    write: true,
-                }),
+        PipelineRecipe::scene(
+            &builtin::VISIBILITY,
+            GraphicsPipelineDesc {
+                depth: depth_test(vk::CompareOp::LESS, true),
                 color_attachments: &[(VISIBILITY_FORMAT, Blend::Replace)],
                 depth_format: Some(DEFERRED_DEPTH_FORMAT),
-                extra_dynamic_states: &[vk::DynamicState::CULL_MODE, vk::DynamicState::FRONT_FACE],
+                extra_dynamic_states: &FACING_DYNAMIC,
                 ..Default::default()
             },
-        }
+        )
     }
 }
 
