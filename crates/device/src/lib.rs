@@ -28,8 +28,11 @@ mod commands;
 mod context;
 mod debug;
 mod deferred;
+mod device_setup;
 mod error;
+mod external;
 mod format;
+mod instance;
 mod live;
 mod pipeline;
 pub mod pipeline_cache;
@@ -45,14 +48,14 @@ pub mod testing;
 mod transfer;
 
 pub use access::{buffer_barrier, image_barrier, Access, AccessInfo, ShaderStages};
-pub use context::{
-    enumerate_adapters, Context, ContextDesc, DeviceCapabilities, ExternalDevice,
-    ExternalSubmission, Ownership, QueueInfo,
-};
+pub use context::{Context, ContextDesc};
 pub use debug::{validation_from_env, ValidationCounters};
 pub use deferred::GPU_TIMEOUT;
+pub use device_setup::{DeviceCapabilities, QueueInfo};
 pub use error::{DeviceError, Result};
+pub use external::{ExternalDevice, ExternalSubmission};
 pub use format::{aspect_of, has_stencil, is_depth, FormatInfo};
+pub use instance::{enumerate_adapters, Ownership};
 pub use live::{LiveObjects, ObjectKind};
 pub use pipeline::{
     Blend, DepthBias, DepthState, GraphicsPipelineDesc, Pipeline, PipelineLayout, SetLayoutDesc,

@@ -19,6 +19,7 @@ mod handle;
 mod option_enum;
 mod pass_context;
 pub mod passes;
+mod persistent;
 pub mod pipeline_cache;
 mod plan;
 mod rendering;
@@ -31,6 +32,7 @@ pub use executor::{Executor, FrameOutputs, PassTiming, PoolStats};
 pub use graph::{Graph, LoadOp, PassBuilder, PassKind};
 pub use handle::{Buffer, Handle, Image, ResourceId, ResourceType};
 pub use pass_context::{PassContext, ResolvedBuffer, ResolvedImage};
+pub use persistent::{Persisted, PersistentImages, PersistentRequest};
 pub use plan::{
     CompiledGraph, Plan, PlannedBarrier, PlannedColor, PlannedDepth, PlannedPass, PlannedResource,
     Slot, SlotDesc,

@@ -19,14 +19,13 @@ use crate::error::GraphError;
 use crate::graph::{Graph, LoadOp, PassKind};
 use crate::handle::{Handle, Image};
 use crate::pass_context::PassContext;
-use crate::resource::ImportedImage;
+use crate::persistent::{PersistentImages, PersistentRequest};
 use ash::vk;
 use ashlight_device::{
     Access, Context, DepthBias, GraphicsPipelineDesc, ImageDesc, ImageKind, ShaderStages,
 };
 use ashlight_shaders::builtin;
 use glam::Mat4;
-use std::sync::{Mutex, MutexGuard};
 
 /// A shadow map a light renders, planned on the CPU.
 #[derive(Clone, Debug)]
@@ -120,7 +119,7 @@ const SAMPLED: Access = Access::DepthSampledRead(ShaderStages::GRAPHICS);
 /// What a frame's shadow maps depend on besides the images' shape (compared apart): equal
 /// keys draw identical maps into images of one shape.
 #[derive(Clone, Debug, PartialEq)]
-struct ShadowKey {
+pub(super) struct ShadowKey {
     /// [`GpuScene::id`]: the casters, where they are, which cast.
     scene: u64,
     map_size: u32,
@@ -150,110 +149,49 @@ impl ShadowKey {
     }
 }
 
-/// The two images and their edge lengths (1 where no light uses them).
-struct ShadowImages {
-    maps: ashlight_device::Image,
-    cubes: ashlight_device::Image,
-    /// (map size, 2D layers, cubes) they were made for.
-    shape: (u32, u32, u32),
-}
+/// The kept shadow maps (docs/architecture.md: the graph's persistent images): per frame
+/// slot, the 2D map array and the cube array, and what they hold.
+pub(super) type ShadowCache = PersistentImages<ShadowKey, (u32, u32, u32)>;
 
-impl ShadowImages {
-    fn new(ctx: &Context, shape: (u32, u32, u32)) -> Result<Self, GraphError> {
-        let (size, layers_2d, cubes) = shape;
-        let edge = |used: u32| if used > 0 { size } else { 1 };
-        let image = |name: &str, used: u32, layers: u32, kind| {
-            ashlight_device::Image::new(
-                ctx,
-                &ImageDesc {
-                    array_layers: layers,
-                    kind,
-                    ..ImageDesc::d2(
-                        name,
-                        SHADOW_FORMAT,
-                        edge(used),
-                        edge(used),
-                        vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
-                            | vk::ImageUsageFlags::SAMPLED
-                            | vk::ImageUsageFlags::TRANSFER_DST,
-                    )
-                },
-            )
-        };
-        Ok(Self {
-            maps: image(
-                "shadow maps",
-                layers_2d,
-                layers_2d.max(1),
-                ImageKind::D2Array,
-            )?,
-            cubes: image(
-                "shadow cubes",
-                cubes,
-                6 * cubes.max(1),
-                ImageKind::CubeArray,
-            )?,
-            shape,
-        })
-    }
-}
-
-/// The kept shadow maps and what they hold, per frame slot: frames in flight at once use
-/// different slots, and a slot is reused only once its previous frame has finished (the
-/// contract of `LightingRenderer::prepare_frame`), so a frame that redraws a slot's maps
-/// overwrites nothing still in use.
-pub(super) struct ShadowCache {
-    slots: Vec<Mutex<SlotState>>,
-}
-
-#[derive(Default)]
-struct SlotState {
-    images: Option<ShadowImages>,
-    /// What the images hold: set once the frame that drew them has finished.
-    valid: Option<ShadowKey>,
-    /// What the last recorded frame draws into them.
-    pending: Option<ShadowKey>,
-    /// The graph that last imported them: a graph imports a slot's maps once.
-    graph: Option<u32>,
-}
-
-impl ShadowCache {
-    /// A cache for `slots` frame slots.
-    pub(super) fn new(slots: usize) -> Self {
-        Self {
-            slots: (0..slots.max(1)).map(|_| Mutex::default()).collect(),
-        }
-    }
-
-    fn lock(&self, slot: usize) -> MutexGuard<'_, SlotState> {
-        // A panic elsewhere with the lock held leaves nothing half-written that matters:
-        // the keys are replaced whole.
-        self.slots[slot % self.slots.len()]
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner())
-    }
-
-    /// The last frame recorded for `slot` has finished on the GPU: what it drew can be
-    /// reused (a frame that drew nothing leaves what the images hold as it was).
-    pub(super) fn frame_finished(&self, slot: usize) {
-        let mut state = self.lock(slot);
-        if let Some(drawn) = state.pending.take() {
-            state.valid = Some(drawn);
-        }
-    }
-
-    /// Forgets what every slot's images hold (`release`: and frees the images); the next
-    /// frames draw their shadow maps.
-    pub(super) fn forget(&self, release: bool) {
-        for slot in 0..self.slots.len() {
-            let mut state = self.lock(slot);
-            state.valid = None;
-            state.pending = None;
-            if release {
-                state.images = None;
-            }
-        }
-    }
+/// The 2D map array and the cube array for `(map size, 2D layers, cubes)` (edge 1 and one
+/// layer or cube where no light uses them).
+fn shadow_images(
+    ctx: &Context,
+    (size, layers_2d, cubes): (u32, u32, u32),
+) -> Result<Vec<ashlight_device::Image>, GraphError> {
+    let edge = |used: u32| if used > 0 { size } else { 1 };
+    let image = |name: &str, used: u32, layers: u32, kind| {
+        ashlight_device::Image::new(
+            ctx,
+            &ImageDesc {
+                array_layers: layers,
+                kind,
+                ..ImageDesc::d2(
+                    name,
+                    SHADOW_FORMAT,
+                    edge(used),
+                    edge(used),
+                    vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+                        | vk::ImageUsageFlags::SAMPLED
+                        | vk::ImageUsageFlags::TRANSFER_DST,
+                )
+            },
+        )
+    };
+    Ok(vec![
+        image(
+            "shadow maps",
+            layers_2d,
+            layers_2d.max(1),
+            ImageKind::D2Array,
+        )?,
+        image(
+            "shadow cubes",
+            cubes,
+            6 * cubes.max(1),
+            ImageKind::CubeArray,
+        )?,
+    ])
 }
 
 /// Adds the frame's shadow passes (none when the last finished frame of its slot drew the
@@ -269,34 +207,18 @@ pub(super) fn add<'a>(
     let key = ShadowKey::of(plan, scene);
     // The images' shape is not part of the key: new images hold nothing to reuse.
     let shape = (key.map_size, plan.layers_2d, plan.cubes);
-    let mut state = cache.lock(slot);
-    if state.graph == Some(graph.id) {
-        return Err(GraphError::OutOfOrder {
-            what: "shadow maps".into(),
-            detail: "a graph holds one lit frame per frame slot".into(),
-        });
-    }
-    state.graph = Some(graph.id);
-    if state.images.as_ref().is_none_or(|i| i.shape != shape) {
-        // Images a frame in flight still uses are destroyed once it has finished.
-        state.images = Some(ShadowImages::new(&resources.ctx, shape)?);
-        state.valid = None;
-    }
-    let reuse = state.valid.as_ref() == Some(&key);
-    let images = state.images.as_ref().expect("made above");
-    // Redrawn maps start from nothing: the slot's previous frame has finished.
-    let before = if reuse { SAMPLED } else { Access::Nothing };
-    let mut maps = graph.import_image(ImportedImage::from_image(&images.maps, before, SAMPLED));
-    let mut cubes = graph.import_image(ImportedImage::from_image(&images.cubes, before, SAMPLED));
-    if reuse {
+    let request = PersistentRequest {
+        slot,
+        key,
+        shape,
+        access: SAMPLED,
+    };
+    let kept = graph.import_persistent(cache, request, || shadow_images(&resources.ctx, shape))?;
+    let (mut maps, mut cubes) = (kept.images[0], kept.images[1]);
+    if kept.kept {
         tracing::trace!("shadow maps unchanged: the last frame's are sampled");
         return Ok((maps, cubes));
     }
-    // Until this frame has finished, the images hold nothing anyone can reuse.
-    state.valid = None;
-    state.pending = Some(key);
-    drop(state);
-
     let set = SceneSet::graphics(resources, scene, 0);
     for job in &plan.jobs {
         add_job(graph, job, set, plan.bias, (&mut maps, &mut cubes));
