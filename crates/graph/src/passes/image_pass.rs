@@ -5,19 +5,18 @@
 
 use super::formats::HDR_FORMAT;
 use super::frame_resources::FrameResources;
-use super::image_pipelines::{
-    ImagePassPipeline, ImagePipelines, IMAGE_PASS_SOURCE, IMAGE_PASS_TARGET,
-};
+use super::image_pipelines::ImagePipelines;
 use crate::error::GraphError;
 use crate::graph::{Graph, PassKind};
 use crate::handle::{Handle, Image};
 use crate::pass_context::PassContext;
 use crate::resource::ImageInfo;
+use crate::textures::compute::{Descriptor, Kernel};
 use ash::vk;
 use ashlight_device::ShaderStages;
 
 /// Picks an image pass's pipeline.
-pub(super) type ImagePipeline = fn(&ImagePipelines) -> &ImagePassPipeline;
+pub(super) type ImagePipeline = fn(&ImagePipelines) -> &Kernel;
 
 /// What one dispatch of an image pass binds and pushes.
 pub(super) struct ImageDispatch<'a> {
@@ -116,65 +115,26 @@ pub(super) fn average<'a>(
     add(graph, resources, name, (hdr, target), select, Vec::new())
 }
 
-/// Binds the pipeline, pushes its two images and constants, and dispatches 8×8 groups over
-/// the extent. The pass must have declared the source sampled and the target a storage
-/// image.
+/// Binds the kernel with its two images and constants and dispatches it over the extent.
+/// The pass must have declared the source sampled and the target a storage image.
 pub(super) fn dispatch(
     pc: &mut PassContext<'_>,
     resources: &FrameResources,
     job: &ImageDispatch<'_>,
 ) -> Result<(), GraphError> {
-    let push_fns = resources.push_descriptor_fns()?;
-    let chosen = (job.select)(&resources.image_pipelines);
-    let (pipeline, layout) = (&chosen.pipeline, &chosen.layout);
-    let src = [vk::DescriptorImageInfo {
-        sampler: vk::Sampler::null(),
-        image_view: job.source,
-        image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-    }];
-    let dst = [vk::DescriptorImageInfo {
-        sampler: vk::Sampler::null(),
-        image_view: job.target,
-        image_layout: vk::ImageLayout::GENERAL,
-    }];
-    let writes = [
-        vk::WriteDescriptorSet::default()
-            .dst_binding(IMAGE_PASS_SOURCE)
-            .descriptor_type(vk::DescriptorType::SAMPLED_IMAGE)
-            .image_info(&src),
-        vk::WriteDescriptorSet::default()
-            .dst_binding(IMAGE_PASS_TARGET)
-            .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
-            .image_info(&dst),
+    let kernel = (job.select)(&resources.image_pipelines);
+    // In binding order: IMAGE_PASS_SOURCE, IMAGE_PASS_TARGET (image_pipelines.rs checks).
+    let descriptors = [
+        Descriptor::Sampled(job.source),
+        Descriptor::Storage(job.target),
     ];
-    let d = pc.device();
-    // SAFETY: recording inside a compute pass that declared the source sampled and the
-    // target a storage write, so both are in the layouts named above; the layout's set 0
-    // has these two bindings (checked when the pipelines were made).
-    unsafe {
-        d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw());
-        push_fns.cmd_push_descriptor_set(
-            pc.cmd,
-            vk::PipelineBindPoint::COMPUTE,
-            layout.raw(),
-            0,
-            &writes,
-        );
-        if !job.push.is_empty() {
-            d.cmd_push_constants(
-                pc.cmd,
-                layout.raw(),
-                vk::ShaderStageFlags::COMPUTE,
-                0,
-                bytemuck::cast_slice(job.push),
-            );
-        }
-        d.cmd_dispatch(
-            pc.cmd,
-            job.extent.width.div_ceil(8),
-            job.extent.height.div_ceil(8),
-            1,
-        );
-    }
+    let extent = [job.extent.width, job.extent.height, 1];
+    kernel.dispatch(
+        &resources.ctx,
+        pc.cmd,
+        &descriptors,
+        bytemuck::cast_slice(job.push),
+        extent,
+    );
     Ok(())
 }

@@ -1,10 +1,12 @@
 //! The pipelines of the image-to-image compute passes (image_pass.rs): the MSAA resolve,
-//! supersampling's downsample and the two tone maps, made once with the renderer. Each
-//! shader's set 0 must be what image_pass.rs pushes — checked here, from its reflection.
+//! supersampling's downsample and the two tone maps, made once with the renderer as compute
+//! kernels. Each shader's set 0 must be what image_pass.rs binds — checked here, from its
+//! reflection.
 
 use crate::error::GraphError;
+use crate::textures::compute::Kernel;
 use ash::vk;
-use ashlight_device::{Context, Pipeline, PipelineLayout};
+use ashlight_device::Context;
 use ashlight_shaders::{builtin, EntryPoint, ShaderModule};
 
 /// Where an image pass's shader reads its source (sampled) in set 0.
@@ -12,55 +14,45 @@ pub(super) const IMAGE_PASS_SOURCE: u32 = 0;
 /// Where an image pass's shader writes its target (storage image) in set 0.
 pub(super) const IMAGE_PASS_TARGET: u32 = 1;
 
-/// One image pass's compute pipeline and its layout (push descriptors).
-pub(super) struct ImagePassPipeline {
-    pub(super) layout: PipelineLayout,
-    pub(super) pipeline: Pipeline,
-}
-
-/// Every image pass's pipeline.
+/// Every image pass's pipeline: a compute kernel (textures/compute.rs, which the texture
+/// bakers use too) of a built-in entry point.
 pub(super) struct ImagePipelines {
     /// tonemap.wgsl `main`: 8-bit output.
-    pub(super) tonemap: ImagePassPipeline,
+    pub(super) tonemap: Kernel,
     /// tonemap.wgsl `main_float`: float output.
-    pub(super) tonemap_float: ImagePassPipeline,
+    pub(super) tonemap_float: Kernel,
     /// downsample.wgsl.
-    pub(super) downsample: ImagePassPipeline,
+    pub(super) downsample: Kernel,
     /// resolve.wgsl.
-    pub(super) resolve: ImagePassPipeline,
+    pub(super) resolve: Kernel,
 }
 
 impl ImagePipelines {
     /// Makes the four pipelines.
     pub(super) fn new(ctx: &Context) -> Result<Self, GraphError> {
         Ok(Self {
-            tonemap: ImagePassPipeline::new(ctx, &builtin::TONEMAP, "main")?,
-            tonemap_float: ImagePassPipeline::new(ctx, &builtin::TONEMAP, "main_float")?,
-            downsample: ImagePassPipeline::new(ctx, &builtin::DOWNSAMPLE, "main")?,
-            resolve: ImagePassPipeline::new(ctx, &builtin::RESOLVE, "main")?,
+            tonemap: image_kernel(ctx, &builtin::TONEMAP, "main")?,
+            tonemap_float: image_kernel(ctx, &builtin::TONEMAP, "main_float")?,
+            downsample: image_kernel(ctx, &builtin::DOWNSAMPLE, "main")?,
+            resolve: image_kernel(ctx, &builtin::RESOLVE, "main")?,
         })
     }
 }
 
-impl ImagePassPipeline {
-    /// The pipeline of `module`'s entry point `name`, with a layout of its own (the two
-    /// tone-map entries bind different formats).
-    fn new(ctx: &Context, module: &ShaderModule, name: &str) -> Result<Self, GraphError> {
-        let e = module
-            .entry_point(name)
-            .ok_or_else(|| GraphError::BuiltinShader {
-                shader: module.name.to_string(),
-                detail: format!("no entry point {name:?}"),
-            })?;
-        check_bindings(module, e)?;
-        let single = ShaderModule {
-            name: module.name.clone(),
-            entry_points: std::borrow::Cow::Owned(vec![e.clone()]),
-        };
-        let layout = single.pipeline_layout(ctx, true)?;
-        let pipeline = Pipeline::compute(ctx, &layout, name, e.stage())?;
-        Ok(Self { layout, pipeline })
-    }
+/// The kernel of `module`'s entry point `name`, once its bindings are checked.
+fn image_kernel(
+    ctx: &Context,
+    module: &ShaderModule,
+    name: &'static str,
+) -> Result<Kernel, GraphError> {
+    let e = module
+        .entry_point(name)
+        .ok_or_else(|| GraphError::BuiltinShader {
+            shader: module.name.to_string(),
+            detail: format!("no entry point {name:?}"),
+        })?;
+    check_bindings(module, e)?;
+    Ok(Kernel::specialized(ctx, module, name, &[])?)
 }
 
 /// Checks that entry point `e` binds what image_pass.rs pushes: a sampled image at

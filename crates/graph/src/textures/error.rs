@@ -62,3 +62,25 @@ pub enum TextureError {
     #[error(transparent)]
     Device(#[from] ashlight_device::DeviceError),
 }
+
+/// The render passes that use the texture code's compute kernels (passes/image_pass.rs)
+/// report its errors as theirs.
+impl From<TextureError> for crate::GraphError {
+    fn from(e: TextureError) -> Self {
+        use crate::GraphError as G;
+        match e {
+            TextureError::Device(e) => G::Device(e),
+            TextureError::Shader(e) => G::Shader(*e),
+            TextureError::MissingExtension { what, extension } => {
+                G::MissingExtension { what, extension }
+            }
+            TextureError::MissingEntryPoint { shader, entry } => G::BuiltinShader {
+                shader,
+                detail: format!("no entry point {entry:?}"),
+            },
+            other => G::Scene {
+                detail: other.to_string(),
+            },
+        }
+    }
+}

@@ -17,7 +17,7 @@
 
 mod bake;
 pub mod cache;
-mod compute;
+pub(crate) mod compute;
 pub mod cube;
 mod environment;
 mod equirect;
