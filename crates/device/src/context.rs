@@ -11,6 +11,7 @@ use crate::device_setup::{create_device, DeviceCapabilities, DeviceParts, QueueI
 use crate::error::{DeviceError, Result};
 use crate::instance::{adapters_of, create_instance, load_entry, Handles, Ownership, UserData};
 use crate::live::{LiveObjects, ObjectKind};
+use crate::pipeline_cache::{self, PipelineCache};
 use crate::requirements::Requirements;
 use crate::selection::{self, AdapterInfo, DeviceSelector};
 use ash::vk;
@@ -18,7 +19,7 @@ use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 use std::ffi::{CStr, CString};
 use std::mem::ManuallyDrop;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::{Arc, Mutex, MutexGuard, RwLockReadGuard};
 
 /// How to create a [`Context`].
 #[derive(Clone, Debug)]
@@ -78,10 +79,7 @@ pub(crate) struct Shared {
     pub(crate) allocator: ManuallyDrop<Mutex<Allocator>>,
     pub(crate) deferred: DeferredQueue,
     /// Every pipeline is created through it (`pipeline_cache.rs`).
-    pub(crate) pipeline_cache: vk::PipelineCache,
-    /// Held shared while pipelines are created through the cache, alone while data is merged
-    /// into it (`vkMergePipelineCaches` needs its destination externally synchronized).
-    pub(crate) pipeline_cache_lock: std::sync::RwLock<()>,
+    pipeline_cache: PipelineCache,
     /// Live [`ExternalSubmission`]s: while non-zero, deferred destruction is paused.
     pub(crate) external_submissions: AtomicUsize,
     /// Declared last: dropped after `Shared::drop` has destroyed what ashlight made.
@@ -200,7 +198,7 @@ impl Context {
         let push_descriptor = capabilities
             .push_descriptor
             .then(|| ash::khr::push_descriptor::Device::new(&handles.instance, &device));
-        let pipeline_cache = match crate::pipeline_cache::create(&device) {
+        let pipeline_cache = match PipelineCache::new(&device) {
             Ok(cache) => cache,
             Err(e) => {
                 // SAFETY: the semaphore is unused; nothing else was made on the device yet.
@@ -221,7 +219,6 @@ impl Context {
                 allocator: ManuallyDrop::new(Mutex::new(allocator)),
                 deferred,
                 pipeline_cache,
-                pipeline_cache_lock: std::sync::RwLock::new(()),
                 external_submissions: AtomicUsize::new(0),
                 handles,
             }),
@@ -357,6 +354,49 @@ impl Context {
     }
 }
 
+impl Context {
+    /// The pipeline cache every pipeline of this context is created through, and a shared
+    /// hold on it to keep while creating (several threads may create at once; merging data
+    /// into it waits for them).
+    pub(crate) fn pipeline_cache(&self) -> (vk::PipelineCache, RwLockReadGuard<'_, ()>) {
+        self.shared.pipeline_cache.hold()
+    }
+
+    /// This device's properties (vendor, device, `pipelineCacheUUID`).
+    fn device_properties(&self) -> vk::PhysicalDeviceProperties {
+        // SAFETY: the physical device is live.
+        unsafe {
+            self.instance()
+                .get_physical_device_properties(self.physical_device())
+        }
+    }
+
+    /// Names this device and driver for a cache file: vendor and device IDs and the
+    /// driver's `pipelineCacheUUID`, in hex (data saved by another pairing does not load).
+    pub fn pipeline_cache_id(&self) -> String {
+        pipeline_cache::cache_id(&self.device_properties())
+    }
+
+    /// What the pipeline cache holds now, to store for a later context
+    /// ([`Context::merge_pipeline_cache_data`]). Some drivers keep nothing but the header
+    /// (lavapipe before Mesa 23.1).
+    pub fn pipeline_cache_data(&self) -> Result<Vec<u8>> {
+        self.shared.pipeline_cache.data(self.device())
+    }
+
+    /// Adds pipeline-cache data a context on this device saved before. Returns `false`, and
+    /// adds nothing, when the data's header is not this device's and driver's (the reason is
+    /// logged); callers should have checked the data's integrity (see `pipeline_cache.rs`).
+    pub fn merge_pipeline_cache_data(&self, data: &[u8]) -> Result<bool> {
+        self.shared.pipeline_cache.merge(
+            self.device(),
+            &self.device_properties(),
+            &self.shared.deferred.live,
+            data,
+        )
+    }
+}
+
 impl Drop for Shared {
     fn drop(&mut self) {
         // SAFETY: this is the last reference to the context: every resource made from it is
@@ -371,8 +411,7 @@ impl Drop for Shared {
             );
             ManuallyDrop::drop(&mut self.allocator);
             self.deferred.destroy_semaphore(&self.device);
-            self.device
-                .destroy_pipeline_cache(self.pipeline_cache, None);
+            self.pipeline_cache.destroy(&self.device);
         }
     }
 }

@@ -1,7 +1,7 @@
 //! The context's pipeline cache: every pipeline ashlight creates goes through one
 //! `VkPipelineCache`, so that what the driver compiled can be saved
-//! ([`Context::pipeline_cache_data`]) and given to a later context on the same device and
-//! driver ([`Context::merge_pipeline_cache_data`]), which then creates those pipelines
+//! (`Context::pipeline_cache_data`) and given to a later context on the same device and
+//! driver (`Context::merge_pipeline_cache_data`), which then creates those pipelines
 //! without compiling them again. Where the files live is the caller's business.
 //!
 //! Drivers must treat data of another device or driver version as an empty cache, but a
@@ -11,20 +11,101 @@
 //! graph crate's file carries a checksum — against accidents, not against a crafted file:
 //! the cache folder is trusted like the program itself).
 
-use crate::context::Context;
 use crate::error::{Result, VkResultExt};
-use crate::live::ObjectKind;
+use crate::live::{LiveCounters, ObjectKind};
 use ash::vk;
-use std::sync::RwLockReadGuard;
+use std::sync::{RwLock, RwLockReadGuard};
 
 /// Bytes of `VkPipelineCacheHeaderVersionOne`.
 pub const HEADER_LEN: usize = 32;
 
-/// Creates an empty pipeline cache on `device`.
-pub(crate) fn create(device: &ash::Device) -> Result<vk::PipelineCache> {
-    // SAFETY: `device` is live; the cache is destroyed with the context (`Shared::drop`).
-    unsafe { device.create_pipeline_cache(&vk::PipelineCacheCreateInfo::default(), None) }
-        .vk("vkCreatePipelineCache")
+/// The one `VkPipelineCache` of a context and the lock that guards merging into it.
+pub(crate) struct PipelineCache {
+    handle: vk::PipelineCache,
+    /// Held shared while pipelines are created through the cache, alone while data is merged
+    /// into it (`vkMergePipelineCaches` needs its destination externally synchronized).
+    lock: RwLock<()>,
+}
+
+impl PipelineCache {
+    /// Creates an empty pipeline cache on `device`.
+    pub(crate) fn new(device: &ash::Device) -> Result<Self> {
+        // SAFETY: `device` is live; the cache is destroyed with the context (`destroy`).
+        let handle =
+            unsafe { device.create_pipeline_cache(&vk::PipelineCacheCreateInfo::default(), None) }
+                .vk("vkCreatePipelineCache")?;
+        Ok(Self {
+            handle,
+            lock: RwLock::new(()),
+        })
+    }
+
+    /// The cache and a shared hold on it to keep while creating pipelines through it
+    /// (several threads may create at once; merging data into it waits for them).
+    pub(crate) fn hold(&self) -> (vk::PipelineCache, RwLockReadGuard<'_, ()>) {
+        let hold = self.lock.read().unwrap_or_else(|p| p.into_inner());
+        (self.handle, hold)
+    }
+
+    /// What the cache holds now.
+    pub(crate) fn data(&self, device: &ash::Device) -> Result<Vec<u8>> {
+        let (cache, _hold) = self.hold();
+        // SAFETY: the cache is live while `self` is; reading it while pipelines are created
+        // through it is allowed (it was not created externally synchronized).
+        unsafe { device.get_pipeline_cache_data(cache) }.vk("vkGetPipelineCacheData")
+    }
+
+    /// Merges `data` into the cache: `false`, and nothing merged, when its header is not
+    /// that of the device and driver `props` describe (the reason is logged).
+    pub(crate) fn merge(
+        &self,
+        device: &ash::Device,
+        props: &vk::PhysicalDeviceProperties,
+        live: &LiveCounters,
+        data: &[u8],
+    ) -> Result<bool> {
+        if let Some(why) = header_mismatch(data, props) {
+            tracing::debug!("pipeline cache data not used: {why}");
+            return Ok(false);
+        }
+        let info = vk::PipelineCacheCreateInfo::default().initial_data(data);
+        let _alone = self.lock.write().unwrap_or_else(|p| p.into_inner());
+        // SAFETY: `data` outlives the call and its header is this device's; the write lock
+        // keeps every other use of the cache out while it is the merge's destination; the
+        // temporary cache is destroyed before returning.
+        unsafe {
+            let loaded = device
+                .create_pipeline_cache(&info, None)
+                .vk("vkCreatePipelineCache")?;
+            live.created(ObjectKind::PipelineCache);
+            let merged = device
+                .merge_pipeline_caches(self.handle, &[loaded])
+                .vk("vkMergePipelineCaches");
+            device.destroy_pipeline_cache(loaded, None);
+            live.destroyed(ObjectKind::PipelineCache);
+            merged?;
+        }
+        Ok(true)
+    }
+
+    /// Destroys the cache.
+    ///
+    /// # Safety
+    /// `device` made it, and no pipeline is being created through it any more.
+    pub(crate) unsafe fn destroy(&self, device: &ash::Device) {
+        device.destroy_pipeline_cache(self.handle, None);
+    }
+}
+
+/// Names a device and driver for a cache file: vendor and device IDs and the driver's
+/// `pipelineCacheUUID`, in hex (data saved by another pairing does not load).
+pub(crate) fn cache_id(props: &vk::PhysicalDeviceProperties) -> String {
+    let uuid: String = props
+        .pipeline_cache_uuid
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    format!("{:04x}-{:04x}-{uuid}", props.vendor_id, props.device_id)
 }
 
 /// Why pipeline-cache data does not suit a device, or `None` when its header is this
@@ -51,85 +132,6 @@ pub fn header_mismatch(data: &[u8], props: &vk::PhysicalDeviceProperties) -> Opt
         return Some("made by another driver version (pipelineCacheUUID)".into());
     }
     None
-}
-
-impl Context {
-    /// The pipeline cache every pipeline of this context is created through, and a shared
-    /// hold on it to keep while creating (several threads may create at once; merging data
-    /// into it waits for them).
-    pub(crate) fn pipeline_cache(&self) -> (vk::PipelineCache, RwLockReadGuard<'_, ()>) {
-        let hold = self
-            .shared
-            .pipeline_cache_lock
-            .read()
-            .unwrap_or_else(|p| p.into_inner());
-        (self.shared.pipeline_cache, hold)
-    }
-
-    /// This device's properties (vendor, device, `pipelineCacheUUID`).
-    fn device_properties(&self) -> vk::PhysicalDeviceProperties {
-        // SAFETY: the physical device is live.
-        unsafe {
-            self.instance()
-                .get_physical_device_properties(self.physical_device())
-        }
-    }
-
-    /// Names this device and driver for a cache file: vendor and device IDs and the
-    /// driver's `pipelineCacheUUID`, in hex (data saved by another pairing does not load).
-    pub fn pipeline_cache_id(&self) -> String {
-        let props = self.device_properties();
-        let uuid: String = props
-            .pipeline_cache_uuid
-            .iter()
-            .map(|b| format!("{b:02x}"))
-            .collect();
-        format!("{:04x}-{:04x}-{uuid}", props.vendor_id, props.device_id)
-    }
-
-    /// What the pipeline cache holds now, to store for a later context
-    /// ([`Context::merge_pipeline_cache_data`]). Some drivers keep nothing but the header
-    /// (lavapipe before Mesa 23.1).
-    pub fn pipeline_cache_data(&self) -> Result<Vec<u8>> {
-        let (cache, _hold) = self.pipeline_cache();
-        // SAFETY: the cache is live for the context's lifetime; reading it while pipelines
-        // are created through it is allowed (it was not created externally synchronized).
-        unsafe { self.device().get_pipeline_cache_data(cache) }.vk("vkGetPipelineCacheData")
-    }
-
-    /// Adds pipeline-cache data a context on this device saved before. Returns `false`, and
-    /// adds nothing, when the data's header is not this device's and driver's (the reason is
-    /// logged); callers should have checked the data's integrity (see the module docs).
-    pub fn merge_pipeline_cache_data(&self, data: &[u8]) -> Result<bool> {
-        if let Some(why) = header_mismatch(data, &self.device_properties()) {
-            tracing::debug!("pipeline cache data not used: {why}");
-            return Ok(false);
-        }
-        let info = vk::PipelineCacheCreateInfo::default().initial_data(data);
-        let _alone = self
-            .shared
-            .pipeline_cache_lock
-            .write()
-            .unwrap_or_else(|p| p.into_inner());
-        // SAFETY: `data` outlives the call and its header is this device's; the write lock
-        // keeps every other use of the context's cache out while it is the merge's
-        // destination; the temporary cache is destroyed before returning.
-        unsafe {
-            let loaded = self
-                .device()
-                .create_pipeline_cache(&info, None)
-                .vk("vkCreatePipelineCache")?;
-            self.created(ObjectKind::PipelineCache);
-            let merged = self
-                .device()
-                .merge_pipeline_caches(self.shared.pipeline_cache, &[loaded])
-                .vk("vkMergePipelineCaches");
-            self.device().destroy_pipeline_cache(loaded, None);
-            self.destroyed(ObjectKind::PipelineCache);
-            merged?;
-        }
-        Ok(true)
-    }
 }
 
 #[cfg(test)]

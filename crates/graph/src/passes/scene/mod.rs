@@ -1,16 +1,23 @@
 //! The scene on the GPU: one vertex and one index buffer for every primitive, a storage
 //! buffer of per-draw transforms and one of materials.
 
-use super::gpu_types::{GpuDraw, GpuMaterial, OCCLUSION_IN_METALLIC_ROUGHNESS_BIT};
+mod deferred_geometry;
+mod materials;
+
+pub(crate) use deferred_geometry::DeferredGeometry;
+use materials::SLOT_DEFAULTS;
+pub use materials::{gpu_material, texture_slots};
+
+use super::gpu_types::{GpuDraw, GpuMaterial};
 use super::settings::{LightingSettings, MsaaShading};
 use super::specialization::MaterialConstants;
 use crate::error::GraphError;
-use crate::textures::{DefaultTexture, TextureBinding, TextureSet};
+use crate::textures::{TextureBinding, TextureSet};
 use ash::vk;
 use ashlight_device::{Buffer, Context};
 use ashlight_scene::{Aabb, AlphaMode, Material, Primitive, Scene, Texture, TextureRef};
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat3, Mat4, Vec3, Vec4};
+use glam::{Mat3, Mat4, Vec4};
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -177,171 +184,6 @@ pub struct PendingScene {
     groups: Vec<(u32, [Option<usize>; 6])>,
 }
 
-/// The scene's geometry as textures for deferred shading (deferred.wgsl, bindings 27–28):
-/// texel fetches are what lavapipe reads fastest from a fragment shader.
-pub(crate) struct DeferredGeometry {
-    /// Per vertex, in world space, `VERTEX_TEXELS` RGBA32F texels: position and uv0,
-    /// normal, tangent, then uv1 and colour — what every material reads first, so that a
-    /// material without a second UV set or vertex colours loads three texels, not five
-    /// (deferred.wgsl `load_vertex`).
-    pub(crate) vertices: ashlight_device::Image,
-    /// Per triangle of the scene, one RGBA32UI texel: its corners' vertex indices (offset
-    /// included), and its shading group (low 16 bits) with its world-space face normal
-    /// (`octahedral_normal`, high 16 bits).
-    pub(crate) triangles: ashlight_device::Image,
-}
-
-/// A unit vector in 16 bits: its octahedral projection, 8 bits a coordinate (x low, y high;
-/// to within about a degree; deferred.wgsl `one_surface` compares two of them). A zero
-/// vector encodes as +z.
-pub(crate) fn octahedral_normal(n: Vec3) -> u32 {
-    let l1 = n.x.abs() + n.y.abs() + n.z.abs();
-    if !l1.is_finite() || l1 <= 0.0 {
-        return octahedral_normal(Vec3::Z);
-    }
-    let p = glam::Vec2::new(n.x, n.y) / l1;
-    let p = if n.z < 0.0 {
-        (glam::Vec2::ONE - glam::Vec2::new(p.y.abs(), p.x.abs())) * p.signum()
-    } else {
-        p
-    };
-    let byte = |v: f32| ((v.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u32;
-    byte(p.x) | byte(p.y) << 8
-}
-
-/// Texels per row of the geometry textures (`GEOMETRY_ROW` in deferred.wgsl).
-const GEOMETRY_ROW: usize = 4096;
-/// Texels per vertex (`VERTEX_TEXELS`).
-const VERTEX_TEXELS: usize = 5;
-
-/// Rows of the geometry textures holding `texels` texels.
-fn geometry_rows(texels: usize) -> usize {
-    texels.div_ceil(GEOMETRY_ROW).max(1)
-}
-
-impl DeferredGeometry {
-    /// Whether the geometry textures of `vertices` vertices and `triangles` triangles fit:
-    /// within the device's image size, and below 2^31 triangles (the visibility buffer keeps
-    /// bit 31 for the facing).
-    fn fits(ctx: &Context, vertices: usize, triangles: usize) -> bool {
-        let max_rows = ctx.capabilities().max_image_dimension_2d as usize;
-        triangles < (1 << 31) - 1
-            && [vertices * VERTEX_TEXELS, triangles]
-                .iter()
-                .all(|&t| geometry_rows(t) <= max_rows)
-    }
-
-    /// Uploads the geometry textures (which [`DeferredGeometry::fits`] allows). Vertices are
-    /// stored in world space, as each draw's matrices place them: the shading then needs no
-    /// per-pixel matrices (every draw's vertices are its own).
-    fn upload(
-        ctx: &Context,
-        vertices: &[MeshVertex],
-        indices: &[u32],
-        draws: &[DrawItem],
-        gpu_draws: &[GpuDraw],
-    ) -> Result<Self, GraphError> {
-        let triangles = indices.len() / 3;
-        // Which draw's matrices place each vertex: draws own consecutive vertex ranges.
-        let mut draw_of_vertex = vec![0usize; vertices.len()];
-        for (i, d) in draws.iter().enumerate() {
-            let end = draws
-                .get(i + 1)
-                .map_or(vertices.len(), |next| next.vertex_offset as usize);
-            for slot in &mut draw_of_vertex[d.vertex_offset as usize..end] {
-                *slot = i;
-            }
-        }
-        let placements: Vec<(Mat4, Mat4)> = gpu_draws
-            .iter()
-            .map(|g| {
-                (
-                    Mat4::from_cols_array_2d(&g.world_from_local),
-                    Mat4::from_cols_array_2d(&g.normal_from_local),
-                )
-            })
-            .collect();
-        let mut vertex_texels: Vec<[f32; 4]> = Vec::with_capacity(vertices.len() * VERTEX_TEXELS);
-        for (v, &d) in vertices.iter().zip(&draw_of_vertex) {
-            let (world, normal) = placements[d];
-            let p = world * Vec4::new(v.position[0], v.position[1], v.position[2], 1.0);
-            let n = normal * Vec4::new(v.normal[0], v.normal[1], v.normal[2], 0.0);
-            let t = world * Vec4::new(v.tangent[0], v.tangent[1], v.tangent[2], 0.0);
-            let c = v.color;
-            vertex_texels.extend([
-                [p.x, p.y, p.z, v.uv0[0]],
-                [v.uv0[1], n.x, n.y, n.z],
-                [t.x, t.y, t.z, v.tangent[3]],
-                [v.uv1[0], v.uv1[1], c[0], c[1]],
-                [c[2], c[3], 0.0, 0.0],
-            ]);
-        }
-        let mut triangle_texels: Vec<[u32; 4]> = Vec::with_capacity(triangles);
-        for draw in draws {
-            let first = draw.first_index as usize;
-            let corners = &indices[first..first + draw.index_count as usize];
-            for t in corners.chunks_exact(3) {
-                let at = |k: usize| (t[k] as i64 + draw.vertex_offset as i64) as u32;
-                let world = |k: usize| {
-                    let p = vertex_texels
-                        .get(at(k) as usize * VERTEX_TEXELS)
-                        .copied()
-                        .unwrap_or_default();
-                    Vec3::new(p[0], p[1], p[2])
-                };
-                let (p0, p1, p2) = (world(0), world(1), world(2));
-                let normal = octahedral_normal((p1 - p0).cross(p2 - p0));
-                debug_assert!(draw.group < 1 << 16, "deferred_possible allows 2^16 groups");
-                triangle_texels.push([at(0), at(1), at(2), draw.group | normal << 16]);
-            }
-        }
-        // Images of whole rows, the last one padded (the texel vectors with it).
-        let image = |name: &str, format: vk::Format, count: &mut usize| {
-            let height = geometry_rows(*count) as u32;
-            let width = if height == 1 {
-                (*count).max(1)
-            } else {
-                GEOMETRY_ROW
-            } as u32;
-            *count = width as usize * height as usize;
-            ashlight_device::Image::new(
-                ctx,
-                &ashlight_device::ImageDesc::d2(
-                    name,
-                    format,
-                    width,
-                    height,
-                    vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
-                ),
-            )
-        };
-        let (mut vertex_count, mut triangle_count) = (vertex_texels.len(), triangle_texels.len());
-        let geometry = Self {
-            vertices: image(
-                "deferred vertices",
-                vk::Format::R32G32B32A32_SFLOAT,
-                &mut vertex_count,
-            )?,
-            triangles: image(
-                "deferred triangles",
-                vk::Format::R32G32B32A32_UINT,
-                &mut triangle_count,
-            )?,
-        };
-        vertex_texels.resize(vertex_count, [0.0; 4]);
-        triangle_texels.resize(triangle_count, [0; 4]);
-        // Not waited for: the frame's submission comes after it on the queue.
-        ctx.upload_images_submitted(
-            &[
-                (&geometry.vertices, bytemuck::cast_slice(&vertex_texels)),
-                (&geometry.triangles, bytemuck::cast_slice(&triangle_texels)),
-            ],
-            crate::textures::TEXTURE_ACCESS,
-        )?;
-        Ok(geometry)
-    }
-}
-
 /// What one deferred shading pass binds: a material and the textures of its slots.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct ShadingGroup {
@@ -350,107 +192,6 @@ pub(crate) struct ShadingGroup {
     /// The (view, sampler) of each texture slot.
     pub textures: [TextureBinding; 6],
 }
-
-/// The GPU form of a material (both lighting models' parameters; the frame picks one) for
-/// geometry with (`vertex_colours`) or without vertex colours to multiply the base colour by.
-pub fn gpu_material(m: &Material, vertex_colours: bool) -> GpuMaterial {
-    let slots: [Option<TextureRef>; 6] = texture_slots(m).map(|r| r.copied());
-    let p = &m.phong;
-    let c = &m.cook_torrance;
-    GpuMaterial {
-        emissive: p.emissive.to_array(),
-        shininess: p.shininess,
-        ambient: p.ambient.to_array(),
-        phong_fresnel: f32::from(u8::from(p.schlick)),
-        diffuse: p.diffuse.to_array(),
-        beckmann_m: c.m,
-        specular: p.specular.to_array(),
-        schlick_fresnel: match c.fresnel {
-            ashlight_scene::FresnelMode::Full => 0.0,
-            ashlight_scene::FresnelMode::Schlick => 1.0,
-        },
-        ior: c.ior.to_array(),
-        metallic: m.metallic_factor,
-        specular_scale: c.specular_scale.to_array(),
-        roughness: m.roughness_factor,
-        base_color: m.base_color_factor.to_array(),
-        f0: c.f0.to_array(),
-        double_sided: f32::from(u8::from(m.double_sided)),
-        ct_emissive: c.emissive.to_array(),
-        vertex_colors: u32::from(vertex_colours),
-        ct_ambient: c.ambient.to_array(),
-        alpha_mode: match m.alpha_mode {
-            AlphaMode::Opaque => 0,
-            AlphaMode::Mask { .. } => 1,
-            AlphaMode::Blend => 2,
-        },
-        ct_diffuse: c.diffuse.to_array(),
-        alpha_cutoff: match m.alpha_mode {
-            AlphaMode::Mask { cutoff } => cutoff,
-            _ => 0.5,
-        },
-        texture_bits: slots
-            .iter()
-            .enumerate()
-            .filter(|(_, r)| r.is_some())
-            .fold(0, |bits, (i, _)| bits | 1 << i)
-            | if occlusion_in_metallic_roughness(m) {
-                1 << OCCLUSION_IN_METALLIC_ROUGHNESS_BIT
-            } else {
-                0
-            },
-        uv1_bits: slots
-            .iter()
-            .enumerate()
-            .filter(|(_, r)| r.is_some_and(|r| r.tex_coord == 1))
-            .fold(0, |bits, (i, _)| bits | 1 << i),
-        normal_scale: m.normal_scale,
-        occlusion_strength: m.occlusion_strength,
-        uv_transform: {
-            let mut rows = [[0.0; 4]; 12];
-            for (i, r) in slots.iter().enumerate() {
-                let t = r
-                    .and_then(|r| r.transform)
-                    .map_or(Mat3::IDENTITY, |t| t.matrix());
-                rows[2 * i] = [t.x_axis.x, t.y_axis.x, t.z_axis.x, 0.0];
-                rows[2 * i + 1] = [t.x_axis.y, t.y_axis.y, t.z_axis.y, 0.0];
-            }
-            rows
-        },
-        mirror: m.mirror.to_array(),
-        height_scale: m.height_scale,
-    }
-}
-
-/// Whether the occlusion and metallic-roughness textures are one and the same reference
-/// (image, sampler, coordinate set and transform): glTF's packed occlusion-roughness-metalness
-/// texture, which the shaders then sample once for both.
-pub fn occlusion_in_metallic_roughness(m: &Material) -> bool {
-    m.occlusion_texture.is_some() && m.occlusion_texture == m.metallic_roughness_texture
-}
-
-/// A material's texture references in slot order (base colour, metallic-roughness, normal,
-/// occlusion, emissive, height), as `material_textures.wgsl` binds them.
-pub fn texture_slots(m: &Material) -> [Option<&TextureRef>; 6] {
-    [
-        m.base_color_texture.as_ref(),
-        m.metallic_roughness_texture.as_ref(),
-        m.normal_texture.as_ref(),
-        m.occlusion_texture.as_ref(),
-        m.emissive_texture.as_ref(),
-        m.height_texture.as_ref(),
-    ]
-}
-
-/// The default texture of each slot.
-const SLOT_DEFAULTS: [DefaultTexture; 6] = [
-    DefaultTexture::WhiteSrgb,
-    DefaultTexture::WhiteLinear,
-    DefaultTexture::FlatNormal,
-    DefaultTexture::WhiteLinear,
-    DefaultTexture::WhiteSrgb,
-    DefaultTexture::WhiteLinear,
-];
 
 impl GpuScene {
     /// The uploaded textures (kept alive for the draws' bindings).
@@ -711,76 +452,5 @@ impl PendingScene {
             shading_groups,
             id: NEXT_SCENE_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn reference(texture: usize) -> Option<TextureRef> {
-        Some(TextureRef {
-            texture,
-            tex_coord: 0,
-            transform: None,
-        })
-    }
-
-    #[test]
-    fn a_packed_occlusion_roughness_metalness_texture_is_sampled_once() {
-        let bit = 1 << OCCLUSION_IN_METALLIC_ROUGHNESS_BIT;
-        let mut m = Material {
-            metallic_roughness_texture: reference(1),
-            occlusion_texture: reference(1),
-            ..Material::default()
-        };
-        assert_eq!(gpu_material(&m, true).texture_bits & bit, bit);
-        // Another image, another coordinate set, or no metallic-roughness texture: two samples.
-        m.occlusion_texture = reference(2);
-        assert_eq!(gpu_material(&m, true).texture_bits & bit, 0);
-        m.occlusion_texture = Some(TextureRef {
-            tex_coord: 1,
-            ..reference(1).unwrap()
-        });
-        assert_eq!(gpu_material(&m, true).texture_bits & bit, 0);
-        m.occlusion_texture = reference(1);
-        m.metallic_roughness_texture = None;
-        assert_eq!(gpu_material(&m, true).texture_bits & bit, 0);
-    }
-
-    /// The octahedral projection's inverse.
-    fn decode_octahedral(bits: u32) -> Vec3 {
-        let e = |b: u32| (b & 0xff) as f32 * (2.0 / 255.0) - 1.0;
-        let (x, y) = (e(bits), e(bits >> 8));
-        let mut n = Vec3::new(x, y, 1.0 - x.abs() - y.abs());
-        let fold = (-n.z).max(0.0);
-        n.x += if n.x >= 0.0 { -fold } else { fold };
-        n.y += if n.y >= 0.0 { -fold } else { fold };
-        n.normalize()
-    }
-
-    #[test]
-    fn face_normals_survive_sixteen_bits_to_within_a_degree() {
-        let mut directions = vec![Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z];
-        // A spiral over the sphere, both hemispheres, and the octahedron's folds.
-        for i in 0..2000 {
-            let z = 1.0 - (i as f32 + 0.5) / 1000.0;
-            let phi = i as f32 * 2.399_963;
-            let r = (1.0 - z * z).max(0.0).sqrt();
-            directions.push(Vec3::new(r * phi.cos(), r * phi.sin(), z));
-        }
-        directions.extend([Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, -1e-3)]);
-        for n in directions {
-            let n = n.normalize();
-            // Scaled as a cross product is: the length does not matter.
-            let back = decode_octahedral(octahedral_normal(n * 0.03));
-            let degrees = n.dot(back).clamp(-1.0, 1.0).acos().to_degrees();
-            assert!(degrees < 1.0, "{n} came back as {back} ({degrees}°)");
-            assert_eq!(octahedral_normal(n) >> 16, 0, "16 bits");
-        }
-        // A degenerate triangle's zero normal, or a non-finite one, is +z.
-        for n in [Vec3::ZERO, Vec3::NAN, Vec3::INFINITY] {
-            assert_eq!(octahedral_normal(n), octahedral_normal(Vec3::Z));
-        }
     }
 }
