@@ -3,9 +3,10 @@
 //! GPU timestamps and CPU record times.
 
 use crate::error::GraphError;
+use crate::graph::ExecuteFn;
 use crate::handle::{Buffer, Handle, Image};
 use crate::pass_context::{PassContext, Resolved, ResolvedBuffer, ResolvedImage};
-use crate::plan::{CompiledGraph, PlannedBarrier, SlotDesc};
+use crate::plan::{CompiledGraph, Plan, PlannedBarrier, SlotDesc};
 use crate::rendering;
 use crate::resource::Origin;
 use crate::sync::SyncState;
@@ -85,6 +86,18 @@ impl FrameOutputs {
             .then(|| self.buffers.get(&h.index).cloned())
             .flatten()
     }
+}
+
+/// What every pass of the frame being recorded shares.
+struct FrameRecording<'f> {
+    cmd: vk::CommandBuffer,
+    graph: u32,
+    plan: &'f Plan,
+    resolved: &'f [Resolved],
+    /// Pool index of each of the plan's slots.
+    slot_entry: &'f [usize],
+    /// The frame slot whose timestamp pool to write, when timing.
+    timestamps: Option<usize>,
 }
 
 struct TimingSlot {
@@ -183,7 +196,6 @@ impl Executor {
     /// Records `graph` into `cmd` (a command buffer in the recording state) as frame slot
     /// `ring_slot` (`0..frames_in_flight`). Read the slot's GPU timings with
     /// [`Executor::timings`] once its submission has finished.
-    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub fn execute(
         &mut self,
         graph: CompiledGraph<'_>,
@@ -197,8 +209,48 @@ impl Executor {
             origins,
             mut closures,
         } = graph;
+        let slot_entry = self.claim_slots(&plan)?;
+        let resolved = self.resolve(&plan, &origins, &slot_entry);
+        let ring_slot = ring_slot % self.timing.len();
+        let timestamps = self.reset_timestamps(cmd, ring_slot, 2 * plan.passes.len() as u32)?;
+        let mut names = Vec::with_capacity(plan.passes.len());
+        let mut cpu = Vec::with_capacity(plan.passes.len());
+        let frame = FrameRecording {
+            cmd,
+            graph: graph_id,
+            plan: &plan,
+            resolved: &resolved,
+            slot_entry: &slot_entry,
+            timestamps: timestamps.then_some(ring_slot),
+        };
+        for (position, pass) in plan.passes.iter().enumerate() {
+            let start = Instant::now();
+            self.record_pass(&frame, position, closures[position].take())?;
+            names.push(pass.name.clone());
+            cpu.push(start.elapsed().as_nanos() as f64);
+        }
+        self.record_barriers(cmd, &plan.epilogue, &resolved, &plan, &slot_entry);
+        self.remember_final_states(&plan, &slot_entry);
+        let outputs = FrameOutputs {
+            graph: graph_id,
+            cpu_record_ns: names.iter().cloned().zip(cpu.iter().copied()).collect(),
+            ..self.exports(&plan, &slot_entry)
+        };
+        let frame = self.frame;
+        self.pool
+            .retain(|e| frame - e.last_frame <= POOL_KEEP_FRAMES || e.physical.shared_elsewhere());
+        let slot = &mut self.timing[ring_slot];
+        slot.names = names;
+        slot.cpu = cpu;
+        if !timestamps {
+            slot.pool = None;
+        }
+        Ok(outputs)
+    }
 
-        // Physical resources.
+    /// A pooled physical resource for each of the plan's slots (by pool index), marked as
+    /// used this frame.
+    fn claim_slots(&mut self, plan: &Plan) -> Result<Vec<usize>, GraphError> {
         let mut claimed = vec![false; self.pool.len()];
         let mut slot_entry = Vec::with_capacity(plan.slots.len());
         for slot in &plan.slots {
@@ -206,120 +258,148 @@ impl Executor {
             self.pool[e].last_frame = self.frame;
             slot_entry.push(e);
         }
-        let resolved: Vec<Resolved> = origins
+        Ok(slot_entry)
+    }
+
+    /// The Vulkan handles of every resource of the graph: imported ones as given, transient
+    /// ones from their slot's pooled resource, `Unused` for those culled.
+    fn resolve(&self, plan: &Plan, origins: &[Origin], slot_entry: &[usize]) -> Vec<Resolved> {
+        let resolve_one = |r: usize, origin: &Origin| match origin {
+            Origin::ImportedImage(i) => Resolved::Image(ResolvedImage {
+                image: i.image,
+                view: i.view,
+                format: i.format,
+                extent: i.extent,
+            }),
+            Origin::ImportedBuffer(b) => Resolved::Buffer(ResolvedBuffer {
+                buffer: b.buffer,
+                size: b.size,
+            }),
+            _ => match plan.resources[r]
+                .slot
+                .map(|s| &self.pool[slot_entry[s]].physical)
+            {
+                Some(Physical::Image(i)) => Resolved::Image(ResolvedImage {
+                    image: i.raw(),
+                    view: i.view(),
+                    format: i.format(),
+                    extent: i.extent(),
+                }),
+                Some(Physical::Buffer(b)) => Resolved::Buffer(ResolvedBuffer {
+                    buffer: b.raw(),
+                    size: b.size(),
+                }),
+                None => Resolved::Unused,
+            },
+        };
+        origins
             .iter()
             .enumerate()
-            .map(|(r, origin)| match origin {
-                Origin::ImportedImage(i) => Resolved::Image(ResolvedImage {
-                    image: i.image,
-                    view: i.view,
-                    format: i.format,
-                    extent: i.extent,
-                }),
-                Origin::ImportedBuffer(b) => Resolved::Buffer(ResolvedBuffer {
-                    buffer: b.buffer,
-                    size: b.size,
-                }),
-                _ => match plan.resources[r]
-                    .slot
-                    .map(|s| &self.pool[slot_entry[s]].physical)
-                {
-                    Some(Physical::Image(i)) => Resolved::Image(ResolvedImage {
-                        image: i.raw(),
-                        view: i.view(),
-                        format: i.format(),
-                        extent: i.extent(),
-                    }),
-                    Some(Physical::Buffer(b)) => Resolved::Buffer(ResolvedBuffer {
-                        buffer: b.raw(),
-                        size: b.size(),
-                    }),
-                    None => Resolved::Unused,
-                },
-            })
-            .collect();
+            .map(|(r, origin)| resolve_one(r, origin))
+            .collect()
+    }
 
-        // Timestamps: two per pass.
-        let ring_slot = ring_slot % self.timing.len();
-        let queries = 2 * plan.passes.len() as u32;
-        let timestamps = TimestampPool::supported(&self.ctx) && queries > 0;
-        if timestamps {
-            let slot = &mut self.timing[ring_slot];
-            if slot.pool.as_ref().is_none_or(|p| p.count() < queries) {
-                slot.pool = Some(TimestampPool::new(&self.ctx, queries.next_power_of_two())?);
-            }
-            if let Some(p) = &slot.pool {
-                p.cmd_reset(cmd);
-            }
+    /// Makes sure frame slot `ring_slot` has a timestamp pool of at least `queries` queries
+    /// and resets it in `cmd`; `false` (no timestamps this frame) when the device has none
+    /// or there is nothing to time.
+    fn reset_timestamps(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        ring_slot: usize,
+        queries: u32,
+    ) -> Result<bool, GraphError> {
+        if !TimestampPool::supported(&self.ctx) || queries == 0 {
+            return Ok(false);
         }
-        let mut names = Vec::with_capacity(plan.passes.len());
-        let mut cpu = Vec::with_capacity(plan.passes.len());
-        let mut layer_views = Vec::new();
-
-        for (position, pass) in plan.passes.iter().enumerate() {
-            let start = Instant::now();
-            self.record_barriers(cmd, &pass.barriers, &resolved, &plan, &slot_entry);
-            if timestamps {
-                if let Some(p) = &self.timing[ring_slot].pool {
-                    p.cmd_write(cmd, 2 * position as u32);
-                }
-            }
-            if pass.extent.is_some() {
-                let layer_view = rendering::layer_view(&self.ctx, pass, &resolved)?;
-                rendering::begin_rendering(
-                    &self.ctx,
-                    cmd,
-                    pass,
-                    &resolved,
-                    layer_view.as_ref().map(|v| v.raw()),
-                );
-                // Destroyed once the GPU has finished this frame (deferred destruction).
-                layer_views.extend(layer_view);
-            }
-            let mut context = PassContext {
-                cmd,
-                ctx: &self.ctx,
-                resolved: &resolved,
-                graph: graph_id,
-                pass: &pass.name,
-                extent: pass.extent,
-            };
-            let result = match closures[position].take() {
-                Some(record) => record(&mut context),
-                None => Ok(()),
-            };
-            if pass.extent.is_some() {
-                // SAFETY: rendering was begun above on this command buffer.
-                unsafe { self.ctx.device().cmd_end_rendering(cmd) };
-            }
-            result.map_err(|e| match e {
-                e @ GraphError::Pass { .. } => e,
-                other => GraphError::Pass {
-                    pass: pass.name.clone(),
-                    source: Box::new(other),
-                },
-            })?;
-            if timestamps {
-                if let Some(p) = &self.timing[ring_slot].pool {
-                    p.cmd_write(cmd, 2 * position as u32 + 1);
-                }
-            }
-            names.push(pass.name.clone());
-            cpu.push(start.elapsed().as_nanos() as f64);
+        let slot = &mut self.timing[ring_slot];
+        if slot.pool.as_ref().is_none_or(|p| p.count() < queries) {
+            slot.pool = Some(TimestampPool::new(&self.ctx, queries.next_power_of_two())?);
         }
-        self.record_barriers(cmd, &plan.epilogue, &resolved, &plan, &slot_entry);
+        if let Some(p) = &slot.pool {
+            p.cmd_reset(cmd);
+        }
+        Ok(true)
+    }
 
-        // The pool remembers each slot's last use for the next frame's first barrier.
+    /// Writes timestamp `query` of the frame slot `frame.timestamps` names (if any).
+    fn write_timestamp(&self, frame: &FrameRecording<'_>, query: u32) {
+        if let Some(p) = frame
+            .timestamps
+            .and_then(|ring_slot| self.timing[ring_slot].pool.as_ref())
+        {
+            p.cmd_write(frame.cmd, query);
+        }
+    }
+
+    /// Records pass `position`: its barriers, a timestamp either side, dynamic rendering
+    /// around its closure for graphics passes. A failing closure's error names the pass.
+    fn record_pass(
+        &self,
+        frame: &FrameRecording<'_>,
+        position: usize,
+        record: Option<ExecuteFn<'_>>,
+    ) -> Result<(), GraphError> {
+        let (cmd, pass) = (frame.cmd, &frame.plan.passes[position]);
+        self.record_barriers(
+            cmd,
+            &pass.barriers,
+            frame.resolved,
+            frame.plan,
+            frame.slot_entry,
+        );
+        self.write_timestamp(frame, 2 * position as u32);
+        // Kept to the end of the pass; dropping it destroys it once the GPU has finished
+        // this frame (deferred destruction).
+        let layer_view = match pass.extent {
+            Some(_) => {
+                let view = rendering::layer_view(&self.ctx, pass, frame.resolved)?;
+                let depth_layer = view.as_ref().map(|v| v.raw());
+                rendering::begin_rendering(&self.ctx, cmd, pass, frame.resolved, depth_layer);
+                view
+            }
+            None => None,
+        };
+        let mut context = PassContext {
+            cmd,
+            ctx: &self.ctx,
+            resolved: frame.resolved,
+            graph: frame.graph,
+            pass: &pass.name,
+            extent: pass.extent,
+        };
+        let result = record.map_or(Ok(()), |record| record(&mut context));
+        if pass.extent.is_some() {
+            // SAFETY: rendering was begun above on this command buffer.
+            unsafe { self.ctx.device().cmd_end_rendering(cmd) };
+        }
+        result.map_err(|e| match e {
+            e @ GraphError::Pass { .. } => e,
+            other => GraphError::Pass {
+                pass: pass.name.clone(),
+                source: Box::new(other),
+            },
+        })?;
+        self.write_timestamp(frame, 2 * position as u32 + 1);
+        drop(layer_view);
+        Ok(())
+    }
+
+    /// The pool remembers each slot's last use for the next frame's first barrier.
+    fn remember_final_states(&mut self, plan: &Plan, slot_entry: &[usize]) {
         for (s, slot) in plan.slots.iter().enumerate() {
             if let Some(&last) = slot.resources.last() {
                 self.pool[slot_entry[s]].state = plan.resources[last.0 as usize].final_state;
             }
         }
+    }
+
+    /// The exported resources of the frame, by resource index.
+    fn exports(&self, plan: &Plan, slot_entry: &[usize]) -> FrameOutputs {
         let mut outputs = FrameOutputs {
-            graph: graph_id,
+            graph: 0,
             images: HashMap::new(),
             buffers: HashMap::new(),
-            cpu_record_ns: names.iter().cloned().zip(cpu.iter().copied()).collect(),
+            cpu_record_ns: Vec::new(),
         };
         for (r, pr) in plan.resources.iter().enumerate() {
             if let (Some(_), Some(s)) = (pr.export, pr.slot) {
@@ -333,16 +413,7 @@ impl Executor {
                 }
             }
         }
-        let frame = self.frame;
-        self.pool
-            .retain(|e| frame - e.last_frame <= POOL_KEEP_FRAMES || e.physical.shared_elsewhere());
-        let slot = &mut self.timing[ring_slot];
-        slot.names = names;
-        slot.cpu = cpu;
-        if !timestamps {
-            slot.pool = None;
-        }
-        Ok(outputs)
+        outputs
     }
 
     /// Per-pass timings of the frame last recorded in `ring_slot`. Call after its submission
@@ -373,7 +444,7 @@ impl Executor {
         cmd: vk::CommandBuffer,
         barriers: &[PlannedBarrier],
         resolved: &[Resolved],
-        plan: &crate::plan::Plan,
+        plan: &Plan,
         slot_entry: &[usize],
     ) {
         let mut images = Vec::new();

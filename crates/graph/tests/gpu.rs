@@ -9,7 +9,9 @@ use ashlight_device::{
     Access, Blend, Context, FrameRing, GraphicsPipelineDesc, Image, ImageDesc, Pipeline,
     PipelineLayout, ShaderStages,
 };
-use ashlight_graph::{Executor, Graph, ImageInfo, ImportedImage, LoadOp, PassKind};
+use ashlight_graph::{
+    Executor, Graph, Handle, Image as ImageResource, ImageInfo, ImportedImage, LoadOp, PassKind,
+};
 use ashlight_shaders::{builtin, compile_wgsl, convention, ShaderModule};
 
 const SIZE: u32 = 32;
@@ -126,12 +128,19 @@ fn image_write(
         .image_info(info)
 }
 
-#[test]
-#[expect(clippy::too_many_lines, reason = "to be split")]
-fn three_passes_over_several_frames_in_flight_give_the_expected_pixels() {
-    with_clean_context(|ctx| {
-        let p = pipelines(ctx);
-        let colour = [0.25, 0.5, 0.75, 1.0];
+/// What the three-pass test draws with: its pipelines, a triangle and the target image.
+struct TriangleScene<'c> {
+    ctx: &'c Context,
+    pipelines: Pipelines,
+    vertex_buffer: ashlight_device::Buffer,
+    /// The solid pipeline's push constants: clip-from-world and a colour scale.
+    constants: Vec<u8>,
+    target: Image,
+    push: &'c ash::khr::push_descriptor::Device,
+}
+
+impl<'c> TriangleScene<'c> {
+    fn new(ctx: &'c Context, colour: [f32; 4]) -> Self {
         let vertices: Vec<Vertex> = [[-0.5, -0.5], [0.5, -0.5], [0.0, 0.5]]
             .iter()
             .map(|[x, y]| Vertex {
@@ -161,8 +170,190 @@ fn three_passes_over_several_frames_in_flight_give_the_expected_pixels() {
         let mut constants = Vec::with_capacity(80);
         constants.extend_from_slice(bytemuck::cast_slice(&clip_from_world.to_cols_array()));
         constants.extend_from_slice(bytemuck::cast_slice(&[1.0f32; 4]));
-        let push = ctx.push_descriptor().expect("push descriptors");
+        Self {
+            ctx,
+            pipelines: pipelines(ctx),
+            vertex_buffer,
+            constants,
+            target,
+            push: ctx.push_descriptor().expect("push descriptors"),
+        }
+    }
 
+    /// One frame's graph: two culled passes, then raster → invert → blit into the target.
+    fn frame_graph(&self, first_frame: bool) -> Graph<'_> {
+        let mut g = Graph::new();
+        let out = g.import_image(ImportedImage::from_image(
+            &self.target,
+            if first_frame {
+                Access::Nothing
+            } else {
+                Access::TransferRead
+            },
+            Access::TransferRead,
+        ));
+        let transient = |g: &mut Graph<'_>, name, format| {
+            g.create_image(ImageInfo::d2(name, format, SIZE, SIZE))
+        };
+        let hdr = transient(&mut g, "hdr", vk::Format::R16G16B16A16_SFLOAT);
+        let processed = transient(&mut g, "processed", vk::Format::R16G16B16A16_SFLOAT);
+        // A pass nobody needs: culled, never recorded.
+        let unused = transient(&mut g, "unused", vk::Format::R8G8B8A8_UNORM);
+        g.add_pass("unused", PassKind::Graphics)
+            .color_attachment(unused, LoadOp::Clear([1.0; 4]));
+        g.add_pass("unused", PassKind::Graphics)
+            .execute(|_| panic!("culled passes never run"));
+        let hdr = self.add_raster(&mut g, hdr);
+        let processed = self.add_invert(&mut g, hdr, processed);
+        self.add_blit(&mut g, processed, out);
+        g
+    }
+
+    /// Draws the triangle into `hdr`.
+    fn add_raster<'s>(
+        &'s self,
+        g: &mut Graph<'s>,
+        hdr: Handle<ImageResource>,
+    ) -> Handle<ImageResource> {
+        let p = &self.pipelines;
+        let mut raster = g.add_pass("raster", PassKind::Graphics);
+        let hdr = raster.color_attachment(hdr, LoadOp::Clear([0.0, 0.0, 0.0, 1.0]));
+        raster.execute(move |pc| {
+            let d = pc.device();
+            unsafe {
+                d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::GRAPHICS, p.solid.raw());
+                d.cmd_push_constants(
+                    pc.cmd,
+                    p.solid_layout.raw(),
+                    vk::ShaderStageFlags::VERTEX,
+                    0,
+                    &self.constants,
+                );
+                d.cmd_bind_vertex_buffers(pc.cmd, 0, &[self.vertex_buffer.raw()], &[0]);
+                d.cmd_draw(pc.cmd, 3, 1, 0, 0);
+            }
+            Ok(())
+        });
+        hdr
+    }
+
+    /// A compute pass writing `1 − hdr` into `processed`.
+    fn add_invert<'s>(
+        &'s self,
+        g: &mut Graph<'s>,
+        hdr: Handle<ImageResource>,
+        processed: Handle<ImageResource>,
+    ) -> Handle<ImageResource> {
+        let p = &self.pipelines;
+        let mut compute = g.add_pass("invert", PassKind::Compute);
+        compute.sampled(hdr, ShaderStages::COMPUTE);
+        let processed = compute.storage_write(processed, ShaderStages::COMPUTE);
+        compute.execute(move |pc| {
+            let src = [image_info(
+                pc.image(hdr)?.view,
+                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            )];
+            let dst = [image_info(
+                pc.image(processed)?.view,
+                vk::ImageLayout::GENERAL,
+            )];
+            let writes = [
+                image_write(0, vk::DescriptorType::SAMPLED_IMAGE, &src),
+                image_write(1, vk::DescriptorType::STORAGE_IMAGE, &dst),
+            ];
+            unsafe {
+                pc.device().cmd_bind_pipeline(
+                    pc.cmd,
+                    vk::PipelineBindPoint::COMPUTE,
+                    p.invert.raw(),
+                );
+                self.push.cmd_push_descriptor_set(
+                    pc.cmd,
+                    vk::PipelineBindPoint::COMPUTE,
+                    p.invert_layout.raw(),
+                    0,
+                    &writes,
+                );
+                pc.device().cmd_dispatch(pc.cmd, SIZE / 8, SIZE / 8, 1);
+            }
+            Ok(())
+        });
+        processed
+    }
+
+    /// A full-screen pass copying `processed` into the imported target `out`.
+    fn add_blit<'s>(
+        &'s self,
+        g: &mut Graph<'s>,
+        processed: Handle<ImageResource>,
+        out: Handle<ImageResource>,
+    ) {
+        let p = &self.pipelines;
+        let mut present = g.add_pass("blit", PassKind::Graphics);
+        present.sampled(processed, ShaderStages::FRAGMENT);
+        present.color_attachment(out, LoadOp::DontCare);
+        present.execute(move |pc| {
+            let src = [image_info(
+                pc.image(processed)?.view,
+                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            )];
+            let writes = [image_write(0, vk::DescriptorType::SAMPLED_IMAGE, &src)];
+            unsafe {
+                pc.device().cmd_bind_pipeline(
+                    pc.cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    p.blit.raw(),
+                );
+                self.push.cmd_push_descriptor_set(
+                    pc.cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    p.blit_layout.raw(),
+                    0,
+                    &writes,
+                );
+                pc.device().cmd_draw(pc.cmd, 3, 1, 0, 0);
+            }
+            Ok(())
+        });
+    }
+
+    /// The target holds `1 − colour` inside the triangle and white outside.
+    fn check_pixels(&self) {
+        let image = self
+            .ctx
+            .read_image(&self.target, Access::TransferRead, 0, 0)
+            .unwrap();
+        // Inside the triangle: 1 − (0.25, 0.5, 0.75).
+        for (x, y) in [(16, 17), (12, 21), (20, 21), (16, 10)] {
+            assert_eq!(
+                image.rgba8(x, y),
+                [191, 128, 64, 255],
+                "inside at ({x}, {y})"
+            );
+        }
+        // Outside: 1 − black.
+        for (x, y) in [(0, 0), (31, 31), (0, 31), (31, 0)] {
+            assert_eq!(
+                image.rgba8(x, y),
+                [255, 255, 255, 255],
+                "outside at ({x}, {y})"
+            );
+        }
+    }
+}
+
+fn image_info(view: vk::ImageView, layout: vk::ImageLayout) -> vk::DescriptorImageInfo {
+    vk::DescriptorImageInfo {
+        sampler: vk::Sampler::null(),
+        image_view: view,
+        image_layout: layout,
+    }
+}
+
+#[test]
+fn three_passes_over_several_frames_in_flight_give_the_expected_pixels() {
+    with_clean_context(|ctx| {
+        let scene = TriangleScene::new(ctx, [0.25, 0.5, 0.75, 1.0]);
         let mut ring = FrameRing::new(ctx, 2).unwrap();
         let mut executor = Executor::new(ctx, 2);
         let mut allocations_after_first = 0;
@@ -170,124 +361,7 @@ fn three_passes_over_several_frames_in_flight_give_the_expected_pixels() {
         for frame in 0..FRAMES {
             let slot = ring.slot();
             let cmd = ring.begin().unwrap();
-            let mut g = Graph::new();
-            let out = g.import_image(ImportedImage::from_image(
-                &target,
-                if frame == 0 {
-                    Access::Nothing
-                } else {
-                    Access::TransferRead
-                },
-                Access::TransferRead,
-            ));
-            let hdr = g.create_image(ImageInfo::d2(
-                "hdr",
-                vk::Format::R16G16B16A16_SFLOAT,
-                SIZE,
-                SIZE,
-            ));
-            let processed = g.create_image(ImageInfo::d2(
-                "processed",
-                vk::Format::R16G16B16A16_SFLOAT,
-                SIZE,
-                SIZE,
-            ));
-            // A pass nobody needs: culled, never recorded.
-            let unused = g.create_image(ImageInfo::d2(
-                "unused",
-                vk::Format::R8G8B8A8_UNORM,
-                SIZE,
-                SIZE,
-            ));
-            g.add_pass("unused", PassKind::Graphics)
-                .color_attachment(unused, LoadOp::Clear([1.0; 4]));
-            g.add_pass("unused", PassKind::Graphics)
-                .execute(|_| panic!("culled passes never run"));
-
-            let mut raster = g.add_pass("raster", PassKind::Graphics);
-            let hdr = raster.color_attachment(hdr, LoadOp::Clear([0.0, 0.0, 0.0, 1.0]));
-            raster.execute(|pc| {
-                let d = pc.device();
-                unsafe {
-                    d.cmd_bind_pipeline(pc.cmd, vk::PipelineBindPoint::GRAPHICS, p.solid.raw());
-                    d.cmd_push_constants(
-                        pc.cmd,
-                        p.solid_layout.raw(),
-                        vk::ShaderStageFlags::VERTEX,
-                        0,
-                        &constants,
-                    );
-                    d.cmd_bind_vertex_buffers(pc.cmd, 0, &[vertex_buffer.raw()], &[0]);
-                    d.cmd_draw(pc.cmd, 3, 1, 0, 0);
-                }
-                Ok(())
-            });
-
-            let mut compute = g.add_pass("invert", PassKind::Compute);
-            compute.sampled(hdr, ShaderStages::COMPUTE);
-            let processed = compute.storage_write(processed, ShaderStages::COMPUTE);
-            compute.execute(|pc| {
-                let src = [vk::DescriptorImageInfo {
-                    sampler: vk::Sampler::null(),
-                    image_view: pc.image(hdr)?.view,
-                    image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                }];
-                let dst = [vk::DescriptorImageInfo {
-                    sampler: vk::Sampler::null(),
-                    image_view: pc.image(processed)?.view,
-                    image_layout: vk::ImageLayout::GENERAL,
-                }];
-                let writes = [
-                    image_write(0, vk::DescriptorType::SAMPLED_IMAGE, &src),
-                    image_write(1, vk::DescriptorType::STORAGE_IMAGE, &dst),
-                ];
-                unsafe {
-                    pc.device().cmd_bind_pipeline(
-                        pc.cmd,
-                        vk::PipelineBindPoint::COMPUTE,
-                        p.invert.raw(),
-                    );
-                    push.cmd_push_descriptor_set(
-                        pc.cmd,
-                        vk::PipelineBindPoint::COMPUTE,
-                        p.invert_layout.raw(),
-                        0,
-                        &writes,
-                    );
-                    pc.device().cmd_dispatch(pc.cmd, SIZE / 8, SIZE / 8, 1);
-                }
-                Ok(())
-            });
-
-            let mut present = g.add_pass("blit", PassKind::Graphics);
-            present.sampled(processed, ShaderStages::FRAGMENT);
-            present.color_attachment(out, LoadOp::DontCare);
-            present.execute(|pc| {
-                let src = [vk::DescriptorImageInfo {
-                    sampler: vk::Sampler::null(),
-                    image_view: pc.image(processed)?.view,
-                    image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                }];
-                let writes = [image_write(0, vk::DescriptorType::SAMPLED_IMAGE, &src)];
-                unsafe {
-                    pc.device().cmd_bind_pipeline(
-                        pc.cmd,
-                        vk::PipelineBindPoint::GRAPHICS,
-                        p.blit.raw(),
-                    );
-                    push.cmd_push_descriptor_set(
-                        pc.cmd,
-                        vk::PipelineBindPoint::GRAPHICS,
-                        p.blit_layout.raw(),
-                        0,
-                        &writes,
-                    );
-                    pc.device().cmd_draw(pc.cmd, 3, 1, 0, 0);
-                }
-                Ok(())
-            });
-
-            let compiled = g.compile().unwrap();
+            let compiled = scene.frame_graph(frame == 0).compile().unwrap();
             assert_eq!(compiled.plan().order(), ["raster", "invert", "blit"]);
             assert_eq!(compiled.plan().culled, ["unused", "unused"]);
             executor.execute(compiled, cmd, slot).unwrap();
@@ -313,24 +387,7 @@ fn three_passes_over_several_frames_in_flight_give_the_expected_pixels() {
             assert!(t.gpu_ns.is_some_and(|ns| ns >= 0.0), "{t:?}");
             assert!(t.cpu_record_ns > 0.0);
         }
-
-        let image = ctx.read_image(&target, Access::TransferRead, 0, 0).unwrap();
-        // Inside the triangle: 1 − (0.25, 0.5, 0.75).
-        for (x, y) in [(16, 17), (12, 21), (20, 21), (16, 10)] {
-            assert_eq!(
-                image.rgba8(x, y),
-                [191, 128, 64, 255],
-                "inside at ({x}, {y})"
-            );
-        }
-        // Outside: 1 − black.
-        for (x, y) in [(0, 0), (31, 31), (0, 31), (31, 0)] {
-            assert_eq!(
-                image.rgba8(x, y),
-                [255, 255, 255, 255],
-                "outside at ({x}, {y})"
-            );
-        }
+        scene.check_pixels();
     });
 }
 

@@ -141,8 +141,56 @@ fn image_with_a_drawn_block(
     (hdr, sampled)
 }
 
+/// The mapped image's texels as f32 channels (8-bit ones scaled to 0..1).
+fn channels(bytes: &[u8], output: TonemapOutput) -> Vec<[f32; 4]> {
+    match output {
+        TonemapOutput::Unorm8 => bytes
+            .chunks(4)
+            .map(|t| std::array::from_fn(|i| t[i] as f32 / 255.0))
+            .collect(),
+        TonemapOutput::Float32 => bytes
+            .chunks(16)
+            .map(|t| {
+                std::array::from_fn(|i| f32::from_le_bytes(t[4 * i..4 * i + 4].try_into().unwrap()))
+            })
+            .collect(),
+    }
+}
+
+/// Whether texel `i` of the 64×32 image shows the clear colour: outside the drawn block
+/// (20..44 × 10..22) or on one of its every-fifth-column holes.
+fn is_background(i: usize) -> bool {
+    let (x, y) = (i % 64, i / 64);
+    !((20..44).contains(&x) && (10..22).contains(&y)) || x % 5 == 0
+}
+
+/// The region-mapped image equals the fully mapped one on drawn texels, and holds one value
+/// for every background texel, within one 8-bit step of the shader's mapping.
+fn assert_same_mapping(
+    region: &[[f32; 4]],
+    everywhere: &[[f32; 4]],
+    output: TonemapOutput,
+    case: &str,
+) {
+    let first = region[0];
+    let tolerance = match output {
+        TonemapOutput::Unorm8 => 1.0 / 255.0 + 1e-6,
+        TonemapOutput::Float32 => 1e-5,
+    };
+    for i in 0..64 * 32 {
+        let what = format!("{case}, texel {i}");
+        if is_background(i) {
+            // No seam between the region and the rest.
+            assert_eq!(region[i], first, "{what}");
+            let off = (0..4).map(|c| (region[i][c] - everywhere[i][c]).abs());
+            assert!(off.fold(0.0, f32::max) <= tolerance, "{what}");
+        } else {
+            assert_eq!(region[i], everywhere[i], "{what}");
+        }
+    }
+}
+
 #[test]
-#[expect(clippy::too_many_lines, reason = "to be split")]
 fn mapping_only_the_drawn_region_gives_the_image_mapping_every_texel_gives() {
     use ashlight_graph::passes::DrawnRegion;
     with_clean_context(|ctx| {
@@ -161,42 +209,19 @@ fn mapping_only_the_drawn_region_gives_the_image_mapping_every_texel_gives() {
                 height: 14,
             },
         };
+        use TonemapOutput::{Float32, Unorm8};
         let cases = [
             (
                 [0.2, 0.2, 0.3, 1.0],
                 Tonemap::PbrNeutral,
                 0.0,
-                TonemapOutput::Unorm8,
+                Unorm8,
                 false,
             ),
-            (
-                [3.0, 0.01, 0.7, 1.0],
-                Tonemap::Aces,
-                1.0,
-                TonemapOutput::Unorm8,
-                false,
-            ),
-            (
-                [0.5, 0.4, 0.3, 1.0],
-                Tonemap::None,
-                -0.5,
-                TonemapOutput::Float32,
-                false,
-            ),
-            (
-                [0.1, 0.05, 0.0, 0.5],
-                Tonemap::Reinhard,
-                0.0,
-                TonemapOutput::Unorm8,
-                true,
-            ),
-            (
-                [0.0; 4],
-                Tonemap::PbrNeutral,
-                0.0,
-                TonemapOutput::Float32,
-                true,
-            ),
+            ([3.0, 0.01, 0.7, 1.0], Tonemap::Aces, 1.0, Unorm8, false),
+            ([0.5, 0.4, 0.3, 1.0], Tonemap::None, -0.5, Float32, false),
+            ([0.1, 0.05, 0.0, 0.5], Tonemap::Reinhard, 0.0, Unorm8, true),
+            ([0.0; 4], Tonemap::PbrNeutral, 0.0, Float32, true),
         ];
         for (background, operator, exposure_ev, output, unpremultiply) in cases {
             let (hdr, sampled) = image_with_a_drawn_block(ctx, background);
@@ -217,52 +242,14 @@ fn mapping_only_the_drawn_region_gives_the_image_mapping_every_texel_gives() {
                 ring.end(&[], &[]).unwrap();
                 ring.wait_all().unwrap();
                 let image = out.image(ldr).unwrap();
-                ctx.read_image(&image, Access::TransferRead, 0, 0)
-                    .unwrap()
-                    .tight()
+                let bytes = ctx.read_image(&image, Access::TransferRead, 0, 0).unwrap();
+                channels(&bytes.tight(), output)
             };
             let everywhere = map(None);
             let region = map(Some(DrawnRegion { rect, background }));
             assert_eq!(everywhere.len(), region.len());
-            // Per texel, as f32 channels (8-bit ones scaled to 0..1).
-            let channels = |bytes: &[u8]| -> Vec<[f32; 4]> {
-                match output {
-                    TonemapOutput::Unorm8 => bytes
-                        .chunks(4)
-                        .map(|t| std::array::from_fn(|i| t[i] as f32 / 255.0))
-                        .collect(),
-                    TonemapOutput::Float32 => bytes
-                        .chunks(16)
-                        .map(|t| {
-                            std::array::from_fn(|i| {
-                                f32::from_le_bytes(t[4 * i..4 * i + 4].try_into().unwrap())
-                            })
-                        })
-                        .collect(),
-                }
-            };
-            let (everywhere, region) = (channels(&everywhere), channels(&region));
-            let is_background = |i: usize| {
-                let (x, y) = (i % 64, i / 64);
-                !((20..44).contains(&x) && (10..22).contains(&y)) || x % 5 == 0
-            };
-            let first = region[0];
-            let tolerance = match output {
-                TonemapOutput::Unorm8 => 1.0 / 255.0 + 1e-6,
-                TonemapOutput::Float32 => 1e-5,
-            };
-            for i in 0..64 * 32 {
-                let what = format!("{operator:?} {output:?} {background:?}, texel {i}");
-                if is_background(i) {
-                    // One value for every texel of the clear colour, inside the region or
-                    // not (no seam), within one 8-bit step of the shader's mapping.
-                    assert_eq!(region[i], first, "{what}");
-                    let off = (0..4).map(|c| (region[i][c] - everywhere[i][c]).abs());
-                    assert!(off.fold(0.0, f32::max) <= tolerance, "{what}");
-                } else {
-                    assert_eq!(region[i], everywhere[i], "{what}");
-                }
-            }
+            let case = format!("{operator:?} {output:?} {background:?}");
+            assert_same_mapping(&region, &everywhere, output, &case);
         }
     });
 }
