@@ -20,6 +20,7 @@
 
 mod aov;
 mod camera;
+mod debug_normals;
 mod deferred;
 mod draw;
 mod floor;

@@ -6,6 +6,7 @@
 
 use super::aov::AovPipeline;
 use super::camera::Camera;
+use super::debug_normals::DebugNormalsPipeline;
 use super::deferred;
 use super::draw::sample_count;
 use super::floor::FloorPipeline;
@@ -27,7 +28,7 @@ use super::shadow_projection::PlanarPipeline;
 use super::skybox::SkyboxPipeline;
 use super::specialization::FrameConstants;
 use super::tonemap::{self, DrawnRegion, TonemapOutput, TonemapParams};
-use super::{aov, floor, image_pass, shadow_projection, skybox, AovTargets};
+use super::{aov, debug_normals, floor, image_pass, shadow_projection, skybox, AovTargets};
 use crate::error::GraphError;
 use crate::graph::Graph;
 use crate::handle::{Handle, Image};
@@ -295,6 +296,23 @@ impl LightingRenderer {
         scene: &'a GpuScene,
     ) -> Result<AovTargets, GraphError> {
         Ok(aov::add(graph, &self.resources, frame, scene))
+    }
+
+    /// Creates the pipeline of [`LightingRenderer::add_debug_normals`].
+    pub fn prepare_debug_normals(&mut self) -> Result<(), GraphError> {
+        self.resources.pipelines.prepare(DebugNormalsPipeline, 1)
+    }
+
+    /// Adds the debug-normals pass (debug_normals.rs): view-space normals as colour,
+    /// `R8G8B8A8_UNORM`, one sample per pixel. Call
+    /// [`LightingRenderer::prepare_debug_normals`] first.
+    pub fn add_debug_normals<'a>(
+        &'a self,
+        graph: &mut Graph<'a>,
+        frame: &PreparedFrame,
+        scene: &'a GpuScene,
+    ) -> Handle<Image> {
+        debug_normals::add(graph, &self.resources, frame, scene)
     }
 
     /// Adds a compute pass averaging blocks of `hdr` into an image of size `small`
