@@ -13,21 +13,17 @@ var<immediate> push: DrawPush;
 
 struct Varyings {
     @builtin(position) clip: vec4<f32>,
-    @location(0) normal: vec3<f32>,
+    @location(0) normal_view: vec3<f32>,
 }
 
 @vertex
 fn vs_main(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> Varyings {
-    let d = draws[push.draw];
-    let view = frame.view_from_world * d.world_from_local * vec4<f32>(position, 1.0);
-    var out: Varyings;
-    out.clip = frame.clip_from_view * view;
-    out.normal = (frame.view_from_world * d.normal_from_local * vec4<f32>(normal, 0.0)).xyz;
-    return out;
+    let normal_world = draws[push.draw].normal_from_local * vec4<f32>(normal, 0.0);
+    return Varyings(clip_position(push.draw, position), (frame.view_from_world * normal_world).xyz);
 }
 
 @fragment
 fn fs_main(in: Varyings, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
-    let n = normalize(in.normal) * select(-1.0, 1.0, front_facing);
+    let n = normalize(in.normal_view) * select(-1.0, 1.0, front_facing);
     return vec4<f32>(0.5 * n + vec3<f32>(0.5), 1.0);
 }

@@ -5,7 +5,7 @@ use super::draw::{bind_graphics, draw_indexed, set_facing};
 use super::formats::{AOV_DEPTH_FORMAT, AOV_FORMATS};
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
-use super::pipelines::{depth_test, PipelineKey, PipelineRecipe, FACING_DYNAMIC};
+use super::pipelines::{PipelineKey, PipelineRecipe};
 use super::scene::GpuScene;
 use super::scene_set::SceneSet;
 use crate::error::GraphError;
@@ -13,7 +13,7 @@ use crate::graph::{Graph, LoadOp, PassKind};
 use crate::handle::{Handle, Image};
 use crate::resource::ImageInfo;
 use ash::vk;
-use ashlight_device::{Blend, GraphicsPipelineDesc};
+use ashlight_device::Blend;
 use ashlight_shaders::builtin;
 
 /// The auxiliary outputs of `LightingRenderer::add_aovs`.
@@ -43,19 +43,7 @@ const TARGETS: [(vk::Format, Blend); 4] = [
 
 impl PipelineKey for AovPipeline {
     fn recipe(&self) -> PipelineRecipe {
-        PipelineRecipe {
-            multisampled: false,
-            ..PipelineRecipe::scene(
-                &builtin::AOV,
-                GraphicsPipelineDesc {
-                    depth: depth_test(vk::CompareOp::LESS, true),
-                    color_attachments: &TARGETS,
-                    depth_format: Some(AOV_DEPTH_FORMAT),
-                    extra_dynamic_states: &FACING_DYNAMIC,
-                    ..Default::default()
-                },
-            )
-        }
+        PipelineRecipe::single_sample_scene(&builtin::AOV, &TARGETS)
     }
 }
 

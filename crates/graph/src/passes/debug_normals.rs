@@ -8,15 +8,14 @@ use super::draw::{bind_graphics, draw_indexed, set_facing};
 use super::formats::{AOV_DEPTH_FORMAT, LDR_FORMAT};
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
-use super::pipelines::{depth_test, PipelineKey, PipelineRecipe, FACING_DYNAMIC};
+use super::pipelines::{PipelineKey, PipelineRecipe};
 use super::scene::GpuScene;
 use super::scene_set::SceneSet;
 use crate::error::GraphError;
 use crate::graph::{Graph, LoadOp, PassKind};
 use crate::handle::{Handle, Image};
 use crate::resource::ImageInfo;
-use ash::vk;
-use ashlight_device::{Blend, GraphicsPipelineDesc};
+use ashlight_device::Blend;
 use ashlight_shaders::builtin;
 
 /// The pass's one pipeline, one sample per pixel.
@@ -25,19 +24,7 @@ pub(super) struct DebugNormalsPipeline;
 
 impl PipelineKey for DebugNormalsPipeline {
     fn recipe(&self) -> PipelineRecipe {
-        PipelineRecipe {
-            multisampled: false,
-            ..PipelineRecipe::scene(
-                &builtin::DEBUG_NORMALS,
-                GraphicsPipelineDesc {
-                    depth: depth_test(vk::CompareOp::LESS, true),
-                    color_attachments: &[(LDR_FORMAT, Blend::Replace)],
-                    depth_format: Some(AOV_DEPTH_FORMAT),
-                    extra_dynamic_states: &FACING_DYNAMIC,
-                    ..Default::default()
-                },
-            )
-        }
+        PipelineRecipe::single_sample_scene(&builtin::DEBUG_NORMALS, &[(LDR_FORMAT, Blend::Replace)])
     }
 }
 

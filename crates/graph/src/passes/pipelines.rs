@@ -4,7 +4,7 @@
 //! Every scene pipeline shares one layout: set 0 (push descriptors, the union of the scene
 //! shaders' bindings) and one push-constant range.
 
-use super::formats::{DEPTH_FORMAT, HDR_FORMAT};
+use super::formats::{AOV_DEPTH_FORMAT, DEPTH_FORMAT, HDR_FORMAT};
 use super::scene::MeshVertex;
 use super::scene_bindings::SceneBindings;
 use crate::error::GraphError;
@@ -84,6 +84,28 @@ impl PipelineRecipe {
             scene_vertices: true,
             multisampled: true,
             state,
+        }
+    }
+
+    /// `shader`'s `vs_main` and `fs_main` over the scene's vertices, one sample per pixel,
+    /// into `targets` with a depth test (`AOV_DEPTH_FORMAT`) and per-draw facing: the
+    /// pipeline of a pass that looks at the scene's surfaces rather than lights them.
+    pub(super) fn single_sample_scene(
+        shader: &'static ShaderModule,
+        targets: &'static [(vk::Format, Blend)],
+    ) -> Self {
+        Self {
+            multisampled: false,
+            ..Self::scene(
+                shader,
+                GraphicsPipelineDesc {
+                    depth: depth_test(vk::CompareOp::LESS, true),
+                    color_attachments: targets,
+                    depth_format: Some(AOV_DEPTH_FORMAT),
+                    extra_dynamic_states: &FACING_DYNAMIC,
+                    ..Default::default()
+                },
+            )
         }
     }
 }
