@@ -92,14 +92,44 @@ fn render_from_above(
     objects: &[SceneObject<'_>],
     textures: &[ashlight_scene::Texture],
 ) -> common::Rendered {
+    render_lit_from_above(ctx, objects, textures, &[], &settings())
+}
+
+/// [`render_from_above`] lit by `lights` with `settings`.
+fn render_lit_from_above(
+    ctx: &ashlight_device::Context,
+    objects: &[SceneObject<'_>],
+    textures: &[ashlight_scene::Texture],
+    lights: &[LightDesc],
+    settings: &LightingSettings,
+) -> common::Rendered {
     let frame = common::Frame {
         camera: &top_camera(1.0),
-        lights: &[],
-        settings: &settings(),
+        lights,
+        settings,
         width: SIZE,
         height: SIZE,
     };
     common::render_textured(ctx, objects, textures, frame)
+}
+
+/// `primitive` with `material` where it stands, casting no shadow.
+fn object<'a>(primitive: &'a ashlight_scene::Primitive, material: &'a Material) -> SceneObject<'a> {
+    SceneObject {
+        primitive,
+        world: Mat4::IDENTITY,
+        material,
+        casts_shadows: false,
+        planar_receiver: None,
+    }
+}
+
+/// One white directional light shining along `direction`.
+fn sun(direction: Vec3) -> [LightDesc; 1] {
+    [LightDesc::new(
+        LightKind::Directional { direction },
+        Vec3::ONE,
+    )]
 }
 
 fn settings() -> LightingSettings {
@@ -138,13 +168,7 @@ fn a_checkerboard_reads_back_exactly_and_srgb_texels_are_decoded() {
         let tex = texture(4, 4, pixels, ColorSpace::Srgb, true);
         let plane = procedural::plane(2.0, 2.0, 1);
         let material = unlit_textured(0);
-        let objects = [SceneObject {
-            primitive: &plane,
-            world: Mat4::IDENTITY,
-            material: &material,
-            casts_shadows: false,
-            planar_receiver: None,
-        }];
+        let objects = [object(&plane, &material)];
         let r = render_from_above(ctx, &objects, &[tex]);
         r.save("checker");
         // Each texel covers 16×16 pixels; sample texel centres and compare linear values.
@@ -188,13 +212,7 @@ fn minified_textures_read_the_averaged_mip_levels() {
         let tex = texture(64, 64, pixels, ColorSpace::Linear, false);
         let plane = procedural::plane(2.0, 2.0, 1);
         let material = unlit_textured(0);
-        let objects = [SceneObject {
-            primitive: &plane,
-            world: Mat4::IDENTITY,
-            material: &material,
-            casts_shadows: false,
-            planar_receiver: None,
-        }];
+        let objects = [object(&plane, &material)];
         // Magnified 4× (λ = −2): level 0 with the magnification filter — texel centres are
         // pure black and white. (lavapipe approximates ρ by the sum of the derivatives, as
         // Vulkan allows, so exactly 1:1 already leans toward level 1.)
@@ -275,32 +293,9 @@ fn a_constant_tilted_normal_map_lights_a_flat_quad_like_a_tilted_one() {
         let _ = ashlight_scene::generate_tangents(&mut plane, 0);
         let tangent = plane.tangents.first().copied().expect("tangents");
         let (textures, material) = lambert_setup(&diffuse_material(), Some(normal_map));
-        let objects = [SceneObject {
-            primitive: &plane,
-            world: Mat4::IDENTITY,
-            material: &material,
-            casts_shadows: false,
-            planar_receiver: None,
-        }];
         let light_dir = Vec3::new(-0.6, -1.0, 0.3).normalize();
-        let lights = [LightDesc::new(
-            LightKind::Directional {
-                direction: light_dir,
-            },
-            Vec3::ONE,
-        )];
-        let r = common::render_textured(
-            ctx,
-            &objects,
-            &textures,
-            common::Frame {
-                camera: &top_camera(1.0),
-                lights: &lights,
-                settings: &settings(),
-                width: SIZE,
-                height: SIZE,
-            },
-        );
+        let objects = [object(&plane, &material)];
+        let r = render_lit_from_above(ctx, &objects, &textures, &sun(light_dir), &settings());
         // CPU reference: the tilted normal in world space, Lambert.
         let n = Vec3::Y;
         let t = (tangent.truncate() - n * n.dot(tangent.truncate())).normalize();
@@ -336,32 +331,9 @@ fn bump_mapping_tilts_the_normal_by_the_height_slope() {
         material.height_texture = texref(0);
         material.height_scale = 0.5;
         let plane = procedural::plane(2.0, 2.0, 1);
-        let objects = [SceneObject {
-            primitive: &plane,
-            world: Mat4::IDENTITY,
-            material: &material,
-            casts_shadows: false,
-            planar_receiver: None,
-        }];
         let light_dir = Vec3::new(-1.0, -1.0, 0.0).normalize();
-        let lights = [LightDesc::new(
-            LightKind::Directional {
-                direction: light_dir,
-            },
-            Vec3::ONE,
-        )];
-        let r = common::render_textured(
-            ctx,
-            &objects,
-            &[height],
-            common::Frame {
-                camera: &top_camera(1.0),
-                lights: &lights,
-                settings: &settings(),
-                width: SIZE,
-                height: SIZE,
-            },
-        );
+        let objects = [object(&plane, &material)];
+        let r = render_lit_from_above(ctx, &objects, &[height], &sun(light_dir), &settings());
         r.save("bump_ramp");
         let flat = 0.8 * Vec3::Y.dot(-light_dir);
         let got = r.hdr_at(32, 32)[0];
@@ -401,13 +373,7 @@ fn alpha_mask_cuts_and_blending_composites_back_to_front() {
         let plane = procedural::plane(2.0, 2.0, 1);
         let mut masked = unlit_textured(0);
         masked.alpha_mode = AlphaMode::Mask { cutoff: 0.5 };
-        let objects = [SceneObject {
-            primitive: &plane,
-            world: Mat4::IDENTITY,
-            material: &masked,
-            casts_shadows: false,
-            planar_receiver: None,
-        }];
+        let objects = [object(&plane, &masked)];
         let r = render_from_above(ctx, &objects, &[tex]);
         assert_eq!(r.ldr_at(10, 32), [0, 0, 0, 255], "masked out: background");
         assert_eq!(r.ldr_at(54, 32), [255, 255, 255, 255], "kept");
@@ -423,19 +389,10 @@ fn alpha_mask_cuts_and_blending_composites_back_to_front() {
         blue.phong.emissive = Vec3::Z;
         let objects = [
             SceneObject {
-                primitive: &plane,
                 world: Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)),
-                material: &red,
-                casts_shadows: false,
-                planar_receiver: None,
+                ..object(&plane, &red)
             },
-            SceneObject {
-                primitive: &plane,
-                world: Mat4::IDENTITY,
-                material: &blue,
-                casts_shadows: false,
-                planar_receiver: None,
-            },
+            object(&plane, &blue),
         ];
         let r = render_from_above(ctx, &objects, &[]);
         let c = r.hdr_at(32, 32);
@@ -453,19 +410,7 @@ fn vertex_colours_multiply_the_base_colour() {
         plane.colors = vec![Vec4::new(0.25, 0.5, 1.0, 1.0); plane.positions.len()];
         let mut m = unlit_textured(0);
         m.base_color_texture = None;
-        let objects = [SceneObject {
-            primitive: &plane,
-            world: Mat4::IDENTITY,
-            material: &m,
-            casts_shadows: false,
-            planar_receiver: None,
-        }];
-        let light = [LightDesc::new(
-            LightKind::Directional {
-                direction: Vec3::NEG_Y,
-            },
-            Vec3::ONE,
-        )];
+        let light = sun(Vec3::NEG_Y);
         for model in [ShadingModel::Phong, ShadingModel::Gltf] {
             let mut s = settings();
             s.model = model;
@@ -477,27 +422,13 @@ fn vertex_colours_multiply_the_base_colour() {
             };
             mat.base_color_factor = Vec4::ONE;
             mat.metallic_factor = 0.0;
-            let objects = [SceneObject {
-                material: &mat,
-                ..objects[0]
-            }];
+            let objects = [object(&plane, &mat)];
             let lights: &[LightDesc] = if model == ShadingModel::Phong {
                 &[]
             } else {
                 &light
             };
-            let r = common::render_textured(
-                ctx,
-                &objects,
-                &[],
-                common::Frame {
-                    camera: &top_camera(1.0),
-                    lights,
-                    settings: &s,
-                    width: SIZE,
-                    height: SIZE,
-                },
-            );
+            let r = render_lit_from_above(ctx, &objects, &[], lights, &s);
             let c = r.hdr_at(32, 32);
             if model == ShadingModel::Phong {
                 assert!(
