@@ -4,10 +4,10 @@
 
 use crate::options::RenderOptions;
 use crate::render_scene::RenderScene;
-use crate::renderer::{add_colour, Renderer};
+use crate::renderer::{add_colour, FrameSetup, Renderer};
 use crate::Result;
 use ashlight_graph::passes::TonemapOutput;
-use ashlight_graph::Graph;
+use ashlight_graph::{Graph, PassTiming};
 use std::time::Instant;
 
 /// Median, minimum and maximum of a series, in milliseconds.
@@ -164,7 +164,6 @@ enum FrameKind {
 /// frames and as many of the floor, after one warm-up frame of each: interleaved (one of each
 /// kind per round), so that a shared machine's drift in speed touches every kind alike and
 /// the ratios to the floor hold even where the absolute times wander.
-#[expect(clippy::too_many_lines, reason = "to be split")]
 pub fn run(
     renderer: &mut Renderer,
     scene: &RenderScene,
@@ -179,108 +178,163 @@ pub fn run(
             .msaa
             .clamp(1, 4),
     )?;
-    // Per pass name, in order of first appearance: GPU and CPU milliseconds.
-    let mut per_pass: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
-    let (mut frame_gpu, mut frame_wall, mut compile) = (Vec::new(), Vec::new(), Vec::new());
-    let mut redrawn_gpu = Vec::new();
-    let (mut floor_gpu, mut floor_wall) = (Vec::new(), Vec::new());
-    let (mut frame_cpu, mut floor_cpu) = (Vec::new(), Vec::new());
+    let mut series = Series::default();
     // Round 0 is the warm-up: pipelines and pooled images are created there. A steady frame
     // follows a frame that drew the shadow maps it keeps.
     for round in 0..=frames {
         for kind in [FrameKind::Redrawn, FrameKind::Steady, FrameKind::Floor] {
-            if kind == FrameKind::Redrawn {
-                renderer.lighting.redraw_shadow_maps();
-            }
-            let wall = Instant::now();
-            let cpu = process_cpu_ms();
-            let slot = renderer.ring.slot();
-            let cmd = renderer.ring.begin()?;
-            let record = Instant::now();
-            let mut graph = Graph::new();
-            if kind == FrameKind::Floor {
-                renderer
-                    .lighting
-                    .add_floor(&mut graph, &setup.prepared, &setup.scene)?;
-            } else {
-                // The image is kept (exported) as a render would read it back.
-                let (_, ldr) = add_colour(
-                    &renderer.lighting,
-                    &mut graph,
-                    &setup,
-                    TonemapOutput::Unorm8,
-                )?;
-                graph.export(ldr, ashlight_device::Access::TransferRead);
-            }
-            let compiled = graph.compile()?;
-            renderer.executor.execute(compiled, cmd, slot)?;
-            let record_ms = record.elapsed().as_secs_f64() * 1e3;
-            renderer.ring.end(&[], &[])?;
-            renderer.ring.wait_all()?;
-            renderer.lighting.frame_finished(setup.prepared.slot());
-            let wall_ms = wall.elapsed().as_secs_f64() * 1e3;
-            let cpu_ms = cpu.zip(process_cpu_ms()).map(|(start, end)| end - start);
-            let timings = renderer.executor.timings(slot)?;
-            let gpu: f64 = timings.iter().filter_map(|t| t.gpu_ns).sum::<f64>() * 1e-6;
+            let sample = run_frame(renderer, &setup, kind)?;
             if round == 0 {
                 continue;
             }
-            match kind {
-                FrameKind::Floor => {
-                    floor_gpu.push(gpu);
-                    floor_wall.push(wall_ms);
-                    floor_cpu.extend(cpu_ms);
-                    continue;
-                }
-                FrameKind::Redrawn => {
-                    redrawn_gpu.push(gpu);
-                    // The frame with every pass: what compiling and recording costs.
-                    compile.push(record_ms);
-                }
-                FrameKind::Steady => {
-                    frame_gpu.push(gpu);
-                    frame_wall.push(wall_ms);
-                    frame_cpu.extend(cpu_ms);
-                }
-            }
-            for t in timings {
-                let at = match per_pass.iter().position(|(name, ..)| *name == t.name) {
-                    Some(at) => at,
-                    None => {
-                        per_pass.push((t.name.clone(), Vec::new(), Vec::new()));
-                        per_pass.len() - 1
-                    }
-                };
-                per_pass[at].1.push(t.gpu_ns.unwrap_or(f64::NAN) * 1e-6);
-                per_pass[at].2.push(t.cpu_record_ns * 1e-6);
-            }
+            series.add(kind, sample);
         }
     }
-    Ok(BenchReport {
-        frames,
-        width: options.width,
-        height: options.height,
-        draws: setup.scene.draws.len(),
-        upload_ms: setup.upload_ms,
-        passes: per_pass
-            .into_iter()
-            .map(|(name, gpu, cpu)| PassStats {
-                name,
-                frames: gpu.len(),
-                gpu_ms: Stats::of(&gpu),
-                cpu_record_ms: Stats::of(&cpu),
-            })
-            .collect(),
-        frame_gpu_ms: Stats::of(&frame_gpu),
-        frame_redrawn_gpu_ms: Stats::of(&redrawn_gpu),
-        frame_wall_ms: Stats::of(&frame_wall),
-        compile_record_ms: Stats::of(&compile),
-        floor_gpu_ms: Stats::of(&floor_gpu),
-        floor_wall_ms: Stats::of(&floor_wall),
-        frame_cpu_ms: Stats::of(&frame_cpu),
-        floor_cpu_ms: Stats::of(&floor_cpu),
-        peak_memory_kb: peak_memory_kb(),
+    Ok(series.report(frames, options, &setup))
+}
+
+/// What one frame of [`run`] took.
+struct FrameSample {
+    /// CPU time to build, compile and record the graph, milliseconds.
+    record_ms: f64,
+    /// Wall time of the frame (record, submit, wait), milliseconds.
+    wall_ms: f64,
+    /// CPU time of every thread of the process over the frame, where measured.
+    cpu_ms: Option<f64>,
+    /// GPU time of the frame (sum of its passes), milliseconds.
+    gpu_ms: f64,
+    /// Its passes' timings.
+    timings: Vec<PassTiming>,
+}
+
+/// Builds, records and submits one frame of `kind` for `setup`, waits for it and measures
+/// it. A redrawn frame first asks for the shadow maps to be drawn again.
+fn run_frame(renderer: &mut Renderer, setup: &FrameSetup, kind: FrameKind) -> Result<FrameSample> {
+    if kind == FrameKind::Redrawn {
+        renderer.lighting.redraw_shadow_maps();
+    }
+    let wall = Instant::now();
+    let cpu = process_cpu_ms();
+    let slot = renderer.ring.slot();
+    let cmd = renderer.ring.begin()?;
+    let record = Instant::now();
+    let mut graph = Graph::new();
+    if kind == FrameKind::Floor {
+        renderer
+            .lighting
+            .add_floor(&mut graph, &setup.prepared, &setup.scene)?;
+    } else {
+        // The image is kept (exported) as a render would read it back.
+        let (_, ldr) = add_colour(&renderer.lighting, &mut graph, setup, TonemapOutput::Unorm8)?;
+        graph.export(ldr, ashlight_device::Access::TransferRead);
+    }
+    let compiled = graph.compile()?;
+    renderer.executor.execute(compiled, cmd, slot)?;
+    let record_ms = record.elapsed().as_secs_f64() * 1e3;
+    renderer.ring.end(&[], &[])?;
+    renderer.ring.wait_all()?;
+    renderer.lighting.frame_finished(setup.prepared.slot());
+    let wall_ms = wall.elapsed().as_secs_f64() * 1e3;
+    let cpu_ms = cpu.zip(process_cpu_ms()).map(|(start, end)| end - start);
+    let timings = renderer.executor.timings(slot)?;
+    let gpu_ms: f64 = timings.iter().filter_map(|t| t.gpu_ns).sum::<f64>() * 1e-6;
+    Ok(FrameSample {
+        record_ms,
+        wall_ms,
+        cpu_ms,
+        gpu_ms,
+        timings,
     })
+}
+
+/// The series [`run`] collects over the measured frames, in milliseconds.
+#[derive(Default)]
+struct Series {
+    /// Per pass name, in order of first appearance: GPU and CPU milliseconds.
+    per_pass: Vec<(String, Vec<f64>, Vec<f64>)>,
+    frame_gpu: Vec<f64>,
+    frame_wall: Vec<f64>,
+    compile: Vec<f64>,
+    redrawn_gpu: Vec<f64>,
+    floor_gpu: Vec<f64>,
+    floor_wall: Vec<f64>,
+    frame_cpu: Vec<f64>,
+    floor_cpu: Vec<f64>,
+}
+
+impl Series {
+    /// Adds a measured frame of `kind`; the passes of full frames (not the floor's) also
+    /// join the per-pass series.
+    fn add(&mut self, kind: FrameKind, sample: FrameSample) {
+        match kind {
+            FrameKind::Floor => {
+                self.floor_gpu.push(sample.gpu_ms);
+                self.floor_wall.push(sample.wall_ms);
+                self.floor_cpu.extend(sample.cpu_ms);
+                return;
+            }
+            FrameKind::Redrawn => {
+                self.redrawn_gpu.push(sample.gpu_ms);
+                // The frame with every pass: what compiling and recording costs.
+                self.compile.push(sample.record_ms);
+            }
+            FrameKind::Steady => {
+                self.frame_gpu.push(sample.gpu_ms);
+                self.frame_wall.push(sample.wall_ms);
+                self.frame_cpu.extend(sample.cpu_ms);
+            }
+        }
+        self.add_passes(sample.timings);
+    }
+
+    /// Adds each pass's GPU and CPU recording time to its series (a new one for a pass not
+    /// seen before).
+    fn add_passes(&mut self, timings: Vec<PassTiming>) {
+        for t in timings {
+            let at = match self.per_pass.iter().position(|(name, ..)| *name == t.name) {
+                Some(at) => at,
+                None => {
+                    self.per_pass.push((t.name.clone(), Vec::new(), Vec::new()));
+                    self.per_pass.len() - 1
+                }
+            };
+            self.per_pass[at]
+                .1
+                .push(t.gpu_ns.unwrap_or(f64::NAN) * 1e-6);
+            self.per_pass[at].2.push(t.cpu_record_ns * 1e-6);
+        }
+    }
+
+    /// The report of these series, for `frames` frames of each kind of `setup` at the size
+    /// of `options`.
+    fn report(self, frames: u32, options: &RenderOptions, setup: &FrameSetup) -> BenchReport {
+        BenchReport {
+            frames,
+            width: options.width,
+            height: options.height,
+            draws: setup.scene.draws.len(),
+            upload_ms: setup.upload_ms,
+            passes: self
+                .per_pass
+                .into_iter()
+                .map(|(name, gpu, cpu)| PassStats {
+                    name,
+                    frames: gpu.len(),
+                    gpu_ms: Stats::of(&gpu),
+                    cpu_record_ms: Stats::of(&cpu),
+                })
+                .collect(),
+            frame_gpu_ms: Stats::of(&self.frame_gpu),
+            frame_redrawn_gpu_ms: Stats::of(&self.redrawn_gpu),
+            frame_wall_ms: Stats::of(&self.frame_wall),
+            compile_record_ms: Stats::of(&self.compile),
+            floor_gpu_ms: Stats::of(&self.floor_gpu),
+            floor_wall_ms: Stats::of(&self.floor_wall),
+            frame_cpu_ms: Stats::of(&self.frame_cpu),
+            floor_cpu_ms: Stats::of(&self.floor_cpu),
+            peak_memory_kb: peak_memory_kb(),
+        }
+    }
 }
 
 #[cfg(test)]

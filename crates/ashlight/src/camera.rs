@@ -3,7 +3,7 @@
 //! differs from the output's.
 
 use crate::options::CameraOptions;
-use crate::render_scene::RenderScene;
+use crate::render_scene::{RenderScene, SceneCamera};
 use crate::{Error, Result};
 use ash::vk;
 use ashlight_graph::passes::Camera;
@@ -86,7 +86,6 @@ fn orbit(target: Vec3, up: Vec3, distance: f32, azimuth_deg: f32, elevation_deg:
 }
 
 /// Resolves the camera for a `width`×`height` output.
-#[expect(clippy::too_many_lines, reason = "to be split")]
 pub fn resolve(
     scene: &RenderScene,
     options: &CameraOptions,
@@ -99,20 +98,32 @@ pub fn resolve(
     } else {
         (bounds.center(), (bounds.size().length() * 0.5).max(1e-3))
     };
-    let up = options.up.map_or(Vec3::Y, |u| u.0);
-    let aspect_out = width as f32 / height as f32;
-    let full = vk::Rect2D {
-        offset: vk::Offset2D::default(),
-        extent: vk::Extent2D { width, height },
-    };
+    if let Some(cam) = chosen_scene_camera(scene, options)? {
+        if !options.orthographic && options.fov_deg.is_none() {
+            return Ok(from_scene_camera(cam, width, height));
+        }
+    }
+    let view = framed_view(scene, options, centre, radius)?;
+    Ok(framed_camera(
+        &view,
+        (centre, radius),
+        options.orthographic,
+        width,
+        height,
+    ))
+}
 
-    // A camera of the scene file, chosen by index (or the first one when nothing else is
-    // asked for).
+/// A camera of the scene file, chosen by index (or the first one when nothing else is
+/// asked for); an error for an index the scene does not have.
+fn chosen_scene_camera<'s>(
+    scene: &'s RenderScene,
+    options: &CameraOptions,
+) -> Result<Option<&'s SceneCamera>> {
     let explicit_view = options.position.is_some()
         || options.target.is_some()
         || options.azimuth_deg.is_some()
         || options.elevation_deg.is_some();
-    let scene_camera = match options.index {
+    Ok(match options.index {
         Some(i) => Some(scene.cameras.get(i).ok_or_else(|| {
             Error::InvalidOption(format!(
                 "--camera-index {i}: the scene has {} camera(s)",
@@ -121,71 +132,94 @@ pub fn resolve(
         })?),
         None if !explicit_view && scene.preset.camera.is_none() => scene.cameras.first(),
         None => None,
-    };
-    if let Some(cam) = scene_camera {
-        if !options.orthographic && options.fov_deg.is_none() {
-            let view = cam.world.inverse();
-            let eye = cam.world.transform_point3(Vec3::ZERO);
-            return Ok(match cam.projection {
-                Projection::Perspective {
-                    yfov,
-                    znear,
-                    zfar,
-                    aspect_ratio,
-                } => {
-                    let aspect = aspect_ratio.unwrap_or(aspect_out);
-                    let viewport = if (aspect - aspect_out).abs() > 1e-3 {
-                        letterbox(width, height, aspect)
-                    } else {
-                        full
-                    };
-                    let far = zfar.unwrap_or(znear * 1e6).max(znear * 1.001);
-                    ResolvedCamera {
-                        camera: Camera {
-                            view_from_world: view,
-                            clip_from_view: ashlight_shaders::convention::perspective(
-                                yfov, aspect, znear, far,
-                            ),
-                        },
-                        eye,
-                        fov_y: Some(yfov),
-                        half_height: None,
-                        near: znear,
-                        far,
-                        viewport,
-                    }
-                }
-                Projection::Orthographic {
-                    xmag,
-                    ymag,
-                    znear,
-                    zfar,
-                } => {
-                    let aspect = xmag / ymag;
-                    let viewport = if (aspect - aspect_out).abs() > 1e-3 {
-                        letterbox(width, height, aspect)
-                    } else {
-                        full
-                    };
-                    ResolvedCamera {
-                        camera: Camera {
-                            view_from_world: view,
-                            clip_from_view: ashlight_shaders::convention::orthographic(
-                                -xmag, xmag, -ymag, ymag, znear, zfar,
-                            ),
-                        },
-                        eye,
-                        fov_y: None,
-                        half_height: Some(ymag),
-                        near: znear,
-                        far: zfar,
-                        viewport,
-                    }
-                }
-            });
+    })
+}
+
+/// The whole `width`×`height` output, or the centred part of it with aspect ratio `aspect`
+/// where that differs from the output's (letterboxing).
+fn viewport_for_aspect(aspect: f32, width: u32, height: u32) -> vk::Rect2D {
+    let aspect_out = width as f32 / height as f32;
+    if (aspect - aspect_out).abs() > 1e-3 {
+        letterbox(width, height, aspect)
+    } else {
+        vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent: vk::Extent2D { width, height },
         }
     }
+}
 
+/// The scene file's camera `cam` as it is (its own projection, letterboxed to its aspect
+/// ratio) for a `width`×`height` output.
+fn from_scene_camera(cam: &SceneCamera, width: u32, height: u32) -> ResolvedCamera {
+    let aspect_out = width as f32 / height as f32;
+    let view = cam.world.inverse();
+    let eye = cam.world.transform_point3(Vec3::ZERO);
+    match cam.projection {
+        Projection::Perspective {
+            yfov,
+            znear,
+            zfar,
+            aspect_ratio,
+        } => {
+            let aspect = aspect_ratio.unwrap_or(aspect_out);
+            let far = zfar.unwrap_or(znear * 1e6).max(znear * 1.001);
+            ResolvedCamera {
+                camera: Camera {
+                    view_from_world: view,
+                    clip_from_view: ashlight_shaders::convention::perspective(
+                        yfov, aspect, znear, far,
+                    ),
+                },
+                eye,
+                fov_y: Some(yfov),
+                half_height: None,
+                near: znear,
+                far,
+                viewport: viewport_for_aspect(aspect, width, height),
+            }
+        }
+        Projection::Orthographic {
+            xmag,
+            ymag,
+            znear,
+            zfar,
+        } => ResolvedCamera {
+            camera: Camera {
+                view_from_world: view,
+                clip_from_view: ashlight_shaders::convention::orthographic(
+                    -xmag, xmag, -ymag, ymag, znear, zfar,
+                ),
+            },
+            eye,
+            fov_y: None,
+            half_height: Some(ymag),
+            near: znear,
+            far: zfar,
+            viewport: viewport_for_aspect(xmag / ymag, width, height),
+        },
+    }
+}
+
+/// Where a camera not taken from the scene file looks from and at.
+struct FramedView {
+    eye: Vec3,
+    target: Vec3,
+    /// Not parallel to the view direction.
+    up: Vec3,
+    /// Vertical field of view in radians (for a perspective camera).
+    fov: f32,
+}
+
+/// The view of the options' overrides, else the scene's preset, else automatic framing of
+/// the bounds (`centre`, `radius`); an error when the eye ends up at the target.
+fn framed_view(
+    scene: &RenderScene,
+    options: &CameraOptions,
+    centre: Vec3,
+    radius: f32,
+) -> Result<FramedView> {
+    let up = options.up.map_or(Vec3::Y, |u| u.0);
     let preset = scene.preset.camera;
     let fov = options
         .fov_deg
@@ -231,18 +265,46 @@ pub fn resolve(
     } else {
         up
     };
+    Ok(FramedView {
+        eye,
+        target,
+        up,
+        fov,
+    })
+}
+
+/// The perspective (or, with `orthographic`, orthographic) camera of `view` for a
+/// `width`×`height` output, its near and far planes around the bounds `(centre, radius)`.
+fn framed_camera(
+    view: &FramedView,
+    (centre, radius): (Vec3, f32),
+    orthographic: bool,
+    width: u32,
+    height: u32,
+) -> ResolvedCamera {
+    let FramedView {
+        eye,
+        target,
+        up,
+        fov,
+    } = *view;
+    let aspect_out = width as f32 / height as f32;
+    let full = vk::Rect2D {
+        offset: vk::Offset2D::default(),
+        extent: vk::Extent2D { width, height },
+    };
     let view = ashlight_shaders::convention::look_at(eye, target, up);
     let distance = (eye - centre).length();
     let near = (distance - radius * 1.5).max(distance * 1e-3).max(1e-3);
     let far = (distance + radius * 1.5).max(near * 2.0);
-    if options.orthographic {
+    if orthographic {
         let half = radius * 1.05;
         let (hw, hh) = if aspect_out >= 1.0 {
             (half * aspect_out, half)
         } else {
             (half, half / aspect_out)
         };
-        return Ok(ResolvedCamera {
+        return ResolvedCamera {
             camera: Camera {
                 view_from_world: view,
                 clip_from_view: ashlight_shaders::convention::orthographic(
@@ -255,9 +317,9 @@ pub fn resolve(
             near,
             far,
             viewport: full,
-        });
+        };
     }
-    Ok(ResolvedCamera {
+    ResolvedCamera {
         camera: Camera {
             view_from_world: view,
             clip_from_view: ashlight_shaders::convention::perspective(fov, aspect_out, near, far),
@@ -268,7 +330,7 @@ pub fn resolve(
         near,
         far,
         viewport: full,
-    })
+    }
 }
 
 /// `world_from_camera` of a resolved camera.

@@ -6,7 +6,7 @@
 //! messenger alive: it must have received no message at all (leaked objects included).
 
 use ashlight::device::{vk, Access, Requirements};
-use ashlight::{Error, HostTarget, RenderOptions, Renderer, Tonemap};
+use ashlight::{Error, HostTarget, RenderOptions, RenderScene, Renderer, Tonemap};
 use ashlight_testkit::test_host::{HostImage, TestHost, COLOUR_RANGE};
 
 const SIZE: vk::Extent2D = vk::Extent2D {
@@ -97,7 +97,6 @@ fn semaphore(host: &TestHost, timeline: bool) -> vk::Semaphore {
 }
 
 #[test]
-#[expect(clippy::too_many_lines, reason = "to be split")]
 fn a_host_renders_into_its_own_images_in_both_modes_and_keeps_its_device() {
     let requirements = Requirements::get();
     let host = TestHost::new(&requirements.renderer_extensions, None)
@@ -115,9 +114,48 @@ fn a_host_renders_into_its_own_images_in_both_modes_and_keeps_its_device() {
     let mut renderer = unsafe { Renderer::from_external(host.external()) }.unwrap();
     let ashlight_messages = renderer.context().validation();
 
+    let reference = render_the_reference(&mut renderer, &scene);
+    record_into_the_hosts_command_buffer(&host, &mut renderer, &scene, &unorm, &reference);
+    abandon_a_recorded_frame(&host, &mut renderer, &scene, &unorm, &reference);
+    let semaphores =
+        submit_into_the_hosts_image(&host, &mut renderer, &scene, &bgra_srgb, &reference);
+
+    // Drop the renderer: ashlight destroys what it made; its messenger saw nothing.
+    drop(renderer);
+    assert_eq!(
+        ashlight_messages.errors() + ashlight_messages.warnings(),
+        0,
+        "{:?}",
+        ashlight_messages.messages()
+    );
+
+    clear_and_read_back_without_ashlight(&host, &unorm);
+
+    // SAFETY: the GPU is idle (every submission above was waited for).
+    unsafe {
+        for semaphore in semaphores {
+            host.device.destroy_semaphore(semaphore, None);
+        }
+    }
+    host.destroy_image(unorm);
+    host.destroy_image(bgra_srgb);
+    // Device and instance destroyed with the host's messenger alive: leaked objects of
+    // ashlight's would be reported here.
+    let messages = host.destroy();
+    assert_eq!(
+        messages.errors(),
+        0,
+        "the host's messenger received:\n{}",
+        messages.messages().join("\n")
+    );
+}
+
+/// Renders the teapot to memory with `Renderer::render` on the host's device and checks it
+/// (and that only what was asked for is read back): the reference for both modes.
+fn render_the_reference(renderer: &mut Renderer, scene: &RenderScene) -> Vec<[u8; 4]> {
     // What ashlight renders to memory on the same device: the reference for both modes.
     let reference = renderer
-        .render(&scene, &options(), ashlight::Readback::Ldr8)
+        .render(scene, &options(), ashlight::Readback::Ldr8)
         .unwrap();
     // Only what was asked for is read back; an EXR needs the HDR image and says so.
     assert!(reference.hdr.is_none() && reference.ldr16.is_none());
@@ -127,27 +165,50 @@ fn a_host_renders_into_its_own_images_in_both_modes_and_keeps_its_device() {
     assert!(!exr.exists());
     let reference = reference.ldr8.unwrap();
     check_teapot(&reference, "Renderer::render");
+    reference
+}
 
+/// Mode (a): ashlight records into the host's command buffer, writing `unorm`, and refuses
+/// other renders while that frame is outstanding; the host submits and reads back.
+fn record_into_the_hosts_command_buffer(
+    host: &TestHost,
+    renderer: &mut Renderer,
+    scene: &RenderScene,
+    unorm: &HostImage,
+    reference: &[[u8; 4]],
+) {
     // Mode (a): ashlight records into the host's command buffer; the host submits.
     let cmd = host.begin().unwrap();
-    let t = target(&unorm, &host, Access::Nothing, Access::TransferRead);
+    let t = target(unorm, host, Access::Nothing, Access::TransferRead);
     // SAFETY: `cmd` is the host's, recording; the image is the host's, unused elsewhere; the
     // host submits `cmd` once and releases the frame after its fence.
-    let token = unsafe { renderer.record_into(cmd, &scene, &options(), &t) }.unwrap();
+    let token = unsafe { renderer.record_into(cmd, scene, &options(), &t) }.unwrap();
     assert_eq!(token.id(), 1);
     // Nothing else renders while the recorded frame is outstanding.
-    let busy = unsafe { renderer.submit_into(&scene, &options(), &t, &[], &[]) };
+    // SAFETY: as above; the renderer refuses before it submits anything.
+    let busy = unsafe { renderer.submit_into(scene, &options(), &t, &[], &[]) };
     assert!(matches!(busy, Err(Error::FrameInFlight)), "{busy:?}");
     assert!(matches!(
-        renderer.render(&scene, &options(), ashlight::Readback::Ldr8),
+        renderer.render(scene, &options(), ashlight::Readback::Ldr8),
         Err(Error::FrameInFlight)
     ));
     host.submit_and_wait(cmd, &[], &[]).unwrap();
     renderer.frame_finished(token).unwrap();
-    let texels = host.read_back(&unorm).unwrap();
+    let texels = host.read_back(unorm).unwrap();
     check_teapot(&texels, "record_into, R8G8B8A8_UNORM");
     assert_eq!(texels, reference, "record_into copies the PNG's bytes");
+}
 
+/// Records a frame into `unorm` that the host never submits and abandons it; the next
+/// render (with finer shadow maps) still matches the reference.
+fn abandon_a_recorded_frame(
+    host: &TestHost,
+    renderer: &mut Renderer,
+    scene: &RenderScene,
+    unorm: &HostImage,
+    reference: &[[u8; 4]],
+) {
+    let t = target(unorm, host, Access::Nothing, Access::TransferRead);
     // A frame recorded and never submitted is abandoned: nothing it would have drawn counts
     // as drawn. (New shadow-map images for the finer map size: had they been taken as
     // drawn, the next frame would sample them undrawn, in the wrong layout, and validation
@@ -158,55 +219,34 @@ fn a_host_renders_into_its_own_images_in_both_modes_and_keeps_its_device() {
     };
     let abandoned = host.begin().unwrap();
     // SAFETY: as above; the host never submits `abandoned`.
-    let token = unsafe { renderer.record_into(abandoned, &scene, &finer, &t) }.unwrap();
+    let token = unsafe { renderer.record_into(abandoned, scene, &finer, &t) }.unwrap();
     renderer.frame_abandoned(token).unwrap();
     let after = renderer
-        .render(&scene, &finer, ashlight::Readback::Ldr8)
+        .render(scene, &finer, ashlight::Readback::Ldr8)
         .unwrap();
     assert_eq!(
         after.ldr8.unwrap(),
         reference,
         "the frame after an abandoned one"
     );
+}
 
+/// Mode (b): ashlight submits into `bgra_srgb`, waiting on the host's binary semaphore
+/// (signalled once the host cleared the image) and signalling its timeline semaphore; the
+/// host waits and reads back. Returns both semaphores, for the host to destroy.
+fn submit_into_the_hosts_image(
+    host: &TestHost,
+    renderer: &mut Renderer,
+    scene: &RenderScene,
+    bgra_srgb: &HostImage,
+    reference: &[[u8; 4]],
+) -> [vk::Semaphore; 2] {
     // Mode (b): ashlight submits, waiting on the host's binary semaphore (signalled after
     // the host cleared the image) and signalling the host's timeline semaphore.
-    let cleared = semaphore(&host, false);
-    let done = semaphore(&host, true);
-    let cmd = host.begin().unwrap();
-    host.barrier(
-        cmd,
-        bgra_srgb.image,
-        vk::ImageLayout::UNDEFINED,
-        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-        (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
-        (
-            vk::PipelineStageFlags2::CLEAR,
-            vk::AccessFlags2::TRANSFER_WRITE,
-        ),
-    );
-    // SAFETY: the host's image, in TRANSFER_DST_OPTIMAL.
-    unsafe {
-        host.device.cmd_clear_color_image(
-            cmd,
-            bgra_srgb.image,
-            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            &vk::ClearColorValue {
-                float32: [1.0, 1.0, 1.0, 1.0],
-            },
-            &[COLOUR_RANGE],
-        )
-    };
-    let signal_cleared = [vk::SemaphoreSubmitInfo::default()
-        .semaphore(cleared)
-        .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
-    host.submit_and_wait(cmd, &[], &signal_cleared).unwrap();
-    let t = target(
-        &bgra_srgb,
-        &host,
-        Access::TransferWrite,
-        Access::TransferRead,
-    );
+    let cleared = semaphore(host, false);
+    let done = semaphore(host, true);
+    clear_to_white_and_signal(host, bgra_srgb, cleared);
+    let t = target(bgra_srgb, host, Access::TransferWrite, Access::TransferRead);
     let waits = [vk::SemaphoreSubmitInfo::default()
         .semaphore(cleared)
         .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
@@ -215,7 +255,7 @@ fn a_host_renders_into_its_own_images_in_both_modes_and_keeps_its_device() {
         .value(1)
         .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
     // SAFETY: the semaphores are the host's; `cleared` has a pending signal; `done` is at 0.
-    let value = unsafe { renderer.submit_into(&scene, &options(), &t, &waits, &signals) }.unwrap();
+    let value = unsafe { renderer.submit_into(scene, &options(), &t, &waits, &signals) }.unwrap();
     assert!(value > 0);
     let semaphores = [done];
     let values = [1];
@@ -230,27 +270,56 @@ fn a_host_renders_into_its_own_images_in_both_modes_and_keeps_its_device() {
     }
     .unwrap();
     let texels: Vec<[u8; 4]> = host
-        .read_back(&bgra_srgb)
+        .read_back(bgra_srgb)
         .unwrap()
         .into_iter()
         .map(|[b, g, r, a]| [r, g, b, a])
         .collect();
     check_teapot(&texels, "submit_into, B8G8R8A8_SRGB");
     assert!(
-        texels.iter().zip(&reference).all(|(a, b)| close(*a, *b)),
+        texels.iter().zip(reference).all(|(a, b)| close(*a, *b)),
         "submit_into into B8G8R8A8_SRGB matches the PNG's bytes within 1/255"
     );
     renderer.wait(value).unwrap();
+    [cleared, done]
+}
 
-    // Drop the renderer: ashlight destroys what it made; its messenger saw nothing.
-    drop(renderer);
-    assert_eq!(
-        ashlight_messages.errors() + ashlight_messages.warnings(),
-        0,
-        "{:?}",
-        ashlight_messages.messages()
+/// The host clears `image` (fresh, in any layout) to white in TRANSFER_DST_OPTIMAL with its
+/// own commands, and its submission signals the binary semaphore `cleared`.
+fn clear_to_white_and_signal(host: &TestHost, image: &HostImage, cleared: vk::Semaphore) {
+    let cmd = host.begin().unwrap();
+    host.barrier(
+        cmd,
+        image.image,
+        vk::ImageLayout::UNDEFINED,
+        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+        (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
+        (
+            vk::PipelineStageFlags2::CLEAR,
+            vk::AccessFlags2::TRANSFER_WRITE,
+        ),
     );
+    // SAFETY: the host's image, in TRANSFER_DST_OPTIMAL.
+    unsafe {
+        host.device.cmd_clear_color_image(
+            cmd,
+            image.image,
+            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            &vk::ClearColorValue {
+                float32: [1.0, 1.0, 1.0, 1.0],
+            },
+            &[COLOUR_RANGE],
+        )
+    };
+    let signal_cleared = [vk::SemaphoreSubmitInfo::default()
+        .semaphore(cleared)
+        .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
+    host.submit_and_wait(cmd, &[], &signal_cleared).unwrap();
+}
 
+/// Once the renderer is gone, the host keeps using its device: it clears `unorm` (left in
+/// TRANSFER_SRC_OPTIMAL) to blue and reads it back with its own commands.
+fn clear_and_read_back_without_ashlight(host: &TestHost, unorm: &HostImage) {
     // The host keeps using its device: another clear and readback of its own.
     let cmd = host.begin().unwrap();
     host.barrier(
@@ -295,27 +364,10 @@ fn a_host_renders_into_its_own_images_in_both_modes_and_keeps_its_device() {
     );
     host.submit_and_wait(cmd, &[], &[]).unwrap();
     assert!(host
-        .read_back(&unorm)
+        .read_back(unorm)
         .unwrap()
         .iter()
         .all(|t| *t == [0, 0, 255, 255]));
-
-    // SAFETY: the GPU is idle (every submission above was waited for).
-    unsafe {
-        host.device.destroy_semaphore(cleared, None);
-        host.device.destroy_semaphore(done, None);
-    }
-    host.destroy_image(unorm);
-    host.destroy_image(bgra_srgb);
-    // Device and instance destroyed with the host's messenger alive: leaked objects of
-    // ashlight's would be reported here.
-    let messages = host.destroy();
-    assert_eq!(
-        messages.errors(),
-        0,
-        "the host's messenger received:\n{}",
-        messages.messages().join("\n")
-    );
 }
 
 #[test]

@@ -3,10 +3,11 @@
 //! the host submits commands that use ashlight's objects.
 
 use crate::context::Context;
-use crate::device_setup::{capabilities_of, DeviceParts, QueueInfo};
+use crate::device_setup::{capabilities_of, DeviceCapabilities, DeviceParts, QueueInfo};
 use crate::error::{DeviceError, Result};
 use crate::instance::{adapter_info, Handles, Ownership, UserData};
 use crate::requirements::{DeviceFeatures, Requirements};
+use crate::selection::AdapterInfo;
 use ash::vk;
 use std::ffi::{CStr, CString};
 use std::sync::atomic::Ordering;
@@ -123,7 +124,6 @@ impl Context {
     /// - The extension and feature lists are exactly what the host enabled (or a subset).
     /// - The instance and the device outlive the context and every object made from it, and
     ///   the host keeps to the queue rules above.
-    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub unsafe fn from_external(external: ExternalDevice) -> Result<Self> {
         let ExternalDevice {
             entry,
@@ -143,52 +143,33 @@ impl Context {
             ));
         }
         // SAFETY: the caller guarantees `instance` was created through `entry` and `device`
-        // from it; the tables hold function pointers for these handles only.
-        let instance = unsafe { ash::Instance::load(entry.static_fn(), instance) };
-        let device = unsafe { ash::Device::load(instance.fp_v1_0(), device) };
-        let mut handles = Handles {
-            entry,
-            instance,
-            physical_device,
-            device: None,
-            debug_instance: None,
-            messenger: vk::DebugUtilsMessengerEXT::null(),
-            ownership: Ownership {
-                instance: false,
-                device: false,
-            },
-            user_data: UserData::new(),
+        // from it, on `physical_device`.
+        let (handles, device) = unsafe {
+            adopt_host_handles(
+                entry,
+                instance,
+                physical_device,
+                device,
+                &enabled_instance_extensions,
+            )
         };
-        let has_instance_ext = |name: &CStr| {
-            enabled_instance_extensions
-                .iter()
-                .any(|e| e.as_c_str() == name)
-        };
-        if has_instance_ext(ash::ext::debug_utils::NAME) {
-            handles.create_messenger();
-        }
         let instance = &handles.instance;
         // SAFETY: the physical device belongs to the instance (caller's guarantee).
         let adapter = unsafe { adapter_info(instance, physical_device, 0) };
+        // SAFETY: the physical device belongs to the instance (caller's guarantee).
         let families =
             unsafe { instance.get_physical_device_queue_family_properties(physical_device) };
         let requirements = Requirements::get();
-        let extensions: Vec<&CStr> = enabled_extensions.iter().map(|e| e.as_c_str()).collect();
-        let mut missing = requirements.missing(
-            api_version.min(adapter.api_version),
-            &enabled_features,
-            &extensions,
-        );
-        match families.get(queue_family as usize) {
-            Some(f) if f.queue_flags.contains(requirements.queue_flags) => {}
-            Some(_) => missing.push(format!(
-                "a graphics and compute queue (family {queue_family} lacks one of them)"
-            )),
-            None => missing.push(format!("queue family {queue_family} (it does not exist)")),
-        }
-        if queue == vk::Queue::null() {
-            missing.push("a queue (the handle is null)".into());
-        }
+        let offer = HostOffer {
+            physical_device,
+            api_version,
+            features: &enabled_features,
+            extensions: enabled_extensions.iter().map(|e| e.as_c_str()).collect(),
+            families,
+            queue_family,
+            queue,
+        };
+        let missing = offer.missing(&requirements, adapter.api_version);
         if !missing.is_empty() {
             return Err(DeviceError::HostRequirementNotEnabled {
                 device: adapter.name,
@@ -201,32 +182,12 @@ impl Context {
         {
             tracing::info!("host device without optional feature {name}: not used");
         }
-        let push_descriptor = extensions.contains(&ash::khr::push_descriptor::NAME);
-        let stencil_export = extensions.contains(&ash::ext::shader_stencil_export::NAME);
-        let swapchain = extensions.contains(&ash::khr::swapchain::NAME);
-        // SAFETY: the physical device belongs to the instance.
-        let properties = unsafe { instance.get_physical_device_properties(physical_device) };
-        let parts = DeviceParts {
-            capabilities: capabilities_of(
-                &properties,
-                &enabled_features,
-                push_descriptor,
-                stencil_export,
-                swapchain,
-            ),
-            graphics: QueueInfo {
-                family: queue_family,
-                queue,
-                timestamp_valid_bits: families[queue_family as usize].timestamp_valid_bits,
-            },
-            transfer: None,
-            adapter,
-            device,
-        };
+        // SAFETY: the physical device belongs to the instance (caller's guarantee).
+        let parts = unsafe { offer.device_parts(instance, adapter, device) };
         tracing::info!(
             device = %parts.adapter.name,
             queue_family,
-            push_descriptor,
+            push_descriptor = parts.capabilities.push_descriptor,
             messenger = handles.debug_instance.is_some(),
             "adopted the host's Vulkan device"
         );
@@ -244,5 +205,139 @@ impl Context {
             .external_submissions
             .fetch_add(1, Ordering::SeqCst);
         ExternalSubmission { ctx: self.clone() }
+    }
+}
+
+/// Loads ashlight's own function tables for the host's `instance` and `device`, and wraps
+/// them in [`Handles`] that own neither; creates ashlight's messenger when the host enabled
+/// `VK_EXT_debug_utils`. Returns the handles and the device (not yet in the handles).
+///
+/// # Safety
+/// `instance` was created through `entry`, and `device` from it on `physical_device`; both
+/// are live.
+unsafe fn adopt_host_handles(
+    entry: ash::Entry,
+    instance: vk::Instance,
+    physical_device: vk::PhysicalDevice,
+    device: vk::Device,
+    enabled_instance_extensions: &[CString],
+) -> (Handles, ash::Device) {
+    // SAFETY: the caller guarantees `instance` was created through `entry` and `device`
+    // from it; the tables hold function pointers for these handles only.
+    let instance = unsafe { ash::Instance::load(entry.static_fn(), instance) };
+    // SAFETY: as above: `device` was created from `instance`.
+    let device = unsafe { ash::Device::load(instance.fp_v1_0(), device) };
+    let mut handles = Handles {
+        entry,
+        instance,
+        physical_device,
+        device: None,
+        debug_instance: None,
+        messenger: vk::DebugUtilsMessengerEXT::null(),
+        ownership: Ownership {
+            instance: false,
+            device: false,
+        },
+        user_data: UserData::new(),
+    };
+    let has_instance_ext = |name: &CStr| {
+        enabled_instance_extensions
+            .iter()
+            .any(|e| e.as_c_str() == name)
+    };
+    if has_instance_ext(ash::ext::debug_utils::NAME) {
+        handles.create_messenger();
+    }
+    (handles, device)
+}
+
+/// What the host enabled on its device and which queue it hands over, to check against
+/// [`Requirements`] and to derive the context's capabilities from.
+struct HostOffer<'a> {
+    physical_device: vk::PhysicalDevice,
+    /// The API version the host's instance was created with.
+    api_version: u32,
+    features: &'a DeviceFeatures,
+    extensions: Vec<&'a CStr>,
+    /// The queue families of `physical_device`.
+    families: Vec<vk::QueueFamilyProperties>,
+    queue_family: u32,
+    queue: vk::Queue,
+}
+
+impl HostOffer<'_> {
+    /// What `requirements` need that the host did not enable, or its queue lacks, on a
+    /// device of `device_api_version`; empty when nothing is missing.
+    fn missing(&self, requirements: &Requirements, device_api_version: u32) -> Vec<String> {
+        let queue_family = self.queue_family;
+        let mut missing = requirements.missing(
+            self.api_version.min(device_api_version),
+            self.features,
+            &self.extensions,
+        );
+        match self.families.get(queue_family as usize) {
+            Some(f) if f.queue_flags.contains(requirements.queue_flags) => {}
+            Some(_) => missing.push(format!(
+                "a graphics and compute queue (family {queue_family} lacks one of them)"
+            )),
+            None => missing.push(format!("queue family {queue_family} (it does not exist)")),
+        }
+        if self.queue == vk::Queue::null() {
+            missing.push("a queue (the handle is null)".into());
+        }
+        missing
+    }
+
+    /// The capabilities the enabled features and extensions give on this device.
+    ///
+    /// # Safety
+    /// `self.physical_device` belongs to `instance`, a live instance.
+    unsafe fn capabilities(&self, instance: &ash::Instance) -> DeviceCapabilities {
+        let push_descriptor = self.extensions.contains(&ash::khr::push_descriptor::NAME);
+        let stencil_export = self
+            .extensions
+            .contains(&ash::ext::shader_stencil_export::NAME);
+        let swapchain = self.extensions.contains(&ash::khr::swapchain::NAME);
+        // SAFETY: the physical device belongs to the instance (caller's guarantee).
+        let properties = unsafe { instance.get_physical_device_properties(self.physical_device) };
+        capabilities_of(
+            &properties,
+            self.features,
+            push_descriptor,
+            stencil_export,
+            swapchain,
+        )
+    }
+
+    /// The adopted `device` (on the device `adapter` describes) with the capabilities the
+    /// host enabled and its queue as the only one.
+    ///
+    /// # Safety
+    /// `self.physical_device` belongs to `instance`, a live instance; the host's queue family
+    /// exists (checked by [`HostOffer::missing`]).
+    unsafe fn device_parts(
+        &self,
+        instance: &ash::Instance,
+        adapter: AdapterInfo,
+        device: ash::Device,
+    ) -> DeviceParts {
+        DeviceParts {
+            // SAFETY: the physical device belongs to the instance (caller's guarantee).
+            capabilities: unsafe { self.capabilities(instance) },
+            graphics: self.graphics_queue(),
+            transfer: None,
+            adapter,
+            device,
+        }
+    }
+
+    /// The host's queue, as the context's graphics queue; its family exists (checked by
+    /// [`HostOffer::missing`]).
+    fn graphics_queue(&self) -> QueueInfo {
+        QueueInfo {
+            family: self.queue_family,
+            queue: self.queue,
+            timestamp_valid_bits: self.families[self.queue_family as usize].timestamp_valid_bits,
+        }
     }
 }

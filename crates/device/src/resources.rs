@@ -15,6 +15,9 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 pub use gpu_allocator::MemoryLocation;
 
+mod image_create;
+use image_create::{create_bound_image, default_view, image_create_info, validate_image_desc};
+
 /// How to create a [`Buffer`].
 #[derive(Clone, Debug)]
 pub struct BufferDesc<'a> {
@@ -246,21 +249,6 @@ impl ImageDesc {
     }
 }
 
-fn sample_count(samples: u32) -> Result<vk::SampleCountFlags> {
-    Ok(match samples {
-        1 => vk::SampleCountFlags::TYPE_1,
-        2 => vk::SampleCountFlags::TYPE_2,
-        4 => vk::SampleCountFlags::TYPE_4,
-        8 => vk::SampleCountFlags::TYPE_8,
-        16 => vk::SampleCountFlags::TYPE_16,
-        n => {
-            return Err(DeviceError::InvalidArgument(format!(
-                "{n} samples per texel is not a Vulkan sample count"
-            )))
-        }
-    })
-}
-
 /// An image, its memory and a default view of all its levels and layers.
 pub struct Image {
     ctx: Context,
@@ -281,118 +269,16 @@ impl std::fmt::Debug for Image {
 
 impl Image {
     /// Creates an image, binds device-local memory and creates its default view.
-    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub fn new(ctx: &Context, desc: &ImageDesc) -> Result<Self> {
-        if desc.width == 0 || desc.height == 0 || desc.mip_levels == 0 || desc.array_layers == 0 {
-            return Err(DeviceError::InvalidArgument(format!(
-                "image {:?} has a zero dimension: {}x{}, {} mips, {} layers",
-                desc.name, desc.width, desc.height, desc.mip_levels, desc.array_layers
-            )));
-        }
-        if desc.mip_levels > ImageDesc::full_mip_chain(desc.width, desc.height) {
-            return Err(DeviceError::InvalidArgument(format!(
-                "image {:?}: {} mip levels exceed the full chain of {}x{}",
-                desc.name, desc.mip_levels, desc.width, desc.height
-            )));
-        }
-        if matches!(desc.kind, ImageKind::Cube | ImageKind::CubeArray)
-            && (!desc.array_layers.is_multiple_of(6) || desc.width != desc.height)
-        {
-            return Err(DeviceError::InvalidArgument(format!(
-                "cube image {:?} needs square faces and a multiple of 6 layers",
-                desc.name
-            )));
-        }
-        let device = ctx.device();
-        let info = vk::ImageCreateInfo::default()
-            .flags(
-                match desc.kind {
-                    ImageKind::Cube | ImageKind::CubeArray => vk::ImageCreateFlags::CUBE_COMPATIBLE,
-                    ImageKind::D2 | ImageKind::D2Array => vk::ImageCreateFlags::empty(),
-                } | if desc.mutable_format {
-                    vk::ImageCreateFlags::MUTABLE_FORMAT | vk::ImageCreateFlags::EXTENDED_USAGE
-                } else {
-                    vk::ImageCreateFlags::empty()
-                },
-            )
-            .image_type(vk::ImageType::TYPE_2D)
-            .format(desc.format)
-            .extent(vk::Extent3D {
-                width: desc.width,
-                height: desc.height,
-                depth: 1,
-            })
-            .mip_levels(desc.mip_levels)
-            .array_layers(desc.array_layers)
-            .samples(sample_count(desc.samples)?)
-            .tiling(vk::ImageTiling::OPTIMAL)
-            .usage(desc.usage)
-            .sharing_mode(vk::SharingMode::EXCLUSIVE)
-            .initial_layout(vk::ImageLayout::UNDEFINED);
-        // SAFETY: valid create info; destroyed through the deferred queue.
-        let raw = unsafe { device.create_image(&info, None) }.vk("vkCreateImage")?;
-        let requirements = unsafe { device.get_image_memory_requirements(raw) };
-        let allocation = match allocate(
-            ctx,
-            &desc.name,
-            requirements,
-            MemoryLocation::GpuOnly,
-            false,
-        ) {
-            Ok(a) => a,
+        validate_image_desc(desc)?;
+        let info = image_create_info(desc)?;
+        let (raw, allocation) = create_bound_image(ctx, desc, &info)?;
+        let view = match default_view(ctx, raw, desc) {
+            Ok(v) => v,
             Err(e) => {
-                unsafe { device.destroy_image(raw, None) };
+                ctx.defer(Garbage::Image(raw, allocation));
                 return Err(e);
             }
-        };
-        ctx.created(ObjectKind::Image);
-        if let Err(e) =
-            unsafe { device.bind_image_memory(raw, allocation.memory(), allocation.offset()) }
-        {
-            ctx.defer(Garbage::Image(raw, allocation));
-            return Err(e).vk("vkBindImageMemory");
-        }
-        ctx.set_name(raw, &desc.name);
-        let view_type = match (desc.kind, desc.array_layers) {
-            (ImageKind::Cube, 6) => vk::ImageViewType::CUBE,
-            (ImageKind::Cube, _) => vk::ImageViewType::CUBE_ARRAY,
-            (ImageKind::D2, 1) => vk::ImageViewType::TYPE_2D,
-            (ImageKind::D2, _) | (ImageKind::D2Array, _) => vk::ImageViewType::TYPE_2D_ARRAY,
-            (ImageKind::CubeArray, _) => vk::ImageViewType::CUBE_ARRAY,
-        };
-        let range = vk::ImageSubresourceRange {
-            aspect_mask: aspect_of(desc.format),
-            base_mip_level: 0,
-            level_count: desc.mip_levels,
-            base_array_layer: 0,
-            layer_count: desc.array_layers,
-        };
-        // Views need a usage that reads or renders the image; transfer-only images have none.
-        let viewable = desc.usage.intersects(
-            vk::ImageUsageFlags::SAMPLED
-                | vk::ImageUsageFlags::STORAGE
-                | vk::ImageUsageFlags::COLOR_ATTACHMENT
-                | vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
-                | vk::ImageUsageFlags::INPUT_ATTACHMENT
-                | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
-        );
-        let view = if viewable {
-            match create_view(
-                ctx,
-                raw,
-                desc.format,
-                view_type,
-                range,
-                own_format_view_usage(desc),
-            ) {
-                Ok(v) => v,
-                Err(e) => {
-                    ctx.defer(Garbage::Image(raw, allocation));
-                    return Err(e);
-                }
-            }
-        } else {
-            vk::ImageView::null()
         };
         Ok(Self {
             ctx: ctx.clone(),

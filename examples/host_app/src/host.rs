@@ -82,7 +82,6 @@ impl Host {
     ///
     /// # Safety
     /// The handles belong to a live window that outlives the host.
-    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub unsafe fn new(
         display: RawDisplayHandle,
         window: RawWindowHandle,
@@ -92,36 +91,9 @@ impl Host {
         let entry = unsafe { ash::Entry::load() }
             .map_err(|e| HostError::Setup(format!("no Vulkan loader: {e}")))?;
         let requirements = Requirements::get();
-        let mut instance_extensions: Vec<CString> =
-            ash_window::enumerate_required_extensions(display)
-                .vk("ash_window::enumerate_required_extensions")?
-                .iter()
-                // SAFETY: ash-window returns pointers to static, NUL-terminated names.
-                .map(|&p| unsafe { CStr::from_ptr(p) }.to_owned())
-                .collect();
-        let layers = if validation {
-            instance_extensions.push(ash::ext::debug_utils::NAME.to_owned());
-            vec![c"VK_LAYER_KHRONOS_validation".as_ptr()]
-        } else {
-            vec![]
-        };
-        let extension_ptrs: Vec<_> = instance_extensions.iter().map(|e| e.as_ptr()).collect();
-        let app = vk::ApplicationInfo::default()
-            .application_name(c"ashlight host_app")
-            .api_version(requirements.api_version);
-        let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
-        let mut features =
-            vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
-        let mut messenger = messenger_info();
-        let mut info = vk::InstanceCreateInfo::default()
-            .application_info(&app)
-            .enabled_layer_names(&layers)
-            .enabled_extension_names(&extension_ptrs);
-        if validation {
-            info = info.push_next(&mut features).push_next(&mut messenger);
-        }
-        // SAFETY: the create info points at locals that outlive the call.
-        let instance = unsafe { entry.create_instance(&info, None) }.vk("vkCreateInstance")?;
+        // SAFETY: `display` belongs to a live window (caller's guarantee).
+        let (instance, instance_extensions) =
+            unsafe { create_instance(&entry, display, validation, &requirements) }?;
         let debug = validation.then(|| {
             let fns = ash::ext::debug_utils::Instance::new(&entry, &instance);
             // SAFETY: the instance has VK_EXT_debug_utils; the callback uses only a static.
@@ -136,83 +108,37 @@ impl Host {
             unsafe { ash_window::create_surface(&entry, &instance, display, window, None) }
                 .vk("vkCreate*SurfaceKHR")?;
         // From here on, a failure leaks the instance: the example exits on any error.
+        // SAFETY: `surface` was just created on `instance`.
         let (physical_device, queue_family) =
             unsafe { pick_device(&instance, &surface_fns, surface, &requirements) }?;
 
-        // SAFETY: the physical device belongs to the instance.
-        let supported = unsafe { DeviceFeatures::supported(&instance, physical_device) };
-        let enabled = requirements.features_to_enable(&supported);
-        let core = enabled.core();
-        let mut v12 = enabled.vulkan12();
-        let mut v13 = enabled.vulkan13();
-        let mut device_extensions: Vec<CString> = requirements
-            .renderer_extensions
-            .iter()
-            .map(|e| (*e).to_owned())
-            .collect();
-        device_extensions.push(ash::khr::swapchain::NAME.to_owned());
-        let device_ptrs: Vec<_> = device_extensions.iter().map(|e| e.as_ptr()).collect();
-        let priorities = [1.0f32];
-        let queues = [vk::DeviceQueueCreateInfo::default()
-            .queue_family_index(queue_family)
-            .queue_priorities(&priorities)];
-        let info = vk::DeviceCreateInfo::default()
-            .queue_create_infos(&queues)
-            .enabled_extension_names(&device_ptrs)
-            .enabled_features(&core)
-            .push_next(&mut v12)
-            .push_next(&mut v13);
-        // SAFETY: the create info points at locals that outlive the call; the objects are
+        // SAFETY: the physical device belongs to the instance and `queue_family` is one of
+        // its families.
+        let (device, device_extensions, enabled) =
+            unsafe { create_device(&instance, physical_device, queue_family, &requirements) }?;
+        // SAFETY: the device was created with one queue in `queue_family`.
+        let queue = unsafe { device.get_device_queue(queue_family, 0) };
+        // SAFETY: the device is live and has a queue in `queue_family`; the objects are
         // destroyed in `destroy`.
-        unsafe {
-            let device = instance
-                .create_device(physical_device, &info, None)
-                .vk("vkCreateDevice")?;
-            let queue = device.get_device_queue(queue_family, 0);
-            let pool = device
-                .create_command_pool(
-                    &vk::CommandPoolCreateInfo::default()
-                        .queue_family_index(queue_family)
-                        .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER),
-                    None,
-                )
-                .vk("vkCreateCommandPool")?;
-            let cmd = device
-                .allocate_command_buffers(
-                    &vk::CommandBufferAllocateInfo::default()
-                        .command_pool(pool)
-                        .level(vk::CommandBufferLevel::PRIMARY)
-                        .command_buffer_count(1),
-                )
-                .vk("vkAllocateCommandBuffers")?[0];
-            let frame_done = device
-                .create_fence(
-                    &vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED),
-                    None,
-                )
-                .vk("vkCreateFence")?;
-            let acquired = device
-                .create_semaphore(&vk::SemaphoreCreateInfo::default(), None)
-                .vk("vkCreateSemaphore")?;
-            Ok(Self {
-                entry,
-                instance,
-                debug,
-                surface_fns,
-                surface,
-                physical_device,
-                device,
-                queue_family,
-                queue,
-                instance_extensions,
-                device_extensions,
-                features: enabled,
-                pool,
-                cmd,
-                frame_done,
-                acquired,
-            })
-        }
+        let frame = unsafe { create_frame_objects(&device, queue_family) }?;
+        Ok(Self {
+            entry,
+            instance,
+            debug,
+            surface_fns,
+            surface,
+            physical_device,
+            device,
+            queue_family,
+            queue,
+            instance_extensions,
+            device_extensions,
+            features: enabled,
+            pool: frame.pool,
+            cmd: frame.cmd,
+            frame_done: frame.frame_done,
+            acquired: frame.acquired,
+        })
     }
 
     /// The handles ashlight borrows, and what the host enabled on them.
@@ -248,6 +174,142 @@ impl Host {
             }
             self.instance.destroy_instance(None);
         }
+    }
+}
+
+/// Creates the host's instance with the extensions the window surface needs and, with
+/// `validation`, the Khronos layer (with synchronisation validation) and `VK_EXT_debug_utils`.
+/// Returns it with the instance extensions it enabled.
+///
+/// # Safety
+/// `display` belongs to a live window.
+unsafe fn create_instance(
+    entry: &ash::Entry,
+    display: RawDisplayHandle,
+    validation: bool,
+    requirements: &Requirements,
+) -> Result<(ash::Instance, Vec<CString>)> {
+    let mut instance_extensions: Vec<CString> = ash_window::enumerate_required_extensions(display)
+        .vk("ash_window::enumerate_required_extensions")?
+        .iter()
+        // SAFETY: ash-window returns pointers to static, NUL-terminated names.
+        .map(|&p| unsafe { CStr::from_ptr(p) }.to_owned())
+        .collect();
+    let layers = if validation {
+        instance_extensions.push(ash::ext::debug_utils::NAME.to_owned());
+        vec![c"VK_LAYER_KHRONOS_validation".as_ptr()]
+    } else {
+        vec![]
+    };
+    let extension_ptrs: Vec<_> = instance_extensions.iter().map(|e| e.as_ptr()).collect();
+    let app = vk::ApplicationInfo::default()
+        .application_name(c"ashlight host_app")
+        .api_version(requirements.api_version);
+    let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+    let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
+    let mut messenger = messenger_info();
+    let mut info = vk::InstanceCreateInfo::default()
+        .application_info(&app)
+        .enabled_layer_names(&layers)
+        .enabled_extension_names(&extension_ptrs);
+    if validation {
+        info = info.push_next(&mut features).push_next(&mut messenger);
+    }
+    // SAFETY: the create info points at locals that outlive the call.
+    let instance = unsafe { entry.create_instance(&info, None) }.vk("vkCreateInstance")?;
+    Ok((instance, instance_extensions))
+}
+
+/// Creates the host's device with one queue of `queue_family`, the features `requirements`
+/// asks for (those the device supports), its renderer extensions and `VK_KHR_swapchain`.
+/// Returns it with the device extensions and the features it enabled.
+///
+/// # Safety
+/// `physical_device` belongs to `instance`, and `queue_family` is one of its families.
+unsafe fn create_device(
+    instance: &ash::Instance,
+    physical_device: vk::PhysicalDevice,
+    queue_family: u32,
+    requirements: &Requirements,
+) -> Result<(ash::Device, Vec<CString>, DeviceFeatures)> {
+    // SAFETY: the physical device belongs to the instance.
+    let supported = unsafe { DeviceFeatures::supported(instance, physical_device) };
+    let enabled = requirements.features_to_enable(&supported);
+    let core = enabled.core();
+    let mut v12 = enabled.vulkan12();
+    let mut v13 = enabled.vulkan13();
+    let mut device_extensions: Vec<CString> = requirements
+        .renderer_extensions
+        .iter()
+        .map(|e| (*e).to_owned())
+        .collect();
+    device_extensions.push(ash::khr::swapchain::NAME.to_owned());
+    let device_ptrs: Vec<_> = device_extensions.iter().map(|e| e.as_ptr()).collect();
+    let priorities = [1.0f32];
+    let queues = [vk::DeviceQueueCreateInfo::default()
+        .queue_family_index(queue_family)
+        .queue_priorities(&priorities)];
+    let info = vk::DeviceCreateInfo::default()
+        .queue_create_infos(&queues)
+        .enabled_extension_names(&device_ptrs)
+        .enabled_features(&core)
+        .push_next(&mut v12)
+        .push_next(&mut v13);
+    // SAFETY: the create info points at locals that outlive the call; the device is
+    // destroyed in `Host::destroy`.
+    let device =
+        unsafe { instance.create_device(physical_device, &info, None) }.vk("vkCreateDevice")?;
+    Ok((device, device_extensions, enabled))
+}
+
+/// The host's per-frame objects: a command pool with its one command buffer, the frame's
+/// fence and the acquire semaphore.
+struct FrameObjects {
+    pool: vk::CommandPool,
+    cmd: vk::CommandBuffer,
+    frame_done: vk::Fence,
+    acquired: vk::Semaphore,
+}
+
+/// Creates the frame's command pool (for `queue_family`) and command buffer, its fence
+/// (signalled) and the acquire semaphore, in that order.
+///
+/// # Safety
+/// `device` is live and has a queue in `queue_family`; the caller destroys the objects.
+unsafe fn create_frame_objects(device: &ash::Device, queue_family: u32) -> Result<FrameObjects> {
+    // SAFETY: plain creations on the live device; `Host::destroy` destroys them.
+    unsafe {
+        let pool = device
+            .create_command_pool(
+                &vk::CommandPoolCreateInfo::default()
+                    .queue_family_index(queue_family)
+                    .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER),
+                None,
+            )
+            .vk("vkCreateCommandPool")?;
+        let cmd = device
+            .allocate_command_buffers(
+                &vk::CommandBufferAllocateInfo::default()
+                    .command_pool(pool)
+                    .level(vk::CommandBufferLevel::PRIMARY)
+                    .command_buffer_count(1),
+            )
+            .vk("vkAllocateCommandBuffers")?[0];
+        let frame_done = device
+            .create_fence(
+                &vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED),
+                None,
+            )
+            .vk("vkCreateFence")?;
+        let acquired = device
+            .create_semaphore(&vk::SemaphoreCreateInfo::default(), None)
+            .vk("vkCreateSemaphore")?;
+        Ok(FrameObjects {
+            pool,
+            cmd,
+            frame_done,
+            acquired,
+        })
     }
 }
 

@@ -166,7 +166,6 @@ impl State {
 
     /// One frame: acquire, let ashlight record into the host's command buffer, submit,
     /// present.
-    #[expect(clippy::too_many_lines, reason = "to be split")]
     fn draw(&mut self) -> Result<()> {
         self.finish_previous_frame()?;
         let size = self.window.inner_size();
@@ -176,10 +175,23 @@ impl State {
         if self.needs_recreate {
             self.recreate_swapchain()?;
         }
-        let (device, cmd) = (&self.host.device, self.host.cmd);
+        let Some(index) = self.acquire_image()? else {
+            return Ok(());
+        };
+        let image = self.swapchain.images[index as usize];
+        self.begin_commands(image)?;
+        self.record_scene(image)?;
+        self.submit_and_present(index)?;
+        self.frames += 1;
+        Ok(())
+    }
+
+    /// Acquires the next swapchain image and returns its index, or `None` when the swapchain
+    /// is out of date (then it is recreated before the next frame).
+    fn acquire_image(&mut self) -> Result<Option<u32>> {
         // SAFETY: the acquire semaphore has no pending operation: the submission that waited
         // on it has finished (its fence was waited on above).
-        let index = match unsafe {
+        match unsafe {
             self.swapchain.fns.acquire_next_image(
                 self.swapchain.raw,
                 u64::MAX,
@@ -189,15 +201,20 @@ impl State {
         } {
             Ok((index, suboptimal)) => {
                 self.needs_recreate |= suboptimal;
-                index
+                Ok(Some(index))
             }
             Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => {
                 self.needs_recreate = true;
-                return Ok(());
+                Ok(None)
             }
-            Err(e) => return Err(e).vk("vkAcquireNextImageKHR"),
-        };
-        let image = self.swapchain.images[index as usize];
+            Err(e) => Err(e).vk("vkAcquireNextImageKHR"),
+        }
+    }
+
+    /// Resets and begins the host's command buffer and records the host's transition of the
+    /// acquired `image` into `TRANSFER_DST_OPTIMAL`.
+    fn begin_commands(&self, image: vk::Image) -> Result<()> {
+        let (device, cmd) = (&self.host.device, self.host.cmd);
         let range = vk::ImageSubresourceRange {
             aspect_mask: vk::ImageAspectFlags::COLOR,
             base_mip_level: 0,
@@ -234,6 +251,13 @@ impl State {
                 &vk::DependencyInfo::default().image_memory_barriers(&to_transfer),
             );
         }
+        Ok(())
+    }
+
+    /// Lets ashlight record the scene (its camera turning with the frame count) into the
+    /// host's command buffer, writing `image`, and keeps the frame's token.
+    fn record_scene(&mut self, image: vk::Image) -> Result<()> {
+        let cmd = self.host.cmd;
         let target = HostTarget {
             image,
             view: vk::ImageView::null(),
@@ -257,6 +281,14 @@ impl State {
         // waiting on the submission's fence (`finish_previous_frame`).
         let token = unsafe { renderer.record_into(cmd, &self.scene, &options, &target) }?;
         self.token = Some(token);
+        Ok(())
+    }
+
+    /// Ends the command buffer, submits it (after the acquire, signalling the image's
+    /// render-finished semaphore and the frame's fence) and presents swapchain image `index`.
+    fn submit_and_present(&mut self, index: u32) -> Result<()> {
+        let (device, cmd) = (&self.host.device, self.host.cmd);
+        let renderer = self.renderer.as_ref().expect("renderer");
         let render_finished = self.swapchain.render_finished[index as usize];
         let waits = [vk::SemaphoreSubmitInfo::default()
             .semaphore(self.host.acquired)
@@ -296,7 +328,6 @@ impl State {
             Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => self.needs_recreate = true,
             Err(e) => return Err(e).vk("vkQueuePresentKHR"),
         }
-        self.frames += 1;
         Ok(())
     }
 }

@@ -8,8 +8,8 @@ use crate::render_scene::RenderScene;
 use crate::{Error, Result};
 use ash::vk;
 use ashlight_device::{Access, ReadbackImage};
-use ashlight_graph::passes::TonemapOutput;
-use ashlight_graph::Graph;
+use ashlight_graph::passes::{AovTargets, PreparedFrame, TonemapOutput};
+use ashlight_graph::{FrameOutputs, Graph, Handle, Image as GraphImage};
 use std::collections::BTreeMap;
 use std::time::Instant;
 
@@ -31,9 +31,26 @@ fn texels(image: &ReadbackImage, channels: usize) -> Vec<f32> {
     }
 }
 
+/// The render's graph, executed and waited for: what [`Renderer::render`] reads back.
+struct ExecutedFrame {
+    outputs: FrameOutputs,
+    hdr: Handle<GraphImage>,
+    ldr: Handle<GraphImage>,
+    /// The HDR image was exported to be read back ([`Readback::Hdr`]).
+    read_hdr: bool,
+    aov_targets: Option<AovTargets>,
+    /// The compiled graph in Graphviz form.
+    frame_graph: String,
+    /// CPU time to build and compile the graph.
+    compile_ms: f64,
+    /// The ring slot the frame was recorded in (its timings are read from there).
+    slot: usize,
+    /// When waiting for the GPU began (reading the images back counts as waiting).
+    wait_start: Instant,
+}
+
 impl Renderer {
     /// Renders `scene` and reads back the images `readback` names.
-    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub fn render(
         &mut self,
         scene: &RenderScene,
@@ -43,56 +60,105 @@ impl Renderer {
         self.begin_frame()?;
         let setup = self.setup_frame(scene, options)?;
         let (w, h) = (options.width, options.height);
+        let aov_frame = self.prepare_aov_frame(&setup, options)?;
+        let frame = self.execute_render_graph(&setup, aov_frame.as_ref(), readback)?;
+        let outputs = &frame.outputs;
+        let hdr_image = frame
+            .read_hdr
+            .then(|| self.read_output(outputs, frame.hdr))
+            .transpose()?;
+        let ldr_image = self.read_output(outputs, frame.ldr)?;
+        let aovs = match &frame.aov_targets {
+            Some(t) => self.read_aovs(outputs, t, options)?,
+            None => BTreeMap::new(),
+        };
+        let gpu_wait_ms = frame.wait_start.elapsed().as_secs_f64() * 1e3;
+        let passes = self
+            .executor
+            .timings(frame.slot)?
+            .into_iter()
+            .map(|t| (t.name, t.gpu_ns.map(|n| n * 1e-6), t.cpu_record_ns * 1e-6))
+            .collect();
+        let (ldr8, ldr16) = ldr_texels(&ldr_image, readback == Readback::Ldr16);
+        Ok(RenderOutput {
+            width: w,
+            height: h,
+            hdr: hdr_image.map(|image| image.rgba_f32_texels()),
+            ldr8,
+            ldr16,
+            aovs,
+            camera: setup.camera,
+            timings: Timings {
+                passes,
+                upload_ms: setup.upload_ms,
+                scene_reused: setup.scene_reused,
+                compile_ms: frame.compile_ms,
+                gpu_wait_ms,
+            },
+            frame_graph: frame.frame_graph,
+        })
+    }
+
+    /// The frame of the AOV pass when `options` asks for AOVs: at the output size, never
+    /// supersampled, letterboxed like the camera.
+    fn prepare_aov_frame(
+        &mut self,
+        setup: &FrameSetup,
+        options: &RenderOptions,
+    ) -> Result<Option<PreparedFrame>> {
+        // AOVs at the output size, never supersampled.
+        if options.aovs.is_empty() {
+            return Ok(None);
+        }
+        let (w, h) = (options.width, options.height);
         let FrameSetup {
             ref camera,
             ref settings,
             ref lights,
             scene: ref gpu_scene,
-            upload_ms,
-            scene_reused,
             ..
-        } = setup;
+        } = *setup;
         let v = camera.viewport;
-        // AOVs at the output size, never supersampled.
-        let aov_frame = if options.aovs.is_empty() {
-            None
-        } else {
-            self.lighting.prepare_aovs()?;
-            let small = vk::Extent2D {
-                width: w,
-                height: h,
-            };
-            let mut f = self.lighting.prepare_frame(
-                0,
-                small,
-                gpu_scene,
-                &camera.camera,
-                lights,
-                settings,
-            )?;
-            if v.extent.width != w || v.extent.height != h {
-                f.set_viewport(v);
-            }
-            Some(f)
+        self.lighting.prepare_aovs()?;
+        let small = vk::Extent2D {
+            width: w,
+            height: h,
         };
+        let mut f =
+            self.lighting
+                .prepare_frame(0, small, gpu_scene, &camera.camera, lights, settings)?;
+        if v.extent.width != w || v.extent.height != h {
+            f.set_viewport(v);
+        }
+        Ok(Some(f))
+    }
 
+    /// Builds the frame's graph (colour, and the AOVs of `aov_frame`), with the images
+    /// `readback` needs exported, compiles and executes it, submits and waits.
+    fn execute_render_graph(
+        &mut self,
+        setup: &FrameSetup,
+        aov_frame: Option<&PreparedFrame>,
+        readback: Readback,
+    ) -> Result<ExecutedFrame> {
         let compile_start = Instant::now();
         let cmd = self.ring.begin()?;
         let mut graph = Graph::new();
-        let sixteen_bit = readback == Readback::Ldr16;
-        let output = if sixteen_bit {
+        let output = if readback == Readback::Ldr16 {
             TonemapOutput::Float32
         } else {
             TonemapOutput::Unorm8
         };
-        let (hdr, ldr) = add_colour(&self.lighting, &mut graph, &setup, output)?;
+        let (hdr, ldr) = add_colour(&self.lighting, &mut graph, setup, output)?;
         let read_hdr = readback == Readback::Hdr;
         if read_hdr {
             graph.export(hdr, Access::TransferRead);
         }
         graph.export(ldr, Access::TransferRead);
-        let aov_targets = if let Some(aov_frame) = &aov_frame {
-            let t = self.lighting.add_aovs(&mut graph, aov_frame, gpu_scene)?;
+        let aov_targets = if let Some(aov_frame) = aov_frame {
+            let t = self
+                .lighting
+                .add_aovs(&mut graph, aov_frame, &setup.scene)?;
             for h in [t.depth, t.normal, t.albedo, t.instance] {
                 graph.export(h, Access::TransferRead);
             }
@@ -109,67 +175,69 @@ impl Renderer {
         self.ring.end(&[], &[])?;
         self.ring.wait_all()?;
         self.lighting.frame_finished(setup.prepared.slot());
+        Ok(ExecutedFrame {
+            outputs,
+            hdr,
+            ldr,
+            read_hdr,
+            aov_targets,
+            frame_graph,
+            compile_ms,
+            slot,
+            wait_start,
+        })
+    }
 
-        let read = |h| -> Result<ReadbackImage> {
-            let image = outputs
-                .image(h)
-                .ok_or_else(|| Error::InvalidOption("an output image was not exported".into()))?;
-            Ok(self.ctx.read_image(&image, Access::TransferRead, 0, 0)?)
-        };
-        let hdr_image = read_hdr.then(|| read(hdr)).transpose()?;
-        let ldr_image = read(ldr)?;
+    /// Reads back the exported image `h` of `outputs`.
+    fn read_output(&self, outputs: &FrameOutputs, h: Handle<GraphImage>) -> Result<ReadbackImage> {
+        let image = outputs
+            .image(h)
+            .ok_or_else(|| Error::InvalidOption("an output image was not exported".into()))?;
+        Ok(self.ctx.read_image(&image, Access::TransferRead, 0, 0)?)
+    }
+
+    /// Reads back the AOVs of `targets` that `options` asks for, by name.
+    fn read_aovs(
+        &self,
+        outputs: &FrameOutputs,
+        targets: &AovTargets,
+        options: &RenderOptions,
+    ) -> Result<BTreeMap<&'static str, AovImage>> {
         let mut aovs = BTreeMap::new();
-        if let Some(t) = aov_targets {
-            for (aov, handle, channels) in [
-                (Aov::Depth, t.depth, 1),
-                (Aov::Normal, t.normal, 3),
-                (Aov::Albedo, t.albedo, 3),
-                (Aov::Instance, t.instance, 1),
-            ] {
-                if options.aovs.contains(&aov) {
-                    aovs.insert(
-                        aov.name(),
-                        AovImage {
-                            channels,
-                            data: texels(&read(handle)?, channels),
-                        },
-                    );
-                }
+        for (aov, handle, channels) in [
+            (Aov::Depth, targets.depth, 1),
+            (Aov::Normal, targets.normal, 3),
+            (Aov::Albedo, targets.albedo, 3),
+            (Aov::Instance, targets.instance, 1),
+        ] {
+            if options.aovs.contains(&aov) {
+                aovs.insert(
+                    aov.name(),
+                    AovImage {
+                        channels,
+                        data: texels(&self.read_output(outputs, handle)?, channels),
+                    },
+                );
             }
         }
-        let gpu_wait_ms = wait_start.elapsed().as_secs_f64() * 1e3;
-        let passes = self
-            .executor
-            .timings(slot)?
-            .into_iter()
-            .map(|t| (t.name, t.gpu_ns.map(|n| n * 1e-6), t.cpu_record_ns * 1e-6))
-            .collect();
-        let (ldr8, ldr16) = if sixteen_bit {
-            let texels = ldr_image.rgba_f32_texels();
-            let quantized = texels
-                .iter()
-                .map(|c| c.map(|v| (v.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16));
-            (None, Some(quantized.collect()))
-        } else {
-            (Some(ldr_image.rgba8_texels()), None)
-        };
-        Ok(RenderOutput {
-            width: w,
-            height: h,
-            hdr: hdr_image.map(|image| image.rgba_f32_texels()),
-            ldr8,
-            ldr16,
-            aovs,
-            camera: setup.camera,
-            timings: Timings {
-                passes,
-                upload_ms,
-                scene_reused,
-                compile_ms,
-                gpu_wait_ms,
-            },
-            frame_graph,
-        })
+        Ok(aovs)
+    }
+}
+
+/// [`RenderOutput::ldr8`] and [`RenderOutput::ldr16`]: one of them is set.
+type LdrTexels = (Option<Vec<[u8; 4]>>, Option<Vec<[u16; 4]>>);
+
+/// The tone-mapped image's texels: 8-bit, or with `sixteen_bit` quantized to 16 bits (the
+/// other of the pair is `None`).
+fn ldr_texels(ldr_image: &ReadbackImage, sixteen_bit: bool) -> LdrTexels {
+    if sixteen_bit {
+        let texels = ldr_image.rgba_f32_texels();
+        let quantized = texels
+            .iter()
+            .map(|c| c.map(|v| (v.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16));
+        (None, Some(quantized.collect()))
+    } else {
+        (Some(ldr_image.rgba8_texels()), None)
     }
 }
 

@@ -24,7 +24,10 @@ pub(super) struct DebugNormalsPipeline;
 
 impl PipelineKey for DebugNormalsPipeline {
     fn recipe(&self) -> PipelineRecipe {
-        PipelineRecipe::single_sample_scene(&builtin::DEBUG_NORMALS, &[(LDR_FORMAT, Blend::Replace)])
+        PipelineRecipe::single_sample_scene(
+            &builtin::DEBUG_NORMALS,
+            &[(LDR_FORMAT, Blend::Replace)],
+        )
     }
 }
 
