@@ -116,18 +116,7 @@ fn record(
     // TRANSFER_DST_OPTIMAL; `Swapchain::present` submits it once to the context's queue, and
     // the token is given back after the frame's fence.
     let token = unsafe { renderer.record_into(frame.cmd, scene, &options, &target) }.unwrap();
-    let region = vk::BufferImageCopy::default()
-        .image_subresource(vk::ImageSubresourceLayers {
-            aspect_mask: vk::ImageAspectFlags::COLOR,
-            mip_level: 0,
-            base_array_layer: 0,
-            layer_count: 1,
-        })
-        .image_extent(vk::Extent3D {
-            width: frame.extent.width,
-            height: frame.extent.height,
-            depth: 1,
-        });
+    let region = ashlight_device::color_copy_region(frame.extent.width, frame.extent.height);
     // SAFETY: ashlight left the image in TRANSFER_SRC_OPTIMAL with its writes visible to
     // transfer reads; the buffer is large enough and unused by other commands.
     unsafe {

@@ -62,6 +62,26 @@ impl FormatInfo {
     }
 }
 
+/// Layer 0 of mip level 0 of a colour image: the subresource of a plain 2D copy.
+pub const COLOR_LAYER_0: vk::ImageSubresourceLayers = vk::ImageSubresourceLayers {
+    aspect_mask: vk::ImageAspectFlags::COLOR,
+    mip_level: 0,
+    base_array_layer: 0,
+    layer_count: 1,
+};
+
+/// A copy between a tightly packed buffer (from offset 0) and all of level 0 of a
+/// `width × height` colour image.
+pub fn color_copy_region(width: u32, height: u32) -> vk::BufferImageCopy {
+    vk::BufferImageCopy::default()
+        .image_subresource(COLOR_LAYER_0)
+        .image_extent(vk::Extent3D {
+            width,
+            height,
+            depth: 1,
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

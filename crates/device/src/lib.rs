@@ -54,7 +54,7 @@ pub use deferred::GPU_TIMEOUT;
 pub use device_setup::{DeviceCapabilities, QueueInfo};
 pub use error::{DeviceError, Result};
 pub use external::{ExternalDevice, ExternalSubmission};
-pub use format::{aspect_of, has_stencil, is_depth, FormatInfo};
+pub use format::{aspect_of, color_copy_region, has_stencil, is_depth, FormatInfo, COLOR_LAYER_0};
 pub use instance::{enumerate_adapters, Ownership};
 pub use live::{LiveObjects, ObjectKind};
 pub use pipeline::{

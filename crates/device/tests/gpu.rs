@@ -320,18 +320,8 @@ fn frames_in_flight_ring_and_deferred_destruction() {
             ctx.cmd_image_transition(cmd, &scratch, Access::TransferWrite, Access::TransferRead);
             ctx.cmd_image_transition(cmd, &target, before, Access::TransferWrite);
             let region = vk::ImageCopy::default()
-                .src_subresource(vk::ImageSubresourceLayers {
-                    aspect_mask: vk::ImageAspectFlags::COLOR,
-                    mip_level: 0,
-                    base_array_layer: 0,
-                    layer_count: 1,
-                })
-                .dst_subresource(vk::ImageSubresourceLayers {
-                    aspect_mask: vk::ImageAspectFlags::COLOR,
-                    mip_level: 0,
-                    base_array_layer: 0,
-                    layer_count: 1,
-                })
+                .src_subresource(ashlight_device::COLOR_LAYER_0)
+                .dst_subresource(ashlight_device::COLOR_LAYER_0)
                 .extent(vk::Extent3D {
                     width: 4,
                     height: 4,

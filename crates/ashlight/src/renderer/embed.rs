@@ -230,13 +230,6 @@ fn whole(image: &ResolvedImage) -> [vk::Offset3D; 2] {
     ]
 }
 
-const COLOUR_LAYER: vk::ImageSubresourceLayers = vk::ImageSubresourceLayers {
-    aspect_mask: vk::ImageAspectFlags::COLOR,
-    mip_level: 0,
-    base_array_layer: 0,
-    layer_count: 1,
-};
-
 /// Adds a transfer pass from `src` into `dst` (same extent): a copy when `blit` is false
 /// (the formats are size-compatible), a nearest-filtered blit otherwise.
 fn add_transfer<'a>(
@@ -263,9 +256,9 @@ fn add_transfer<'a>(
         unsafe {
             if blit {
                 let region = vk::ImageBlit::default()
-                    .src_subresource(COLOUR_LAYER)
+                    .src_subresource(ashlight_device::COLOR_LAYER_0)
                     .src_offsets(whole(&s))
-                    .dst_subresource(COLOUR_LAYER)
+                    .dst_subresource(ashlight_device::COLOR_LAYER_0)
                     .dst_offsets(whole(&d));
                 device.cmd_blit_image(
                     pc.cmd,
@@ -278,8 +271,8 @@ fn add_transfer<'a>(
                 );
             } else {
                 let region = vk::ImageCopy::default()
-                    .src_subresource(COLOUR_LAYER)
-                    .dst_subresource(COLOUR_LAYER)
+                    .src_subresource(ashlight_device::COLOR_LAYER_0)
+                    .dst_subresource(ashlight_device::COLOR_LAYER_0)
                     .extent(vk::Extent3D {
                         width: s.extent.width,
                         height: s.extent.height,

@@ -28,8 +28,8 @@ use super::staging::{layout, regions, Staging};
 use super::upload::TEXTURE_ACCESS;
 use ash::vk;
 use ashlight_device::{
-    buffer_barrier, image_barrier, Access, Buffer, BufferDesc, Context, Image, ImageDesc,
-    ImageView, MemoryLocation, Sampler, SamplerDesc, ShaderStages,
+    buffer_barrier, color_copy_region, image_barrier, Access, Buffer, BufferDesc, Context, Image,
+    ImageDesc, ImageView, MemoryLocation, Sampler, SamplerDesc, ShaderStages,
 };
 use ashlight_shaders::{builtin, ShaderModule};
 
@@ -367,18 +367,7 @@ fn record_lut_copy(
         whole(t.brdf_lut),
     );
     ctx.cmd_barriers(cmd, lut_dst.as_slice(), to_copy.as_slice());
-    let region = vk::BufferImageCopy::default()
-        .image_subresource(vk::ImageSubresourceLayers {
-            aspect_mask: vk::ImageAspectFlags::COLOR,
-            mip_level: 0,
-            base_array_layer: 0,
-            layer_count: 1,
-        })
-        .image_extent(vk::Extent3D {
-            width: lut_size,
-            height: lut_size,
-            depth: 1,
-        });
+    let region = color_copy_region(lut_size, lut_size);
     // SAFETY: `cmd` is recording; the buffer holds `lut_size²` 4-byte texels, written by
     // the dispatch before and made visible to transfers by the barrier; the table is in
     // TRANSFER_DST_OPTIMAL and has TRANSFER_DST usage.
