@@ -4,9 +4,9 @@ use crate::failure::{self, Failure};
 use crate::parse;
 use ashlight::{
     builtin, camera_meta, Aov, CameraOptions, MsaaShading, PhongMode, Readback, RenderOptions,
-    RenderScene, Renderer, ShadingModel, ShadowMode, Tonemap, UpAxis,
+    RenderOutput, RenderScene, Renderer, ShadingModel, ShadowMode, Tonemap, UpAxis,
 };
-use ashlight_device::{Context, ContextDesc, DeviceSelector};
+use ashlight_device::{AdapterInfo, Context, ContextDesc, DeviceSelector};
 use clap::Args;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -228,14 +228,7 @@ pub(crate) fn first_scene(args: &RenderArgs) -> Result<(RenderScene, ContextDesc
         (None, None) => Job::Builtin(builtin::DEFAULT.into()),
     };
     let scene = job.load()?;
-    let mut desc = ContextDesc::default();
-    if let Some(d) = &args.device {
-        desc.device = DeviceSelector::parse(d);
-    }
-    if args.validation {
-        desc.validation = true;
-    }
-    Ok((scene, desc))
+    Ok((scene, context_desc(args)))
 }
 
 /// Prints the built-in scenes (`--list-builtins`).
@@ -251,13 +244,48 @@ pub fn list_builtins() {
 }
 
 /// Runs `ashlight render`.
-#[expect(clippy::too_many_lines, reason = "to be split")]
 pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     let started = Instant::now();
     if args.list_builtins {
         list_builtins();
         return Ok(());
     }
+    let jobs = jobs_of(args);
+    let to_stdout = args.output == "-";
+    check_jobs(args, &jobs, to_stdout)?;
+    let (mut renderer, first) = start_renderer(context_desc(args), &jobs[0])?;
+    let mut first = Some(first);
+    let batch = Batch {
+        args,
+        started,
+        adapter: renderer.context().adapter().clone(),
+        job_count: jobs.len(),
+        to_stdout,
+    };
+    let progress =
+        (jobs.len() > 1 && !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()))
+            .then(|| indicatif::ProgressBar::new(jobs.len() as u64));
+    for (n, job) in jobs.iter().enumerate() {
+        let scene = match first.take() {
+            Some(scene) => scene,
+            None => job.timed_load()?,
+        };
+        let (path, render_ms) = batch.render_job(&mut renderer, job, n, &scene)?;
+        if let Some(p) = &progress {
+            p.inc(1);
+        } else if !quiet && !to_stdout {
+            tracing::info!("wrote {} in {render_ms:.0} ms", path.display());
+        }
+    }
+    if let Some(p) = progress {
+        p.finish_and_clear();
+    }
+    check_validation(&renderer)
+}
+
+/// The jobs the arguments name: the inputs, then the built-in; the default built-in when
+/// there is neither.
+fn jobs_of(args: &RenderArgs) -> Vec<Job> {
     let mut jobs: Vec<Job> = args.inputs.iter().cloned().map(Job::File).collect();
     if let Some(b) = &args.builtin {
         jobs.push(Job::Builtin(b.clone()));
@@ -265,7 +293,11 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     if jobs.is_empty() {
         jobs.push(Job::Builtin(builtin::DEFAULT.into()));
     }
-    let to_stdout = args.output == "-";
+    jobs
+}
+
+/// Checks that several jobs have an output template and that every input file exists.
+fn check_jobs(args: &RenderArgs, jobs: &[Job], to_stdout: bool) -> Result<(), Failure> {
     if jobs.len() > 1
         && (to_stdout
             || !(["{model}", "{index}", "{n}"]
@@ -277,7 +309,7 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
             "several inputs need an -o template with {model} or {index}",
         ));
     }
-    for job in &jobs {
+    for job in jobs {
         if let Job::File(p) = job {
             if !p.exists() {
                 return Err(Failure::new(
@@ -287,6 +319,11 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
             }
         }
     }
+    Ok(())
+}
+
+/// The context the arguments ask for (`--device`, `--validation`).
+fn context_desc(args: &RenderArgs) -> ContextDesc {
     let mut desc = ContextDesc::default();
     if let Some(d) = &args.device {
         desc.device = DeviceSelector::parse(d);
@@ -294,10 +331,16 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     if args.validation {
         desc.validation = true;
     }
+    desc
+}
+
+/// Creates the Vulkan context and the renderer while `first` loads on another thread;
+/// returns both.
+fn start_renderer(desc: ContextDesc, first: &Job) -> Result<(Renderer, RenderScene), Failure> {
     // The first scene loads (its images decode on the other cores) while the Vulkan context
     // and the renderer are created: both take tens of milliseconds.
     let (renderer, first) = std::thread::scope(|scope| {
-        let loader = scope.spawn(|| jobs[0].timed_load());
+        let loader = scope.spawn(|| first.timed_load());
         let ctx_start = Instant::now();
         let renderer = Context::new(desc).map_err(Failure::from).and_then(|ctx| {
             tracing::debug!("Vulkan context created in {:.1} ms", ms_since(ctx_start));
@@ -312,95 +355,11 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
         };
         (renderer, first)
     });
-    let mut renderer = renderer?;
-    let mut first = Some(first?);
-    let adapter = renderer.context().adapter().clone();
-    let progress =
-        (jobs.len() > 1 && !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()))
-            .then(|| indicatif::ProgressBar::new(jobs.len() as u64));
-    for (n, job) in jobs.iter().enumerate() {
-        let scene = match first.take() {
-            Some(scene) => scene,
-            None => job.timed_load()?,
-        };
-        let options = options(args, &scene);
-        let path = output_path(&args.output, &scene.name, n);
-        let ext = if to_stdout {
-            "png".to_owned()
-        } else {
-            extension(&path)
-        };
-        if ext != "png" && ext != "exr" {
-            return Err(Failure::new(
-                failure::USAGE,
-                format!("{}: the output must end in .png or .exr", path.display()),
-            ));
-        }
-        let render_start = Instant::now();
-        let readback = match ext.as_str() {
-            "exr" => Readback::Hdr,
-            _ if args.png16 => Readback::Ldr16,
-            _ => Readback::Ldr8,
-        };
-        let out = renderer.render(&scene, &options, readback)?;
-        let render_ms = ms_since(render_start);
-        let write_start = Instant::now();
-        if to_stdout {
-            let bytes = out.encode_png()?;
-            std::io::stdout()
-                .write_all(&bytes)
-                .map_err(|e| Failure::new(failure::OTHER, format!("writing to stdout: {e}")))?;
-        } else if ext == "exr" {
-            out.write_exr(&path, args.exr_float)?;
-        } else {
-            out.write_png(&path)?;
-        }
-        tracing::debug!("image written in {:.1} ms", ms_since(write_start));
-        if let Some(meta) = &args.meta {
-            let json = serde_json::json!({
-                "ashlight_version": env!("CARGO_PKG_VERSION"),
-                "input": match job { Job::File(p) => p.display().to_string(), Job::Builtin(b) => format!("builtin:{b}") },
-                "output": if to_stdout { "-".to_owned() } else { path.display().to_string() },
-                "device": { "name": adapter.name, "driver": adapter.driver_name, "driver_info": adapter.driver_info, "api_version": adapter.api_version_string() },
-                "options": format!("{options:?}"),
-                "settings": format!("{:?}", ashlight::effective_settings(&scene, &options)),
-                "size": [out.width, out.height],
-                "camera": camera_meta(&out.camera),
-                "timings_ms": {
-                    "total_since_start": started.elapsed().as_secs_f64() * 1e3,
-                    "render": render_ms,
-                    "upload": out.timings.upload_ms,
-                    "compile_and_record": out.timings.compile_ms,
-                    "gpu_wait_and_readback": out.timings.gpu_wait_ms,
-                    "passes": out.timings.passes.iter().map(|(name, gpu, cpu)| serde_json::json!({ "name": name, "gpu": gpu, "cpu_record": cpu })).collect::<Vec<_>>(),
-                },
-            });
-            let meta_path = if jobs.len() > 1 {
-                ashlight::sibling(meta, &n.to_string(), "json")
-            } else {
-                meta.clone()
-            };
-            let text = serde_json::to_string_pretty(&json).unwrap_or_default();
-            ashlight::write_atomically(&meta_path, |f| f.write_all(text.as_bytes()))?;
-        }
-        if let Some(graph) = &args.graph {
-            let graph_path = if jobs.len() > 1 {
-                ashlight::sibling(graph, &n.to_string(), "dot")
-            } else {
-                graph.clone()
-            };
-            let text = out.frame_graph.as_bytes();
-            ashlight::write_atomically(&graph_path, |f| f.write_all(text))?;
-        }
-        if let Some(p) = &progress {
-            p.inc(1);
-        } else if !quiet && !to_stdout {
-            tracing::info!("wrote {} in {render_ms:.0} ms", path.display());
-        }
-    }
-    if let Some(p) = progress {
-        p.finish_and_clear();
-    }
+    Ok((renderer?, first?))
+}
+
+/// Fails if the Vulkan validation layer reported errors.
+fn check_validation(renderer: &Renderer) -> Result<(), Failure> {
     let validation = renderer.context().validation();
     if validation.errors() > 0 {
         return Err(Failure::new(
@@ -412,4 +371,151 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
         ));
     }
     Ok(())
+}
+
+/// What every job of one `ashlight render` shares.
+struct Batch<'a> {
+    args: &'a RenderArgs,
+    /// When the command started.
+    started: Instant,
+    adapter: AdapterInfo,
+    job_count: usize,
+    /// `-o -`: PNG on stdout.
+    to_stdout: bool,
+}
+
+/// One rendered frame, for its metadata.
+struct Frame<'a> {
+    job: &'a Job,
+    path: &'a Path,
+    scene: &'a RenderScene,
+    options: &'a RenderOptions,
+    out: &'a RenderOutput,
+    render_ms: f64,
+}
+
+impl Batch<'_> {
+    /// Renders job `n` (its `scene` loaded) and writes its image, metadata and graph;
+    /// returns the image's path and the render time in milliseconds.
+    fn render_job(
+        &self,
+        renderer: &mut Renderer,
+        job: &Job,
+        n: usize,
+        scene: &RenderScene,
+    ) -> Result<(PathBuf, f64), Failure> {
+        let args = self.args;
+        let options = options(args, scene);
+        let path = output_path(&args.output, &scene.name, n);
+        let ext = self.output_extension(&path)?;
+        let render_start = Instant::now();
+        let readback = match ext.as_str() {
+            "exr" => Readback::Hdr,
+            _ if args.png16 => Readback::Ldr16,
+            _ => Readback::Ldr8,
+        };
+        let out = renderer.render(scene, &options, readback)?;
+        let render_ms = ms_since(render_start);
+        self.write_image(&out, &path, &ext)?;
+        if let Some(meta) = &args.meta {
+            let frame = Frame {
+                job,
+                path: &path,
+                scene,
+                options: &options,
+                out: &out,
+                render_ms,
+            };
+            self.write_meta(meta, n, &frame)?;
+        }
+        if let Some(graph) = &args.graph {
+            let graph_path = self.numbered(graph, n, "dot");
+            let text = out.frame_graph.as_bytes();
+            ashlight::write_atomically(&graph_path, |f| f.write_all(text))?;
+        }
+        Ok((path, render_ms))
+    }
+
+    /// The output format of `path` (`png` on stdout); fails unless it is PNG or EXR.
+    fn output_extension(&self, path: &Path) -> Result<String, Failure> {
+        let ext = if self.to_stdout {
+            "png".to_owned()
+        } else {
+            extension(path)
+        };
+        if ext != "png" && ext != "exr" {
+            return Err(Failure::new(
+                failure::USAGE,
+                format!("{}: the output must end in .png or .exr", path.display()),
+            ));
+        }
+        Ok(ext)
+    }
+
+    /// Writes the image: PNG to stdout, or an `ext` (EXR or PNG) file at `path`.
+    fn write_image(&self, out: &RenderOutput, path: &Path, ext: &str) -> Result<(), Failure> {
+        let write_start = Instant::now();
+        if self.to_stdout {
+            let bytes = out.encode_png()?;
+            std::io::stdout()
+                .write_all(&bytes)
+                .map_err(|e| Failure::new(failure::OTHER, format!("writing to stdout: {e}")))?;
+        } else if ext == "exr" {
+            out.write_exr(path, self.args.exr_float)?;
+        } else {
+            out.write_png(path)?;
+        }
+        tracing::debug!("image written in {:.1} ms", ms_since(write_start));
+        Ok(())
+    }
+
+    /// `path` itself for one job; for several, its sibling numbered `n` with extension `ext`.
+    fn numbered(&self, path: &Path, n: usize, ext: &str) -> PathBuf {
+        if self.job_count > 1 {
+            ashlight::sibling(path, &n.to_string(), ext)
+        } else {
+            path.to_owned()
+        }
+    }
+
+    /// Writes the `--meta` JSON of job `n`'s frame.
+    fn write_meta(&self, meta: &Path, n: usize, frame: &Frame) -> Result<(), Failure> {
+        let json = self.meta_json(frame);
+        let meta_path = self.numbered(meta, n, "json");
+        let text = serde_json::to_string_pretty(&json).unwrap_or_default();
+        ashlight::write_atomically(&meta_path, |f| f.write_all(text.as_bytes()))?;
+        Ok(())
+    }
+
+    /// The `--meta` JSON of a frame: input, output, device, options, camera and timings.
+    fn meta_json(&self, frame: &Frame) -> serde_json::Value {
+        let Frame {
+            job,
+            path,
+            scene,
+            options,
+            out,
+            render_ms,
+        } = *frame;
+        let adapter = &self.adapter;
+        let to_stdout = self.to_stdout;
+        serde_json::json!({
+            "ashlight_version": env!("CARGO_PKG_VERSION"),
+            "input": match job { Job::File(p) => p.display().to_string(), Job::Builtin(b) => format!("builtin:{b}") },
+            "output": if to_stdout { "-".to_owned() } else { path.display().to_string() },
+            "device": { "name": adapter.name, "driver": adapter.driver_name, "driver_info": adapter.driver_info, "api_version": adapter.api_version_string() },
+            "options": format!("{options:?}"),
+            "settings": format!("{:?}", ashlight::effective_settings(scene, options)),
+            "size": [out.width, out.height],
+            "camera": camera_meta(&out.camera),
+            "timings_ms": {
+                "total_since_start": self.started.elapsed().as_secs_f64() * 1e3,
+                "render": render_ms,
+                "upload": out.timings.upload_ms,
+                "compile_and_record": out.timings.compile_ms,
+                "gpu_wait_and_readback": out.timings.gpu_wait_ms,
+                "passes": out.timings.passes.iter().map(|(name, gpu, cpu)| serde_json::json!({ "name": name, "gpu": gpu, "cpu_record": cpu })).collect::<Vec<_>>(),
+            },
+        })
+    }
 }

@@ -13,6 +13,8 @@ use std::ffi::{c_void, CStr, CString};
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::Mutex;
 
+mod setup;
+
 /// What the host's messenger received: validation errors and the first messages.
 #[derive(Debug, Default)]
 pub struct HostMessages {
@@ -116,52 +118,20 @@ impl TestHost {
     /// `Requirements::get().renderer_extensions` for a host that follows the requirements);
     /// `features` are enabled as given (pass `None` for the requirements' required features
     /// plus the supported optional ones).
-    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub fn new(device_extensions: &[&CStr], features: Option<DeviceFeatures>) -> HostResult<Self> {
         // SAFETY: loading the system loader; the entry outlives every handle made here.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| format!("no Vulkan loader: {e}"))?;
         let messages = Box::new(HostMessages::default());
         let user_data = &*messages as *const HostMessages as *mut c_void;
-        let messenger_info = || {
-            vk::DebugUtilsMessengerCreateInfoEXT::default()
-                .message_severity(
-                    vk::DebugUtilsMessageSeverityFlagsEXT::ERROR
-                        | vk::DebugUtilsMessageSeverityFlagsEXT::WARNING,
-                )
-                .message_type(
-                    vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
-                        | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
-                        | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE,
-                )
-                .pfn_user_callback(Some(host_callback))
-                .user_data(user_data)
-        };
         let requirements = Requirements::get();
-        let app = vk::ApplicationInfo::default()
-            .application_name(c"ashlight test host")
-            .api_version(requirements.api_version);
-        let layers = [c"VK_LAYER_KHRONOS_validation".as_ptr()];
-        let extensions = [ash::ext::debug_utils::NAME.as_ptr()];
-        let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
-        let mut validation =
-            vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
-        let mut instance_messenger = messenger_info();
-        let info = vk::InstanceCreateInfo::default()
-            .application_info(&app)
-            .enabled_layer_names(&layers)
-            .enabled_extension_names(&extensions)
-            .push_next(&mut validation)
-            .push_next(&mut instance_messenger);
-        // SAFETY: the info points at locals that outlive the call.
-        let instance = unsafe { entry.create_instance(&info, None) }.map_err(vk_err(
-            "vkCreateInstance (with VK_LAYER_KHRONOS_validation)",
-        ))?;
+        let instance = setup::create_instance(&entry, &requirements, user_data)?;
         let debug = ash::ext::debug_utils::Instance::new(&entry, &instance);
+        let messenger_info = setup::messenger_info(user_data);
         // SAFETY: the user data outlives the messenger (both belong to the host).
-        let messenger = match unsafe { debug.create_debug_utils_messenger(&messenger_info(), None) }
-        {
+        let messenger = match unsafe { debug.create_debug_utils_messenger(&messenger_info, None) } {
             Ok(m) => m,
             Err(e) => {
+                // SAFETY: nothing else uses the instance yet.
                 unsafe { instance.destroy_instance(None) };
                 return Err(format!("vkCreateDebugUtilsMessengerEXT failed: {e}"));
             }
@@ -174,70 +144,27 @@ impl TestHost {
             }
             message
         };
-        // SAFETY: plain queries on the live instance.
-        let devices = unsafe { instance.enumerate_physical_devices() }
-            .map_err(vk_err("vkEnumeratePhysicalDevices"))
-            .map_err(&fail)?;
-        let name_of = |pd: vk::PhysicalDevice| {
-            let p = unsafe { instance.get_physical_device_properties(pd) };
-            (
-                p.device_name_as_c_str()
-                    .map(|c| c.to_string_lossy().into_owned())
-                    .unwrap_or_default(),
-                p.api_version,
-            )
-        };
-        let physical_device = devices
-            .iter()
-            .copied()
-            .find(|&pd| name_of(pd).0.contains("llvmpipe"))
-            .or_else(|| {
-                devices
-                    .iter()
-                    .copied()
-                    .find(|&pd| name_of(pd).1 >= requirements.api_version)
-            })
-            .ok_or_else(|| fail("no Vulkan 1.3 device".into()))?;
-        let families =
-            unsafe { instance.get_physical_device_queue_family_properties(physical_device) };
-        let queue_family = families
-            .iter()
-            .position(|f| f.queue_flags.contains(requirements.queue_flags))
-            .ok_or_else(|| fail("no graphics + compute queue".into()))?
-            as u32;
+        let (physical_device, queue_family) =
+            setup::choose_physical_device(&instance, &requirements).map_err(&fail)?;
         // SAFETY: the physical device belongs to the instance.
         let supported = unsafe { DeviceFeatures::supported(&instance, physical_device) };
         let enabled_features =
             features.unwrap_or_else(|| requirements.features_to_enable(&supported));
-        let core = enabled_features.core();
-        let mut v12 = enabled_features.vulkan12();
-        let mut v13 = enabled_features.vulkan13();
-        let priorities = [1.0f32];
-        let queues = [vk::DeviceQueueCreateInfo::default()
-            .queue_family_index(queue_family)
-            .queue_priorities(&priorities)];
-        let extension_ptrs: Vec<_> = device_extensions.iter().map(|e| e.as_ptr()).collect();
-        let info = vk::DeviceCreateInfo::default()
-            .queue_create_infos(&queues)
-            .enabled_extension_names(&extension_ptrs)
-            .enabled_features(&core)
-            .push_next(&mut v12)
-            .push_next(&mut v13);
-        // SAFETY: the info points at locals that outlive the call.
-        let device = unsafe { instance.create_device(physical_device, &info, None) }
-            .map_err(vk_err("vkCreateDevice"))
-            .map_err(&fail)?;
+        let device = setup::create_device(
+            &instance,
+            physical_device,
+            queue_family,
+            device_extensions,
+            &enabled_features,
+        )
+        .map_err(&fail)?;
+        // SAFETY: the device was created with one queue of this family.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
-        let pool_info = vk::CommandPoolCreateInfo::default()
-            .queue_family_index(queue_family)
-            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
-        let pool = match unsafe { device.create_command_pool(&pool_info, None) } {
-            Ok(p) => p,
-            Err(e) => {
-                unsafe { device.destroy_device(None) };
-                return Err(fail(format!("vkCreateCommandPool failed: {e}")));
-            }
-        };
+        let pool = setup::create_command_pool(&device, queue_family).map_err(|message| {
+            // SAFETY: nothing else uses the device yet.
+            unsafe { device.destroy_device(None) };
+            fail(message)
+        })?;
         Ok(Self {
             entry,
             instance,

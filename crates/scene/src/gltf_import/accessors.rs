@@ -80,6 +80,34 @@ impl Layout {
     }
 }
 
+/// What [`Reader::read`] needs to know of an accessor.
+#[derive(Clone, Copy)]
+struct AccessorDesc {
+    index: usize,
+    count: usize,
+    normalized: bool,
+    layout: Layout,
+}
+
+/// The checked bytes of an accessor's buffer view.
+struct DenseRegion<'a> {
+    bytes: &'a [u8],
+    stride: usize,
+    /// The accessor's byte offset into the view.
+    offset: usize,
+}
+
+/// The checked bytes of an accessor's sparse indices and values.
+struct SparseRegion<'a> {
+    count: usize,
+    index_type: DataType,
+    index_size: usize,
+    index_offset: usize,
+    index_bytes: &'a [u8],
+    value_offset: usize,
+    value_bytes: &'a [u8],
+}
+
 /// A value read from one component.
 trait Component: Copy + Default {
     fn decode(t: DataType, normalized: bool, b: &[u8]) -> Option<Self>;
@@ -199,8 +227,35 @@ impl<'a> Reader<'a> {
         Ok(bytes)
     }
 
-    #[expect(clippy::too_many_lines, reason = "to be split")]
+    /// Reads an accessor into `count × components` values: checks every region first, then
+    /// allocates, decodes the dense data (zeros without a view) and applies the sparse values.
     fn read<T: Component>(&self, acc: &gltf::Accessor) -> Result<Vec<T>, SceneError> {
+        let desc = self.describe(acc)?;
+        // Validate everything before allocating.
+        let dense = match acc.view() {
+            Some(view) => Some(self.dense_region(&desc, &view, acc.offset())?),
+            None => None,
+        };
+        let sparse = match acc.sparse() {
+            Some(sp) => Some(self.sparse_region(&desc, &sp)?),
+            None => None,
+        };
+        if dense.is_none() {
+            self.check_zero_fill(&desc)?;
+        }
+        let mut out = vec![T::default(); desc.count * desc.layout.components()];
+        if let Some(dense) = dense {
+            self.decode_dense(&desc, &dense, &mut out)?;
+        }
+        if let Some(sparse) = sparse {
+            self.apply_sparse(&desc, &sparse, &mut out)?;
+        }
+        Ok(out)
+    }
+
+    /// What [`Reader::read`] needs to know of `acc`, after checking its count against the
+    /// element limit.
+    fn describe(&self, acc: &gltf::Accessor) -> Result<AccessorDesc, SceneError> {
         let index = acc.index();
         let count = acc.count();
         if count as u64 > self.max_elements {
@@ -211,128 +266,169 @@ impl<'a> Reader<'a> {
                 limit: self.max_elements,
             });
         }
-        let layout = Layout::new(acc.data_type(), acc.dimensions());
-        let ncomp = layout.components();
-        let normalized = acc.normalized();
-        let decode = |b: &[u8]| {
-            T::decode(layout.comp, normalized, b).ok_or_else(|| {
-                self.bad(
-                    index,
-                    format!("component type {:?} not allowed here", layout.comp),
-                )
-            })
-        };
+        Ok(AccessorDesc {
+            index,
+            count,
+            normalized: acc.normalized(),
+            layout: Layout::new(acc.data_type(), acc.dimensions()),
+        })
+    }
 
-        // Validate everything before allocating.
-        let dense = match acc.view() {
-            Some(view) => {
-                let stride = match view.stride() {
-                    Some(s) if s < layout.size => {
-                        return Err(self.bad(
-                            index,
-                            format!(
-                                "byteStride {s} is smaller than the {}-byte element",
-                                layout.size
-                            ),
-                        ))
-                    }
-                    Some(s) => s,
-                    None => layout.size,
-                };
-                let bytes =
-                    self.checked_region(index, &view, acc.offset(), count, layout.size, stride)?;
-                Some((bytes, stride))
-            }
-            None => None,
-        };
-        let sparse = match acc.sparse() {
-            Some(sp) => {
-                let n = sp.count();
-                if n > count {
-                    return Err(self.bad(
-                        index,
-                        format!("sparse count {n} exceeds the accessor count {count}"),
-                    ));
-                }
-                let ind = sp.indices();
-                let ind_type = match ind.index_type() {
-                    gltf::accessor::sparse::IndexType::U8 => DataType::U8,
-                    gltf::accessor::sparse::IndexType::U16 => DataType::U16,
-                    gltf::accessor::sparse::IndexType::U32 => DataType::U32,
-                };
-                let isz = component_size(ind_type);
-                let ibytes = self.checked_region(index, &ind.view(), ind.offset(), n, isz, isz)?;
-                let vals = sp.values();
-                let vbytes = self.checked_region(
-                    index,
-                    &vals.view(),
-                    vals.offset(),
-                    n,
-                    layout.size,
-                    layout.size,
-                )?;
-                Some((
-                    n,
-                    ind_type,
-                    isz,
-                    ind.offset(),
-                    ibytes,
-                    vals.offset(),
-                    vbytes,
+    /// Decodes one component at the start of `b`, or says its type is not allowed for `T`.
+    fn decode_component<T: Component>(
+        &self,
+        desc: &AccessorDesc,
+        b: &[u8],
+    ) -> Result<T, SceneError> {
+        let comp = desc.layout.comp;
+        T::decode(comp, desc.normalized, b).ok_or_else(|| {
+            self.bad(
+                desc.index,
+                format!("component type {comp:?} not allowed here"),
+            )
+        })
+    }
+
+    /// Checks the stride and the extent of the accessor's elements in `view`, `offset` bytes
+    /// in; returns the view's bytes and the stride.
+    fn dense_region(
+        &self,
+        desc: &AccessorDesc,
+        view: &gltf::buffer::View,
+        offset: usize,
+    ) -> Result<DenseRegion<'a>, SceneError> {
+        let size = desc.layout.size;
+        let stride = match view.stride() {
+            Some(s) if s < size => {
+                return Err(self.bad(
+                    desc.index,
+                    format!("byteStride {s} is smaller than the {size}-byte element"),
                 ))
             }
-            None => None,
+            Some(s) => s,
+            None => size,
         };
-        if dense.is_none() {
-            // All zeros (plus sparse values): nothing backs the claimed size, so it may not
-            // decode to more bytes than the file's buffers hold (at least 1 MiB).
-            let claimed = count as u128 * (ncomp * 4) as u128;
-            let allowed = self
-                .buffers
-                .iter()
-                .map(|b| b.len() as u128)
-                .sum::<u128>()
-                .max(1 << 20);
-            if claimed > allowed {
-                return Err(SceneError::AccessorTooLarge {
-                    file: self.file.clone(),
-                    accessor: index,
-                    count: count as u64,
-                    limit: u64::try_from(allowed / (ncomp * 4) as u128).unwrap_or(u64::MAX),
-                });
+        let bytes = self.checked_region(desc.index, view, offset, desc.count, size, stride)?;
+        Ok(DenseRegion {
+            bytes,
+            stride,
+            offset,
+        })
+    }
+
+    /// Checks the sparse count and the extents of the sparse indices and values; returns
+    /// their bytes and offsets.
+    fn sparse_region(
+        &self,
+        desc: &AccessorDesc,
+        sp: &gltf::accessor::sparse::Sparse,
+    ) -> Result<SparseRegion<'a>, SceneError> {
+        let (index, count) = (desc.index, desc.count);
+        let n = sp.count();
+        if n > count {
+            return Err(self.bad(
+                index,
+                format!("sparse count {n} exceeds the accessor count {count}"),
+            ));
+        }
+        let ind = sp.indices();
+        let index_type = match ind.index_type() {
+            gltf::accessor::sparse::IndexType::U8 => DataType::U8,
+            gltf::accessor::sparse::IndexType::U16 => DataType::U16,
+            gltf::accessor::sparse::IndexType::U32 => DataType::U32,
+        };
+        let index_size = component_size(index_type);
+        let index_bytes =
+            self.checked_region(index, &ind.view(), ind.offset(), n, index_size, index_size)?;
+        let vals = sp.values();
+        let size = desc.layout.size;
+        let value_bytes = self.checked_region(index, &vals.view(), vals.offset(), n, size, size)?;
+        Ok(SparseRegion {
+            count: n,
+            index_type,
+            index_size,
+            index_offset: ind.offset(),
+            index_bytes,
+            value_offset: vals.offset(),
+            value_bytes,
+        })
+    }
+
+    /// For an accessor without a buffer view: all zeros (plus sparse values) — nothing backs
+    /// the claimed size, so it may not decode to more bytes than the file's buffers hold (at
+    /// least 1 MiB).
+    fn check_zero_fill(&self, desc: &AccessorDesc) -> Result<(), SceneError> {
+        let ncomp = desc.layout.components();
+        let claimed = desc.count as u128 * (ncomp * 4) as u128;
+        let allowed = self
+            .buffers
+            .iter()
+            .map(|b| b.len() as u128)
+            .sum::<u128>()
+            .max(1 << 20);
+        if claimed > allowed {
+            return Err(SceneError::AccessorTooLarge {
+                file: self.file.clone(),
+                accessor: desc.index,
+                count: desc.count as u64,
+                limit: u64::try_from(allowed / (ncomp * 4) as u128).unwrap_or(u64::MAX),
+            });
+        }
+        Ok(())
+    }
+
+    /// Decodes every element of the (checked) dense region into `out`.
+    fn decode_dense<T: Component>(
+        &self,
+        desc: &AccessorDesc,
+        dense: &DenseRegion,
+        out: &mut [T],
+    ) -> Result<(), SceneError> {
+        let layout = &desc.layout;
+        for (e, chunk) in out.chunks_exact_mut(layout.components()).enumerate() {
+            let at = dense.offset + e * dense.stride;
+            for (c, slot) in chunk.iter_mut().enumerate() {
+                let o = at + layout.offset_of(c);
+                *slot = self.decode_component(desc, dense.bytes.get(o..).unwrap_or(&[]))?;
             }
         }
-        let mut out = vec![T::default(); count * ncomp];
-        if let Some((bytes, stride)) = dense {
-            let base = acc.offset();
-            for (e, chunk) in out.chunks_exact_mut(ncomp).enumerate() {
-                let at = base + e * stride;
-                for (c, slot) in chunk.iter_mut().enumerate() {
-                    let o = at + layout.offset_of(c);
-                    *slot = decode(bytes.get(o..).unwrap_or(&[]))?;
-                }
+        Ok(())
+    }
+
+    /// Overwrites the elements the sparse indices name with the sparse values, checking
+    /// each index against the element count.
+    fn apply_sparse<T: Component>(
+        &self,
+        desc: &AccessorDesc,
+        sparse: &SparseRegion,
+        out: &mut [T],
+    ) -> Result<(), SceneError> {
+        let (index, count) = (desc.index, desc.count);
+        let layout = &desc.layout;
+        let ncomp = layout.components();
+        for k in 0..sparse.count {
+            let io = sparse.index_offset + k * sparse.index_size;
+            let target = u32::decode(
+                sparse.index_type,
+                false,
+                sparse.index_bytes.get(io..).unwrap_or(&[]),
+            )
+            .ok_or_else(|| self.bad(index, "sparse index cut short"))?
+                as usize;
+            if target >= count {
+                return Err(self.bad(
+                    index,
+                    format!("sparse index {target} is out of range for {count} elements"),
+                ));
+            }
+            let at = sparse.value_offset + k * layout.size;
+            for c in 0..ncomp {
+                let o = at + layout.offset_of(c);
+                out[target * ncomp + c] =
+                    self.decode_component(desc, sparse.value_bytes.get(o..).unwrap_or(&[]))?;
             }
         }
-        if let Some((n, ind_type, isz, ioff, ibytes, voff, vbytes)) = sparse {
-            for k in 0..n {
-                let io = ioff + k * isz;
-                let target = u32::decode(ind_type, false, ibytes.get(io..).unwrap_or(&[]))
-                    .ok_or_else(|| self.bad(index, "sparse index cut short"))?
-                    as usize;
-                if target >= count {
-                    return Err(self.bad(
-                        index,
-                        format!("sparse index {target} is out of range for {count} elements"),
-                    ));
-                }
-                let at = voff + k * layout.size;
-                for c in 0..ncomp {
-                    let o = at + layout.offset_of(c);
-                    out[target * ncomp + c] = decode(vbytes.get(o..).unwrap_or(&[]))?;
-                }
-            }
-        }
-        Ok(out)
+        Ok(())
     }
 
     fn expect_dims(

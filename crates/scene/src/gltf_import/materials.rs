@@ -1,13 +1,15 @@
 //! glTF materials → [`Material`], texture colour spaces, and the `extras.ashlight` override.
 
+use std::path::Path;
+
 use glam::{Vec2, Vec3, Vec4};
 use serde::Deserialize;
 
 use super::Ctx;
 use crate::error::SceneError;
 use crate::model::{
-    f0_from_ior, ior_from_f0, AlphaMode, ColorSpace, FresnelMode, Material, TextureRef,
-    TextureTransform,
+    f0_from_ior, ior_from_f0, AlphaMode, ColorSpace, CookTorranceParams, FresnelMode, Material,
+    PhongParams, TextureRef, TextureTransform,
 };
 
 /// Converts every material; records in `usage[texture]` the colour space each use implies.
@@ -213,116 +215,172 @@ struct CookTorranceOverride {
     fresnel: Option<FresnelJson>,
 }
 
+/// Builds the errors of one material's override.
+struct OverrideCheck<'a> {
+    file: &'a Path,
+    material: usize,
+}
+
+impl OverrideCheck<'_> {
+    /// A [`SceneError::BadMaterialOverride`] saying `reason`.
+    fn bad(&self, reason: String) -> SceneError {
+        SceneError::BadMaterialOverride {
+            file: self.file.to_owned(),
+            material: self.material,
+            reason,
+        }
+    }
+
+    /// The colour `c`, if given, checked to be finite and non-negative.
+    fn colour(&self, name: &str, c: Option<[f32; 3]>) -> Result<Option<Vec3>, SceneError> {
+        match c {
+            Some(c) if c.iter().all(|x| x.is_finite() && *x >= 0.0) => Ok(Some(Vec3::from(c))),
+            Some(c) => Err(self.bad(format!("{name} {c:?} must be finite and non-negative"))),
+            None => Ok(None),
+        }
+    }
+}
+
 /// Applies `extras.ashlight` (see the crate docs for the JSON form) to `mat`.
 /// Other keys of `extras` are left alone.
-#[expect(clippy::too_many_lines, reason = "to be split")]
 pub(crate) fn apply_override(
     mat: &mut Material,
     extras_json: &str,
     material: usize,
     ctx: &Ctx,
 ) -> Result<(), SceneError> {
-    let bad = |reason: String| SceneError::BadMaterialOverride {
-        file: ctx.file.clone(),
+    let check = OverrideCheck {
+        file: &ctx.file,
         material,
-        reason,
     };
-    let Ok(serde_json::Value::Object(map)) = serde_json::from_str::<serde_json::Value>(extras_json)
-    else {
+    let Some(o) = parse_override(extras_json, &check)? else {
         return Ok(());
-    };
-    let Some(v) = map.get("ashlight") else {
-        return Ok(());
-    };
-    let o: Override = serde_json::from_value(v.clone()).map_err(|e| bad(e.to_string()))?;
-    let colour = |name: &str, c: Option<[f32; 3]>| -> Result<Option<Vec3>, SceneError> {
-        match c {
-            Some(c) if c.iter().all(|x| x.is_finite() && *x >= 0.0) => Ok(Some(Vec3::from(c))),
-            Some(c) => Err(bad(format!("{name} {c:?} must be finite and non-negative"))),
-            None => Ok(None),
-        }
     };
     if let Some(p) = o.phong {
-        let ph = &mut mat.phong;
-        if let Some(c) = colour("phong.ambient", p.ambient)? {
-            ph.ambient = c;
-        }
-        if let Some(c) = colour("phong.diffuse", p.diffuse)? {
-            ph.diffuse = c;
-        }
-        if let Some(c) = colour("phong.specular", p.specular)? {
-            ph.specular = c;
-        }
-        if let Some(c) = colour("phong.emissive", p.emissive)? {
-            ph.emissive = c;
-        }
-        if let Some(s) = p.shininess {
-            if !(s.is_finite() && s >= 0.0) {
-                return Err(bad(format!("phong.shininess {s} must be finite and >= 0")));
-            }
-            ph.shininess = s;
-        }
-        if let Some(s) = p.schlick {
-            ph.schlick = s;
-        }
+        apply_phong(&mut mat.phong, p, &check)?;
     }
     if let Some(c) = o.cook_torrance {
-        let ct = &mut mat.cook_torrance;
-        if let Some(v) = colour("cook_torrance.ambient", c.ambient)? {
-            ct.ambient = v;
+        apply_cook_torrance(&mut mat.cook_torrance, c, &check)?;
+    }
+    Ok(())
+}
+
+/// The `ashlight` key of the extras JSON object, parsed; `None` when the extras are not an
+/// object or have no such key.
+fn parse_override(
+    extras_json: &str,
+    check: &OverrideCheck,
+) -> Result<Option<Override>, SceneError> {
+    let Ok(serde_json::Value::Object(map)) = serde_json::from_str::<serde_json::Value>(extras_json)
+    else {
+        return Ok(None);
+    };
+    let Some(v) = map.get("ashlight") else {
+        return Ok(None);
+    };
+    serde_json::from_value(v.clone())
+        .map(Some)
+        .map_err(|e| check.bad(e.to_string()))
+}
+
+/// Applies the `phong` part of an override, checking each value.
+fn apply_phong(
+    ph: &mut PhongParams,
+    p: PhongOverride,
+    check: &OverrideCheck,
+) -> Result<(), SceneError> {
+    if let Some(c) = check.colour("phong.ambient", p.ambient)? {
+        ph.ambient = c;
+    }
+    if let Some(c) = check.colour("phong.diffuse", p.diffuse)? {
+        ph.diffuse = c;
+    }
+    if let Some(c) = check.colour("phong.specular", p.specular)? {
+        ph.specular = c;
+    }
+    if let Some(c) = check.colour("phong.emissive", p.emissive)? {
+        ph.emissive = c;
+    }
+    if let Some(s) = p.shininess {
+        if !(s.is_finite() && s >= 0.0) {
+            return Err(check.bad(format!("phong.shininess {s} must be finite and >= 0")));
         }
-        if let Some(v) = colour("cook_torrance.diffuse", c.diffuse)? {
-            ct.diffuse = v;
+        ph.shininess = s;
+    }
+    if let Some(s) = p.schlick {
+        ph.schlick = s;
+    }
+    Ok(())
+}
+
+/// Applies the `cook_torrance` part of an override, checking each value.
+fn apply_cook_torrance(
+    ct: &mut CookTorranceParams,
+    c: CookTorranceOverride,
+    check: &OverrideCheck,
+) -> Result<(), SceneError> {
+    if let Some(v) = check.colour("cook_torrance.ambient", c.ambient)? {
+        ct.ambient = v;
+    }
+    if let Some(v) = check.colour("cook_torrance.diffuse", c.diffuse)? {
+        ct.diffuse = v;
+    }
+    if let Some(v) = check.colour("cook_torrance.emissive", c.emissive)? {
+        ct.emissive = v;
+    }
+    if let Some(m) = c.m {
+        if !(m.is_finite() && m >= 1e-3) {
+            return Err(check.bad(format!("cook_torrance.m {m} must be >= 0.001")));
         }
-        if let Some(v) = colour("cook_torrance.emissive", c.emissive)? {
-            ct.emissive = v;
+        ct.m = m;
+    }
+    apply_ior_or_f0(ct, c.ior, c.f0, check)?;
+    if let Some(s) = c.specular_scale {
+        let s = s.vec();
+        if !(s.is_finite() && s.min_element() >= 0.0) {
+            return Err(check.bad(format!("cook_torrance.specular_scale {s} must be >= 0")));
         }
-        if let Some(m) = c.m {
-            if !(m.is_finite() && m >= 1e-3) {
-                return Err(bad(format!("cook_torrance.m {m} must be >= 0.001")));
+        ct.specular_scale = s;
+    }
+    if let Some(f) = c.fresnel {
+        ct.fresnel = match f {
+            FresnelJson::Full => FresnelMode::Full,
+            FresnelJson::Schlick => FresnelMode::Schlick,
+        };
+    }
+    Ok(())
+}
+
+/// Sets the Cook-Torrance index of refraction and `f0` from whichever of the two is given
+/// (one at most), deriving the other.
+fn apply_ior_or_f0(
+    ct: &mut CookTorranceParams,
+    ior: Option<Rgb>,
+    f0: Option<Rgb>,
+    check: &OverrideCheck,
+) -> Result<(), SceneError> {
+    match (ior, f0) {
+        (Some(_), Some(_)) => {
+            return Err(check.bad("give cook_torrance.ior or cook_torrance.f0, not both".into()))
+        }
+        (Some(ior), None) => {
+            let ior = ior.vec();
+            if !(ior.is_finite() && ior.min_element() > 0.0) {
+                return Err(check.bad(format!("cook_torrance.ior {ior} must be > 0")));
             }
-            ct.m = m;
+            ct.ior = ior;
+            ct.f0 = f0_from_ior(ior);
         }
-        match (c.ior, c.f0) {
-            (Some(_), Some(_)) => {
-                return Err(bad(
-                    "give cook_torrance.ior or cook_torrance.f0, not both".into()
-                ))
+        (None, Some(f0)) => {
+            let f0 = f0.vec();
+            if !(f0.is_finite() && f0.min_element() >= 0.0 && f0.max_element() < 1.0) {
+                return Err(check.bad(format!("cook_torrance.f0 {f0} must be in [0, 1)")));
             }
-            (Some(ior), None) => {
-                let ior = ior.vec();
-                if !(ior.is_finite() && ior.min_element() > 0.0) {
-                    return Err(bad(format!("cook_torrance.ior {ior} must be > 0")));
-                }
-                ct.ior = ior;
-                ct.f0 = f0_from_ior(ior);
-            }
-            (None, Some(f0)) => {
-                let f0 = f0.vec();
-                if !(f0.is_finite() && f0.min_element() >= 0.0 && f0.max_element() < 1.0) {
-                    return Err(bad(format!("cook_torrance.f0 {f0} must be in [0, 1)")));
-                }
-                let f0 = f0.min(Vec3::splat(0.99999));
-                ct.f0 = f0;
-                ct.ior = ior_from_f0(f0);
-            }
-            (None, None) => {}
+            let f0 = f0.min(Vec3::splat(0.99999));
+            ct.f0 = f0;
+            ct.ior = ior_from_f0(f0);
         }
-        if let Some(s) = c.specular_scale {
-            let s = s.vec();
-            if !(s.is_finite() && s.min_element() >= 0.0) {
-                return Err(bad(format!(
-                    "cook_torrance.specular_scale {s} must be >= 0"
-                )));
-            }
-            ct.specular_scale = s;
-        }
-        if let Some(f) = c.fresnel {
-            ct.fresnel = match f {
-                FresnelJson::Full => FresnelMode::Full,
-                FresnelJson::Schlick => FresnelMode::Schlick,
-            };
-        }
+        (None, None) => {}
     }
     Ok(())
 }

@@ -1,5 +1,7 @@
 //! glTF meshes → [`Mesh`]/[`Primitive`]: attributes, indices, validation, missing normals.
 
+use std::path::PathBuf;
+
 use glam::{Vec2, Vec3, Vec4};
 use gltf::accessor::Dimensions;
 use gltf::mesh::{Mode, Semantic};
@@ -52,7 +54,32 @@ fn topology(mode: Mode) -> Topology {
     }
 }
 
-#[expect(clippy::too_many_lines, reason = "to be split")]
+/// Which primitive is being loaded, for its errors.
+struct Site {
+    file: PathBuf,
+    mesh: usize,
+    primitive: usize,
+}
+
+impl Site {
+    /// Checks that attribute `name` has `found` elements, as many as the `expected` positions.
+    fn check_count(&self, name: &str, expected: usize, found: usize) -> Result<(), SceneError> {
+        if found == expected {
+            Ok(())
+        } else {
+            Err(SceneError::AttributeCountMismatch {
+                file: self.file.clone(),
+                mesh: self.mesh,
+                primitive: self.primitive,
+                attribute: name.to_owned(),
+                expected,
+                found,
+            })
+        }
+    }
+}
+
+/// Converts primitive `pi` of mesh `mi`: attributes, indices, normals and bounds.
 fn load_primitive(
     mi: usize,
     pi: usize,
@@ -60,96 +87,151 @@ fn load_primitive(
     reader: &Reader,
     ctx: &mut Ctx,
 ) -> Result<Primitive, SceneError> {
-    let file = ctx.file.clone();
-    let Some(pos_acc) = prim.get(&Semantic::Positions) else {
-        return Err(SceneError::Invalid {
-            file,
-            problems: vec![format!("meshes[{mi}].primitives[{pi}] has no POSITION")],
-        });
+    let site = Site {
+        file: ctx.file.clone(),
+        mesh: mi,
+        primitive: pi,
     };
-    let positions = vec3s(&reader.floats(&pos_acc, &[Dimensions::Vec3], "POSITION")?);
-    if let Some(v) = positions.iter().position(|p| !p.is_finite()) {
-        return Err(SceneError::NonFinitePosition {
-            file,
-            mesh: mi,
-            primitive: pi,
-            vertex: v,
-        });
-    }
-    let n = positions.len();
+    let positions = load_positions(&site, prim, reader)?;
     let mut out = Primitive {
         positions,
         topology: topology(prim.mode()),
         material: prim.material().index(),
         ..Primitive::default()
     };
-    let check = |name: &str, len: usize| {
-        if len == n {
-            Ok(())
-        } else {
-            Err(SceneError::AttributeCountMismatch {
-                file: file.clone(),
-                mesh: mi,
-                primitive: pi,
-                attribute: name.to_owned(),
-                expected: n,
-                found: len,
-            })
-        }
+    let ignored = load_attributes(&site, prim, reader, &mut out)?;
+    warn_unimported(&site, prim, &ignored, ctx);
+    if let Some(acc) = prim.indices() {
+        out.indices = Some(load_indices(&site, &acc, reader, out.positions.len())?);
+    }
+    finish_normals(&mut out, ctx);
+    out.bounds = Aabb::from_points(&out.positions);
+    Ok(out)
+}
+
+/// Reads the primitive's (required) `POSITION`s and checks they are all finite.
+fn load_positions(
+    site: &Site,
+    prim: &gltf::Primitive,
+    reader: &Reader,
+) -> Result<Vec<Vec3>, SceneError> {
+    let (mi, pi) = (site.mesh, site.primitive);
+    let Some(pos_acc) = prim.get(&Semantic::Positions) else {
+        return Err(SceneError::Invalid {
+            file: site.file.clone(),
+            problems: vec![format!("meshes[{mi}].primitives[{pi}] has no POSITION")],
+        });
     };
+    let positions = vec3s(&reader.floats(&pos_acc, &[Dimensions::Vec3], "POSITION")?);
+    if let Some(v) = positions.iter().position(|p| !p.is_finite()) {
+        return Err(SceneError::NonFinitePosition {
+            file: site.file.clone(),
+            mesh: mi,
+            primitive: pi,
+            vertex: v,
+        });
+    }
+    Ok(positions)
+}
+
+/// Reads every attribute but the positions into `out`; returns the names of those that are
+/// not imported.
+fn load_attributes(
+    site: &Site,
+    prim: &gltf::Primitive,
+    reader: &Reader,
+    out: &mut Primitive,
+) -> Result<Vec<String>, SceneError> {
     let mut ignored = Vec::new();
     for (semantic, acc) in prim.attributes() {
         let name = semantic.to_string();
-        match semantic {
-            Semantic::Positions => {}
-            Semantic::Normals => {
-                out.normals = vec3s(&reader.floats(&acc, &[Dimensions::Vec3], "NORMAL")?);
-                check(&name, out.normals.len())?;
-            }
-            Semantic::Tangents => {
-                out.tangents = vec4s(&reader.floats(&acc, &[Dimensions::Vec4], "TANGENT")?);
-                check(&name, out.tangents.len())?;
-            }
-            Semantic::TexCoords(set @ (0 | 1)) => {
-                let uv = vec2s(&reader.floats(&acc, &[Dimensions::Vec2], &name)?);
-                check(&name, uv.len())?;
-                if set == 0 {
-                    out.uv0 = uv;
-                } else {
-                    out.uv1 = uv;
-                }
-            }
-            Semantic::Colors(0) => {
-                let f = reader.floats(&acc, &[Dimensions::Vec3, Dimensions::Vec4], &name)?;
-                out.colors = if acc.dimensions() == Dimensions::Vec3 {
-                    vec3s(&f).into_iter().map(|c| c.extend(1.0)).collect()
-                } else {
-                    vec4s(&f)
-                };
-                check(&name, out.colors.len())?;
-            }
-            Semantic::Joints(0) => {
-                let j = reader.uints(&acc, &[Dimensions::Vec4], &name)?;
-                if let Some(bad) = j.iter().find(|&&v| v > u32::from(u16::MAX)) {
-                    return Err(SceneError::BadAccessor {
-                        file: file.clone(),
-                        accessor: acc.index(),
-                        reason: format!("joint index {bad} does not fit 16 bits"),
-                    });
-                }
-                out.joints = j
-                    .chunks_exact(4)
-                    .map(|c| [c[0] as u16, c[1] as u16, c[2] as u16, c[3] as u16])
-                    .collect();
-                check(&name, out.joints.len())?;
-            }
-            Semantic::Weights(0) => {
-                out.weights = vec4s(&reader.floats(&acc, &[Dimensions::Vec4], &name)?);
-                check(&name, out.weights.len())?;
-            }
-            _ => ignored.push(name),
+        if !load_attribute(site, semantic, &acc, &name, reader, out)? {
+            ignored.push(name);
         }
     }
+    Ok(ignored)
+}
+
+/// Reads one attribute into `out` and checks its count; `false` for one that is not imported.
+fn load_attribute(
+    site: &Site,
+    semantic: Semantic,
+    acc: &gltf::Accessor,
+    name: &str,
+    reader: &Reader,
+    out: &mut Primitive,
+) -> Result<bool, SceneError> {
+    let len = match semantic {
+        Semantic::Positions => return Ok(true),
+        Semantic::Normals => {
+            out.normals = vec3s(&reader.floats(acc, &[Dimensions::Vec3], "NORMAL")?);
+            out.normals.len()
+        }
+        Semantic::Tangents => {
+            out.tangents = vec4s(&reader.floats(acc, &[Dimensions::Vec4], "TANGENT")?);
+            out.tangents.len()
+        }
+        Semantic::TexCoords(set @ (0 | 1)) => {
+            let uv = vec2s(&reader.floats(acc, &[Dimensions::Vec2], name)?);
+            site.check_count(name, out.positions.len(), uv.len())?;
+            if set == 0 {
+                out.uv0 = uv;
+            } else {
+                out.uv1 = uv;
+            }
+            return Ok(true);
+        }
+        Semantic::Colors(0) => {
+            out.colors = read_colors(acc, name, reader)?;
+            out.colors.len()
+        }
+        Semantic::Joints(0) => {
+            out.joints = read_joints(site, acc, name, reader)?;
+            out.joints.len()
+        }
+        Semantic::Weights(0) => {
+            out.weights = vec4s(&reader.floats(acc, &[Dimensions::Vec4], name)?);
+            out.weights.len()
+        }
+        _ => return Ok(false),
+    };
+    site.check_count(name, out.positions.len(), len)?;
+    Ok(true)
+}
+
+/// Reads `COLOR_0` (RGB or RGBA) as RGBA, opaque where no alpha is given.
+fn read_colors(acc: &gltf::Accessor, name: &str, reader: &Reader) -> Result<Vec<Vec4>, SceneError> {
+    let f = reader.floats(acc, &[Dimensions::Vec3, Dimensions::Vec4], name)?;
+    Ok(if acc.dimensions() == Dimensions::Vec3 {
+        vec3s(&f).into_iter().map(|c| c.extend(1.0)).collect()
+    } else {
+        vec4s(&f)
+    })
+}
+
+/// Reads `JOINTS_0`, checking every joint index fits 16 bits.
+fn read_joints(
+    site: &Site,
+    acc: &gltf::Accessor,
+    name: &str,
+    reader: &Reader,
+) -> Result<Vec<[u16; 4]>, SceneError> {
+    let j = reader.uints(acc, &[Dimensions::Vec4], name)?;
+    if let Some(bad) = j.iter().find(|&&v| v > u32::from(u16::MAX)) {
+        return Err(SceneError::BadAccessor {
+            file: site.file.clone(),
+            accessor: acc.index(),
+            reason: format!("joint index {bad} does not fit 16 bits"),
+        });
+    }
+    Ok(j.chunks_exact(4)
+        .map(|c| [c[0] as u16, c[1] as u16, c[2] as u16, c[3] as u16])
+        .collect())
+}
+
+/// Warns about the attributes (`ignored`) and morph targets that are not imported.
+fn warn_unimported(site: &Site, prim: &gltf::Primitive, ignored: &[String], ctx: &mut Ctx) {
+    let (mi, pi) = (site.mesh, site.primitive);
     if !ignored.is_empty() {
         ctx.warn(format!(
             "mesh {mi} primitive {pi}: attributes {} are not imported",
@@ -161,32 +243,39 @@ fn load_primitive(
             "mesh {mi} primitive {pi}: morph targets are not imported"
         ));
     }
-    if let Some(acc) = prim.indices() {
-        let source_type = match acc.data_type() {
-            gltf::accessor::DataType::U8 => IndexType::U8,
-            gltf::accessor::DataType::U16 => IndexType::U16,
-            _ => IndexType::U32,
-        };
-        let values = reader.uints(&acc, &[Dimensions::Scalar], "indices")?;
-        if let Some((position, &value)) = values.iter().enumerate().find(|(_, &v)| v as usize >= n)
-        {
-            return Err(SceneError::IndexOutOfRange {
-                file,
-                mesh: mi,
-                primitive: pi,
-                position,
-                value,
-                vertex_count: n,
-            });
-        }
-        out.indices = Some(Indices {
-            values,
-            source_type,
+}
+
+/// Reads the index accessor, checking every index against the `vertex_count`.
+fn load_indices(
+    site: &Site,
+    acc: &gltf::Accessor,
+    reader: &Reader,
+    vertex_count: usize,
+) -> Result<Indices, SceneError> {
+    let source_type = match acc.data_type() {
+        gltf::accessor::DataType::U8 => IndexType::U8,
+        gltf::accessor::DataType::U16 => IndexType::U16,
+        _ => IndexType::U32,
+    };
+    let values = reader.uints(acc, &[Dimensions::Scalar], "indices")?;
+    if let Some((position, &value)) = values
+        .iter()
+        .enumerate()
+        .find(|(_, &v)| v as usize >= vertex_count)
+    {
+        return Err(SceneError::IndexOutOfRange {
+            file: site.file.clone(),
+            mesh: site.mesh,
+            primitive: site.primitive,
+            position,
+            value,
+            vertex_count,
         });
     }
-    finish_normals(&mut out, ctx);
-    out.bounds = Aabb::from_points(&out.positions);
-    Ok(out)
+    Ok(Indices {
+        values,
+        source_type,
+    })
 }
 
 /// Renormalises given normals or computes missing ones (flat or averaged per the options).

@@ -84,6 +84,139 @@ fn valid_name(name: &str) -> bool {
         && !name.starts_with('.')
 }
 
+/// A [`SuiteError::Manifest`] at `line` of the manifest `path`.
+fn manifest_error(path: &Path, line: usize, message: String) -> SuiteError {
+    SuiteError::Manifest {
+        path: path.to_owned(),
+        line,
+        message,
+    }
+}
+
+/// What checking the tables of a parsed manifest needs: its text (for line numbers), its
+/// path and folder, and its presets.
+struct Parser<'a> {
+    text: &'a str,
+    path: &'a Path,
+    dir: &'a Path,
+    presets: &'a BTreeMap<String, Spanned<Settings>>,
+}
+
+impl Parser<'_> {
+    /// A [`SuiteError::Manifest`] at `line` of this manifest.
+    fn error(&self, line: usize, message: String) -> SuiteError {
+        manifest_error(self.path, line, message)
+    }
+
+    /// Checks that no preset holds a test's own keys (`name`, `scene`, `preset`).
+    fn check_presets(&self) -> Result<(), SuiteError> {
+        for (name, preset) in self.presets {
+            let line = line_of(self.text, preset.span().start);
+            let p = preset.get_ref();
+            if p.name.is_some() || p.scene.is_some() || p.preset.is_some() {
+                return Err(self.error(
+                    line,
+                    format!(
+                        "preset {name:?}: `name`, `scene` and `preset` belong in [[test]] tables"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks one `[[test]]` table (its name against the `earlier` tests) and merges its
+    /// preset in.
+    fn test_case(
+        &self,
+        entry: &Spanned<Settings>,
+        earlier: &[TestCase],
+    ) -> Result<TestCase, SuiteError> {
+        let line = line_of(self.text, entry.span().start);
+        let own = entry.get_ref();
+        let name = own
+            .name
+            .clone()
+            .ok_or_else(|| self.error(line, "a [[test]] needs a `name`".into()))?;
+        let at = |m: String| self.error(line, format!("test {name:?}: {m}"));
+        if !valid_name(&name) {
+            return Err(at(
+                "names may hold only letters, digits, '-', '_' and '.'".into()
+            ));
+        }
+        if earlier.iter().any(|t| t.name == name) {
+            return Err(at("a test of this name comes earlier".into()));
+        }
+        let settings = self.merged_settings(own).map_err(&at)?;
+        let scene = settings
+            .scene
+            .as_deref()
+            .ok_or_else(|| at("needs a `scene` (\"builtin:NAME\" or a glTF path)".into()))?;
+        let scene = self.scene_source(scene).map_err(&at)?;
+        check_size(&settings).map_err(&at)?;
+        let options = settings.render_options().map_err(&at)?;
+        let thresholds = settings.thresholds().map_err(&at)?;
+        Ok(TestCase {
+            name,
+            scene,
+            settings,
+            options,
+            thresholds,
+            line,
+        })
+    }
+
+    /// A test's settings with those of its preset (if it names one) merged in.
+    fn merged_settings(&self, own: &Settings) -> Result<Settings, String> {
+        match &own.preset {
+            None => Ok(own.clone()),
+            Some(p) => {
+                let preset = self
+                    .presets
+                    .get(p)
+                    .ok_or_else(|| format!("no [presets.{p}] table"))?;
+                Ok(own.over(preset.get_ref()))
+            }
+        }
+    }
+
+    /// Resolves a test's `scene`: a known built-in, or an existing file relative to the
+    /// manifest's folder.
+    fn scene_source(&self, scene: &str) -> Result<SceneSource, String> {
+        match scene.strip_prefix("builtin:") {
+            Some(b) => {
+                if !builtin::BUILTINS.iter().any(|i| i.name == b) {
+                    let names: Vec<&str> = builtin::BUILTINS.iter().map(|i| i.name).collect();
+                    return Err(format!(
+                        "no built-in scene {b:?}; available: {}",
+                        names.join(", ")
+                    ));
+                }
+                Ok(SceneSource::Builtin(b.to_owned()))
+            }
+            None => {
+                let file = self.dir.join(scene);
+                if !file.is_file() {
+                    return Err(format!("scene {}: no such file", file.display()));
+                }
+                Ok(SceneSource::File(file))
+            }
+        }
+    }
+}
+
+/// Checks a test's `size` against [`MAX_SIZE`].
+fn check_size(settings: &Settings) -> Result<(), String> {
+    if let Some([w, h]) = settings.size {
+        if w > MAX_SIZE || h > MAX_SIZE {
+            return Err(format!(
+                "size {w}x{h} exceeds the suite's limit of {MAX_SIZE}x{MAX_SIZE}"
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl Manifest {
     /// Reads and parses a manifest file.
     pub fn load(path: &Path) -> Result<Self, SuiteError> {
@@ -92,101 +225,27 @@ impl Manifest {
     }
 
     /// Parses manifest `text` as if read from `path` (paths resolve against its folder).
-    #[expect(clippy::too_many_lines, reason = "to be split")]
     pub fn parse(text: &str, path: &Path) -> Result<Self, SuiteError> {
-        let error = |line: usize, message: String| SuiteError::Manifest {
-            path: path.to_owned(),
-            line,
-            message,
-        };
         let raw: RawManifest = toml::from_str(text).map_err(|e| {
             let line = e.span().map_or(0, |s| line_of(text, s.start));
-            error(line, e.message().trim().to_owned())
+            manifest_error(path, line, e.message().trim().to_owned())
         })?;
         let dir = path
             .parent()
             .filter(|p| !p.as_os_str().is_empty())
             .unwrap_or(Path::new("."))
             .to_owned();
-        for (name, preset) in &raw.presets {
-            let line = line_of(text, preset.span().start);
-            let p = preset.get_ref();
-            if p.name.is_some() || p.scene.is_some() || p.preset.is_some() {
-                return Err(error(
-                    line,
-                    format!(
-                        "preset {name:?}: `name`, `scene` and `preset` belong in [[test]] tables"
-                    ),
-                ));
-            }
-        }
+        let parser = Parser {
+            text,
+            path,
+            dir: &dir,
+            presets: &raw.presets,
+        };
+        parser.check_presets()?;
         let mut tests: Vec<TestCase> = Vec::new();
         for entry in &raw.test {
-            let line = line_of(text, entry.span().start);
-            let own = entry.get_ref();
-            let name = own
-                .name
-                .clone()
-                .ok_or_else(|| error(line, "a [[test]] needs a `name`".into()))?;
-            let at = |m: String| error(line, format!("test {name:?}: {m}"));
-            if !valid_name(&name) {
-                return Err(at(
-                    "names may hold only letters, digits, '-', '_' and '.'".into()
-                ));
-            }
-            if tests.iter().any(|t| t.name == name) {
-                return Err(at("a test of this name comes earlier".into()));
-            }
-            let settings = match &own.preset {
-                None => own.clone(),
-                Some(p) => {
-                    let preset = raw
-                        .presets
-                        .get(p)
-                        .ok_or_else(|| at(format!("no [presets.{p}] table")))?;
-                    own.over(preset.get_ref())
-                }
-            };
-            let scene = settings
-                .scene
-                .as_deref()
-                .ok_or_else(|| at("needs a `scene` (\"builtin:NAME\" or a glTF path)".into()))?;
-            let scene = match scene.strip_prefix("builtin:") {
-                Some(b) => {
-                    if !builtin::BUILTINS.iter().any(|i| i.name == b) {
-                        let names: Vec<&str> = builtin::BUILTINS.iter().map(|i| i.name).collect();
-                        return Err(at(format!(
-                            "no built-in scene {b:?}; available: {}",
-                            names.join(", ")
-                        )));
-                    }
-                    SceneSource::Builtin(b.to_owned())
-                }
-                None => {
-                    let file = dir.join(scene);
-                    if !file.is_file() {
-                        return Err(at(format!("scene {}: no such file", file.display())));
-                    }
-                    SceneSource::File(file)
-                }
-            };
-            if let Some([w, h]) = settings.size {
-                if w > MAX_SIZE || h > MAX_SIZE {
-                    return Err(at(format!(
-                        "size {w}x{h} exceeds the suite's limit of {MAX_SIZE}x{MAX_SIZE}"
-                    )));
-                }
-            }
-            let options = settings.render_options().map_err(&at)?;
-            let thresholds = settings.thresholds().map_err(&at)?;
-            tests.push(TestCase {
-                name,
-                scene,
-                settings,
-                options,
-                thresholds,
-                line,
-            });
+            let test = parser.test_case(entry, &tests)?;
+            tests.push(test);
         }
         let goldens_dir = dir.join(raw.goldens.as_deref().unwrap_or("goldens"));
         Ok(Self {
