@@ -7,7 +7,7 @@
 
 use ashlight::device::{vk, Access, Requirements};
 use ashlight::{Error, HostTarget, RenderOptions, RenderScene, Renderer, Tonemap};
-use ashlight_testkit::test_host::{HostImage, TestHost, COLOUR_RANGE};
+use ashlight_testkit::test_host::{HostImage, TestHost};
 
 const SIZE: vk::Extent2D = vk::Extent2D {
     width: 64,
@@ -288,29 +288,15 @@ fn submit_into_the_hosts_image(
 /// own commands, and its submission signals the binary semaphore `cleared`.
 fn clear_to_white_and_signal(host: &TestHost, image: &HostImage, cleared: vk::Semaphore) {
     let cmd = host.begin().unwrap();
-    host.barrier(
+    host.cmd_clear(
         cmd,
         image.image,
-        vk::ImageLayout::UNDEFINED,
-        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-        (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
         (
-            vk::PipelineStageFlags2::CLEAR,
-            vk::AccessFlags2::TRANSFER_WRITE,
+            vk::ImageLayout::UNDEFINED,
+            (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
         ),
+        [1.0; 4],
     );
-    // SAFETY: the host's image, in TRANSFER_DST_OPTIMAL.
-    unsafe {
-        host.device.cmd_clear_color_image(
-            cmd,
-            image.image,
-            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            &vk::ClearColorValue {
-                float32: [1.0, 1.0, 1.0, 1.0],
-            },
-            &[COLOUR_RANGE],
-        )
-    };
     let signal_cleared = [vk::SemaphoreSubmitInfo::default()
         .semaphore(cleared)
         .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
@@ -322,32 +308,14 @@ fn clear_to_white_and_signal(host: &TestHost, image: &HostImage, cleared: vk::Se
 fn clear_and_read_back_without_ashlight(host: &TestHost, unorm: &HostImage) {
     // The host keeps using its device: another clear and readback of its own.
     let cmd = host.begin().unwrap();
-    host.barrier(
-        cmd,
-        unorm.image,
+    let last_read = (
         vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
         (
             vk::PipelineStageFlags2::COPY,
             vk::AccessFlags2::TRANSFER_READ,
         ),
-        (
-            vk::PipelineStageFlags2::CLEAR,
-            vk::AccessFlags2::TRANSFER_WRITE,
-        ),
     );
-    // SAFETY: the host's image, in TRANSFER_DST_OPTIMAL.
-    unsafe {
-        host.device.cmd_clear_color_image(
-            cmd,
-            unorm.image,
-            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            &vk::ClearColorValue {
-                float32: [0.0, 0.0, 1.0, 1.0],
-            },
-            &[COLOUR_RANGE],
-        )
-    };
+    host.cmd_clear(cmd, unorm.image, last_read, [0.0, 0.0, 1.0, 1.0]);
     host.barrier(
         cmd,
         unorm.image,

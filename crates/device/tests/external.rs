@@ -29,27 +29,15 @@ fn finish(host: TestHost) {
 /// The host clears its own image to `colour` and reads it back with its own code.
 fn host_clear_and_read(host: &TestHost, image: &HostImage, colour: [f32; 4]) -> Vec<[u8; 4]> {
     let cmd = host.begin().unwrap();
-    host.barrier(
+    host.cmd_clear(
         cmd,
         image.image,
-        vk::ImageLayout::UNDEFINED,
-        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-        (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
         (
-            vk::PipelineStageFlags2::CLEAR,
-            vk::AccessFlags2::TRANSFER_WRITE,
+            vk::ImageLayout::UNDEFINED,
+            (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
         ),
+        colour,
     );
-    // SAFETY: the image is the host's, in TRANSFER_DST_OPTIMAL, with TRANSFER_DST usage.
-    unsafe {
-        host.device.cmd_clear_color_image(
-            cmd,
-            image.image,
-            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            &vk::ClearColorValue { float32: colour },
-            &[ashlight_testkit::test_host::COLOUR_RANGE],
-        )
-    };
     host.barrier(
         cmd,
         image.image,

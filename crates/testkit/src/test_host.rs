@@ -395,6 +395,35 @@ impl TestHost {
         unsafe { self.device.cmd_pipeline_barrier2(cmd, &dep) };
     }
 
+    /// Records a clear of the whole colour image to `colour`, first moving it from `old`
+    /// (its layout and the stage and access of its last use) to `TRANSFER_DST_OPTIMAL`,
+    /// where it stays.
+    pub fn cmd_clear(
+        &self,
+        cmd: vk::CommandBuffer,
+        image: vk::Image,
+        old: (vk::ImageLayout, (vk::PipelineStageFlags2, vk::AccessFlags2)),
+        colour: [f32; 4],
+    ) {
+        let dst = vk::ImageLayout::TRANSFER_DST_OPTIMAL;
+        let clear = (
+            vk::PipelineStageFlags2::CLEAR,
+            vk::AccessFlags2::TRANSFER_WRITE,
+        );
+        self.barrier(cmd, image, old.0, dst, old.1, clear);
+        // SAFETY: `cmd` is recording; the image is live, in TRANSFER_DST_OPTIMAL after the
+        // barrier, and a host image has TRANSFER_DST usage.
+        unsafe {
+            self.device.cmd_clear_color_image(
+                cmd,
+                image,
+                dst,
+                &vk::ClearColorValue { float32: colour },
+                &[COLOUR_RANGE],
+            )
+        };
+    }
+
     /// Copies a 4-byte-per-texel image, in `TRANSFER_SRC_OPTIMAL` with its writes made
     /// available to transfers, into host memory with the host's own buffer; returns the texels
     /// row by row.
