@@ -306,8 +306,6 @@ fn clear_to_white_and_signal(host: &TestHost, image: &HostImage, cleared: vk::Se
 /// Once the renderer is gone, the host keeps using its device: it clears `unorm` (left in
 /// TRANSFER_SRC_OPTIMAL) to blue and reads it back with its own commands.
 fn clear_and_read_back_without_ashlight(host: &TestHost, unorm: &HostImage) {
-    // The host keeps using its device: another clear and readback of its own.
-    let cmd = host.begin().unwrap();
     let last_read = (
         vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         (
@@ -315,27 +313,10 @@ fn clear_and_read_back_without_ashlight(host: &TestHost, unorm: &HostImage) {
             vk::AccessFlags2::TRANSFER_READ,
         ),
     );
-    host.cmd_clear(cmd, unorm.image, last_read, [0.0, 0.0, 1.0, 1.0]);
-    host.barrier(
-        cmd,
-        unorm.image,
-        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-        vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-        (
-            vk::PipelineStageFlags2::CLEAR,
-            vk::AccessFlags2::TRANSFER_WRITE,
-        ),
-        (
-            vk::PipelineStageFlags2::COPY,
-            vk::AccessFlags2::TRANSFER_READ,
-        ),
-    );
-    host.submit_and_wait(cmd, &[], &[]).unwrap();
-    assert!(host
-        .read_back(unorm)
-        .unwrap()
-        .iter()
-        .all(|t| *t == [0, 0, 255, 255]));
+    let texels = host
+        .clear_and_read(unorm, last_read, [0.0, 0.0, 1.0, 1.0])
+        .unwrap();
+    assert!(texels.iter().all(|t| *t == [0, 0, 255, 255]));
 }
 
 #[test]

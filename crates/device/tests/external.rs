@@ -28,32 +28,11 @@ fn finish(host: TestHost) {
 
 /// The host clears its own image to `colour` and reads it back with its own code.
 fn host_clear_and_read(host: &TestHost, image: &HostImage, colour: [f32; 4]) -> Vec<[u8; 4]> {
-    let cmd = host.begin().unwrap();
-    host.cmd_clear(
-        cmd,
-        image.image,
-        (
-            vk::ImageLayout::UNDEFINED,
-            (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
-        ),
-        colour,
+    let fresh = (
+        vk::ImageLayout::UNDEFINED,
+        (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
     );
-    host.barrier(
-        cmd,
-        image.image,
-        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-        vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-        (
-            vk::PipelineStageFlags2::CLEAR,
-            vk::AccessFlags2::TRANSFER_WRITE,
-        ),
-        (
-            vk::PipelineStageFlags2::COPY,
-            vk::AccessFlags2::TRANSFER_READ,
-        ),
-    );
-    host.submit_and_wait(cmd, &[], &[]).unwrap();
-    host.read_back(image).unwrap()
+    host.clear_and_read(image, fresh, colour).unwrap()
 }
 
 #[test]

@@ -424,6 +424,35 @@ impl TestHost {
         };
     }
 
+    /// Clears the whole colour image to `colour` with the host's own commands (from `old`,
+    /// as [`TestHost::cmd_clear`]), waits, and reads it back with [`TestHost::read_back`];
+    /// leaves it in `TRANSFER_SRC_OPTIMAL`.
+    pub fn clear_and_read(
+        &self,
+        image: &HostImage,
+        old: (vk::ImageLayout, (vk::PipelineStageFlags2, vk::AccessFlags2)),
+        colour: [f32; 4],
+    ) -> HostResult<Vec<[u8; 4]>> {
+        let cmd = self.begin()?;
+        self.cmd_clear(cmd, image.image, old, colour);
+        self.barrier(
+            cmd,
+            image.image,
+            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            (
+                vk::PipelineStageFlags2::CLEAR,
+                vk::AccessFlags2::TRANSFER_WRITE,
+            ),
+            (
+                vk::PipelineStageFlags2::COPY,
+                vk::AccessFlags2::TRANSFER_READ,
+            ),
+        );
+        self.submit_and_wait(cmd, &[], &[])?;
+        self.read_back(image)
+    }
+
     /// Copies a 4-byte-per-texel image, in `TRANSFER_SRC_OPTIMAL` with its writes made
     /// available to transfers, into host memory with the host's own buffer; returns the texels
     /// row by row.
