@@ -21,18 +21,7 @@ fn checker(cols: u32, rows: u32, texels: u32) -> Texture {
             }
         })
         .collect();
-    Texture {
-        name: Some("checker".into()),
-        image_index: 0,
-        image: std::sync::Arc::new(ImageData {
-            name: None,
-            width: w,
-            height: h,
-            pixels,
-        }),
-        sampler: Sampler::default(),
-        color_space: ColorSpace::Srgb,
-    }
+    texture("checker", (w, h), pixels, ColorSpace::Srgb)
 }
 
 pub(super) fn torus_textured() -> RenderScene {
@@ -85,18 +74,7 @@ pub(super) fn torus_bump() -> RenderScene {
             [v, v, v, 255]
         })
         .collect();
-    let height = Texture {
-        name: Some("bumps".into()),
-        image_index: 0,
-        image: std::sync::Arc::new(ImageData {
-            name: None,
-            width: w,
-            height: h,
-            pixels,
-        }),
-        sampler: Sampler::default(),
-        color_space: ColorSpace::Linear,
-    };
+    let height = texture("bumps", (w, h), pixels, ColorSpace::Linear);
     let mut material = phong_material(
         Vec3::new(0.75, 0.75, 0.8),
         Vec3::new(0.75, 0.75, 0.8),
@@ -228,5 +206,27 @@ pub(super) fn mirror_sphere() -> RenderScene {
             size: Some((512, 512)),
         },
         environment: Some(std::sync::Arc::new(blue_room())),
+    }
+}
+
+/// A texture of `width × height` RGBA8 `pixels` in `color_space`, sampled with the glTF
+/// default sampler.
+fn texture(
+    name: &str,
+    (width, height): (u32, u32),
+    pixels: Vec<u8>,
+    color_space: ColorSpace,
+) -> Texture {
+    Texture {
+        name: Some(name.into()),
+        image_index: 0,
+        image: std::sync::Arc::new(ImageData {
+            name: None,
+            width,
+            height,
+            pixels,
+        }),
+        sampler: Sampler::default(),
+        color_space,
     }
 }
