@@ -9,11 +9,10 @@ use ashlight_graph::passes::{
     Camera, LightDesc, LightKind, LightingSettings, SceneObject, ShadingModel, Tonemap,
 };
 use ashlight_scene::{
-    procedural, AlphaMode, ColorSpace, Filter, ImageData, Material, MipmapFilter, Sampler, Texture,
+    procedural, AlphaMode, ColorSpace, Filter, Material, MipmapFilter, Sampler, Texture,
     TextureRef, Wrap,
 };
 use glam::{Mat4, Vec3, Vec4};
-use std::sync::Arc;
 
 const SIZE: u32 = 64;
 
@@ -30,14 +29,6 @@ fn texture(
         Filter::Linear
     };
     Texture {
-        name: None,
-        image_index: 0,
-        image: Arc::new(ImageData {
-            name: None,
-            width,
-            height,
-            pixels,
-        }),
         sampler: Sampler {
             mag_filter: filter,
             min_filter: filter,
@@ -49,7 +40,7 @@ fn texture(
             wrap_s: Wrap::Repeat,
             wrap_t: Wrap::Repeat,
         },
-        color_space,
+        ..Texture::from_rgba8("test", (width, height), pixels, color_space)
     }
 }
 

@@ -9,22 +9,11 @@ use ashlight_graph::textures::{
     upload_textures, upload_textures_with, DefaultTexture, GpuTexture, MipGeneration, TextureSet,
     TEXTURE_ACCESS,
 };
-use ashlight_scene::{ColorSpace, ImageData, MipmapFilter, Sampler, Texture};
-use std::sync::Arc;
+use ashlight_scene::{ColorSpace, MipmapFilter, Texture};
 
 fn texture(width: u32, height: u32, pixels: Vec<u8>, color_space: ColorSpace) -> Texture {
-    Texture {
-        name: Some(format!("{width}x{height} {color_space:?}")),
-        image_index: 0,
-        image: Arc::new(ImageData {
-            name: None,
-            width,
-            height,
-            pixels,
-        }),
-        sampler: Sampler::default(),
-        color_space,
-    }
+    let name = format!("{width}x{height} {color_space:?}");
+    Texture::from_rgba8(&name, (width, height), pixels, color_space)
 }
 
 fn upload_one(ctx: &Context, t: &Texture) -> GpuTexture {

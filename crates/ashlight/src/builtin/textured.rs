@@ -5,7 +5,7 @@ use super::{object, phong_material, phong_settings};
 use crate::render_scene::{LookAt, Preset, RenderScene};
 use ashlight_graph::passes::{LightDesc, LightKind, PhongMode};
 use ashlight_graph::textures::EquirectImage;
-use ashlight_scene::{procedural, ColorSpace, ImageData, Sampler, Texture, TextureRef};
+use ashlight_scene::{procedural, ColorSpace, Texture, TextureRef};
 use glam::{Mat4, Vec3};
 
 /// An sRGB checkerboard texture of `cols`×`rows` squares, `texels` per square.
@@ -21,7 +21,7 @@ fn checker(cols: u32, rows: u32, texels: u32) -> Texture {
             }
         })
         .collect();
-    texture("checker", (w, h), pixels, ColorSpace::Srgb)
+    Texture::from_rgba8("checker", (w, h), pixels, ColorSpace::Srgb)
 }
 
 pub(super) fn torus_textured() -> RenderScene {
@@ -74,7 +74,7 @@ pub(super) fn torus_bump() -> RenderScene {
             [v, v, v, 255]
         })
         .collect();
-    let height = texture("bumps", (w, h), pixels, ColorSpace::Linear);
+    let height = Texture::from_rgba8("bumps", (w, h), pixels, ColorSpace::Linear);
     let mut material = phong_material(
         Vec3::new(0.75, 0.75, 0.8),
         Vec3::new(0.75, 0.75, 0.8),
@@ -206,27 +206,5 @@ pub(super) fn mirror_sphere() -> RenderScene {
             size: Some((512, 512)),
         },
         environment: Some(std::sync::Arc::new(blue_room())),
-    }
-}
-
-/// A texture of `width × height` RGBA8 `pixels` in `color_space`, sampled with the glTF
-/// default sampler.
-fn texture(
-    name: &str,
-    (width, height): (u32, u32),
-    pixels: Vec<u8>,
-    color_space: ColorSpace,
-) -> Texture {
-    Texture {
-        name: Some(name.into()),
-        image_index: 0,
-        image: std::sync::Arc::new(ImageData {
-            name: None,
-            width,
-            height,
-            pixels,
-        }),
-        sampler: Sampler::default(),
-        color_space,
     }
 }

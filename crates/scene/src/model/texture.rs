@@ -88,3 +88,28 @@ pub struct Texture {
     /// Colour space, from material usage (sRGB for base colour and emissive).
     pub color_space: ColorSpace,
 }
+
+impl Texture {
+    /// A texture of `width × height` RGBA8 `pixels` (row-major, top row first) in
+    /// `color_space`, with the glTF default sampler — for textures made in code rather
+    /// than loaded. The pixels are not checked here; the upload refuses a wrong length.
+    pub fn from_rgba8(
+        name: &str,
+        (width, height): (u32, u32),
+        pixels: Vec<u8>,
+        color_space: ColorSpace,
+    ) -> Self {
+        Self {
+            name: Some(name.into()),
+            image_index: 0,
+            image: Arc::new(ImageData {
+                name: None,
+                width,
+                height,
+                pixels,
+            }),
+            sampler: Sampler::default(),
+            color_space,
+        }
+    }
+}
