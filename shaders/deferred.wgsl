@@ -1,7 +1,7 @@
 // Deferred multisampled shading from a visibility buffer (Burns & Hunt 2013): the
 // classification (`fs_classify`) and the shading groups' passes (`fs_shade`). The design —
 // why, the passes, the depth and stencil codes, the surfaces, how many passes — is written
-// up once, in docs/deferred-msaa.md; crates/graph/src/passes/deferred/ records the passes.
+// up once, in docs/deferred-msaa.md; crates/passes/src/deferred/ records the passes.
 
 #include "frame.wgsl"
 #include "lighting.wgsl"

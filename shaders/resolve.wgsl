@@ -3,7 +3,7 @@
 // resolve because lavapipe resolves by blits through Mesa's blitter, whose shaders it
 // compiles anew in every process.
 //
-// Multisampled frames have 4 samples (`sample_count` in crates/graph/src/passes/draw.rs), spelled out here: a loop
+// Multisampled frames have 4 samples (`sample_count` in crates/passes/src/draw.rs), spelled out here: a loop
 // to `textureNumSamples` ran about 1.5 times slower on lavapipe (Cornell box 1280×720,
 // 14.5–20 against 11 ms).
 

@@ -26,7 +26,7 @@ const MODEL_PHONG: u32 = 0u;
 const MODEL_COOK_TORRANCE: u32 = 1u;
 const MODEL_GLTF: u32 = 2u;
 
-// Every struct below is mirrored field for field by crates/graph/src/passes/gpu_types.rs
+// Every struct below is mirrored field for field by crates/passes/src/gpu_types.rs
 // (a test compares the two by name and offset). A vec3 followed by a scalar shares its 16
 // bytes, in WGSL's uniform layout as in `#[repr(C)]`.
 

@@ -1,4 +1,4 @@
-// The forward pass's pipeline constants. crates/graph/src/passes/specialization.rs gives
+// The forward pass's pipeline constants. crates/passes/src/specialization.rs gives
 // each forward pipeline the values of its frame (lighting model, flags, lights, PCF kernel,
 // environment) and of its material (textures, texture coordinate sets, alpha mode, vertex
 // colours); the uniforms hold the same values for the other shaders. As constants they let

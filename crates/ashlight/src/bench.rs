@@ -6,8 +6,8 @@ use crate::options::RenderOptions;
 use crate::render_scene::RenderScene;
 use crate::renderer::{add_colour, FrameSetup, Renderer};
 use crate::Result;
-use ashlight_graph::passes::TonemapOutput;
 use ashlight_graph::{Graph, PassTiming};
+use ashlight_passes::TonemapOutput;
 use std::time::Instant;
 
 /// Median, minimum and maximum of a series, in milliseconds.

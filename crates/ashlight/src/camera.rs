@@ -6,7 +6,7 @@ use crate::options::CameraOptions;
 use crate::render_scene::{RenderScene, SceneCamera};
 use crate::{Error, Result};
 use ash::vk;
-use ashlight_graph::passes::Camera;
+use ashlight_passes::Camera;
 use ashlight_scene::Projection;
 use glam::{Mat4, Vec3};
 

@@ -1,7 +1,7 @@
 //! [`RenderOptions`]: everything a render can be asked to do, with the defaults a user of a
 //! command-line renderer expects.
 
-use ashlight_graph::passes::{MsaaShading, PhongMode, ShadingModel, Tonemap};
+use ashlight_passes::{MsaaShading, PhongMode, ShadingModel, Tonemap};
 use glam::Vec3;
 
 /// Which shadow techniques to use.
@@ -30,13 +30,13 @@ pub enum Aov {
     Instance,
 }
 
-ashlight_graph::option_enum!(ShadowMode {
+ashlight_passes::option_enum!(ShadowMode {
     Off => "off",
     Map => "map",
     Planar => "planar",
     Both => "both",
 });
-ashlight_graph::option_enum!(Aov {
+ashlight_passes::option_enum!(Aov {
     Depth => "depth",
     Normal => "normal",
     Albedo => "albedo",

@@ -1,7 +1,7 @@
 //! [`RenderScene`]: what one render draws — objects with materials, the course's lights,
 //! cameras, and a preset of lighting settings — made from a glTF scene or a built-in one.
 
-use ashlight_graph::passes::{LightDesc, LightKind, LightingSettings, ShadingModel};
+use ashlight_passes::{LightDesc, LightKind, LightingSettings, ShadingModel};
 use ashlight_scene::{
     Aabb, LightKind as GltfLightKind, Material, Primitive, Projection, Scene, Texture,
 };
@@ -73,7 +73,7 @@ pub struct RenderScene {
     /// Defaults.
     pub preset: Preset,
     /// An environment the scene brings itself (used when no `--hdri` is given).
-    pub environment: Option<std::sync::Arc<ashlight_graph::textures::EquirectImage>>,
+    pub environment: Option<std::sync::Arc<ashlight_passes::textures::EquirectImage>>,
 }
 
 /// The plane `(a, b, c, d)` a primitive lies in after `world`, if it is flat.

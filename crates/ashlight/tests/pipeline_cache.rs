@@ -5,8 +5,8 @@
 use ashlight::{builtin, Readback, RenderOptions, Renderer};
 use ashlight_device::pipeline_cache::HEADER_LEN;
 use ashlight_device::{Context, ContextDesc};
-use ashlight_graph::pipeline_cache::{encode, PipelineCacheStatus};
-use ashlight_graph::textures::CacheDir;
+use ashlight_passes::pipeline_cache::{encode, PipelineCacheStatus};
+use ashlight_passes::textures::CacheDir;
 use std::path::{Path, PathBuf};
 
 fn context() -> Context {

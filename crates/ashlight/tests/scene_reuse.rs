@@ -5,7 +5,7 @@
 
 use ashlight::{builtin, load_scene, Readback, RenderOptions, RenderOutput, Renderer};
 use ashlight_device::{Context, ContextDesc, ValidationCounters};
-use ashlight_graph::passes::LightKind;
+use ashlight_passes::LightKind;
 use glam::Mat4;
 use std::path::Path;
 use std::sync::Arc;

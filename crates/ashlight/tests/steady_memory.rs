@@ -14,7 +14,7 @@ use ashlight::{
     builtin, Aov, HostTarget, MsaaShading, PhongMode, Readback, RenderOptions, RenderScene,
     Renderer, ShadingModel, ShadowMode, Tonemap,
 };
-use ashlight_graph::passes::{LightDesc, LightKind};
+use ashlight_passes::{LightDesc, LightKind};
 use ashlight_testkit::test_host::TestHost;
 use glam::Vec3;
 use std::path::Path;

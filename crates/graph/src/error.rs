@@ -144,7 +144,4 @@ pub enum GraphError {
     /// A Vulkan operation failed.
     #[error(transparent)]
     Device(#[from] ashlight_device::DeviceError),
-    /// A shader could not be specialized or translated.
-    #[error(transparent)]
-    Shader(#[from] ashlight_shaders::ShaderError),
 }

@@ -16,16 +16,12 @@ mod error;
 mod executor;
 mod graph;
 mod handle;
-mod option_enum;
 mod pass_context;
-pub mod passes;
 mod persistent;
-pub mod pipeline_cache;
 mod plan;
 mod rendering;
 mod resource;
 mod sync;
-pub mod textures;
 
 pub use error::GraphError;
 pub use executor::{Executor, FrameOutputs, PassTiming, PoolStats};

@@ -7,7 +7,7 @@ mod textured;
 
 use crate::render_scene::{LookAt, Object, Preset, RenderScene};
 use crate::{Error, Result};
-use ashlight_graph::passes::{
+use ashlight_passes::{
     LightDesc, LightKind, LightingSettings, PhongMode, ShadingModel, ShadowTechniques,
 };
 use ashlight_scene::{procedural, CookTorranceParams, Material, PhongParams, Primitive};

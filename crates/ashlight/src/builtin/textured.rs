@@ -3,8 +3,8 @@
 
 use super::{object, phong_material, phong_settings};
 use crate::render_scene::{LookAt, Preset, RenderScene};
-use ashlight_graph::passes::{LightDesc, LightKind, PhongMode};
-use ashlight_graph::textures::EquirectImage;
+use ashlight_passes::textures::EquirectImage;
+use ashlight_passes::{LightDesc, LightKind, PhongMode};
 use ashlight_scene::{procedural, ColorSpace, Texture, TextureRef};
 use glam::{Mat4, Vec3};
 

@@ -71,11 +71,11 @@ use super::{add_colour, FrameSetup};
 use crate::{Error, RenderOptions, RenderScene, Renderer, Result};
 use ash::vk;
 use ashlight_device::{Access, Context, DeviceError, ExternalDevice, ExternalSubmission};
-use ashlight_graph::passes::TonemapOutput;
 use ashlight_graph::{
     FrameOutputs, Graph, GraphError, Handle, Image, ImageInfo, ImportedImage, PassKind,
     ResolvedImage,
 };
+use ashlight_passes::TonemapOutput;
 
 /// The format the tone map writes (sRGB-encoded values in a UNORM image).
 const LDR: vk::Format = vk::Format::R8G8B8A8_UNORM;

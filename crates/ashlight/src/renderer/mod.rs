@@ -9,10 +9,10 @@ mod setup;
 
 use crate::Result;
 use ashlight_device::{Context, ContextDesc, FrameRing};
-use ashlight_graph::passes::LightingRenderer;
-use ashlight_graph::pipeline_cache::{PipelineCacheFile, PipelineCacheStatus};
-use ashlight_graph::textures::{CacheDir, EnvironmentMaps};
 use ashlight_graph::Executor;
+use ashlight_passes::pipeline_cache::{PipelineCacheFile, PipelineCacheStatus};
+use ashlight_passes::textures::{CacheDir, EnvironmentMaps};
+use ashlight_passes::LightingRenderer;
 use embed::RecordedFrame;
 pub use render::camera_meta;
 pub use setup::effective_settings;

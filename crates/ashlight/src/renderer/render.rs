@@ -8,8 +8,8 @@ use crate::render_scene::RenderScene;
 use crate::{Error, Result};
 use ash::vk;
 use ashlight_device::{Access, ReadbackImage};
-use ashlight_graph::passes::{AovTargets, PreparedFrame, TonemapOutput};
 use ashlight_graph::{FrameOutputs, Graph, Handle, Image as GraphImage};
+use ashlight_passes::{AovTargets, PreparedFrame, TonemapOutput};
 use std::collections::BTreeMap;
 use std::time::Instant;
 

@@ -8,12 +8,12 @@ use crate::options::{RenderOptions, ShadowMode};
 use crate::render_scene::{default_light_rig, Object, RenderScene};
 use crate::{Error, Result};
 use ash::vk;
-use ashlight_graph::passes::{
+use ashlight_graph::{Graph, Handle, Image};
+use ashlight_passes::textures::{EnvironmentMaps, EnvironmentOptions};
+use ashlight_passes::{
     Camera, GpuScene, LightDesc, LightingRenderer, LightingSettings, PreparedFrame, SceneObject,
     ShadowTechniques, TonemapOutput, TonemapParams,
 };
-use ashlight_graph::textures::{EnvironmentMaps, EnvironmentOptions};
-use ashlight_graph::{Graph, Handle, Image};
 use ashlight_scene::{Material, Texture};
 use std::sync::Arc;
 use std::time::Instant;
@@ -187,13 +187,13 @@ impl Renderer {
             l.diffuse *= options.light_scale;
             l.specular *= options.light_scale;
         }
-        if lights.len() > ashlight_graph::passes::MAX_LIGHTS {
+        if lights.len() > ashlight_passes::MAX_LIGHTS {
             tracing::warn!(
                 "the scene has {} lights; the first {} are used",
                 lights.len(),
-                ashlight_graph::passes::MAX_LIGHTS
+                ashlight_passes::MAX_LIGHTS
             );
-            lights.truncate(ashlight_graph::passes::MAX_LIGHTS);
+            lights.truncate(ashlight_passes::MAX_LIGHTS);
         }
 
         self.configure_environment(scene, options)?;
