@@ -37,9 +37,19 @@ pub use ashlight_device as device;
 pub use ashlight_passes::{MsaaShading, PhongMode, ShadingModel, Tonemap};
 pub use ashlight_scene as scene;
 
-/// Loads a glTF 2.0 file (`.gltf` or `.glb`) as a [`RenderScene`].
+/// Loads a glTF 2.0 file (`.gltf` or `.glb`) as a [`RenderScene`], reading external files
+/// only from the glTF file's own folder tree.
 pub fn load_scene(path: &std::path::Path) -> Result<RenderScene> {
-    let scene = ashlight_scene::Scene::load(path, &ashlight_scene::LoadOptions::default())?;
+    load_scene_with(path, &ashlight_scene::LoadOptions::default())
+}
+
+/// [`load_scene`] with import options: which glTF scene, normals, limits, and the folder
+/// tree external URIs may resolve inside (`LoadOptions::asset_root`).
+pub fn load_scene_with(
+    path: &std::path::Path,
+    options: &ashlight_scene::LoadOptions,
+) -> Result<RenderScene> {
+    let scene = ashlight_scene::Scene::load(path, options)?;
     let name = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())

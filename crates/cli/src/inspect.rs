@@ -1,7 +1,7 @@
 //! `ashlight inspect`: what a glTF file holds, without rendering it.
 
 use crate::failure::Failure;
-use ashlight_scene::{is_extension_supported, LoadOptions, Projection, Scene};
+use ashlight_scene::{is_extension_supported, Projection, Scene};
 use serde_json::{json, Value};
 use std::path::PathBuf;
 
@@ -13,6 +13,10 @@ pub struct InspectArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     json: bool,
+    /// The folder tree the file's external buffers and images may come from (default: the
+    /// file's own folder).
+    #[arg(long, value_name = "DIR")]
+    asset_root: Option<PathBuf>,
 }
 
 /// The summary as JSON (also what the text form prints).
@@ -81,7 +85,8 @@ pub fn summary(scene: &Scene) -> Value {
 
 /// Runs `ashlight inspect`.
 pub fn run(args: &InspectArgs) -> Result<(), Failure> {
-    let scene = Scene::load(&args.input, &LoadOptions::default()).map_err(ashlight::Error::from)?;
+    let options = crate::render::load_options(args.asset_root.as_deref());
+    let scene = Scene::load(&args.input, &options).map_err(ashlight::Error::from)?;
     let s = summary(&scene);
     if args.json {
         println!("{}", serde_json::to_string_pretty(&s).unwrap_or_default());

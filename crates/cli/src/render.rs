@@ -114,6 +114,10 @@ pub struct RenderArgs {
     /// Multiply the environment's radiance.
     #[arg(long, default_value_t = 1.0)]
     hdri_intensity: f32,
+    /// The folder tree a glTF file's external buffers and images may come from (default:
+    /// the file's own folder); URIs that resolve outside it are refused.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) asset_root: Option<PathBuf>,
     /// Auxiliary outputs, comma separated: EXR channels, or extra files beside a PNG.
     #[arg(long, value_enum, value_delimiter = ',')]
     aov: Vec<Aov>,
@@ -144,17 +148,17 @@ enum Job {
 }
 
 impl Job {
-    fn load(&self) -> Result<RenderScene, ashlight::Error> {
+    fn load(&self, asset_root: Option<&Path>) -> Result<RenderScene, ashlight::Error> {
         match self {
-            Job::File(p) => ashlight::load_scene(p),
+            Job::File(p) => ashlight::load_scene_with(p, &load_options(asset_root)),
             Job::Builtin(name) => builtin::load(name),
         }
     }
 
     /// [`Job::load`], logging how long it took.
-    fn timed_load(&self) -> Result<RenderScene, ashlight::Error> {
+    fn timed_load(&self, asset_root: Option<&Path>) -> Result<RenderScene, ashlight::Error> {
         let start = Instant::now();
-        let scene = self.load()?;
+        let scene = self.load(asset_root)?;
         tracing::debug!("scene {} loaded in {:.1} ms", scene.name, ms_since(start));
         Ok(scene)
     }
@@ -213,6 +217,15 @@ fn output_path(template: &str, model: &str, n: usize) -> PathBuf {
     )
 }
 
+/// Import options with external files confined to `asset_root` (default: each file's own
+/// folder).
+pub(crate) fn load_options(asset_root: Option<&Path>) -> ashlight::scene::LoadOptions {
+    ashlight::scene::LoadOptions {
+        asset_root: asset_root.map(Path::to_path_buf),
+        ..Default::default()
+    }
+}
+
 fn extension(path: &Path) -> String {
     path.extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
@@ -227,7 +240,7 @@ pub(crate) fn first_scene(args: &RenderArgs) -> Result<(RenderScene, ContextDesc
         (None, Some(b)) => Job::Builtin(b.clone()),
         (None, None) => Job::Builtin(builtin::DEFAULT.into()),
     };
-    let scene = job.load()?;
+    let scene = job.load(args.asset_root.as_deref())?;
     Ok((scene, context_desc(args)))
 }
 
@@ -253,7 +266,8 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     let jobs = jobs_of(args);
     let to_stdout = args.output == "-";
     check_jobs(args, &jobs, to_stdout)?;
-    let (mut renderer, first) = start_renderer(context_desc(args), &jobs[0])?;
+    let (mut renderer, first) =
+        start_renderer(context_desc(args), (&jobs[0], args.asset_root.as_deref()))?;
     let mut first = Some(first);
     let batch = Batch {
         args,
@@ -268,7 +282,7 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     for (n, job) in jobs.iter().enumerate() {
         let scene = match first.take() {
             Some(scene) => scene,
-            None => job.timed_load()?,
+            None => job.timed_load(args.asset_root.as_deref())?,
         };
         let (path, render_ms) = batch.render_job(&mut renderer, job, n, &scene)?;
         if let Some(p) = &progress {
@@ -334,13 +348,16 @@ fn context_desc(args: &RenderArgs) -> ContextDesc {
     desc
 }
 
-/// Creates the Vulkan context and the renderer while `first` loads on another thread;
-/// returns both.
-fn start_renderer(desc: ContextDesc, first: &Job) -> Result<(Renderer, RenderScene), Failure> {
+/// Creates the Vulkan context and the renderer while `first` loads (its external files from
+/// inside `asset_root`) on another thread; returns both.
+fn start_renderer(
+    desc: ContextDesc,
+    (first, asset_root): (&Job, Option<&Path>),
+) -> Result<(Renderer, RenderScene), Failure> {
     // The first scene loads (its images decode on the other cores) while the Vulkan context
     // and the renderer are created: both take tens of milliseconds.
     let (renderer, first) = std::thread::scope(|scope| {
-        let loader = scope.spawn(|| first.timed_load());
+        let loader = scope.spawn(|| first.timed_load(asset_root));
         let ctx_start = Instant::now();
         let renderer = Context::new(desc).map_err(Failure::from).and_then(|ctx| {
             tracing::debug!("Vulkan context created in {:.1} ms", ms_since(ctx_start));

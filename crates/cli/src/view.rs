@@ -15,7 +15,7 @@ use ashlight_device::{
     vk, Access, Context, ContextDesc, Surface, Swapchain, SwapchainDesc, ValidationCounters,
 };
 use glam::Vec3;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use winit::application::ApplicationHandler;
@@ -32,6 +32,10 @@ pub struct ViewArgs {
     /// A glTF file (.gltf/.glb) or a built-in scene name.
     #[arg(default_value = builtin::DEFAULT)]
     scene: String,
+    /// The folder tree a glTF file's external buffers and images may come from (default:
+    /// the file's own folder).
+    #[arg(long, value_name = "DIR")]
+    asset_root: Option<PathBuf>,
     /// Initial window size WIDTHxHEIGHT.
     #[arg(long, value_parser = crate::parse::size, default_value = "640x480")]
     size: (u32, u32),
@@ -176,7 +180,7 @@ struct Viewer {
 
 impl Viewer {
     fn new(event_loop: &ActiveEventLoop, args: &ViewArgs) -> Result<Self, Failure> {
-        let scene = load(&args.scene)?;
+        let scene = load(&args.scene, args.asset_root.as_deref())?;
         let window = event_loop
             .create_window(
                 Window::default_attributes()
@@ -324,7 +328,7 @@ impl Viewer {
     }
 }
 
-fn load(scene: &str) -> Result<RenderScene, Failure> {
+fn load(scene: &str, asset_root: Option<&Path>) -> Result<RenderScene, Failure> {
     let path = Path::new(scene);
     let is_file = path.exists()
         || matches!(
@@ -332,7 +336,7 @@ fn load(scene: &str) -> Result<RenderScene, Failure> {
             Some("gltf" | "glb")
         );
     Ok(if is_file {
-        ashlight::load_scene(path)?
+        ashlight::load_scene_with(path, &crate::render::load_options(asset_root))?
     } else {
         builtin::load(scene)?
     })

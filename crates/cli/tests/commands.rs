@@ -160,3 +160,81 @@ fn compare_passes_identical_images_and_exits_3_over_the_threshold() {
     );
     assert_eq!(read_png(&diff).0, 64);
 }
+
+/// A one-triangle glTF in `dir/model/` whose buffer is the external file `uri`, and that
+/// buffer's 36 bytes written at `buffer_at`.
+fn triangle_with_external_buffer(
+    dir: &std::path::Path,
+    uri: &str,
+    buffer_at: &std::path::Path,
+) -> std::path::PathBuf {
+    let positions: Vec<u8> = [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+        .iter()
+        .flatten()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    std::fs::create_dir_all(dir.join("model")).unwrap();
+    std::fs::write(buffer_at, &positions).unwrap();
+    let gltf = format!(
+        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}}}}]}}],
+"accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}}],
+"bufferViews":[{{"buffer":0,"byteLength":36}}],
+"buffers":[{{"uri":"{uri}","byteLength":36}}]}}"#
+    );
+    let file = dir.join("model/triangle.gltf");
+    std::fs::write(&file, gltf).unwrap();
+    file
+}
+
+#[test]
+fn external_files_outside_the_models_folder_are_refused_unless_the_asset_root_allows_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let outside = dir.path().join("outside.bin");
+    let render = |file: &std::path::Path, extra: &[&std::ffi::OsStr]| {
+        ashlight()
+            .arg("render")
+            .arg(file)
+            .args(["--size", "16x16", "-o"])
+            .arg(dir.path().join("out.png"))
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    // Inside the model's folder: read.
+    let inside =
+        triangle_with_external_buffer(dir.path(), "tri.bin", &dir.path().join("model/tri.bin"));
+    assert_success(&render(&inside, &[]));
+    // `..`, percent-encoded `..`, an absolute path and a symlink pointing out: refused.
+    std::os::unix::fs::symlink(&outside, dir.path().join("model/link.bin")).unwrap();
+    let absolute = outside.to_string_lossy().into_owned();
+    for uri in [
+        "../outside.bin",
+        "%2e%2e/outside.bin",
+        "link.bin",
+        absolute.as_str(),
+    ] {
+        let file = triangle_with_external_buffer(dir.path(), uri, &outside);
+        let out = render(&file, &[]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(4), "{uri}: {stderr}");
+        assert_eq!(stderr.trim().lines().count(), 1, "{uri}: {stderr}");
+        assert!(
+            stderr.contains(uri),
+            "{uri}: the message names the URI: {stderr}"
+        );
+    }
+    // --asset-root widens the tree: the escapes inside it are read, absolute paths never.
+    let root = dir.path().as_os_str();
+    for uri in ["../outside.bin", "%2e%2e/outside.bin", "link.bin"] {
+        let file = triangle_with_external_buffer(dir.path(), uri, &outside);
+        assert_success(&render(&file, &["--asset-root".as_ref(), root]));
+    }
+    let file = triangle_with_external_buffer(dir.path(), &absolute, &outside);
+    assert_eq!(
+        render(&file, &["--asset-root".as_ref(), root])
+            .status
+            .code(),
+        Some(4)
+    );
+}

@@ -29,6 +29,11 @@ pub struct LoadOptions {
     /// The most elements any accessor may claim (default 2²⁶). Accessors backed by a buffer
     /// view are also checked against the view's real length before anything is allocated.
     pub max_accessor_elements: u64,
+    /// The folder tree external URIs (buffers, images) must resolve inside — after
+    /// percent-decoding, `..` and symlinks; absolute paths are always refused. `None` (the
+    /// default): the glTF file's own folder. Widen it for models that keep their textures
+    /// beside, not below, the file.
+    pub asset_root: Option<std::path::PathBuf>,
 }
 
 impl Default for LoadOptions {
@@ -42,6 +47,7 @@ impl Default for LoadOptions {
             max_image_dimension: 16384,
             max_image_bytes: 1 << 30,
             max_accessor_elements: 1 << 26,
+            asset_root: None,
         }
     }
 }

@@ -26,13 +26,13 @@ pub(crate) fn load_buffers<'a>(
                 }
             },
             gltf::buffer::Source::Uri(uri) => {
-                Cow::Owned(super::uri::read_uri(uri, ctx.base_dir.as_deref()).map_err(
-                    |reason| SceneError::MissingBuffer {
+                Cow::Owned(super::uri::read_uri(uri, ctx.uri_base()).map_err(|reason| {
+                    SceneError::MissingBuffer {
                         file: ctx.file.clone(),
                         buffer: index,
                         reason,
-                    },
-                )?)
+                    }
+                })?)
             }
         };
         let expected = buffer.length() as u64;

@@ -59,7 +59,7 @@ fn fetch<'b>(
             Ok((image.name().map(str::to_owned), Cow::Borrowed(bytes)))
         }
         gltf::image::Source::Uri { uri, .. } => {
-            let bytes = super::uri::read_uri(uri, ctx.base_dir.as_deref()).map_err(missing)?;
+            let bytes = super::uri::read_uri(uri, ctx.uri_base()).map_err(missing)?;
             let name = image
                 .name()
                 .map(str::to_owned)

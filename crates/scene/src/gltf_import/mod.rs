@@ -33,6 +33,14 @@ pub(crate) struct Ctx {
 }
 
 impl Ctx {
+    /// Where this file's external URIs are looked up, and the tree they must stay inside.
+    pub fn uri_base(&self) -> uri::UriBase<'_> {
+        uri::UriBase {
+            dir: self.base_dir.as_deref(),
+            root: self.options.asset_root.as_deref(),
+        }
+    }
+
     /// Records a non-fatal problem.
     pub fn warn(&mut self, message: String) {
         self.warnings.push(message);
