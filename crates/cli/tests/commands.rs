@@ -238,3 +238,20 @@ fn external_files_outside_the_models_folder_are_refused_unless_the_asset_root_al
         Some(4)
     );
 }
+
+#[test]
+fn log_lines_carry_no_colour_escapes_into_a_pipe() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = ashlight()
+        .args(["-v", "render", "--builtin", "tori", "--size", "16x16", "-o"])
+        .arg(dir.path().join("t.png"))
+        .output()
+        .unwrap();
+    assert_success(&out);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("INFO"), "-v logs at info level: {stderr}");
+    assert!(
+        !stderr.contains('\u{1b}'),
+        "no ANSI escapes in a pipe: {stderr:?}"
+    );
+}

@@ -433,8 +433,12 @@ impl ApplicationHandler for App {
 }
 
 fn main() {
+    // Colour only on a terminal, and never with NO_COLOR.
+    let colour = std::io::IsTerminal::is_terminal(&std::io::stderr())
+        && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
     let _ = tracing_subscriber::fmt()
         .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+        .with_ansi(colour)
         .try_init();
     let args = Args::parse();
     let event_loop = match EventLoop::new() {
