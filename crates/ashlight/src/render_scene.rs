@@ -128,7 +128,7 @@ impl RenderScene {
                 casts_shadows: true,
             })
             .collect();
-        let lights = scene
+        let lights: Vec<LightDesc> = scene
             .light_instances()
             .map(|(world, light)| {
                 let colour = light.color * light.intensity;
@@ -161,6 +161,7 @@ impl RenderScene {
                 projection: c.projection,
             })
             .collect();
+        let global_ambient = gltf_ambient(&lights);
         Self {
             name: name.to_owned(),
             objects,
@@ -171,7 +172,7 @@ impl RenderScene {
             preset: Preset {
                 settings: LightingSettings {
                     model: ShadingModel::Gltf,
-                    global_ambient: Vec3::splat(0.03),
+                    global_ambient,
                     ..LightingSettings::default()
                 },
                 camera: None,
@@ -179,6 +180,17 @@ impl RenderScene {
             },
             environment: None,
         }
+    }
+}
+
+/// The global ambient of a glTF scene: glTF defines no ambient light, so a file that
+/// brings its own lights gets none (`RenderOptions::ambient` adds one); a file without
+/// lights is lit by [`default_light_rig`], whose fill includes a faint ambient of 0.03.
+fn gltf_ambient(lights: &[LightDesc]) -> Vec3 {
+    if lights.is_empty() {
+        Vec3::splat(0.03)
+    } else {
+        Vec3::ZERO
     }
 }
 
@@ -219,5 +231,19 @@ mod tests {
             "{p}"
         );
         assert!(plane_of(&procedural::sphere(1.0, 8, 4), &Mat4::IDENTITY).is_none());
+    }
+
+    #[test]
+    fn a_gltf_file_with_lights_gets_no_ambient_and_one_without_gets_the_rigs() {
+        let corpus = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scene/tests/corpus");
+        let lit = Scene::load(&corpus.join("valid_features.gltf"), &Default::default()).unwrap();
+        assert!(!lit.lights.is_empty());
+        let scene = RenderScene::from_gltf(&lit, "lit");
+        assert_eq!(scene.preset.settings.global_ambient, Vec3::ZERO);
+        let mut unlit = lit.clone();
+        unlit.lights.clear();
+        let scene = RenderScene::from_gltf(&unlit, "unlit");
+        assert!(scene.lights.is_empty());
+        assert_eq!(scene.preset.settings.global_ambient, Vec3::splat(0.03));
     }
 }

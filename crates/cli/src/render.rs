@@ -98,7 +98,8 @@ pub struct RenderArgs {
     /// Multiply every light's intensity.
     #[arg(long, default_value_t = 1.0)]
     light_scale: f32,
-    /// Global ambient R,G,B.
+    /// Global ambient R,G,B. glTF defines no ambient light: a glTF file with its own lights
+    /// gets none unless this asks; one without lights gets the default rig's 0.03.
     #[arg(long, value_parser = parse::vec3)]
     ambient: Option<glam::Vec3>,
     /// Tone-map operator.
