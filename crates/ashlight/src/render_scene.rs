@@ -236,7 +236,7 @@ mod tests {
     #[test]
     fn a_gltf_file_with_lights_gets_no_ambient_and_one_without_gets_the_rigs() {
         let corpus = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scene/tests/corpus");
-        let lit = Scene::load(&corpus.join("valid_features.gltf"), &Default::default()).unwrap();
+        let lit = Scene::load(corpus.join("valid_features.gltf"), &Default::default()).unwrap();
         assert!(!lit.lights.is_empty());
         let scene = RenderScene::from_gltf(&lit, "lit");
         assert_eq!(scene.preset.settings.global_ambient, Vec3::ZERO);
