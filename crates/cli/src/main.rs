@@ -72,6 +72,18 @@ fn init_logging(verbose: u8, quiet: bool) {
         .try_init();
 }
 
+/// A panic while a scene imports comes back as the file's error (exit 4, one line): the
+/// default hook's report (and backtrace) is left out then; any other panic is reported as
+/// before.
+fn quiet_import_panics() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if !ashlight::scene::importing() {
+            default(info);
+        }
+    }));
+}
+
 /// Whether log lines may carry colour escapes: only on a terminal, and never with a
 /// non-empty `NO_COLOR` (<https://no-color.org>).
 fn colour_on_stderr() -> bool {
@@ -83,6 +95,7 @@ fn main() -> ExitCode {
     let started = std::time::Instant::now();
     let cli = Cli::parse();
     init_logging(cli.verbose, cli.quiet);
+    quiet_import_panics();
     let result = match cli.command {
         Command::Render(args) => render::run(&args, cli.quiet),
         Command::Inspect(args) => inspect::run(&args),

@@ -275,6 +275,16 @@ pub enum SceneError {
         reason: String,
     },
 
+    /// The importer (or a library it calls) panicked on this file: a bug, reported as a
+    /// refusal of the file rather than a crash.
+    #[error("{file}: the importer failed on this file ({message}); this is a bug in ashlight")]
+    ImporterPanic {
+        /// The file.
+        file: PathBuf,
+        /// The panic's message.
+        message: String,
+    },
+
     /// Bézier patch data (the teapot format) could not be parsed.
     #[error("patch data line {line}: {reason}")]
     BadPatchData {
@@ -311,6 +321,7 @@ impl SceneError {
             SceneError::ImageDecode { .. } => "ImageDecode",
             SceneError::BadHierarchy { .. } => "BadHierarchy",
             SceneError::BadMaterialOverride { .. } => "BadMaterialOverride",
+            SceneError::ImporterPanic { .. } => "ImporterPanic",
             SceneError::BadPatchData { .. } => "BadPatchData",
         }
     }

@@ -96,6 +96,7 @@
 mod error;
 mod gltf_import;
 pub mod image_decode;
+mod import_guard;
 mod model;
 pub mod normals;
 mod options;
@@ -104,6 +105,7 @@ pub mod srgb;
 mod tangents;
 
 pub use error::SceneError;
+pub use import_guard::importing;
 pub use gltf_import::extensions::{is_supported as is_extension_supported, SUPPORTED_EXTENSIONS};
 pub use model::*;
 pub use normals::NormalWeighting;
@@ -116,7 +118,8 @@ impl Scene {
     /// Imports a `.gltf` or `.glb` file; external buffers and images are resolved relative to
     /// its directory.
     pub fn load(path: impl AsRef<Path>, options: &LoadOptions) -> Result<Scene, SceneError> {
-        gltf_import::load_path(path.as_ref(), options)
+        let path = path.as_ref();
+        import_guard::guarded(path, || gltf_import::load_path(path, options))
     }
 
     /// Imports glTF (JSON or binary, told apart by the `glTF` magic) from memory. External
@@ -127,6 +130,8 @@ impl Scene {
         base_dir: Option<&Path>,
         options: &LoadOptions,
     ) -> Result<Scene, SceneError> {
-        gltf_import::load_slice(bytes, base_dir, options)
+        import_guard::guarded(Path::new("<memory>"), || {
+            gltf_import::load_slice(bytes, base_dir, options)
+        })
     }
 }

@@ -47,6 +47,8 @@ const EXPECTED: &[(&str, &str)] = &[
     ("override_wrong_type.gltf", "BadMaterialOverride"),
     ("override_ior_and_f0.gltf", "BadMaterialOverride"),
     ("override_unknown_key.gltf", "BadMaterialOverride"),
+    ("image_no_source.gltf", "Invalid"),
+    ("image_view_no_mime.gltf", "Invalid"),
 ];
 
 #[test]
@@ -182,4 +184,51 @@ fn no_such_scene() {
         ),
         "{e}"
     );
+}
+
+#[test]
+fn every_valid_file_loads_as_the_specification_says() {
+    let load = |name: &str| {
+        Scene::load(corpus().join(name), &LoadOptions::default())
+            .unwrap_or_else(|e| panic!("{name}: {e}"))
+    };
+    for entry in std::fs::read_dir(corpus()).unwrap() {
+        let name = entry.unwrap().file_name().into_string().unwrap();
+        if name.starts_with("valid_") && (name.ends_with(".gltf") || name.ends_with(".glb")) {
+            load(&name);
+        }
+    }
+    // An accessor without a buffer view is zeros.
+    let s = load("valid_viewless_accessor.gltf");
+    let prim = &s.meshes[0].primitives[0];
+    assert!(
+        prim.uv0.len() == 3 && prim.uv0.iter().all(|uv| *uv == glam::Vec2::ZERO),
+        "{:?}",
+        prim.uv0
+    );
+    // A texture whose image comes from an extension is not sampled, with a warning.
+    let s = load("valid_sourceless_texture.gltf");
+    assert_eq!(s.materials[0].base_color_texture, None);
+    assert!(
+        s.warnings.iter().any(|w| w.contains("no source")),
+        "{:?}",
+        s.warnings
+    );
+    // `3.0` is the integer 3; a percent-encoded data URI is the same bytes as base64.
+    assert_eq!(
+        load("valid_integral_floats.gltf").meshes[0].primitives[0]
+            .positions
+            .len(),
+        3
+    );
+    assert_eq!(
+        load("valid_percent_data_uri.gltf").meshes[0].primitives[0]
+            .positions
+            .len(),
+        3
+    );
+    // Nothing to draw is a scene, not an error.
+    assert_eq!(load("valid_no_meshes.gltf").draws().count(), 0);
+    let points = load("valid_points_only.gltf");
+    assert!(points.draws().all(|d| !d.primitive.topology.is_triangles()));
 }

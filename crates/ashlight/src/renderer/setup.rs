@@ -167,10 +167,10 @@ impl Renderer {
     ) -> Result<FrameSetup> {
         options.validate()?;
         if scene.objects.is_empty() {
-            return Err(Error::InvalidOption(format!(
-                "scene {:?} has no triangles to draw",
+            tracing::warn!(
+                "scene {:?} has no triangles to draw: the image shows only its background",
                 scene.name
-            )));
+            );
         }
         let (w, h) = (options.width, options.height);
         let factor = options.ssaa.max(1);

@@ -328,11 +328,13 @@ impl GpuScene {
             });
         }
         if vertices.is_empty() || indices.is_empty() {
-            return Err(GraphError::Scene {
-                detail: "it has no triangles to draw".into(),
-            });
+            // Nothing to draw (the frame shows its background): one zero-area triangle that
+            // no draw names keeps every buffer non-empty, as Vulkan needs.
+            vertices.push(MeshVertex::zeroed());
+            indices.extend([0, 0, 0]);
         }
         let deferred_geometry = may_defer
+            && !draws.is_empty()
             && ctx.capabilities().primitive_id
             && DeferredGeometry::fits(ctx, vertices.len(), indices.len() / 3);
         let layout = SceneLayout {
@@ -372,7 +374,9 @@ impl PendingScene {
             .min_uniform_buffer_offset_alignment
             .max(16);
         let material_stride = size.div_ceil(align) * align;
-        let mut uniform_bytes = vec![0u8; material_stride as usize * self.materials.len()];
+        // At least one material and one draw record, as Vulkan buffers are never empty (a
+        // scene with nothing to draw shows only its background).
+        let mut uniform_bytes = vec![0u8; material_stride as usize * self.materials.len().max(1)];
         for (i, m) in self.materials.iter().enumerate() {
             let at = i * material_stride as usize;
             uniform_bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(m));
@@ -387,9 +391,15 @@ impl PendingScene {
             bytemuck::cast_slice(&self.indices),
             vk::BufferUsageFlags::INDEX_BUFFER,
         )?;
+        let no_draw = [GpuDraw::zeroed()];
+        let gpu_draws = if self.gpu_draws.is_empty() {
+            &no_draw[..]
+        } else {
+            &self.gpu_draws
+        };
         let draw_buffer = upload(
             "scene draws",
-            bytemuck::cast_slice(&self.gpu_draws),
+            bytemuck::cast_slice(gpu_draws),
             vk::BufferUsageFlags::STORAGE_BUFFER,
         )?;
         let material_uniforms = upload(

@@ -5,18 +5,29 @@ use std::borrow::Cow;
 use super::Ctx;
 use crate::error::SceneError;
 
-/// Loads every buffer of `doc`: the GLB `BIN` chunk, a data URI or an external file.
+/// Loads every buffer of `doc`: the GLB `BIN` chunk, a data URI or an external file. A
+/// buffer that no buffer view reads may be missing (it loads as no bytes).
 pub(crate) fn load_buffers<'a>(
     doc: &gltf::Document,
     bin: Option<&'a [u8]>,
     ctx: &Ctx,
 ) -> Result<Vec<Cow<'a, [u8]>>, SceneError> {
+    let mut read = vec![false; doc.buffers().len()];
+    for view in doc.views() {
+        if let Some(r) = read.get_mut(view.buffer().index()) {
+            *r = true;
+        }
+    }
     let mut out = Vec::new();
     for buffer in doc.buffers() {
         let index = buffer.index();
         let data: Cow<'a, [u8]> = match buffer.source() {
             gltf::buffer::Source::Bin => match bin {
                 Some(b) => Cow::Borrowed(b),
+                None if !read[index] => {
+                    out.push(Cow::Borrowed(&[][..]));
+                    continue;
+                }
                 None => {
                     return Err(SceneError::MissingBuffer {
                         file: ctx.file.clone(),

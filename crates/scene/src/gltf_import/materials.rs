@@ -56,7 +56,7 @@ fn convert(
 ) -> Result<Material, SceneError> {
     let pbr = m.pbr_metallic_roughness();
     let info_ref = |i: Option<gltf::texture::Info>, ctx: &mut Ctx| {
-        i.map(|i| {
+        i.and_then(|i| {
             let transform = i.texture_transform().map(|t| TextureTransform {
                 offset: Vec2::from(t.offset()),
                 rotation: t.rotation(),
@@ -70,12 +70,12 @@ fn convert(
     let metallic_roughness_texture = info_ref(pbr.metallic_roughness_texture(), ctx);
     let emissive_texture = info_ref(m.emissive_texture(), ctx);
     let normal = m.normal_texture();
-    let normal_texture = normal.as_ref().map(|n| {
+    let normal_texture = normal.as_ref().and_then(|n| {
         let t = raw_transform(n.extension_value("KHR_texture_transform"));
         make_ref(n.texture().index(), n.tex_coord(), t, index, ctx)
     });
     let occlusion = m.occlusion_texture();
-    let occlusion_texture = occlusion.as_ref().map(|o| {
+    let occlusion_texture = occlusion.as_ref().and_then(|o| {
         let t = raw_transform(o.extension_value("KHR_texture_transform"));
         make_ref(o.texture().index(), o.tex_coord(), t, index, ctx)
     });
@@ -118,24 +118,38 @@ fn convert(
     Ok(mat)
 }
 
+/// A material's reference to `texture`, or `None` (with a warning) when the texture has no
+/// image ashlight can decode.
 fn make_ref(
     texture: usize,
     tex_coord: u32,
     transform: Option<TextureTransform>,
     material: usize,
     ctx: &mut Ctx,
-) -> TextureRef {
+) -> Option<TextureRef> {
+    if ctx
+        .sourceless_textures
+        .get(texture)
+        .copied()
+        .unwrap_or(false)
+    {
+        ctx.warn(format!(
+            "material {material}: texture {texture} has no source ashlight can decode (an \
+             extension supplies its image); drawn without it"
+        ));
+        return None;
+    }
     let tex_coord = transform.and_then(|t| t.tex_coord).unwrap_or(tex_coord);
     if tex_coord > 1 {
         ctx.warn(format!(
             "material {material}: texture {texture} uses TEXCOORD_{tex_coord}; only sets 0 and 1 are imported"
         ));
     }
-    TextureRef {
+    Some(TextureRef {
         texture,
         tex_coord,
         transform,
-    }
+    })
 }
 
 #[derive(Deserialize)]

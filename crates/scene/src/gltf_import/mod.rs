@@ -30,6 +30,9 @@ pub(crate) struct Ctx {
     pub base_dir: Option<PathBuf>,
     pub options: LoadOptions,
     pub warnings: Vec<String>,
+    /// Per glTF texture: it has no `source` (an extension such as `KHR_texture_basisu`
+    /// supplies its image), so materials draw without it.
+    pub sourceless_textures: Vec<bool>,
 }
 
 impl Ctx {
@@ -87,9 +90,10 @@ fn import(
         base_dir,
         options: options.clone(),
         warnings: Vec::new(),
+        sourceless_textures: Vec::new(),
     };
     let parts = container::split(bytes, &ctx.file, expect_glb)?;
-    let mut root = gltf::json::Root::from_slice(parts.json).map_err(|source| SceneError::Json {
+    let mut root = parse_root(parts.json).map_err(|source| SceneError::Json {
         file: ctx.file.clone(),
         source,
     })?;
@@ -98,7 +102,13 @@ fn import(
     let extensions_required = std::mem::take(&mut root.extensions_required);
     extensions::check_required(&extensions_required, &ctx)?;
     precheck(&root, &ctx)?;
-    let doc = gltf::Document::from_json(root).map_err(|e| invalid(e, &ctx))?;
+    validate(&root, &ctx)?;
+    ctx.sourceless_textures = root
+        .textures
+        .iter()
+        .map(|t| t.source.value() >= root.images.len())
+        .collect();
+    let doc = gltf::Document::from_json_without_validation(root);
     let extensions_used: Vec<String> = doc.extensions_used().map(str::to_owned).collect();
     extensions::warn_unsupported_used(&extensions_used, &mut ctx);
 
@@ -119,6 +129,7 @@ fn import(
         base_dir: ctx.base_dir.clone(),
         options: ctx.options.clone(),
         warnings: Vec::new(),
+        sourceless_textures: Vec::new(),
     };
     let load_images = || images::load_images(&doc, &buffers, &image_ctx);
     let load_meshes = |ctx: &mut Ctx| -> Result<_, SceneError> {
@@ -137,13 +148,20 @@ fn import(
     let textures = doc
         .textures()
         .map(|t| {
+            let color_space = usage[t.index()].unwrap_or(ColorSpace::Linear);
+            if ctx.sourceless_textures[t.index()] {
+                // No material samples it (materials.rs drops the references); a
+                // placeholder keeps the texture indices.
+                let name = t.name().unwrap_or("texture without a source");
+                return Texture::from_rgba8(name, (1, 1), vec![255; 4], color_space);
+            }
             let image_index = t.source().index();
             Texture {
                 name: t.name().map(str::to_owned),
                 image_index,
                 image: images[image_index].clone(),
                 sampler: sampler(&t.sampler()),
-                color_space: usage[t.index()].unwrap_or(ColorSpace::Linear),
+                color_space,
             }
         })
         .collect();
@@ -247,6 +265,7 @@ fn precheck(root: &gltf::json::Root, ctx: &Ctx) -> Result<(), SceneError> {
             }
         }
     }
+    problems.extend(image_problems(root));
     if problems.is_empty() {
         Ok(())
     } else {
@@ -257,16 +276,88 @@ fn precheck(root: &gltf::json::Root, ctx: &Ctx) -> Result<(), SceneError> {
     }
 }
 
-fn invalid(e: gltf::Error, ctx: &Ctx) -> SceneError {
-    let problems = match e {
-        gltf::Error::Validation(list) => list
-            .into_iter()
-            .map(|(path, err)| format!("{}: {err}", path.as_str()))
-            .collect(),
-        other => vec![other.to_string()],
+/// What the `gltf` crate would unwrap about images: each has a `uri` or a `bufferView`, and
+/// one in a buffer view names its `mimeType` (both required by the specification).
+fn image_problems(root: &gltf::json::Root) -> Vec<String> {
+    let mut problems = Vec::new();
+    for (i, image) in root.images.iter().enumerate() {
+        match (&image.uri, &image.buffer_view) {
+            (None, None) => problems.push(format!("images[{i}]: neither uri nor bufferView")),
+            (_, Some(view)) if view.value() >= root.buffer_views.len() => problems.push(format!(
+                "images[{i}].bufferView: buffer view {} out of bounds",
+                view.value()
+            )),
+            (_, Some(_)) if image.mime_type.is_none() => problems.push(format!(
+                "images[{i}]: stored in a bufferView without a mimeType"
+            )),
+            _ => {}
+        }
+    }
+    problems
+}
+
+/// The glTF JSON. JSON does not tell integers from floats: a file may write an index or a
+/// count as `1.0`, which the `gltf` crate's integer fields refuse; when the fast parse fails,
+/// such numbers are made integers and the parse is tried again (a file with no such number
+/// fails with the first error).
+fn parse_root(json: &[u8]) -> Result<gltf::json::Root, gltf::json::Error> {
+    let first = match gltf::json::Root::from_slice(json) {
+        Ok(root) => return Ok(root),
+        Err(e) => e,
     };
-    SceneError::Invalid {
-        file: ctx.file.clone(),
-        problems,
+    let Ok(mut value) = serde_json::from_slice::<serde_json::Value>(json) else {
+        return Err(first);
+    };
+    if !integral_floats_to_integers(&mut value) {
+        return Err(first);
+    }
+    serde_json::from_value(value).map_err(|_| first)
+}
+
+/// Rewrites every float with an integral value (within ±2⁵³) as an integer; whether any was.
+fn integral_floats_to_integers(value: &mut serde_json::Value) -> bool {
+    use serde_json::Value;
+    match value {
+        Value::Number(n) if n.is_f64() => {
+            let f = n.as_f64().unwrap_or(f64::NAN);
+            if f.fract() == 0.0 && f.abs() <= 9_007_199_254_740_992.0 {
+                *value = Value::from(f as i64);
+                return true;
+            }
+            false
+        }
+        Value::Array(items) => items
+            .iter_mut()
+            .fold(false, |any, v| integral_floats_to_integers(v) | any),
+        Value::Object(fields) => fields
+            .values_mut()
+            .fold(false, |any, v| integral_floats_to_integers(v) | any),
+        _ => false,
+    }
+}
+
+/// The `gltf` crate's validation, less what the glTF 2.0 specification allows and the
+/// crate's validation refuses: an accessor without `bufferView` (zero-initialised,
+/// typically with `sparse` on top) and a texture without `source` (an extension supplies
+/// its image).
+fn validate(root: &gltf::json::Root, ctx: &Ctx) -> Result<(), SceneError> {
+    use gltf::json::validation::{Error, Validate};
+    let mut problems = Vec::new();
+    root.validate(root, gltf::json::Path::new, &mut |path, error| {
+        let path = path().as_str().to_owned();
+        let allowed = matches!(error, Error::Missing)
+            && ((path.starts_with("accessors[") && path.ends_with("].bufferView"))
+                || (path.starts_with("textures[") && path.ends_with("].source")));
+        if !allowed {
+            problems.push(format!("{path}: {error}"));
+        }
+    });
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(SceneError::Invalid {
+            file: ctx.file.clone(),
+            problems,
+        })
     }
 }

@@ -223,3 +223,35 @@ doc = {
     ],
 }
 write("valid_features.gltf", doc)
+
+# --- valid files the glTF 2.0 specification allows and a stricter importer refuses ---------
+# (tests/corpus.rs loads each; the CLI's tests/conformance.rs renders each with exit 0)
+d = base()
+d["accessors"].append({"componentType": 5126, "count": 3, "type": "VEC3"})  # zeros
+d["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 2
+d["accessors"][2]["type"] = "VEC2"
+write("valid_viewless_accessor.gltf", d)
+d = textured({"uri": "data:image/png;base64," + base64.b64encode(png(1, 1, bytes([200, 100, 50, 255]))).decode()})
+d["textures"] = [{"extensions": {"EXT_texture_webp": {"source": 0}}}]
+d["extensionsUsed"] = ["EXT_texture_webp"]
+write("valid_sourceless_texture.gltf", d)
+d = base()
+with open("valid_integral_floats.gltf", "w") as f:
+    f.write(json.dumps(d, indent=1).replace('"count": 3', '"count": 3.0').replace('"nodes": [\n    0', '"nodes": [\n    0.0'))
+d = base()
+d["buffers"][0]["uri"] = "data:application/octet-stream," + "".join("%%%02X" % b for b in DATA)
+write("valid_percent_data_uri.gltf", d)
+write("valid_no_meshes.gltf", {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"name": "empty"}]})
+d = base()
+d["meshes"][0]["primitives"][0]["mode"] = 0  # points
+del d["meshes"][0]["primitives"][0]["indices"]
+write("valid_points_only.gltf", d)
+d = base()
+d["buffers"].append({"byteLength": 4})  # the BIN chunk's buffer: absent, and nothing reads it
+open("valid_glb_unused_bin.glb", "wb").write(glb(d, None))
+open("valid_glb_trailing_data.glb", "wb").write(glb(glb_doc(), DATA) + b"\0" * 16)
+
+# --- invalid files the `gltf` crate would panic on -------------------------------------------
+write("image_no_source.gltf", textured({"mimeType": "image/png"}))
+d = textured({"bufferView": 0})
+write("image_view_no_mime.gltf", d)
