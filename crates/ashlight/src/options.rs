@@ -1,7 +1,7 @@
 //! [`RenderOptions`]: everything a render can be asked to do, with the defaults a user of a
 //! command-line renderer expects.
 
-use ashlight_passes::{MsaaShading, PhongMode, ShadingModel, Tonemap};
+use ashlight_passes::{MsaaShading, PhongMode, ShadingModel, Tonemap, Viewer};
 use glam::Vec3;
 
 /// Which shadow techniques to use.
@@ -110,6 +110,9 @@ pub struct RenderOptions {
     pub phong_mode: Option<PhongMode>,
     /// Wireframe.
     pub wireframe: Option<bool>,
+    /// Where specular lighting puts the viewer; `None`: the preset's (as the projection has
+    /// it: at the eye under perspective, at infinity under an orthographic camera).
+    pub viewer: Option<Viewer>,
     /// Shadows; `None`: the preset (glTF scenes: shadow maps).
     pub shadows: Option<ShadowMode>,
     /// Shadow-map size.
@@ -148,6 +151,7 @@ impl Default for RenderOptions {
             shading: None,
             phong_mode: None,
             wireframe: None,
+            viewer: None,
             shadows: None,
             shadow_map_size: 1024,
             pcf: 1,

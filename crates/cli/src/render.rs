@@ -4,7 +4,7 @@ use crate::failure::{self, Failure};
 use crate::parse;
 use ashlight::{
     builtin, camera_meta, Aov, CameraOptions, MsaaShading, PhongMode, Readback, RenderOptions,
-    RenderOutput, RenderScene, Renderer, ShadingModel, ShadowMode, Tonemap, UpAxis,
+    RenderOutput, RenderScene, Renderer, ShadingModel, ShadowMode, Tonemap, UpAxis, Viewer,
 };
 use ashlight_device::{AdapterInfo, Context, ContextDesc, DeviceSelector};
 use clap::Args;
@@ -62,6 +62,11 @@ pub struct RenderArgs {
     /// Draw edges only.
     #[arg(long)]
     wireframe: bool,
+    /// Where specular lighting puts the viewer: as the projection has it (at the eye under
+    /// perspective, at infinity under --orthographic), or always local or at infinity (the
+    /// course's local and non-local viewer).
+    #[arg(long, value_enum)]
+    viewer: Option<Viewer>,
     /// Shadow technique (default: the scene's; glTF files use shadow maps).
     #[arg(long, value_enum)]
     shadows: Option<ShadowMode>,
@@ -179,6 +184,7 @@ pub(crate) fn options(args: &RenderArgs, scene: &RenderScene) -> RenderOptions {
         shading: args.shading,
         phong_mode: args.phong_mode,
         wireframe: args.wireframe.then_some(true),
+        viewer: args.viewer,
         shadows: args.shadows,
         shadow_map_size: args.shadow_map_size,
         pcf: args.pcf,

@@ -13,6 +13,11 @@ pub struct Camera {
 }
 
 impl Camera {
+    /// Whether the projection is parallel (orthographic): its last row is `(0, 0, 0, 1)`.
+    pub fn is_orthographic(&self) -> bool {
+        self.clip_from_view.row(3) == glam::Vec4::W
+    }
+
     /// A camera at `eye` looking at `target` with `up` (LookAt, docs/equations.md S1.3);
     /// its projection comes next ([`LookAt::perspective`], [`LookAt::orthographic`]).
     pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> LookAt {

@@ -83,7 +83,7 @@ pub(super) fn gpu_frame(
         world_from_view: view.inverse().to_cols_array_2d(),
         global_ambient: settings.global_ambient.to_array(),
         model: settings.model_id(),
-        flags: settings.flags(),
+        flags: settings.flags(camera.is_orthographic()),
         light_count: light_count as u32,
         pcf_radius: shadows.pcf_radius,
         shadow_map_size: shadows.map_size as f32,

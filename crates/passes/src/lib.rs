@@ -75,6 +75,6 @@ pub use scene::{
 };
 pub use settings::{
     LightingSettings, MsaaShading, PhongMode, ShadingModel, ShadowSettings, ShadowTechniques,
-    SpecularForm, Tonemap, DEFERRED_MIN_TEXTURE_SAMPLES,
+    SpecularForm, Tonemap, Viewer, DEFERRED_MIN_TEXTURE_SAMPLES,
 };
 pub use tonemap::{DrawnRegion, TonemapOutput, TonemapParams};

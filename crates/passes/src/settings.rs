@@ -31,6 +31,11 @@ crate::option_enum!(Tonemap {
     Aces => "aces",
     PbrNeutral => "pbr-neutral",
 });
+crate::option_enum!(Viewer {
+    Projection => "projection",
+    Local => "local",
+    Infinite => "infinite",
+});
 crate::option_enum!(MsaaShading {
     Auto => "auto",
     Deferred => "deferred",
@@ -141,6 +146,33 @@ impl Default for ShadowSettings {
     }
 }
 
+/// Where specular lighting puts the viewer (docs/equations.md S3.1, S3.6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Viewer {
+    /// As the projection has it: at the eye under a perspective projection (`v` toward the
+    /// eye), at infinity under an orthographic one, whose rays are parallel (`v` the
+    /// camera's backward axis, the same at every pixel).
+    #[default]
+    Projection,
+    /// Always at the eye — the course's local viewer, also under an orthographic
+    /// projection.
+    Local,
+    /// Always at infinity along the camera's backward axis — the course's non-local viewer.
+    Infinite,
+}
+
+impl Viewer {
+    /// Whether `v` points toward the eye (rather than along the camera's backward axis) for
+    /// a camera with (`orthographic`) or without a parallel projection.
+    pub fn is_local(self, orthographic: bool) -> bool {
+        match self {
+            Viewer::Projection => !orthographic,
+            Viewer::Local => true,
+            Viewer::Infinite => false,
+        }
+    }
+}
+
 /// Everything global about how a frame is lit (S3.8 "Global").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LightingSettings {
@@ -150,8 +182,8 @@ pub struct LightingSettings {
     pub mode: PhongMode,
     /// Phong's specular form.
     pub specular: SpecularForm,
-    /// Local viewer (else `v = (0,0,1)` in view space).
-    pub local_viewer: bool,
+    /// Where the viewer is: by default as the projection has it (see [`Viewer`]).
+    pub viewer: Viewer,
     /// Two-sided lighting.
     pub two_sided: bool,
     /// Global ambient `I_a^{in,global}`.
@@ -204,7 +236,7 @@ impl Default for LightingSettings {
             model: ShadingModel::Phong,
             mode: PhongMode::Phong,
             specular: SpecularForm::Reflection,
-            local_viewer: true,
+            viewer: Viewer::Projection,
             two_sided: true,
             global_ambient: Vec3::splat(0.2),
             enable: [true; 4],
@@ -220,10 +252,11 @@ impl Default for LightingSettings {
 }
 
 impl LightingSettings {
-    /// The flag bits of frame.wgsl.
-    pub fn flags(&self) -> u32 {
+    /// The flag bits of frame.wgsl for a camera with (`orthographic`) or without a parallel
+    /// projection.
+    pub fn flags(&self, orthographic: bool) -> u32 {
         let mut f = 0;
-        if self.local_viewer {
+        if self.viewer.is_local(orthographic) {
             f |= 1;
         }
         if self.specular == SpecularForm::Halfway {
@@ -263,6 +296,9 @@ mod tests {
         }
         for v in MsaaShading::ALL {
             assert_eq!(v.name().parse::<MsaaShading>(), Ok(*v));
+        }
+        for v in Viewer::ALL {
+            assert_eq!(v.name().parse::<Viewer>(), Ok(*v));
         }
         assert_eq!(ShadingModel::CookTorrance.name(), "cook-torrance");
         assert_eq!(

@@ -114,16 +114,16 @@ fn a_mirror_sphere_shows_the_environment_where_the_reflection_vector_points() {
         mirror.mirror = Vec3::ONE;
         let r = render_sphere(ctx, env, &mirror, ShadingModel::Phong, true);
         r.save("mirror_sphere");
-        let eye = Vec3::new(0.0, 0.0, 5.0);
         let mut checked = 0;
         let mut worst = 0.0f32;
         for y in (0..SIZE).step_by(3) {
             for x in (0..SIZE).step_by(3) {
-                let Some((p, n)) = pixel_to_sphere(x, y) else {
+                let Some((_, n)) = pixel_to_sphere(x, y) else {
                     continue;
                 };
-                // The local viewer: v toward the eye (docs/equations.md S3.1), r = 2(v·n)n − v.
-                let v = (eye - p).normalize();
+                // An orthographic camera looking down −z: the viewer at infinity, v = +z at
+                // every pixel (docs/equations.md S3.1), r = 2(v·n)n − v.
+                let v = Vec3::Z;
                 let refl = 2.0 * v.dot(n) * n - v;
                 let want = image.radiance(refl);
                 let got = r.hdr_at(x, y);

@@ -217,3 +217,61 @@ fn planar_shadows_cover_exactly_the_projected_pixels_and_never_darken_twice() {
         );
     });
 }
+
+#[test]
+fn the_viewer_follows_the_projection_and_the_local_viewer_stays_an_option() {
+    with_clean_context(|ctx| {
+        let m = meshes();
+        let gold = TestMaterial::CookTorrance {
+            diffuse: Vec3::splat(0.1),
+            f0: Vec3::new(0.93, 0.88, 0.38),
+            m: 0.3,
+            schlick: false,
+        };
+        let metal = TestMaterial::Gltf {
+            base: Vec3::new(0.9, 0.7, 0.4),
+            metallic: 1.0,
+            roughness: 0.3,
+        };
+        let gltf_ground = TestMaterial::Gltf {
+            base: Vec3::new(0.3, 0.5, 0.3),
+            metallic: 0.0,
+            roughness: 0.8,
+        };
+        // Perspective: the viewer at the eye, for every model (the ground in the model too).
+        for (name, material, ground) in [
+            ("perspective_phong", phong(40.0, 0.0), floor()),
+            ("perspective_ct", gold, green_cook_torrance_plane(false)),
+            ("perspective_gltf", metal, gltf_ground),
+        ] {
+            let mut s = setup(material, vec![bulb(), sun()]);
+            s.plane = ground;
+            s.perspective = true;
+            check(name, ctx, &m, &s);
+        }
+        // The course's switches, explicitly: a local viewer under the orthographic camera,
+        // a viewer at infinity under the perspective one.
+        let mut local = setup(phong(40.0, 0.0), vec![bulb()]);
+        local.settings.viewer = Viewer::Local;
+        check("orthographic_local_viewer", ctx, &m, &local);
+        let mut infinite = setup(gold, vec![bulb()]);
+        infinite.plane = green_cook_torrance_plane(false);
+        infinite.perspective = true;
+        infinite.settings.viewer = Viewer::Infinite;
+        check("perspective_infinite_viewer", ctx, &m, &infinite);
+        // Where the viewer is matters here: the orthographic default (at infinity) and the
+        // local viewer give different highlights, so the checks above can tell them apart.
+        let at_infinity = gpu_render(ctx, &m, &setup(phong(40.0, 0.0), vec![bulb()]));
+        let at_eye = gpu_render(ctx, &m, &local);
+        let moved = (0..SIZE * SIZE)
+            .filter(|i| {
+                let (a, b) = (at_infinity.ldr[*i as usize], at_eye.ldr[*i as usize]);
+                (0..3).any(|c| a[c].abs_diff(b[c]) > 8)
+            })
+            .count();
+        assert!(
+            moved > 50,
+            "only {moved} pixels differ between the two viewers"
+        );
+    });
+}

@@ -110,9 +110,10 @@
 //!     `floor(255x + 0.5)`.
 //! 12. **sRGB (S5.1):** exact piecewise curves with thresholds 0.0031308 / 0.04045; inputs
 //!     clamped to `[0,1]`.
-//! 13. **Viewer:** scenes evaluate lighting in world space; local viewer
-//!     `v = normalize(eye − p)` (also for orthographic cameras, as the view-space shader does
-//!     with `normalize(−p_eye)`), non-local `v` = the camera's `+z` axis.
+//! 13. **Viewer:** scenes evaluate lighting in world space; by default the viewer follows
+//!     the projection — local (`v = normalize(eye − p)`) under a perspective camera,
+//!     non-local (`v` = the camera's `+z` axis) under an orthographic one, whose rays are
+//!     parallel — and either can be asked for explicitly ([`scene::ViewerChoice`]).
 //! 14. **Planar shadows (S2.1):** `π` is negated when `π·L < 0` so valid points get `w' > 0`;
 //!     `|π·L| < 1e-12` is an error; points with `w' ≤ 1e-12` are rejected (anti-shadow).
 //! 15. **Gouraud (S3.7/S3.11):** each vertex is lit with `n` and (two-sided) `−n`; both sets
@@ -157,7 +158,7 @@ pub mod prelude {
     pub use crate::material::Material;
     pub use crate::metallic_roughness::MetallicRoughnessMaterial;
     pub use crate::phong::PhongMaterial;
-    pub use crate::scene::{AnalyticScene, Object, PixelSample, Shape, Silhouette};
+    pub use crate::scene::{AnalyticScene, Object, PixelSample, Shape, Silhouette, ViewerChoice};
     pub use crate::surface::{fully_lit, Globals, Shaded, SpecularForm, SurfacePoint, Viewer};
     pub use crate::tonemap::{FinalPass, OutputEncoding, ToneMap};
 }

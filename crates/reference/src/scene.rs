@@ -100,12 +100,25 @@ pub struct AnalyticScene {
     pub lights: Vec<Light>,
     /// Global switches and `I_a^{in,global}`.
     pub globals: Globals,
-    /// Local viewer (`v` from the eye position) or non-local (`v` = camera's `+z` axis).
-    pub local_viewer: bool,
+    /// Where the viewer is: by default as the projection has it (see [`ViewerChoice`]).
+    pub viewer: ViewerChoice,
+}
+
+/// Where lighting puts the viewer (docs/equations.md S3.1, S3.6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ViewerChoice {
+    /// At the eye under a perspective projection, at infinity along the camera's `+z` axis
+    /// under an orthographic one (parallel rays: the same `v` at every point).
+    #[default]
+    Projection,
+    /// Always at the eye (the course's local viewer).
+    Local,
+    /// Always at infinity along the camera's `+z` axis (the course's non-local viewer).
+    Infinite,
 }
 
 impl AnalyticScene {
-    /// A scene with default globals (S3.8) and a local viewer.
+    /// A scene with default globals (S3.8) and the viewer the projection implies.
     pub fn new(camera: Camera, objects: Vec<Object>, lights: Vec<Light>, ambient: DVec3) -> Self {
         Self {
             camera,
@@ -115,13 +128,18 @@ impl AnalyticScene {
                 global_ambient: ambient,
                 ..Globals::default()
             },
-            local_viewer: true,
+            viewer: ViewerChoice::Projection,
         }
     }
 
     /// The viewer for lighting.
     pub fn viewer(&self) -> Viewer {
-        if self.local_viewer {
+        let local = match self.viewer {
+            ViewerChoice::Projection => !self.is_orthographic(),
+            ViewerChoice::Local => true,
+            ViewerChoice::Infinite => false,
+        };
+        if local {
             Viewer::Local {
                 eye: self.camera.eye(),
             }

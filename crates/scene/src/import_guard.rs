@@ -52,7 +52,10 @@ mod tests {
         std::panic::set_hook(hook);
         let e = r.unwrap_err();
         assert_eq!(e.kind(), "ImporterPanic");
-        assert!(e.to_string().contains("x.gltf") && e.to_string().contains("boom"), "{e}");
+        assert!(
+            e.to_string().contains("x.gltf") && e.to_string().contains("boom"),
+            "{e}"
+        );
         assert!(!importing());
     }
 }

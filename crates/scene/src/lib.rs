@@ -105,8 +105,8 @@ pub mod srgb;
 mod tangents;
 
 pub use error::SceneError;
-pub use import_guard::importing;
 pub use gltf_import::extensions::{is_supported as is_extension_supported, SUPPORTED_EXTENSIONS};
+pub use import_guard::importing;
 pub use model::*;
 pub use normals::NormalWeighting;
 pub use options::LoadOptions;

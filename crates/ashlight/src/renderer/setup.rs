@@ -118,6 +118,9 @@ pub fn effective_settings(scene: &RenderScene, options: &RenderOptions) -> Light
     if let Some(w) = options.wireframe {
         s.wireframe = w;
     }
+    if let Some(v) = options.viewer {
+        s.viewer = v;
+    }
     if let Some(shadows) = options.shadows {
         s.shadows.techniques = match shadows {
             ShadowMode::Off => ShadowTechniques {

@@ -10,7 +10,7 @@ use super::common;
 pub use ashlight_device::Context;
 pub use ashlight_passes::{
     Camera, LightDesc, LightKind, LightingSettings, MsaaShading, PhongMode, ShadingModel,
-    ShadowTechniques, SpecularForm, Tonemap,
+    ShadowTechniques, SpecularForm, Tonemap, Viewer,
 };
 pub use ashlight_reference::prelude as r;
 pub use ashlight_reference::tonemap::{FinalPass, OutputEncoding, ToneMap};
@@ -221,26 +221,36 @@ pub struct Setup {
     pub settings: LightingSettings,
     /// Extra spheres (centre, radius) with the sphere's material.
     pub extra_spheres: Vec<(Vec3, f32)>,
+    /// Seen through a perspective projection ([`FOV_Y`]) rather than the orthographic one.
+    pub perspective: bool,
 }
 
 pub const EYE: Vec3 = Vec3::new(0.0, 3.0, 6.0);
 pub const TARGET: Vec3 = Vec3::new(0.0, -0.3, 0.0);
 pub const BOX: f32 = 2.4;
 
-pub fn camera() -> Camera {
-    Camera::look_at(EYE, TARGET, Vec3::Y).orthographic((-BOX, BOX), (-BOX, BOX), 0.1, 30.0)
+/// The vertical field of view of the perspective cases: the sphere and the plane's near
+/// part fill about the view the orthographic box does.
+pub const FOV_Y: f32 = 0.75;
+
+pub fn camera(setup: &Setup) -> Camera {
+    let look = Camera::look_at(EYE, TARGET, Vec3::Y);
+    if setup.perspective {
+        look.perspective(FOV_Y, 1.0, 0.1, 30.0)
+    } else {
+        look.orthographic((-BOX, BOX), (-BOX, BOX), 0.1, 30.0)
+    }
 }
 
 pub fn reference_scene(setup: &Setup, shadows: bool) -> r::AnalyticScene {
-    let cam = r::Camera::look_at(d(EYE), d(TARGET), DVec3::Y)
-        .unwrap()
-        .orthographic(
-            (-BOX as f64, BOX as f64),
-            (-BOX as f64, BOX as f64),
-            0.1,
-            30.0,
-        )
-        .unwrap();
+    let look = r::Camera::look_at(d(EYE), d(TARGET), DVec3::Y).unwrap();
+    let cam = if setup.perspective {
+        look.perspective(FOV_Y as f64, 1.0, 0.1, 30.0)
+    } else {
+        let b = BOX as f64;
+        look.orthographic((-b, b), (-b, b), 0.1, 30.0)
+    }
+    .unwrap();
     let mut objects = vec![
         r::Object::sphere(DVec3::ZERO, 1.0, setup.sphere.reference()).unwrap(),
         r::Object::plane(
@@ -264,6 +274,11 @@ pub fn reference_scene(setup: &Setup, shadows: bool) -> r::AnalyticScene {
         SpecularForm::Halfway => r::SpecularForm::Halfway,
     };
     scene.globals.two_sided = setup.settings.two_sided;
+    scene.viewer = match setup.settings.viewer {
+        Viewer::Projection => r::ViewerChoice::Projection,
+        Viewer::Local => r::ViewerChoice::Local,
+        Viewer::Infinite => r::ViewerChoice::Infinite,
+    };
     scene
 }
 
@@ -316,7 +331,15 @@ pub fn gpu_render(ctx: &Context, meshes: &Meshes, setup: &Setup) -> common::Rend
     let mut settings = setup.settings;
     settings.model = setup.sphere.model();
     settings.tonemap = Tonemap::None;
-    common::render(ctx, &objects, &camera(), &lights, &settings, SIZE, SIZE)
+    common::render(
+        ctx,
+        &objects,
+        &camera(setup),
+        &lights,
+        &settings,
+        SIZE,
+        SIZE,
+    )
 }
 
 pub fn encode(c: DVec3) -> [u8; 3] {
@@ -457,6 +480,7 @@ pub fn setup(sphere: TestMaterial, lights: Vec<TestLight>) -> Setup {
         lights,
         settings: LightingSettings::default(),
         extra_spheres: vec![],
+        perspective: false,
     }
 }
 

@@ -6,7 +6,7 @@ use crate::cook_torrance::{shade_cook_torrance, CookTorranceMaterial, Metal};
 use crate::lights::Light;
 use crate::material::Material;
 use crate::phong::{shade_phong, PhongMaterial};
-use crate::scene::{AnalyticScene, Object, Silhouette};
+use crate::scene::{AnalyticScene, Object, Silhouette, ViewerChoice};
 use crate::surface::{fully_lit, SurfacePoint, Viewer};
 
 const W: u32 = 64;
@@ -60,8 +60,9 @@ fn scene_orthographic_sphere_pixel_matches_direct_evaluation() {
         normal: s.hit.point,
         front_facing: true,
     };
-    let viewer = Viewer::Local {
-        eye: DVec3::new(0.0, 0.0, 5.0),
+    // An orthographic camera: the viewer at infinity along its +z axis.
+    let viewer = Viewer::Infinite {
+        toward_viewer: DVec3::Z,
     };
     let direct = shade_phong(
         &point,
@@ -194,7 +195,7 @@ fn scene_perspective_cook_torrance_and_viewer_modes() {
             1e-12,
         );
     }
-    scene.local_viewer = false;
+    scene.viewer = ViewerChoice::Infinite;
     let s = scene.trace_pixel(20, 28, w, h).unwrap();
     let p = SurfacePoint {
         position: s.hit.point,
@@ -231,4 +232,26 @@ fn scene_back_faces_culling_and_two_sided() {
     away.cull_back_faces = true;
     let culled = AnalyticScene::new(ortho_camera(), vec![away], vec![light], DVec3::splat(0.1));
     assert_eq!(culled.shade_pixel(32, 32, W, H), None);
+}
+
+#[test]
+fn an_orthographic_camera_puts_the_viewer_at_infinity_unless_asked_otherwise() {
+    let ortho = Camera::look_at(DVec3::new(1.0, 2.0, 10.0), DVec3::ZERO, DVec3::Y)
+        .unwrap()
+        .orthographic((-2.0, 2.0), (-2.0, 2.0), 0.1, 30.0)
+        .unwrap();
+    let toward = ortho.toward_viewer();
+    let mut scene = AnalyticScene::new(ortho, vec![], vec![], DVec3::ZERO);
+    match scene.viewer() {
+        Viewer::Infinite { toward_viewer } => close3(toward_viewer, toward.to_array(), 1e-12),
+        other => panic!("{other:?}"),
+    }
+    scene.viewer = ViewerChoice::Local;
+    assert!(matches!(scene.viewer(), Viewer::Local { .. }));
+    let perspective = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y)
+        .unwrap()
+        .perspective(deg(50.0), 1.0, 0.1, 30.0)
+        .unwrap();
+    let scene = AnalyticScene::new(perspective, vec![], vec![], DVec3::ZERO);
+    assert!(matches!(scene.viewer(), Viewer::Local { .. }));
 }

@@ -4,7 +4,8 @@
 
 use super::compare::Thresholds;
 use ashlight::{
-    CameraOptions, MsaaShading, PhongMode, RenderOptions, ShadingModel, ShadowMode, Tonemap, UpAxis,
+    CameraOptions, MsaaShading, PhongMode, RenderOptions, ShadingModel, ShadowMode, Tonemap,
+    UpAxis, Viewer,
 };
 use glam::Vec3;
 use serde::Deserialize;
@@ -30,6 +31,8 @@ pub struct Settings {
     pub phong_mode: Option<PhongMode>,
     /// Draw edges only.
     pub wireframe: Option<bool>,
+    /// Where specular lighting puts the viewer (default: as the projection has it).
+    pub viewer: Option<Viewer>,
     /// Shadow techniques (default: the scene's).
     pub shadows: Option<ShadowMode>,
     /// Shadow-map size in texels (default 1024).
@@ -94,7 +97,7 @@ impl Settings {
     /// These settings with every key they lack taken from `base` (a preset).
     pub fn over(&self, base: &Settings) -> Settings {
         merge_fields!(self, base;
-            name, scene, preset, size, shading, phong_mode, wireframe, shadows,
+            name, scene, preset, size, shading, phong_mode, wireframe, viewer, shadows,
             shadow_map_size, pcf, msaa, msaa_shading, ssaa, background, transparent, camera_index,
             camera_position, camera_target, up, fov, orthographic, azimuth, elevation,
             light_scale, ambient, tonemap, exposure, flip_mean, flip_percentile, percentile,
@@ -135,6 +138,7 @@ impl Settings {
             shading: self.shading,
             phong_mode: self.phong_mode,
             wireframe: self.wireframe,
+            viewer: self.viewer,
             shadows: self.shadows,
             shadow_map_size: self.shadow_map_size.unwrap_or(d.shadow_map_size),
             pcf: self.pcf.unwrap_or(d.pcf),
