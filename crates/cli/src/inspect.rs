@@ -78,9 +78,32 @@ pub fn summary(scene: &Scene) -> Value {
         "extensions_used": scene.extensions_used,
         "extensions_required": scene.extensions_required,
         "extensions_unsupported": unsupported,
+        "extensions": extension_report(scene),
         "bounds": if scene.bounds.is_empty() { Value::Null } else { json!({ "min": scene.bounds.min.to_array(), "max": scene.bounds.max.to_array() }) },
         "warnings": scene.warnings,
     })
+}
+
+/// Every extension the file names, used and/or required, and whether ashlight implements it.
+fn extension_report(scene: &Scene) -> Vec<Value> {
+    let mut names: Vec<&String> = scene
+        .extensions_used
+        .iter()
+        .chain(&scene.extensions_required)
+        .collect();
+    names.sort();
+    names.dedup();
+    names
+        .into_iter()
+        .map(|name| {
+            json!({
+                "name": name,
+                "used": scene.extensions_used.contains(name),
+                "required": scene.extensions_required.contains(name),
+                "implemented": is_extension_supported(name),
+            })
+        })
+        .collect()
 }
 
 /// Runs `ashlight inspect`.

@@ -255,3 +255,35 @@ fn log_lines_carry_no_colour_escapes_into_a_pipe() {
         "no ANSI escapes in a pipe: {stderr:?}"
     );
 }
+
+#[test]
+fn inspect_json_reports_every_extension_as_used_required_and_implemented() {
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scene/tests/corpus/valid_features.gltf");
+    let out = ashlight()
+        .args(["inspect", "--json"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert_success(&out);
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let report = json["extensions"].as_array().unwrap();
+    let find = |name: &str| {
+        report
+            .iter()
+            .find(|e| e["name"] == name)
+            .unwrap_or_else(|| panic!("{name} missing from {report:?}"))
+    };
+    let quantization = find("KHR_mesh_quantization");
+    assert_eq!(quantization["required"], true);
+    assert_eq!(quantization["implemented"], true);
+    let unknown = find("EXT_ashlight_unknown");
+    assert_eq!(
+        (
+            unknown["used"].clone(),
+            unknown["required"].clone(),
+            unknown["implemented"].clone()
+        ),
+        (true.into(), false.into(), false.into())
+    );
+}
