@@ -229,6 +229,16 @@ fn every_valid_file_loads_as_the_specification_says() {
     );
     // Nothing to draw is a scene, not an error.
     assert_eq!(load("valid_no_meshes.gltf").draws().count(), 0);
+    // Morph targets at rest: the mesh's default weight, and a node's own in a copy.
+    let s = load("valid_morph_targets.gltf");
+    let lifted: Vec<f32> = s
+        .meshes
+        .iter()
+        .map(|m| m.primitives[0].positions[2].y)
+        .collect();
+    assert_eq!(lifted, [1.5, 2.0]);
+    let drawn: Vec<Option<usize>> = s.nodes.iter().map(|n| n.mesh).collect();
+    assert_eq!(drawn, [Some(0), Some(1)]);
     let points = load("valid_points_only.gltf");
     assert!(points.draws().all(|d| !d.primitive.topology.is_triangles()));
 }

@@ -12,24 +12,58 @@ use crate::error::SceneError;
 use crate::model::{Aabb, IndexType, Indices, Mesh, Primitive, Topology};
 use crate::normals;
 
-/// Converts every mesh of `doc`.
+/// The file's meshes, then a copy per node that morphs its mesh with weights of its own,
+/// and those nodes with their copy: `(node, mesh)`.
+pub(crate) type LoadedMeshes = (Vec<Mesh>, Vec<(usize, usize)>);
+
+/// Converts every mesh of `doc`, morph targets at their default weights, and a copy of a
+/// mesh for each node with weights of its own.
 pub(crate) fn load_meshes(
     doc: &gltf::Document,
     reader: &Reader,
     ctx: &mut Ctx,
-) -> Result<Vec<Mesh>, SceneError> {
+) -> Result<LoadedMeshes, SceneError> {
     let mut out = Vec::new();
     for mesh in doc.meshes() {
-        let mut primitives = Vec::new();
-        for (pi, prim) in mesh.primitives().enumerate() {
-            primitives.push(load_primitive(mesh.index(), pi, &prim, reader, ctx)?);
-        }
-        out.push(Mesh {
-            name: mesh.name().map(str::to_owned),
-            primitives,
-        });
+        out.push(load_mesh(
+            &mesh,
+            &super::morph::default_weights(&mesh),
+            reader,
+            ctx,
+        )?);
     }
-    Ok(out)
+    // Nodes that morph their mesh with weights of their own draw a copy of it.
+    let mut node_meshes = Vec::new();
+    for (node, mesh, weights) in super::morph::variants(doc) {
+        if let Some(m) = doc.meshes().nth(mesh) {
+            out.push(load_mesh(&m, &weights, reader, ctx)?);
+            node_meshes.push((node, out.len() - 1));
+        }
+    }
+    Ok((out, node_meshes))
+}
+
+/// Converts `mesh`, its morph targets at `weights`.
+fn load_mesh(
+    mesh: &gltf::Mesh,
+    weights: &[f32],
+    reader: &Reader,
+    ctx: &mut Ctx,
+) -> Result<Mesh, SceneError> {
+    let mut primitives = Vec::new();
+    for (pi, prim) in mesh.primitives().enumerate() {
+        primitives.push(load_primitive(
+            mesh.index(),
+            pi,
+            &prim,
+            (reader, weights),
+            ctx,
+        )?);
+    }
+    Ok(Mesh {
+        name: mesh.name().map(str::to_owned),
+        primitives,
+    })
 }
 
 fn vec2s(f: &[f32]) -> Vec<Vec2> {
@@ -79,12 +113,13 @@ impl Site {
     }
 }
 
-/// Converts primitive `pi` of mesh `mi`: attributes, indices, normals and bounds.
+/// Converts primitive `pi` of mesh `mi`: attributes, morph targets at `weights`, indices,
+/// normals and bounds.
 fn load_primitive(
     mi: usize,
     pi: usize,
     prim: &gltf::Primitive,
-    reader: &Reader,
+    (reader, weights): (&Reader, &[f32]),
     ctx: &mut Ctx,
 ) -> Result<Primitive, SceneError> {
     let site = Site {
@@ -100,7 +135,9 @@ fn load_primitive(
         ..Primitive::default()
     };
     let ignored = load_attributes(&site, prim, reader, &mut out)?;
-    warn_unimported(&site, prim, &ignored, ctx);
+    warn_unimported(&site, &ignored, ctx);
+    let targets = super::morph::read_targets(prim, reader, out.positions.len())?;
+    super::morph::apply(&mut out, &targets, weights);
     if let Some(acc) = prim.indices() {
         out.indices = Some(load_indices(&site, &acc, reader, out.positions.len())?);
     }
@@ -229,18 +266,13 @@ fn read_joints(
         .collect())
 }
 
-/// Warns about the attributes (`ignored`) and morph targets that are not imported.
-fn warn_unimported(site: &Site, prim: &gltf::Primitive, ignored: &[String], ctx: &mut Ctx) {
+/// Warns about the attributes (`ignored`) that are not imported.
+fn warn_unimported(site: &Site, ignored: &[String], ctx: &mut Ctx) {
     let (mi, pi) = (site.mesh, site.primitive);
     if !ignored.is_empty() {
         ctx.warn(format!(
             "mesh {mi} primitive {pi}: attributes {} are not imported",
             ignored.join(", ")
-        ));
-    }
-    if prim.morph_targets().len() > 0 {
-        ctx.warn(format!(
-            "mesh {mi} primitive {pi}: morph targets are not imported"
         ));
     }
 }

@@ -14,6 +14,7 @@ pub mod extensions;
 mod images;
 mod materials;
 mod meshes;
+mod morph;
 mod nodes;
 mod uri;
 
@@ -135,7 +136,7 @@ fn import(
     let load_meshes = |ctx: &mut Ctx| -> Result<_, SceneError> {
         let mut meshes = meshes::load_meshes(&doc, &reader, ctx)?;
         if ctx.options.generate_tangents {
-            add_tangents(&mut meshes, &materials, ctx);
+            add_tangents(&mut meshes.0, &materials, ctx);
         }
         Ok(meshes)
     };
@@ -144,7 +145,11 @@ fn import(
     } else {
         (load_images(), load_meshes(&mut ctx))
     };
-    let (images, meshes) = (images?, meshes?);
+    let (images, (meshes, node_meshes)) = (images?, meshes?);
+    let mut nodes = nodes;
+    for (node, mesh) in node_meshes {
+        nodes[node].mesh = Some(mesh);
+    }
     let textures = doc
         .textures()
         .map(|t| {

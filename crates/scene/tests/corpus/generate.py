@@ -255,3 +255,16 @@ open("valid_glb_trailing_data.glb", "wb").write(glb(glb_doc(), DATA) + b"\0" * 1
 write("image_no_source.gltf", textured({"mimeType": "image/png"}))
 d = textured({"bufferView": 0})
 write("image_view_no_mime.gltf", d)
+
+# Morph targets at rest: one target lifts the third vertex by 1; the mesh's default weight
+# is 0.5, node 1 draws it with its own weight 1.0.
+MORPH = struct.pack("<9f", 0, 0, 0, 0, 0, 0, 0, 1, 0)
+d = base()
+d["buffers"].append({"byteLength": len(MORPH), "uri": uri(MORPH)})
+d["bufferViews"].append({"buffer": 1, "byteLength": 36})
+d["accessors"].append({"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [0, 1, 0]})
+d["meshes"][0]["primitives"][0]["targets"] = [{"POSITION": 2}]
+d["meshes"][0]["weights"] = [0.5]
+d["nodes"] = [{"mesh": 0}, {"mesh": 0, "weights": [1.0], "translation": [2, 0, 0]}]
+d["scenes"] = [{"nodes": [0, 1]}]
+write("valid_morph_targets.gltf", d)
