@@ -154,6 +154,12 @@ struct Material {
     mirror: vec3<f32>,
     // Bump-map height scale.
     height_scale: f32,
+    // 1 for KHR_materials_unlit: the base colour as it is, no lighting.
+    unlit: u32,
+    // Unused, to the struct's 16-byte alignment (scalars: a uniform array's stride is 16).
+    padding_0: u32,
+    padding_1: u32,
+    padding_2: u32,
 }
 
 const TEX_BASE_COLOR: u32 = 0u;

@@ -31,6 +31,8 @@ override MATERIAL_TEXCOORD1: u32 = 0u;
 override MATERIAL_ALPHA_MODE: u32 = 0u;
 // Whether vertex colours multiply the base colour.
 override MATERIAL_VERTEX_COLORS: bool = false;
+// KHR_materials_unlit: the base colour as it is, no lighting (`Material.unlit` = 1).
+override MATERIAL_UNLIT: bool = false;
 // Cook-Torrance with Schlick's Fresnel, not the full equation (`Material.schlick_fresnel` = 1).
 override MATERIAL_SCHLICK: bool = false;
 

@@ -94,6 +94,10 @@ fn compose(mat: Material, s: Shaded, surface: Surface) -> vec4<f32> {
     if LIGHTING_MODEL != MODEL_GLTF {
         rgb = s.nonspec * surface.texture.rgb + s.spec;
     }
+    if MATERIAL_UNLIT {
+        // KHR_materials_unlit: the (textured, vertex-coloured) base colour, unlit.
+        rgb = surface.color.rgb;
+    }
     var alpha = 1.0;
     if MATERIAL_ALPHA_MODE == ALPHA_BLEND {
         alpha = surface.color.a;

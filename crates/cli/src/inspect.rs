@@ -79,6 +79,7 @@ pub fn summary(scene: &Scene) -> Value {
         "extensions_required": scene.extensions_required,
         "extensions_unsupported": unsupported,
         "extensions": extension_report(scene),
+        "variants": scene.variants,
         "bounds": if scene.bounds.is_empty() { Value::Null } else { json!({ "min": scene.bounds.min.to_array(), "max": scene.bounds.max.to_array() }) },
         "warnings": scene.warnings,
     })
@@ -108,7 +109,7 @@ fn extension_report(scene: &Scene) -> Vec<Value> {
 
 /// Runs `ashlight inspect`.
 pub fn run(args: &InspectArgs) -> Result<(), Failure> {
-    let options = crate::render::load_options(args.asset_root.as_deref());
+    let options = crate::render::load_options(args.asset_root.as_deref(), None);
     let scene = Scene::load(&args.input, &options).map_err(ashlight::Error::from)?;
     let s = summary(&scene);
     if args.json {
@@ -146,6 +147,9 @@ pub fn run(args: &InspectArgs) -> Result<(), Failure> {
         "  extensions used: {}; required: {}; unsupported: {}",
         s["extensions_used"], s["extensions_required"], s["extensions_unsupported"]
     );
+    if !scene.variants.is_empty() {
+        println!("  material variants: {}", scene.variants.join(", "));
+    }
     for w in s["warnings"].as_array().into_iter().flatten() {
         println!("  warning: {}", w.as_str().unwrap_or(""));
     }

@@ -2,6 +2,7 @@
 
 use crate::failure::{self, Failure};
 use crate::parse;
+use ashlight::scene::LoadOptions;
 use ashlight::{
     builtin, camera_meta, Aov, CameraOptions, MsaaShading, PhongMode, Readback, RenderOptions,
     RenderOutput, RenderScene, Renderer, ShadingModel, ShadowMode, Tonemap, UpAxis, Viewer,
@@ -124,6 +125,10 @@ pub struct RenderArgs {
     /// the file's own folder); URIs that resolve outside it are refused.
     #[arg(long, value_name = "DIR")]
     pub(crate) asset_root: Option<PathBuf>,
+    /// Draw this material variant of a glTF file (KHR_materials_variants; `inspect` lists
+    /// them).
+    #[arg(long, value_name = "NAME")]
+    variant: Option<String>,
     /// Auxiliary outputs, comma separated: EXR channels, or extra files beside a PNG.
     #[arg(long, value_enum, value_delimiter = ',')]
     aov: Vec<Aov>,
@@ -154,17 +159,17 @@ enum Job {
 }
 
 impl Job {
-    fn load(&self, asset_root: Option<&Path>) -> Result<RenderScene, ashlight::Error> {
+    fn load(&self, options: &LoadOptions) -> Result<RenderScene, ashlight::Error> {
         match self {
-            Job::File(p) => ashlight::load_scene_with(p, &load_options(asset_root)),
+            Job::File(p) => ashlight::load_scene_with(p, options),
             Job::Builtin(name) => builtin::load(name),
         }
     }
 
     /// [`Job::load`], logging how long it took.
-    fn timed_load(&self, asset_root: Option<&Path>) -> Result<RenderScene, ashlight::Error> {
+    fn timed_load(&self, options: &LoadOptions) -> Result<RenderScene, ashlight::Error> {
         let start = Instant::now();
-        let scene = self.load(asset_root)?;
+        let scene = self.load(options)?;
         tracing::debug!("scene {} loaded in {:.1} ms", scene.name, ms_since(start));
         Ok(scene)
     }
@@ -225,11 +230,19 @@ fn output_path(template: &str, model: &str, n: usize) -> PathBuf {
 }
 
 /// Import options with external files confined to `asset_root` (default: each file's own
-/// folder).
-pub(crate) fn load_options(asset_root: Option<&Path>) -> ashlight::scene::LoadOptions {
-    ashlight::scene::LoadOptions {
+/// folder), drawing material `variant` (default: none).
+pub(crate) fn load_options(asset_root: Option<&Path>, variant: Option<&str>) -> LoadOptions {
+    LoadOptions {
         asset_root: asset_root.map(Path::to_path_buf),
+        variant: variant.map(str::to_owned),
         ..Default::default()
+    }
+}
+
+impl RenderArgs {
+    /// The import options the arguments ask for.
+    fn load_options(&self) -> LoadOptions {
+        load_options(self.asset_root.as_deref(), self.variant.as_deref())
     }
 }
 
@@ -247,7 +260,7 @@ pub(crate) fn first_scene(args: &RenderArgs) -> Result<(RenderScene, ContextDesc
         (None, Some(b)) => Job::Builtin(b.clone()),
         (None, None) => Job::Builtin(builtin::DEFAULT.into()),
     };
-    let scene = job.load(args.asset_root.as_deref())?;
+    let scene = job.load(&args.load_options())?;
     Ok((scene, context_desc(args)))
 }
 
@@ -274,7 +287,7 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     let to_stdout = args.output == "-";
     check_jobs(args, &jobs, to_stdout)?;
     let (mut renderer, first) =
-        start_renderer(context_desc(args), (&jobs[0], args.asset_root.as_deref()))?;
+        start_renderer(context_desc(args), (&jobs[0], &args.load_options()))?;
     let mut first = Some(first);
     let batch = Batch {
         args,
@@ -289,7 +302,7 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     for (n, job) in jobs.iter().enumerate() {
         let scene = match first.take() {
             Some(scene) => scene,
-            None => job.timed_load(args.asset_root.as_deref())?,
+            None => job.timed_load(&args.load_options())?,
         };
         let (path, render_ms) = batch.render_job(&mut renderer, job, n, &scene)?;
         if let Some(p) = &progress {
@@ -355,16 +368,16 @@ fn context_desc(args: &RenderArgs) -> ContextDesc {
     desc
 }
 
-/// Creates the Vulkan context and the renderer while `first` loads (its external files from
-/// inside `asset_root`) on another thread; returns both.
+/// Creates the Vulkan context and the renderer while `first` loads (with `options`) on
+/// another thread; returns both.
 fn start_renderer(
     desc: ContextDesc,
-    (first, asset_root): (&Job, Option<&Path>),
+    (first, options): (&Job, &LoadOptions),
 ) -> Result<(Renderer, RenderScene), Failure> {
     // The first scene loads (its images decode on the other cores) while the Vulkan context
     // and the renderer are created: both take tens of milliseconds.
     let (renderer, first) = std::thread::scope(|scope| {
-        let loader = scope.spawn(|| first.timed_load(asset_root));
+        let loader = scope.spawn(|| first.timed_load(options));
         let ctx_start = Instant::now();
         let renderer = Context::new(desc).map_err(Failure::from).and_then(|ctx| {
             tracing::debug!("Vulkan context created in {:.1} ms", ms_since(ctx_start));

@@ -336,7 +336,7 @@ fn load(scene: &str, asset_root: Option<&Path>) -> Result<RenderScene, Failure> 
             Some("gltf" | "glb")
         );
     Ok(if is_file {
-        ashlight::load_scene_with(path, &crate::render::load_options(asset_root))?
+        ashlight::load_scene_with(path, &crate::render::load_options(asset_root, None))?
     } else {
         builtin::load(scene)?
     })

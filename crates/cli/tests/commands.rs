@@ -287,3 +287,53 @@ fn inspect_json_reports_every_extension_as_used_required_and_implemented() {
         (true.into(), false.into(), false.into())
     );
 }
+
+#[test]
+fn variant_draws_a_files_material_variant_and_an_unknown_one_exits_4_listing_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scene/tests/corpus/valid_material_variants.gltf");
+    // Pixels that are mostly red, green and blue in a render of `variant`.
+    let colours = |variant: Option<&str>| {
+        let png = dir.path().join("v.png");
+        let mut cmd = ashlight();
+        cmd.arg("render")
+            .arg(&file)
+            .args(["--size", "32x32", "--tonemap", "none", "-o"])
+            .arg(&png);
+        if let Some(v) = variant {
+            cmd.args(["--variant", v]);
+        }
+        assert_success(&cmd.output().unwrap());
+        let (_, _, rgba) = read_png(&png);
+        let count = |c: usize| {
+            rgba.chunks(4)
+                .filter(|p| p[c] > 90 && (0..3).all(|o| o == c || p[o] < 30))
+                .count()
+        };
+        [count(0), count(1), count(2)]
+    };
+    let [r, g, b] = colours(None);
+    assert!(
+        r > 50 && g == 0 && b == 0,
+        "default: red {r}, green {g}, blue {b}"
+    );
+    let [r, g, b] = colours(Some("sky"));
+    assert!(
+        b > 50 && r == 0 && g == 0,
+        "sky: red {r}, green {g}, blue {b}"
+    );
+    let out = ashlight()
+        .arg("render")
+        .arg(&file)
+        .args(["--variant", "mud", "-o"])
+        .arg(dir.path().join("m.png"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(4), "{stderr}");
+    assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("grass, sky"), "{stderr}");
+    let inspect = ashlight().arg("inspect").arg(&file).output().unwrap();
+    assert!(String::from_utf8_lossy(&inspect.stdout).contains("material variants: grass, sky"));
+}

@@ -157,6 +157,14 @@ pub struct GpuMaterial {
     pub mirror: [f32; 3],
     /// Bump-map height scale.
     pub height_scale: f32,
+    /// 1 for `KHR_materials_unlit`: the base colour as it is, no lighting.
+    pub unlit: u32,
+    /// Unused, to the struct's 16-byte alignment.
+    pub padding_0: u32,
+    /// Unused.
+    pub padding_1: u32,
+    /// Unused.
+    pub padding_2: u32,
 }
 
 /// `Draw` in frame.wgsl.
@@ -295,6 +303,10 @@ mod tests {
                 uv_transform,
                 mirror,
                 height_scale,
+                unlit,
+                padding_0,
+                padding_1,
+                padding_2,
             ]
         );
         assert_mirrors!(

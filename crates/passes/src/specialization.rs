@@ -66,6 +66,7 @@ pub(crate) struct MaterialConstants {
     alpha_mode: u32,
     vertex_colors: bool,
     schlick: bool,
+    unlit: bool,
 }
 
 impl MaterialConstants {
@@ -90,6 +91,7 @@ impl MaterialConstants {
             alpha_mode: material.alpha_mode,
             vertex_colors: material.vertex_colors != 0,
             schlick: material.schlick_fresnel > 0.5,
+            unlit: material.unlit != 0,
         }
     }
 }
@@ -114,7 +116,7 @@ impl ForwardConstants {
     }
 
     /// The `override` names of specialization.wgsl with their values.
-    pub(crate) fn values(&self) -> [(&'static str, f64); 13] {
+    pub(crate) fn values(&self) -> [(&'static str, f64); 14] {
         let (f, m) = (&self.frame, &self.material);
         [
             ("LIGHTING_MODEL", f.model as f64),
@@ -129,6 +131,7 @@ impl ForwardConstants {
             ("MATERIAL_TEXCOORD1", m.texcoord1 as f64),
             ("MATERIAL_ALPHA_MODE", m.alpha_mode as f64),
             ("MATERIAL_VERTEX_COLORS", bool_value(m.vertex_colors)),
+            ("MATERIAL_UNLIT", bool_value(m.unlit)),
             ("MATERIAL_SCHLICK", bool_value(m.schlick)),
         ]
     }

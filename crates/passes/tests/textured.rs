@@ -434,3 +434,40 @@ fn vertex_colours_multiply_the_base_colour() {
         }
     });
 }
+
+#[test]
+fn unlit_materials_show_their_base_colour_under_any_light_in_every_model() {
+    with_clean_context(|ctx| {
+        let tex = texture(1, 1, vec![255, 128, 64, 255], ColorSpace::Srgb, true);
+        let plane = procedural::plane(2.0, 2.0, 1);
+        let mut m = unlit_textured(0);
+        m.unlit = true;
+        m.base_color_factor = Vec4::new(0.5, 1.0, 1.0, 1.0);
+        m.phong.emissive = Vec3::ZERO;
+        let objects = [object(&plane, &m)];
+        let want = [0.5, srgb_to_linear(128), srgb_to_linear(64)];
+        for model in [
+            ShadingModel::Phong,
+            ShadingModel::CookTorrance,
+            ShadingModel::Gltf,
+        ] {
+            let mut s = settings();
+            s.model = model;
+            s.global_ambient = Vec3::splat(0.3);
+            let r = render_lit_from_above(
+                ctx,
+                &objects,
+                std::slice::from_ref(&tex),
+                &sun(Vec3::NEG_Y),
+                &s,
+            );
+            let c = r.hdr_at(32, 32);
+            for i in 0..3 {
+                assert!(
+                    (c[i] - want[i]).abs() < 4e-3,
+                    "{model:?}: {c:?}, want {want:?}"
+                );
+            }
+        }
+    });
+}

@@ -275,6 +275,17 @@ pub enum SceneError {
         reason: String,
     },
 
+    /// `LoadOptions::variant` names a material variant the file does not define.
+    #[error("{file}: no material variant {variant:?} (the file has: {available})")]
+    NoSuchVariant {
+        /// The file.
+        file: PathBuf,
+        /// The name asked for.
+        variant: String,
+        /// The file's variants, comma separated (or "none").
+        available: String,
+    },
+
     /// The importer (or a library it calls) panicked on this file: a bug, reported as a
     /// refusal of the file rather than a crash.
     #[error("{file}: the importer failed on this file ({message}); this is a bug in ashlight")]
@@ -321,6 +332,7 @@ impl SceneError {
             SceneError::ImageDecode { .. } => "ImageDecode",
             SceneError::BadHierarchy { .. } => "BadHierarchy",
             SceneError::BadMaterialOverride { .. } => "BadMaterialOverride",
+            SceneError::NoSuchVariant { .. } => "NoSuchVariant",
             SceneError::ImporterPanic { .. } => "ImporterPanic",
             SceneError::BadPatchData { .. } => "BadPatchData",
         }

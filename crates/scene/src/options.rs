@@ -34,6 +34,9 @@ pub struct LoadOptions {
     /// default): the glTF file's own folder. Widen it for models that keep their textures
     /// beside, not below, the file.
     pub asset_root: Option<std::path::PathBuf>,
+    /// The material variant (`KHR_materials_variants`) to draw, by name; `None`: every
+    /// primitive's default material. A name the file does not define is an error.
+    pub variant: Option<String>,
 }
 
 impl Default for LoadOptions {
@@ -48,6 +51,7 @@ impl Default for LoadOptions {
             max_image_bytes: 1 << 30,
             max_accessor_elements: 1 << 26,
             asset_root: None,
+            variant: None,
         }
     }
 }

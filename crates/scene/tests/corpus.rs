@@ -239,6 +239,23 @@ fn every_valid_file_loads_as_the_specification_says() {
     assert_eq!(lifted, [1.5, 2.0]);
     let drawn: Vec<Option<usize>> = s.nodes.iter().map(|n| n.mesh).collect();
     assert_eq!(drawn, [Some(0), Some(1)]);
+    // KHR_materials_variants: the default material, or the one a named variant maps.
+    let file = corpus().join("valid_material_variants.gltf");
+    let with = |variant: Option<&str>| {
+        let options = LoadOptions {
+            variant: variant.map(str::to_owned),
+            ..LoadOptions::default()
+        };
+        Scene::load(&file, &options)
+            .map(|s| (s.variants.clone(), s.meshes[0].primitives[0].material))
+    };
+    let names = vec!["grass".to_owned(), "sky".to_owned()];
+    assert_eq!(with(None).unwrap(), (names.clone(), Some(0)));
+    assert_eq!(with(Some("grass")).unwrap(), (names.clone(), Some(1)));
+    assert_eq!(with(Some("sky")).unwrap(), (names, Some(2)));
+    let e = with(Some("mud")).unwrap_err();
+    assert_eq!(e.kind(), "NoSuchVariant");
+    assert!(e.to_string().contains("grass, sky"), "{e}");
     let points = load("valid_points_only.gltf");
     assert!(points.draws().all(|d| !d.primitive.topology.is_triangles()));
 }

@@ -131,7 +131,7 @@ fn load_primitive(
     let mut out = Primitive {
         positions,
         topology: topology(prim.mode()),
-        material: prim.material().index(),
+        material: primitive_material(prim, ctx.variant),
         ..Primitive::default()
     };
     let ignored = load_attributes(&site, prim, reader, &mut out)?;
@@ -144,6 +144,14 @@ fn load_primitive(
     finish_normals(&mut out, ctx);
     out.bounds = Aabb::from_points(&out.positions);
     Ok(out)
+}
+
+/// The material `prim` is drawn with: the one its `KHR_materials_variants` mappings give
+/// `variant`, else its own.
+fn primitive_material(prim: &gltf::Primitive, variant: Option<u32>) -> Option<usize> {
+    variant
+        .and_then(|v| prim.mappings().find(|m| m.variants().contains(&v)))
+        .map_or(prim.material().index(), |m| m.material().index())
 }
 
 /// Reads the primitive's (required) `POSITION`s and checks they are all finite.

@@ -31,6 +31,8 @@ pub(crate) struct Ctx {
     pub base_dir: Option<PathBuf>,
     pub options: LoadOptions,
     pub warnings: Vec<String>,
+    /// The index of the material variant to draw (`LoadOptions::variant`), if any.
+    pub variant: Option<u32>,
     /// Per glTF texture: it has no `source` (an extension such as `KHR_texture_basisu`
     /// supplies its image), so materials draw without it.
     pub sourceless_textures: Vec<bool>,
@@ -91,25 +93,16 @@ fn import(
         base_dir,
         options: options.clone(),
         warnings: Vec::new(),
+        variant: None,
         sourceless_textures: Vec::new(),
     };
     let parts = container::split(bytes, &ctx.file, expect_glb)?;
-    let mut root = parse_root(parts.json).map_err(|source| SceneError::Json {
-        file: ctx.file.clone(),
-        source,
-    })?;
-    // ashlight decides which required extensions it supports (the `gltf` crate's own list
-    // lacks KHR_mesh_quantization), so they are checked here and hidden from its validation.
-    let extensions_required = std::mem::take(&mut root.extensions_required);
-    extensions::check_required(&extensions_required, &ctx)?;
-    precheck(&root, &ctx)?;
-    validate(&root, &ctx)?;
-    ctx.sourceless_textures = root
-        .textures
-        .iter()
-        .map(|t| t.source.value() >= root.images.len())
-        .collect();
-    let doc = gltf::Document::from_json_without_validation(root);
+    let (doc, extensions_required) = document(parts.json, &mut ctx)?;
+    let variants: Vec<String> = doc
+        .variants()
+        .map(|v| v.map(|v| v.name().to_owned()).collect())
+        .unwrap_or_default();
+    ctx.variant = chosen_variant(&variants, &ctx)?;
     let extensions_used: Vec<String> = doc.extensions_used().map(str::to_owned).collect();
     extensions::warn_unsupported_used(&extensions_used, &mut ctx);
 
@@ -130,6 +123,7 @@ fn import(
         base_dir: ctx.base_dir.clone(),
         options: ctx.options.clone(),
         warnings: Vec::new(),
+        variant: None,
         sourceless_textures: Vec::new(),
     };
     let load_images = || images::load_images(&doc, &buffers, &image_ctx);
@@ -188,6 +182,7 @@ fn import(
         skins,
         animations,
         bounds: Default::default(),
+        variants,
         extensions_used,
         extensions_required,
         warnings: ctx.warnings,
@@ -299,6 +294,49 @@ fn image_problems(root: &gltf::json::Root) -> Vec<String> {
         }
     }
     problems
+}
+
+/// The glTF document of `json`, checked (required extensions, what the `gltf` crate would
+/// unwrap, its validation as the specification allows), and its required extensions.
+fn document(json: &[u8], ctx: &mut Ctx) -> Result<(gltf::Document, Vec<String>), SceneError> {
+    let mut root = parse_root(json).map_err(|source| SceneError::Json {
+        file: ctx.file.clone(),
+        source,
+    })?;
+    // ashlight decides which required extensions it supports (the `gltf` crate's own list
+    // lacks KHR_mesh_quantization), so they are checked here and hidden from its validation.
+    let extensions_required = std::mem::take(&mut root.extensions_required);
+    extensions::check_required(&extensions_required, ctx)?;
+    precheck(&root, ctx)?;
+    validate(&root, ctx)?;
+    ctx.sourceless_textures = root
+        .textures
+        .iter()
+        .map(|t| t.source.value() >= root.images.len())
+        .collect();
+    Ok((
+        gltf::Document::from_json_without_validation(root),
+        extensions_required,
+    ))
+}
+
+/// The index among `variants` of the variant `LoadOptions::variant` names.
+fn chosen_variant(variants: &[String], ctx: &Ctx) -> Result<Option<u32>, SceneError> {
+    let Some(name) = &ctx.options.variant else {
+        return Ok(None);
+    };
+    match variants.iter().position(|v| v == name) {
+        Some(i) => Ok(Some(i as u32)),
+        None => Err(SceneError::NoSuchVariant {
+            file: ctx.file.clone(),
+            variant: name.clone(),
+            available: if variants.is_empty() {
+                "none".into()
+            } else {
+                variants.join(", ")
+            },
+        }),
+    }
 }
 
 /// The glTF JSON. JSON does not tell integers from floats: a file may write an index or a

@@ -87,6 +87,9 @@ pub struct Scene {
     pub animations: Vec<Animation>,
     /// World-space bounds of everything drawn in the chosen scene.
     pub bounds: Aabb,
+    /// The names of the file's material variants (`KHR_materials_variants`), in order;
+    /// `LoadOptions::variant` picks one.
+    pub variants: Vec<String>,
     /// The file's `extensionsUsed`.
     pub extensions_used: Vec<String>,
     /// The file's `extensionsRequired`.

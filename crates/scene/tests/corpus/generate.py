@@ -268,3 +268,14 @@ d["meshes"][0]["weights"] = [0.5]
 d["nodes"] = [{"mesh": 0}, {"mesh": 0, "weights": [1.0], "translation": [2, 0, 0]}]
 d["scenes"] = [{"nodes": [0, 1]}]
 write("valid_morph_targets.gltf", d)
+
+# KHR_materials_variants: the triangle is red by default, green in "grass", blue in "sky".
+d = base()
+d["extensionsUsed"] = ["KHR_materials_variants"]
+d["extensions"] = {"KHR_materials_variants": {"variants": [{"name": "grass"}, {"name": "sky"}]}}
+d["materials"] = [{"pbrMetallicRoughness": {"baseColorFactor": c + [1]}, "extensions": {"KHR_materials_unlit": {}}} for c in ([1, 0, 0], [0, 1, 0], [0, 0, 1])]
+d["extensionsUsed"].append("KHR_materials_unlit")
+d["meshes"][0]["primitives"][0]["material"] = 0
+d["meshes"][0]["primitives"][0]["extensions"] = {"KHR_materials_variants": {"mappings": [
+    {"material": 1, "variants": [0]}, {"material": 2, "variants": [1]}]}}
+write("valid_material_variants.gltf", d)
