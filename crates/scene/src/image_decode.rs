@@ -96,7 +96,7 @@ fn decode_other(bytes: &[u8], limits: DecodeLimits) -> Result<Rgba8, String> {
         .with_guessed_format()
         .map_err(|e| e.to_string())?;
     if reader.format().is_none() {
-        return Err("not a PNG or JPEG image".into());
+        return Err("not a PNG, JPEG or WebP image".into());
     }
     reader.limits(image_limits);
     let rgba = reader.decode().map_err(|e| e.to_string())?.into_rgba8();
@@ -264,7 +264,7 @@ mod tests {
         assert!(decode_rgba8(b"GIF89a....", LIMITS).is_err());
         assert_eq!(
             decode_rgba8(b"????", LIMITS).unwrap_err(),
-            "not a PNG or JPEG image"
+            "not a PNG, JPEG or WebP image"
         );
     }
 }

@@ -127,12 +127,7 @@ fn make_ref(
     material: usize,
     ctx: &mut Ctx,
 ) -> Option<TextureRef> {
-    if ctx
-        .sourceless_textures
-        .get(texture)
-        .copied()
-        .unwrap_or(false)
-    {
+    if ctx.texture_images.get(texture).is_some_and(Option::is_none) {
         ctx.warn(format!(
             "material {material}: texture {texture} has no source ashlight can decode (an \
              extension supplies its image); drawn without it"

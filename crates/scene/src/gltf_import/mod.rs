@@ -33,9 +33,10 @@ pub(crate) struct Ctx {
     pub warnings: Vec<String>,
     /// The index of the material variant to draw (`LoadOptions::variant`), if any.
     pub variant: Option<u32>,
-    /// Per glTF texture: it has no `source` (an extension such as `KHR_texture_basisu`
-    /// supplies its image), so materials draw without it.
-    pub sourceless_textures: Vec<bool>,
+    /// Per glTF texture, the image it samples: `EXT_texture_webp`'s source where given,
+    /// else `source`; `None` where neither names an image (an extension ashlight does not
+    /// implement, such as `KHR_texture_basisu`, supplies it), so materials draw without it.
+    pub texture_images: Vec<Option<usize>>,
 }
 
 impl Ctx {
@@ -94,7 +95,7 @@ fn import(
         options: options.clone(),
         warnings: Vec::new(),
         variant: None,
-        sourceless_textures: Vec::new(),
+        texture_images: Vec::new(),
     };
     let parts = container::split(bytes, &ctx.file, expect_glb)?;
     let (doc, extensions_required) = document(parts.json, &mut ctx)?;
@@ -124,7 +125,7 @@ fn import(
         options: ctx.options.clone(),
         warnings: Vec::new(),
         variant: None,
-        sourceless_textures: Vec::new(),
+        texture_images: Vec::new(),
     };
     let load_images = || images::load_images(&doc, &buffers, &image_ctx);
     let load_meshes = |ctx: &mut Ctx| -> Result<_, SceneError> {
@@ -148,13 +149,12 @@ fn import(
         .textures()
         .map(|t| {
             let color_space = usage[t.index()].unwrap_or(ColorSpace::Linear);
-            if ctx.sourceless_textures[t.index()] {
+            let Some(image_index) = ctx.texture_images[t.index()] else {
                 // No material samples it (materials.rs drops the references); a
                 // placeholder keeps the texture indices.
                 let name = t.name().unwrap_or("texture without a source");
                 return Texture::from_rgba8(name, (1, 1), vec![255; 4], color_space);
-            }
-            let image_index = t.source().index();
+            };
             Texture {
                 name: t.name().map(str::to_owned),
                 image_index,
@@ -309,15 +309,31 @@ fn document(json: &[u8], ctx: &mut Ctx) -> Result<(gltf::Document, Vec<String>),
     extensions::check_required(&extensions_required, ctx)?;
     precheck(&root, ctx)?;
     validate(&root, ctx)?;
-    ctx.sourceless_textures = root
+    ctx.texture_images = root
         .textures
         .iter()
-        .map(|t| t.source.value() >= root.images.len())
+        .map(|t| texture_image(t, root.images.len()))
         .collect();
     Ok((
         gltf::Document::from_json_without_validation(root),
         extensions_required,
     ))
+}
+
+/// The image texture `t` samples among `images` images: its `EXT_texture_webp` source
+/// (preferred, as the Khronos Sample Viewer does) or its `source`, where in range.
+fn texture_image(t: &gltf::json::Texture, images: usize) -> Option<usize> {
+    let webp = t
+        .extensions
+        .as_ref()
+        .and_then(|e| e.others.get("EXT_texture_webp"))
+        .and_then(|w| w.get("source"))
+        .and_then(serde_json::Value::as_u64)
+        .and_then(|i| usize::try_from(i).ok());
+    [webp, Some(t.source.value())]
+        .into_iter()
+        .flatten()
+        .find(|&i| i < images)
 }
 
 /// The index among `variants` of the variant `LoadOptions::variant` names.

@@ -232,8 +232,8 @@ d["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 2
 d["accessors"][2]["type"] = "VEC2"
 write("valid_viewless_accessor.gltf", d)
 d = textured({"uri": "data:image/png;base64," + base64.b64encode(png(1, 1, bytes([200, 100, 50, 255]))).decode()})
-d["textures"] = [{"extensions": {"EXT_texture_webp": {"source": 0}}}]
-d["extensionsUsed"] = ["EXT_texture_webp"]
+d["textures"] = [{"extensions": {"KHR_texture_basisu": {"source": 0}}}]
+d["extensionsUsed"] = ["KHR_texture_basisu"]
 write("valid_sourceless_texture.gltf", d)
 d = base()
 with open("valid_integral_floats.gltf", "w") as f:
