@@ -3,11 +3,7 @@
 
 #include "frame.wgsl"
 
-struct DrawPush {
-    draw: u32,
-}
-
-var<immediate> push: DrawPush;
+#include "draw_push.wgsl"
 
 struct Varyings {
     @builtin(position) clip: vec4<f32>,

@@ -3,11 +3,7 @@
 
 #include "frame.wgsl"
 
-struct DrawPush {
-    draw: u32,
-}
-
-var<immediate> push: DrawPush;
+#include "draw_push.wgsl"
 
 @vertex
 fn vs_main(@location(0) position: vec3<f32>) -> @builtin(position) vec4<f32> {

@@ -9,11 +9,7 @@
 #include "material_textures.wgsl"
 #include "surface.wgsl"
 
-struct DrawPush {
-    draw: u32,
-}
-
-var<immediate> push: DrawPush;
+#include "draw_push.wgsl"
 
 
 struct FragmentVaryings {

@@ -3,7 +3,7 @@
 
 mod support;
 
-use support::{ashlight, assert_success, assets, read_exr, read_png};
+use support::{ashlight, assert_exit, assert_success, assets, read_exr, read_png};
 
 #[test]
 fn devices_lists_llvmpipe_as_chosen() {
@@ -349,14 +349,14 @@ fn several_inputs_share_a_device_and_fill_the_template() {
     assert_success(&out);
     assert!(dir.path().join("n0.png").exists() && dir.path().join("n1.png").exists());
     // Without a template, several inputs are a usage error.
-    let out = ashlight()
-        .arg("render")
-        .arg(assets().join("Box/Box.glb"))
-        .arg(assets().join("sphere/sphere.gltf"))
-        .args(["-o", "x.png"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
+    assert_exit(
+        ashlight()
+            .arg("render")
+            .arg(assets().join("Box/Box.glb"))
+            .arg(assets().join("sphere/sphere.gltf"))
+            .args(["-o", "x.png"]),
+        2,
+    );
 }
 
 #[test]

@@ -4,7 +4,7 @@
 
 mod support;
 
-use support::{ashlight, assert_success, assets, read_png};
+use support::{ashlight, assert_exit, assert_success, assets, read_png};
 
 #[test]
 fn inspect_reports_counts_without_rendering() {
@@ -58,11 +58,7 @@ fn bad_input_exits_4_with_one_line_and_leaves_no_output() {
         .to_string_lossy()
         .contains("tmp")));
 
-    let missing = ashlight()
-        .args(["render", "no-such-file.glb"])
-        .output()
-        .unwrap();
-    assert_eq!(missing.status.code(), Some(4));
+    assert_exit(ashlight().args(["render", "no-such-file.glb"]), 4);
 }
 
 #[test]

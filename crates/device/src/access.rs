@@ -250,6 +250,16 @@ impl Access {
     }
 }
 
+/// What a barrier after `before` makes available: its writes. A read before a write needs
+/// an execution dependency only (write-after-read).
+fn available(before: Access) -> vk::AccessFlags2 {
+    if before.is_write() {
+        before.info().access
+    } else {
+        vk::AccessFlags2::NONE
+    }
+}
+
 /// A barrier between two accesses of one image subresource range, or `None` when the second
 /// access can follow the first without one (read after read in the same layout).
 pub fn image_barrier(
@@ -266,13 +276,7 @@ pub fn image_barrier(
     Some(
         vk::ImageMemoryBarrier2::default()
             .src_stage_mask(b.stages)
-            // Only writes need making available; a read before a write needs an execution
-            // dependency only (write-after-read).
-            .src_access_mask(if before.is_write() {
-                b.access
-            } else {
-                vk::AccessFlags2::NONE
-            })
+            .src_access_mask(available(before))
             .dst_stage_mask(a.stages)
             .dst_access_mask(a.access)
             .old_layout(b.layout)
@@ -298,11 +302,7 @@ pub fn buffer_barrier(
     Some(
         vk::BufferMemoryBarrier2::default()
             .src_stage_mask(b.stages)
-            .src_access_mask(if before.is_write() {
-                b.access
-            } else {
-                vk::AccessFlags2::NONE
-            })
+            .src_access_mask(available(before))
             .dst_stage_mask(a.stages)
             .dst_access_mask(a.access)
             .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)

@@ -22,6 +22,20 @@ pub fn assert_success(out: &std::process::Output) {
     );
 }
 
+/// Runs `cmd` and panics with its standard error unless it exited with `code`; returns its
+/// output.
+#[track_caller]
+pub fn assert_exit(cmd: &mut Command, code: i32) -> std::process::Output {
+    let out = cmd.output().expect("the command runs");
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
 pub fn assets() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/assets")
 }

@@ -33,6 +33,15 @@ fn eye() -> Viewer {
     }
 }
 
+/// A front-facing point at `position` with `normal`.
+fn front(position: DVec3, normal: DVec3) -> SurfacePoint {
+    SurfacePoint {
+        position,
+        normal,
+        front_facing: true,
+    }
+}
+
 fn origin_up(front_facing: bool, normal: DVec3) -> SurfacePoint {
     SurfacePoint {
         position: DVec3::ZERO,
@@ -145,11 +154,7 @@ fn l1() -> Light {
 
 #[test]
 fn s3_10_t2_two_lights_all_features_x_ph3() {
-    let p = SurfacePoint {
-        position: DVec3::new(0.5, 0.0, 0.0),
-        normal: DVec3::Z,
-        front_facing: true,
-    };
+    let p = front(DVec3::new(0.5, 0.0, 0.0), DVec3::Z);
     let s = l0_prime().sample(p.position).unwrap();
     close3(s.l, [-0.099504, 0.597022, 0.796030], SPEC_TOL);
     close(s.distance.unwrap(), 5.024938, SPEC_TOL);
@@ -184,11 +189,7 @@ fn s3_10_t2_two_lights_all_features_x_ph3() {
 
 #[test]
 fn s3_10_t3_spot_cut_off_applies_to_light_ambient_x_ph4() {
-    let p = SurfacePoint {
-        position: DVec3::new(3.0, 0.0, 0.0),
-        normal: DVec3::Z,
-        front_facing: true,
-    };
+    let p = front(DVec3::new(3.0, 0.0, 0.0), DVec3::Z);
     let s = l0_prime().sample(p.position).unwrap();
     close(-s.l.dot(l0_prime().spot.unwrap().axis), 0.857493, SPEC_TOL);
     close(s.spot, 0.0, 0.0);
@@ -250,11 +251,7 @@ fn s3_3_two_coloured_lights_diffuse_only() {
         Light::directional(-DVec3::new(1.0, 1.0, 0.0), DVec3::X).unwrap(),
         Light::directional(-DVec3::new(-1.0, 2.0, 0.0), DVec3::Z).unwrap(),
     ];
-    let p = SurfacePoint {
-        position: DVec3::ZERO,
-        normal: DVec3::Y,
-        front_facing: true,
-    };
+    let p = front(DVec3::ZERO, DVec3::Y);
     let i = shade(
         &p,
         &Viewer::view_space_infinite(),
@@ -349,11 +346,7 @@ fn s3_11_gouraud_vs_phong_x_gph() {
         },
     ];
     let mid = [0.5, 0.5, 0.0];
-    let mid_point = SurfacePoint {
-        position: DVec3::new(0.5, 0.0, 0.0),
-        normal: DVec3::new(0.5, 0.0, 0.5),
-        front_facing: true,
-    };
+    let mid_point = front(DVec3::new(0.5, 0.0, 0.0), DVec3::new(0.5, 0.0, 0.5));
     let tri = GouraudTriangle::evaluate(
         &verts,
         &viewer,

@@ -266,6 +266,11 @@ fn precheck(root: &gltf::json::Root, ctx: &Ctx) -> Result<(), SceneError> {
         }
     }
     problems.extend(image_problems(root));
+    refuse_if_any(problems, ctx)
+}
+
+/// `Ok` without `problems`, else the file refused as invalid with all of them.
+fn refuse_if_any(problems: Vec<String>, ctx: &Ctx) -> Result<(), SceneError> {
     if problems.is_empty() {
         Ok(())
     } else {
@@ -411,12 +416,5 @@ fn validate(root: &gltf::json::Root, ctx: &Ctx) -> Result<(), SceneError> {
             problems.push(format!("{path}: {error}"));
         }
     });
-    if problems.is_empty() {
-        Ok(())
-    } else {
-        Err(SceneError::Invalid {
-            file: ctx.file.clone(),
-            problems,
-        })
-    }
+    refuse_if_any(problems, ctx)
 }

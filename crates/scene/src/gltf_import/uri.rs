@@ -165,13 +165,18 @@ mod tests {
         (tmp, model)
     }
 
+    /// URIs relative to `model`, confined to it.
+    fn inside(model: &Path) -> UriBase<'_> {
+        UriBase {
+            dir: Some(model),
+            root: None,
+        }
+    }
+
     #[test]
     fn files_inside_the_models_folder_are_read() {
         let (_tmp, model) = scratch();
-        let base = UriBase {
-            dir: Some(&model),
-            root: None,
-        };
+        let base = inside(&model);
         assert_eq!(read_uri("textures/a%20b.bin", base).unwrap(), vec![1, 2]);
         assert_eq!(
             read_uri("textures/../textures/a b.bin", base).unwrap(),
@@ -182,10 +187,7 @@ mod tests {
     #[test]
     fn escapes_absolute_paths_and_symlinks_out_are_refused() {
         let (tmp, model) = scratch();
-        let base = UriBase {
-            dir: Some(&model),
-            root: None,
-        };
+        let base = inside(&model);
         let secret = tmp.path().join("secret.txt");
         let absolute = secret.to_string_lossy().into_owned();
         std::os::unix::fs::symlink(&secret, model.join("link.txt")).unwrap();
