@@ -156,8 +156,9 @@ struct Material {
     height_scale: f32,
     // 1 for KHR_materials_unlit: the base colour as it is, no lighting.
     unlit: u32,
+    // The glTF BRDF's dielectric F0, ((ior − 1)/(ior + 1))² (KHR_materials_ior; 0.04).
+    dielectric_f0: f32,
     // Unused, to the struct's 16-byte alignment (scalars: a uniform array's stride is 16).
-    padding_0: u32,
     padding_1: u32,
     padding_2: u32,
 }

@@ -139,7 +139,7 @@ fn shade(p: vec3<f32>, n: vec3<f32>, mat_in: Material, n_geom: vec3<f32>) -> Sha
             var scale = mat.specular_scale.rgb;
             if model == MODEL_GLTF {
                 let metallic = mat.metallic;
-                f0 = mix(vec3<f32>(0.04), mat.base_color.rgb, metallic);
+                f0 = mix(vec3<f32>(mat.dielectric_f0), mat.base_color.rgb, metallic);
                 c_diff = mat.base_color.rgb * (1.0 - metallic);
                 roughness = mat.roughness;
                 scale = vec3<f32>(1.0);

@@ -75,7 +75,7 @@ fn textured_material(mat_in: Material, surface: Surface) -> Material {
         mat.ct_diffuse = base * (1.0 - m);
         mat.ct_ambient = diffuse;
         let alpha = max(surface.roughness * surface.roughness, 1e-2);
-        let f0 = mix(vec3<f32>(0.04), base * surface.texture.rgb, m);
+        let f0 = mix(vec3<f32>(mat_in.dielectric_f0), base * surface.texture.rgb, m);
         mat.specular = f0;
         mat.shininess = 2.0 / (alpha * alpha) - 2.0;
         // Cook-Torrance: F0 → η per channel (IV.32), Beckmann m ≈ √2·α.

@@ -159,9 +159,9 @@ pub struct GpuMaterial {
     pub height_scale: f32,
     /// 1 for `KHR_materials_unlit`: the base colour as it is, no lighting.
     pub unlit: u32,
+    /// The glTF BRDF's dielectric F0, `((ior − 1)/(ior + 1))²` (`KHR_materials_ior`).
+    pub dielectric_f0: f32,
     /// Unused, to the struct's 16-byte alignment.
-    pub padding_0: u32,
-    /// Unused.
     pub padding_1: u32,
     /// Unused.
     pub padding_2: u32,
@@ -304,7 +304,7 @@ mod tests {
                 mirror,
                 height_scale,
                 unlit,
-                padding_0,
+                dielectric_f0,
                 padding_1,
                 padding_2,
             ]

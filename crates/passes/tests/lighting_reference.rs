@@ -105,17 +105,25 @@ fn cook_torrance_in_both_forms_at_two_roughnesses() {
         let mut s = setup(ct, vec![sun()]);
         s.plane = green_cook_torrance_plane(true);
         check("ct_schlick", ctx, &m, &s);
-        for (name, rough) in [("gltf_r0.3", 0.3), ("gltf_r0.7", 0.7)] {
+        for (name, rough, ior) in [
+            ("gltf_r0.3", 0.3, 1.5),
+            ("gltf_r0.7", 0.7, 1.5),
+            // KHR_materials_ior: a denser dielectric (F0 0.111) and an infinite one (F0 1).
+            ("gltf_ior2.0", 0.3, 2.0),
+            ("gltf_ior0", 0.5, 0.0),
+        ] {
             let g = TestMaterial::Gltf {
                 base: Vec3::new(0.8, 0.5, 0.3),
                 metallic: 0.5,
                 roughness: rough,
+                ior,
             };
             let mut s = setup(g, vec![bulb()]);
             s.plane = TestMaterial::Gltf {
                 base: Vec3::new(0.3, 0.5, 0.3),
                 metallic: 0.0,
                 roughness: 0.8,
+                ior: 1.5,
             };
             check(name, ctx, &m, &s);
         }
@@ -232,11 +240,13 @@ fn the_viewer_follows_the_projection_and_the_local_viewer_stays_an_option() {
             base: Vec3::new(0.9, 0.7, 0.4),
             metallic: 1.0,
             roughness: 0.3,
+            ior: 1.5,
         };
         let gltf_ground = TestMaterial::Gltf {
             base: Vec3::new(0.3, 0.5, 0.3),
             metallic: 0.0,
             roughness: 0.8,
+            ior: 1.5,
         };
         // Perspective: the viewer at the eye, for every model (the ground in the model too).
         for (name, material, ground) in [

@@ -29,6 +29,9 @@ pub struct MetallicRoughnessMaterial {
     pub roughness: f64,
     /// `emissiveFactor` (× `emissive_strength`), linear.
     pub emissive: DVec3,
+    /// The dielectric part's `F₀`, `((ior − 1)/(ior + 1))²` (`KHR_materials_ior`; 0.04 for
+    /// the default 1.5).
+    pub dielectric_f0: f64,
 }
 
 impl MetallicRoughnessMaterial {
@@ -52,7 +55,20 @@ impl MetallicRoughnessMaterial {
             metallic,
             roughness,
             emissive,
+            dielectric_f0: 0.04,
         })
+    }
+
+    /// The material with `KHR_materials_ior`'s index of refraction (`ior ≥ 1`, or 0 for
+    /// infinity).
+    pub fn with_ior(mut self, ior: f64) -> Result<Self, ReferenceError> {
+        if !(ior == 0.0 || ior >= 1.0) || !ior.is_finite() {
+            return Err(ReferenceError::InvalidMaterial(
+                "ior must be 0 or at least 1",
+            ));
+        }
+        self.dielectric_f0 = ((ior - 1.0) / (ior + 1.0)).powi(2);
+        Ok(self)
     }
 
     /// `α = max(roughness², 1e-3)`.
@@ -60,9 +76,9 @@ impl MetallicRoughnessMaterial {
         (self.roughness * self.roughness).max(MIN_ALPHA)
     }
 
-    /// `F₀ = lerp((0.04,0.04,0.04), baseColor, metallic)`.
+    /// `F₀ = lerp(dielectric F₀ (0.04 by default), baseColor, metallic)`.
     pub fn f0(&self) -> DVec3 {
-        DVec3::splat(0.04).lerp(self.base_color, self.metallic)
+        DVec3::splat(self.dielectric_f0).lerp(self.base_color, self.metallic)
     }
 
     /// `c_diff = lerp(baseColor, 0, metallic)`; also used as `ρ_a` (S3.8 mapping).

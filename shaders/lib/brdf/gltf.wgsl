@@ -1,4 +1,5 @@
-// The glTF 2.0 metallic-roughness BRDF (glTF 2.0 Appendix B): GGX D,
+// The glTF 2.0 metallic-roughness BRDF (glTF 2.0 Appendix B; the dielectric F0 from
+// KHR_materials_ior): GGX D,
 // height-correlated Smith visibility, Schlick F at v·h, Lambertian diffuse weighted by
 // 1 − F; times n·l.
 
@@ -26,7 +27,7 @@ fn gltf_brdf(mat: Material, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> Shaded 
     let alpha = max(mat.roughness * mat.roughness, 1e-3);
     let a2 = alpha * alpha;
     let base = mat.base_color.rgb;
-    let f0 = mix(vec3<f32>(0.04), base, metallic);
+    let f0 = mix(vec3<f32>(mat.dielectric_f0), base, metallic);
     let f = f0 + (vec3<f32>(1.0) - f0) * pow5(clamp(1.0 - dot(v, h), 0.0, 1.0));
     let c_diff = base * (1.0 - metallic);
     out.nonspec = (vec3<f32>(1.0) - f) * c_diff / PI * nl;

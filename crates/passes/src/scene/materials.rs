@@ -75,7 +75,7 @@ pub fn gpu_material(m: &Material, vertex_colours: bool) -> GpuMaterial {
         mirror: m.mirror.to_array(),
         height_scale: m.height_scale,
         unlit: u32::from(m.unlit),
-        padding_0: 0,
+        dielectric_f0: m.dielectric_f0(),
         padding_1: 0,
         padding_2: 0,
     }

@@ -40,6 +40,8 @@ pub enum TestMaterial {
         base: Vec3,
         metallic: f32,
         roughness: f32,
+        /// KHR_materials_ior (1.5: glTF's default F0 of 0.04).
+        ior: f32,
     },
 }
 
@@ -94,10 +96,12 @@ impl TestMaterial {
                 base,
                 metallic,
                 roughness,
+                ior,
             } => {
                 m.base_color_factor = base.extend(1.0);
                 m.metallic_factor = metallic;
                 m.roughness_factor = roughness;
+                m.ior = ior;
                 m.phong.emissive = EMISSIVE;
             }
         }
@@ -142,6 +146,7 @@ impl TestMaterial {
                 base,
                 metallic,
                 roughness,
+                ior,
             } => r::Material::MetallicRoughness(
                 r::MetallicRoughnessMaterial::new(
                     d(base),
@@ -149,6 +154,7 @@ impl TestMaterial {
                     roughness as f64,
                     d(EMISSIVE),
                 )
+                .and_then(|m| m.with_ior(ior as f64))
                 .unwrap(),
             ),
         }

@@ -10,6 +10,7 @@ pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_texture_transform",
     "KHR_materials_unlit",
     "KHR_materials_variants",
+    "KHR_materials_ior",
     "EXT_texture_webp",
     "KHR_mesh_quantization",
 ];

@@ -109,6 +109,10 @@ fn convert(
         alpha_mode,
         double_sided: m.double_sided(),
         unlit: m.unlit(),
+        ior: m
+            .ior()
+            .filter(|i| i.is_finite() && (*i == 0.0 || *i >= 1.0))
+            .unwrap_or(1.5),
         ..Material::default()
     };
     mat.derive_lighting_params();

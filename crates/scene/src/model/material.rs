@@ -196,6 +196,9 @@ pub struct Material {
     pub double_sided: bool,
     /// `KHR_materials_unlit`: shade with the base colour only.
     pub unlit: bool,
+    /// `KHR_materials_ior`: the index of refraction of the dielectric part (1.5 when absent;
+    /// 0 stands for infinity, as the extension says).
+    pub ior: f32,
     /// Phong parameters.
     pub phong: PhongParams,
     /// Cook-Torrance parameters.
@@ -231,6 +234,7 @@ impl Default for Material {
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
             unlit: false,
+            ior: 1.5,
             phong: PhongParams::default(),
             cook_torrance: CookTorranceParams::default(),
             height_texture: None,
@@ -248,6 +252,12 @@ impl Material {
         self.emissive_factor * self.emissive_strength
     }
 
+    /// The dielectric part's reflectance at normal incidence, `((ior − 1)/(ior + 1))²`:
+    /// 0.04 for the default 1.5, 1 for `ior = 0` (infinity).
+    pub fn dielectric_f0(&self) -> f32 {
+        ((self.ior - 1.0) / (self.ior + 1.0)).powi(2)
+    }
+
     /// Recomputes [`Material::phong`] and [`Material::cook_torrance`] from the glTF factors
     /// with the mapping documented at the crate root.
     pub fn derive_lighting_params(&mut self) {
@@ -256,7 +266,7 @@ impl Material {
         let roughness = self.roughness_factor.clamp(0.0, 1.0);
         let alpha = roughness * roughness;
         let diffuse = base * (1.0 - metallic);
-        let f0 = Vec3::splat(0.04).lerp(base, metallic);
+        let f0 = Vec3::splat(self.dielectric_f0()).lerp(base, metallic);
         let emissive = self.emission();
         self.phong = PhongParams {
             ambient: diffuse,
