@@ -1,4 +1,5 @@
-//! Material extensions read by the importer: `KHR_materials_ior`.
+//! Material extensions read by the importer: `KHR_materials_ior` and
+//! `KHR_materials_pbrSpecularGlossiness` (converted to metallic-roughness).
 
 use ashlight_scene::{LoadOptions, Scene};
 
@@ -35,5 +36,33 @@ fn the_index_of_refraction_sets_the_dielectric_f0() {
         (m.phong.specular.x - want).abs() < 1e-6,
         "{} vs {want}",
         m.phong.specular.x
+    );
+}
+
+#[test]
+fn specular_glossiness_materials_are_converted_to_metallic_roughness() {
+    let gold = with_material_extensions(
+        r#""KHR_materials_pbrSpecularGlossiness":{"diffuseFactor":[0,0,0,1],"specularFactor":[1.0,0.766,0.336],"glossinessFactor":0.8}"#,
+    );
+    let m = &gold.materials[0];
+    assert!(m.metallic_factor > 0.99, "{}", m.metallic_factor);
+    assert!((m.roughness_factor - 0.2).abs() < 1e-6);
+    assert!(
+        (m.base_color_factor.truncate() - glam::Vec3::new(1.0, 0.766, 0.336))
+            .abs()
+            .max_element()
+            < 2e-2
+    );
+    let plastic = with_material_extensions(
+        r#""KHR_materials_pbrSpecularGlossiness":{"diffuseFactor":[0.8,0.2,0.2,1],"specularFactor":[0.04,0.04,0.04],"glossinessFactor":0.5}"#,
+    );
+    let m = &plastic.materials[0];
+    assert!(m.metallic_factor < 1e-3, "{}", m.metallic_factor);
+    assert!((m.roughness_factor - 0.5).abs() < 1e-6);
+    assert!(
+        (m.base_color_factor.truncate() - glam::Vec3::new(0.8, 0.2, 0.2))
+            .abs()
+            .max_element()
+            < 1e-3
     );
 }

@@ -11,6 +11,7 @@ pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_materials_unlit",
     "KHR_materials_variants",
     "KHR_materials_ior",
+    "KHR_materials_pbrSpecularGlossiness",
     "EXT_texture_webp",
     "KHR_mesh_quantization",
 ];

@@ -66,8 +66,36 @@ fn convert(
             make_ref(i.texture().index(), i.tex_coord(), transform, index, ctx)
         })
     };
-    let base_color_texture = info_ref(pbr.base_color_texture(), ctx);
-    let metallic_roughness_texture = info_ref(pbr.metallic_roughness_texture(), ctx);
+    let spec_gloss = m.pbr_specular_glossiness();
+    let (base_color_texture, metallic_roughness_texture) = match &spec_gloss {
+        // Converted to metallic-roughness (spec_gloss.rs): the diffuse texture stands for
+        // the base colour's; the specular-glossiness texture has no per-texel conversion.
+        Some(sg) => {
+            if sg.specular_glossiness_texture().is_some() {
+                ctx.warn(format!(
+                    "material {index}: KHR_materials_pbrSpecularGlossiness's \
+                     specularGlossinessTexture is not converted; its factors are"
+                ));
+            }
+            (info_ref(sg.diffuse_texture(), ctx), None)
+        }
+        None => (
+            info_ref(pbr.base_color_texture(), ctx),
+            info_ref(pbr.metallic_roughness_texture(), ctx),
+        ),
+    };
+    let (base_color_factor, metallic_factor, roughness_factor) = match &spec_gloss {
+        Some(sg) => super::spec_gloss::to_metallic_roughness(
+            Vec4::from(sg.diffuse_factor()),
+            Vec3::from(sg.specular_factor()),
+            sg.glossiness_factor(),
+        ),
+        None => (
+            Vec4::from(pbr.base_color_factor()),
+            pbr.metallic_factor(),
+            pbr.roughness_factor(),
+        ),
+    };
     let emissive_texture = info_ref(m.emissive_texture(), ctx);
     let normal = m.normal_texture();
     let normal_texture = normal.as_ref().and_then(|n| {
@@ -94,10 +122,10 @@ fn convert(
     };
     let mut mat = Material {
         name: m.name().map(str::to_owned),
-        base_color_factor: Vec4::from(pbr.base_color_factor()),
+        base_color_factor,
         base_color_texture,
-        metallic_factor: pbr.metallic_factor(),
-        roughness_factor: pbr.roughness_factor(),
+        metallic_factor,
+        roughness_factor,
         metallic_roughness_texture,
         normal_texture,
         normal_scale: normal.as_ref().map_or(1.0, |n| n.scale()),

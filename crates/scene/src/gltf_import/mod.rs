@@ -16,6 +16,7 @@ mod materials;
 mod meshes;
 mod morph;
 mod nodes;
+mod spec_gloss;
 mod uri;
 
 use std::path::{Path, PathBuf};
