@@ -1,23 +1,35 @@
 #!/usr/bin/env bash
 # Installs what ashlight needs on Debian/Ubuntu when it is missing: the Vulkan loader,
-# Mesa's lavapipe (software Vulkan), the Khronos validation layers, and the tools the build
-# uses. Run as root (or with sudo). Safe to run again: it installs only what is missing.
+# Mesa's lavapipe (software Vulkan), the Khronos validation layers, the tools the build
+# uses, and what the render-test reports are checked with (xmllint for the JUnit XML,
+# headless Chromium for the HTML). Run as root (or with sudo). Safe to run again: it
+# installs only what is missing.
 set -euo pipefail
 
-packages=(libvulkan1 mesa-vulkan-drivers vulkan-validationlayers gcc g++)
+packages=(libvulkan1 mesa-vulkan-drivers vulkan-validationlayers gcc g++ libxml2-utils)
+
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+need_browser=1
+for b in chromium chromium-browser google-chrome; do
+    if command -v "$b" >/dev/null 2>&1; then need_browser=0; fi
+done
 
-if [ ${#missing[@]} -gt 0 ]; then
+if [ ${#missing[@]} -gt 0 ] || [ "$need_browser" -eq 1 ]; then
     if [ "$(id -u)" -ne 0 ]; then
+        [ "$need_browser" -eq 1 ] && missing+=(chromium)
         echo "tools/setup.sh: missing packages: ${missing[*]} — run this script as root (sudo)" >&2
         exit 1
     fi
-    echo "tools/setup.sh: installing ${missing[*]}"
     export DEBIAN_FRONTEND=noninteractive
     apt-get update -qq
+    if [ "$need_browser" -eq 1 ]; then
+        # Debian's package is chromium; Ubuntu's is chromium-browser.
+        if apt-cache show chromium >/dev/null 2>&1; then missing+=(chromium); else missing+=(chromium-browser); fi
+    fi
+    echo "tools/setup.sh: installing ${missing[*]}"
     apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 

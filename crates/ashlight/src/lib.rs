@@ -34,6 +34,7 @@ pub use renderer::embed;
 pub use renderer::{camera_meta, effective_settings, Renderer};
 
 pub use ashlight_device as device;
+pub use ashlight_passes::textures::CacheDir;
 pub use ashlight_passes::{MsaaShading, PhongMode, ShadingModel, Tonemap, Viewer};
 pub use ashlight_scene as scene;
 

@@ -5,7 +5,8 @@
 
 use ashlight::device::{Context, ContextDesc};
 use ashlight_testkit::suite::{
-    DriverRecord, Manifest, Outcome, Rgba8Image, RunConfig, Runner, TestCase,
+    judge, write_html_report, write_junit, DriverRecord, Manifest, Outcome, Rgba8Image, RunConfig,
+    Runner, TestCase,
 };
 use std::path::{Path, PathBuf};
 
@@ -62,6 +63,14 @@ fn every_test_in_the_manifest_matches_its_golden() {
         eprintln!("{line}");
     }
     eprintln!("suite wall time {:.2} s", report.elapsed.as_secs_f64());
+    // The reports a CI keeps: target/render-tests/{junit.xml,html/index.html}.
+    write_junit(&report, &out_dir("junit.xml")).unwrap_or_else(|e| panic!("{e}"));
+    let page = write_html_report(&report, &out_dir("html")).unwrap_or_else(|e| panic!("{e}"));
+    eprintln!(
+        "reports: {} and {}",
+        out_dir("junit.xml").display(),
+        page.display()
+    );
     assert_eq!(report.results.len(), manifest.tests.len());
     let failures: Vec<String> = report
         .results
@@ -147,15 +156,20 @@ fn assert_rejected(
     change(&mut scene);
     let (image, png) = runner.render(test, &scene).unwrap();
     let config = RunConfig::new(out_dir("must-fail"));
-    let (outcome, artifacts) = runner.judge(manifest, test, &image, &png, &config).unwrap();
-    match outcome {
+    let judged = judge(manifest, test, &image, &png, &config).unwrap();
+    match judged.outcome {
         Outcome::Failed {
             comparison: Some(c),
             ..
         } => {
             eprintln!("{name} with a changed material: {}", c.figures());
-            assert_eq!(artifacts.len(), 2, "the actual and FLIP images are written");
-            assert!(artifacts.iter().all(|p| p.exists()));
+            let written = [judged.actual, judged.difference];
+            assert!(
+                written
+                    .iter()
+                    .all(|p| p.as_ref().is_some_and(|p| p.exists())),
+                "the actual and FLIP images are written: {written:?}"
+            );
         }
         other => panic!("{name}: a changed material was not rejected: {other:?}"),
     }
@@ -189,9 +203,9 @@ fn a_missing_golden_fails_in_ci_is_reported_outside_and_bless_creates_it() {
     let mut runner = runner();
     let config = |ci, bless| RunConfig {
         out_dir: dir.path().join("out"),
-        filter: None,
         bless,
         ci,
+        ..RunConfig::new(dir.path().join("out"))
     };
 
     let in_ci = runner.run(&manifest, &config(true, false)).unwrap();

@@ -33,6 +33,14 @@ pub enum SuiteError {
         /// What went wrong.
         detail: String,
     },
+    /// A report could not be produced.
+    #[error("writing the {what}: {detail}")]
+    Report {
+        /// Which report.
+        what: &'static str,
+        /// What went wrong.
+        detail: String,
+    },
     /// The renderer could not be created or failed outside a test.
     #[error(transparent)]
     Render(#[from] ashlight::Error),

@@ -194,13 +194,9 @@ impl Parser<'_> {
                 }
                 Ok(SceneSource::Builtin(b.to_owned()))
             }
-            None => {
-                let file = self.dir.join(scene);
-                if !file.is_file() {
-                    return Err(format!("scene {}: no such file", file.display()));
-                }
-                Ok(SceneSource::File(file))
-            }
+            // A file that is missing or broken fails its test when it is loaded; the rest
+            // of the suite still runs.
+            None => Ok(SceneSource::File(self.dir.join(scene))),
         }
     }
 }
@@ -256,11 +252,22 @@ impl Manifest {
         })
     }
 
-    /// The tests whose names contain `filter` (all of them for `None`).
-    pub fn selected<'a>(&'a self, filter: Option<&'a str>) -> impl Iterator<Item = &'a TestCase> {
-        self.tests
-            .iter()
-            .filter(move |t| filter.is_none_or(|f| t.name.contains(f)))
+    /// The tests whose names contain `filter` — or equal it, when `exact` — (all of them
+    /// for `None`).
+    pub fn selected<'a>(
+        &'a self,
+        filter: Option<&'a str>,
+        exact: bool,
+    ) -> impl Iterator<Item = &'a TestCase> {
+        self.tests.iter().filter(move |t| {
+            filter.is_none_or(|f| {
+                if exact {
+                    t.name == f
+                } else {
+                    t.name.contains(f)
+                }
+            })
+        })
     }
 
     /// The golden image of `test`.
@@ -317,8 +324,9 @@ max_abs_diff = 4
         assert_eq!(t.line, 7, "the line of its [[test]] header");
         assert_eq!(m.tests[1].thresholds.max_abs_diff, Some(4));
         assert_eq!(m.golden_path(t), Path::new("suite/goldens/teapot.png"));
-        assert_eq!(m.selected(Some("tori")).count(), 1);
-        assert_eq!(m.selected(None).count(), 2);
+        assert_eq!(m.selected(Some("tori"), false).count(), 1);
+        assert_eq!(m.selected(Some("tor"), true).count(), 0);
+        assert_eq!(m.selected(None, false).count(), 2);
     }
 
     #[test]
@@ -339,9 +347,12 @@ max_abs_diff = 4
         let (_, msg) =
             message(parse("[[test]]\nname = \"a\"\nscene = \"builtin:nope\"\n").unwrap_err());
         assert!(msg.contains("nope"), "{msg}");
-        let (_, msg) =
-            message(parse("[[test]]\nname = \"a\"\nscene = \"missing.glb\"\n").unwrap_err());
-        assert!(msg.contains("no such file"), "{msg}");
+        let missing = parse("[[test]]\nname = \"a\"\nscene = \"missing.glb\"\n").unwrap();
+        assert_eq!(
+            missing.tests[0].scene,
+            SceneSource::File("suite/missing.glb".into()),
+            "a missing file fails its test when run, not the manifest"
+        );
         let (_, msg) = message(
             parse("[[test]]\nname = \"a\"\nscene = \"builtin:tori\"\npreset = \"p\"\n")
                 .unwrap_err(),

@@ -18,21 +18,29 @@
 //! ```
 
 mod compare;
+mod config;
 mod driver;
 mod error;
 mod flip;
+mod html;
 mod image;
+mod judge;
+mod junit;
 mod manifest;
 mod report;
 mod runner;
 mod settings;
 
 pub use compare::{compare, Comparison, Thresholds};
+pub use config::{ci_from_env, RunConfig};
 pub use driver::{DriverRecord, DRIVER_FILE};
 pub use error::SuiteError;
 pub use flip::{flip, FlipResult};
+pub use html::{html_page, write_html_report, HTML_FILE};
 pub use image::Rgba8Image;
+pub use judge::{judge, Judged};
+pub use junit::{junit_xml, write_junit};
 pub use manifest::{Manifest, SceneSource, TestCase, MAX_SIZE};
-pub use report::{Outcome, Report, TestResult};
-pub use runner::{ci_from_env, RunConfig, Runner};
+pub use report::{FailureKind, Outcome, Report, TestResult};
+pub use runner::Runner;
 pub use settings::Settings;

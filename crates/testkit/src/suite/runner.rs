@@ -1,96 +1,75 @@
-//! [`Runner`]: renders a manifest's tests with one [`Renderer`], compares each with its
-//! golden, blesses goldens, writes the actual and FLIP images of failures, and counts
-//! validation errors per test.
+//! [`Runner`]: renders a manifest's tests, compares each with its golden, blesses goldens,
+//! writes the actual and FLIP images of failures, and counts validation errors per test.
+//! With [`RunConfig::jobs`] above one, several renderers on the same device take tests from
+//! one queue (see [`super::judge`] for what a test's image is judged by).
 
-use super::compare::compare;
+use super::config::RunConfig;
 use super::driver::DriverRecord;
-use super::image::{encode_rgb_png, Rgba8Image};
+use super::image::Rgba8Image;
+use super::judge::{judge, Judged};
 use super::manifest::{Manifest, SceneSource, TestCase};
-use super::report::{Outcome, Report, TestResult};
+use super::report::{FailureKind, Outcome, Report, TestResult};
 use super::SuiteError;
 use ashlight::{RenderScene, Renderer};
-use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::collections::{BTreeMap, HashMap};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{mpsc, Arc, Mutex, PoisonError};
 use std::time::Instant;
 
-/// How to run a suite.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct RunConfig {
-    /// Where failing tests' actual and difference images go.
-    pub out_dir: PathBuf,
-    /// Only tests whose names contain this.
-    pub filter: Option<String>,
-    /// Rewrite goldens (and `DRIVER.txt`) instead of comparing.
-    pub bless: bool,
-    /// Running in CI: a missing golden is a failure.
-    pub ci: bool,
-}
+/// Scenes loaded once per runner, shared by its renderers.
+#[derive(Default)]
+struct SceneCache(Mutex<HashMap<SceneSource, Arc<RenderScene>>>);
 
-impl RunConfig {
-    /// Compare (no bless, no filter), writing failures under `out_dir`; in CI when the
-    /// environment has `CI=true` (or `CI=1`).
-    pub fn new(out_dir: impl Into<PathBuf>) -> Self {
-        Self {
-            out_dir: out_dir.into(),
-            filter: None,
-            bless: false,
-            ci: ci_from_env(),
+impl SceneCache {
+    /// The scene of `source`, loaded on first use. (Two renderers asking for the same new
+    /// scene at once may both load it; the first one stored is kept.)
+    fn get(&self, source: &SceneSource) -> ashlight::Result<Arc<RenderScene>> {
+        let cached = self.lock().get(source).cloned();
+        if let Some(scene) = cached {
+            return Ok(scene);
         }
+        let scene = Arc::new(match source {
+            SceneSource::Builtin(name) => ashlight::builtin::load(name)?,
+            SceneSource::File(path) => ashlight::load_scene(path)?,
+        });
+        Ok(self.lock().entry(source.clone()).or_insert(scene).clone())
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<SceneSource, Arc<RenderScene>>> {
+        self.0.lock().unwrap_or_else(PoisonError::into_inner)
     }
 }
 
-/// Whether `CI` says this is a CI run (`true`/`1`, any case).
-pub fn ci_from_env() -> bool {
-    std::env::var("CI").is_ok_and(|v| v.eq_ignore_ascii_case("true") || v == "1")
-}
-
-/// Runs suites; keeps one renderer and the scenes it has loaded.
+/// Runs suites; keeps its renderers and the scenes they have loaded.
 pub struct Runner {
-    renderer: Renderer,
-    scenes: HashMap<SceneSource, RenderScene>,
-}
-
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), SuiteError> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(SuiteError::io(dir))?;
-    }
-    ashlight::write_atomically(path, |f| std::io::Write::write_all(f, bytes))?;
-    Ok(())
+    /// The first renders every test of a one-job run; more are made on its context as
+    /// [`RunConfig::jobs`] asks, and kept for the next run.
+    renderers: Vec<Renderer>,
+    scenes: SceneCache,
 }
 
 impl Runner {
     /// A runner on `renderer`.
     pub fn new(renderer: Renderer) -> Self {
         Self {
-            renderer,
-            scenes: HashMap::new(),
+            renderers: vec![renderer],
+            scenes: SceneCache::default(),
         }
     }
 
-    /// The renderer.
+    /// The renderer (the first, when there are several).
     pub fn renderer(&self) -> &Renderer {
-        &self.renderer
+        &self.renderers[0]
     }
 
     /// The device and driver this runner renders with.
     pub fn driver(&self) -> DriverRecord {
-        DriverRecord::of(self.renderer.context().adapter())
-    }
-
-    fn cached_scene(&mut self, source: &SceneSource) -> ashlight::Result<&RenderScene> {
-        if !self.scenes.contains_key(source) {
-            let scene = match source {
-                SceneSource::Builtin(name) => ashlight::builtin::load(name)?,
-                SceneSource::File(path) => ashlight::load_scene(path)?,
-            };
-            self.scenes.insert(source.clone(), scene);
-        }
-        Ok(&self.scenes[source])
+        DriverRecord::of(self.renderer().context().adapter())
     }
 
     /// A copy of a test's scene, to change before [`Runner::render`].
     pub fn scene(&mut self, test: &TestCase) -> ashlight::Result<RenderScene> {
-        self.cached_scene(&test.scene).cloned()
+        Ok(self.scenes.get(&test.scene)?.as_ref().clone())
     }
 
     /// Renders `scene` with `test`'s options; returns the image and its PNG encoding.
@@ -99,170 +78,183 @@ impl Runner {
         test: &TestCase,
         scene: &RenderScene,
     ) -> ashlight::Result<(Rgba8Image, Vec<u8>)> {
-        let out = self
-            .renderer
-            .render(scene, &test.options, ashlight::Readback::Ldr8)?;
-        Ok((Rgba8Image::from_output(&out), out.encode_png()?))
+        render(&mut self.renderers[0], test, scene)
     }
 
-    fn render_cached(&mut self, test: &TestCase) -> ashlight::Result<(Rgba8Image, Vec<u8>)> {
-        self.cached_scene(&test.scene)?;
-        let scene = &self.scenes[&test.scene];
-        let out = self
-            .renderer
-            .render(scene, &test.options, ashlight::Readback::Ldr8)?;
-        Ok((Rgba8Image::from_output(&out), out.encode_png()?))
+    /// Makes sure there are `jobs` renderers. The extra ones share the first one's device,
+    /// queue and pipeline cache (which the first one loads and saves).
+    fn add_renderers(&mut self, jobs: usize) -> Result<(), SuiteError> {
+        let ctx = self.renderer().context().clone();
+        while self.renderers.len() < jobs {
+            let cache = ashlight::CacheDir::Disabled;
+            self.renderers
+                .push(Renderer::with_context_and_cache(ctx.clone(), &cache)?);
+        }
+        Ok(())
     }
 
-    /// Judges a rendered image of `test` against its golden (or blesses it), writing the
-    /// actual and FLIP images of a failure under `config.out_dir`.
-    pub fn judge(
+    /// The warning for goldens made on another driver (or without a record); none when
+    /// blessing.
+    fn driver_warning(
         &self,
         manifest: &Manifest,
-        test: &TestCase,
-        actual: &Rgba8Image,
-        png: &[u8],
-        config: &RunConfig,
-    ) -> Result<(Outcome, Vec<PathBuf>), SuiteError> {
-        let golden_path = manifest.golden_path(test);
-        if config.bless {
-            let changed = std::fs::read(&golden_path).map_or(true, |old| old != png);
-            if changed {
-                write_file(&golden_path, png)?;
-            }
-            return Ok((Outcome::Blessed { changed }, vec![]));
+        recorded: Option<&DriverRecord>,
+        bless: bool,
+    ) -> Option<String> {
+        let driver = self.driver();
+        match recorded {
+            _ if bless => None,
+            None => Some(format!(
+                "{} has no driver record; this run uses {driver}",
+                manifest.goldens_dir.display()
+            )),
+            Some(r) if *r != driver => Some(format!(
+                "the goldens were rendered on {r}; this run uses {driver} — differences may come from the driver"
+            )),
+            _ => None,
         }
-        let actual_path = config.out_dir.join(format!("{}.actual.png", test.name));
-        if !golden_path.exists() {
-            write_file(&actual_path, png)?;
-            let outcome = if config.ci {
-                Outcome::Failed {
-                    reason: format!(
-                        "no golden {} (CI=true: goldens are never created in CI)",
-                        golden_path.display()
-                    ),
-                    comparison: None,
-                }
-            } else {
-                Outcome::Missing
-            };
-            return Ok((outcome, vec![actual_path]));
-        }
-        let golden = Rgba8Image::read_png(&golden_path)?;
-        let Some(comparison) = compare(&golden, actual, test.thresholds) else {
-            write_file(&actual_path, png)?;
-            let reason = format!(
-                "the golden is {}x{}, the render {}x{}",
-                golden.width, golden.height, actual.width, actual.height
-            );
-            return Ok((
-                Outcome::Failed {
-                    reason,
-                    comparison: None,
-                },
-                vec![actual_path],
-            ));
-        };
-        if comparison.passed() {
-            return Ok((Outcome::Passed(comparison), vec![]));
-        }
-        let flip_path = config.out_dir.join(format!("{}.flip.png", test.name));
-        write_file(&actual_path, png)?;
-        let heat = encode_rgb_png(
-            comparison.flip.width,
-            comparison.flip.height,
-            &comparison.flip.heat,
-        )?;
-        write_file(&flip_path, &heat)?;
-        Ok((
-            Outcome::Failed {
-                reason: format!("over {}", comparison.violations().join(", ")),
-                comparison: Some(comparison),
-            },
-            vec![actual_path, flip_path],
-        ))
     }
 
-    /// Renders and judges one test; a render or validation error fails the test.
-    pub fn run_test(
-        &mut self,
-        manifest: &Manifest,
-        test: &TestCase,
-        config: &RunConfig,
-    ) -> Result<TestResult, SuiteError> {
-        let validation = self.renderer.context().validation();
-        let errors_before = validation.errors();
-        let start = Instant::now();
-        let rendered = self.render_cached(test);
-        let render_ms = start.elapsed().as_secs_f64() * 1e3;
-        let new_errors = validation.errors() - errors_before;
-        let (outcome, artifacts) = match rendered {
-            Err(e) => (
-                Outcome::Failed {
-                    reason: format!("render failed: {e}"),
-                    comparison: None,
-                },
-                vec![],
-            ),
-            Ok(_) if new_errors > 0 => (
-                Outcome::Failed {
-                    reason: format!("{new_errors} Vulkan validation error(s)"),
-                    comparison: None,
-                },
-                vec![],
-            ),
-            Ok((image, png)) => self.judge(manifest, test, &image, &png, config)?,
-        };
-        Ok(TestResult {
-            name: test.name.clone(),
-            outcome,
-            artifacts,
-            render_ms,
-        })
-    }
-
-    /// Runs the selected tests of `manifest`, calling `each` with every result as it comes.
+    /// Runs the selected tests of `manifest`, calling `each` with every result in manifest
+    /// order as soon as it and those before it are done.
     pub fn run_with(
         &mut self,
         manifest: &Manifest,
         config: &RunConfig,
-        mut each: impl FnMut(&TestResult),
+        each: impl FnMut(&TestResult),
     ) -> Result<Report, SuiteError> {
         let start = Instant::now();
         let driver = self.driver();
         let recorded = DriverRecord::read(&manifest.goldens_dir)?;
-        let driver_warning = match (&recorded, config.bless) {
-            (_, true) => None,
-            (None, false) => Some(format!(
-                "{} has no driver record; this run uses {driver}",
-                manifest.goldens_dir.display()
-            )),
-            (Some(r), false) if *r != driver => Some(format!(
-                "the goldens were rendered on {r}; this run uses {driver} — differences may come from the driver"
-            )),
-            _ => None,
-        };
-        let mut report = Report {
-            driver_warning,
-            ..Report::default()
-        };
-        for test in manifest.selected(config.filter.as_deref()) {
-            let result = self.run_test(manifest, test, config)?;
-            each(&result);
-            report.results.push(result);
-        }
-        if config.bless && !report.results.is_empty() && recorded.as_ref() != Some(&driver) {
+        let tests: Vec<&TestCase> = manifest
+            .selected(config.filter.as_deref(), config.exact)
+            .collect();
+        let jobs = config.jobs.clamp(1, tests.len().max(1));
+        self.add_renderers(jobs)?;
+        let results = self.run_tests(&tests, manifest, config, jobs, each)?;
+        if config.bless && !results.is_empty() && recorded.as_ref() != Some(&driver) {
             driver.write(&manifest.goldens_dir)?;
         }
-        let validation = self.renderer.context().validation();
-        report.validation_errors = validation.errors();
-        report.validation_messages = validation.messages();
-        report.elapsed = start.elapsed();
-        Ok(report)
+        let validation = self.renderer().context().validation();
+        Ok(Report {
+            manifest: manifest.path.clone(),
+            driver: driver.to_string(),
+            driver_warning: self.driver_warning(manifest, recorded.as_ref(), config.bless),
+            results,
+            validation_errors: validation.errors(),
+            validation_messages: validation.messages(),
+            elapsed: start.elapsed(),
+            jobs,
+        })
+    }
+
+    /// Runs `tests` on the first `jobs` renderers, one thread each, handing `each` the
+    /// results in order. The first error that stops a test stops the run.
+    fn run_tests(
+        &mut self,
+        tests: &[&TestCase],
+        manifest: &Manifest,
+        config: &RunConfig,
+        jobs: usize,
+        mut each: impl FnMut(&TestResult),
+    ) -> Result<Vec<TestResult>, SuiteError> {
+        let next = AtomicUsize::new(0);
+        let scenes = &self.scenes;
+        let (sender, receiver) = mpsc::channel();
+        std::thread::scope(|scope| {
+            for renderer in self.renderers.iter_mut().take(jobs) {
+                let (sender, next) = (sender.clone(), &next);
+                scope.spawn(move || loop {
+                    let index = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(test) = tests.get(index) else { break };
+                    let result = run_test(renderer, scenes, manifest, test, config);
+                    let stop = result.is_err();
+                    if sender.send((index, result)).is_err() || stop {
+                        break;
+                    }
+                });
+            }
+            drop(sender);
+            let mut done = BTreeMap::new();
+            let mut results = Vec::with_capacity(tests.len());
+            for (index, result) in receiver {
+                match result {
+                    Ok(result) => done.insert(index, result),
+                    Err(e) => {
+                        next.store(tests.len(), Ordering::Relaxed);
+                        return Err(e);
+                    }
+                };
+                while let Some(result) = done.remove(&results.len()) {
+                    each(&result);
+                    results.push(result);
+                }
+            }
+            Ok(results)
+        })
     }
 
     /// Runs the selected tests of `manifest`.
     pub fn run(&mut self, manifest: &Manifest, config: &RunConfig) -> Result<Report, SuiteError> {
         self.run_with(manifest, config, |_| {})
     }
+}
+
+/// Renders `scene` with `test`'s options on `renderer`.
+fn render(
+    renderer: &mut Renderer,
+    test: &TestCase,
+    scene: &RenderScene,
+) -> ashlight::Result<(Rgba8Image, Vec<u8>)> {
+    let out = renderer.render(scene, &test.options, ashlight::Readback::Ldr8)?;
+    Ok((Rgba8Image::from_output(&out), out.encode_png()?))
+}
+
+/// Renders and judges one test; a render or validation error fails the test. (With several
+/// jobs, a validation error is counted against the test that was rendering when it came,
+/// which may be a neighbour's.)
+fn run_test(
+    renderer: &mut Renderer,
+    scenes: &SceneCache,
+    manifest: &Manifest,
+    test: &TestCase,
+    config: &RunConfig,
+) -> Result<TestResult, SuiteError> {
+    let validation = renderer.context().validation();
+    let errors_before = validation.errors();
+    let start = Instant::now();
+    let rendered = scenes
+        .get(&test.scene)
+        .and_then(|scene| render(renderer, test, &scene));
+    let render_ms = start.elapsed().as_secs_f64() * 1e3;
+    let new_errors = validation.errors() - errors_before;
+    let failed = |kind, reason| Judged {
+        outcome: Outcome::Failed {
+            kind,
+            reason,
+            comparison: None,
+        },
+        actual: None,
+        difference: None,
+    };
+    let judge_start = Instant::now();
+    let judged = match rendered {
+        Err(e) => failed(FailureKind::RenderError, format!("render failed: {e}")),
+        Ok(_) if new_errors > 0 => failed(
+            FailureKind::ValidationError,
+            format!("{new_errors} Vulkan validation error(s)"),
+        ),
+        Ok((image, png)) => judge(manifest, test, &image, &png, config)?,
+    };
+    Ok(TestResult {
+        name: test.name.clone(),
+        outcome: judged.outcome,
+        scene: test.scene.to_string(),
+        golden: manifest.golden_path(test),
+        actual: judged.actual,
+        difference: judged.difference,
+        thresholds: test.thresholds,
+        render_ms,
+        judge_ms: judge_start.elapsed().as_secs_f64() * 1e3,
+    })
 }
