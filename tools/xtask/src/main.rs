@@ -1,14 +1,18 @@
 //! Developer tasks: `cargo run -p xtask -- bless [FILTER]` re-renders the render-test suite
 //! (`tests/render/manifest.toml`) with the same runner as its test and rewrites the goldens
 //! and `DRIVER.txt` for review in `git diff`; `cargo run -p xtask -- render-tests [FILTER]`
-//! compares without writing goldens.
+//! compares without writing goldens; `cargo run --release -p xtask -- suite-bench [JOBS...]`
+//! times a 100-test suite against the sum of its frames (see `suite_bench.rs`).
+
+mod suite_bench;
 
 use ashlight::device::{Context, ContextDesc};
 use ashlight_testkit::suite::{Manifest, RunConfig, Runner};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: cargo run -p xtask -- bless [FILTER] | render-tests [FILTER]";
+const USAGE: &str =
+    "usage: cargo run -p xtask -- bless [FILTER] | render-tests [FILTER] | suite-bench [JOBS...]";
 
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -39,6 +43,28 @@ fn suite(bless: bool, filter: Option<String>) -> Result<bool, Box<dyn std::error
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
     let (task, filter) = (args.next(), args.next());
+    if task.as_deref() == Some("suite-bench") {
+        let jobs: Result<Vec<usize>, _> = filter
+            .iter()
+            .cloned()
+            .chain(args)
+            .map(|j| j.parse())
+            .collect();
+        let Ok(mut jobs) = jobs else {
+            eprintln!("{USAGE}");
+            return ExitCode::from(2);
+        };
+        if jobs.is_empty() {
+            jobs = vec![1, 2];
+        }
+        return match suite_bench::run(&workspace_root(), &jobs) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("xtask: error: {e}");
+                ExitCode::FAILURE
+            }
+        };
+    }
     if args.next().is_some() {
         eprintln!("{USAGE}");
         return ExitCode::from(2);

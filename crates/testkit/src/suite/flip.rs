@@ -39,6 +39,30 @@ pub fn flip(width: u32, height: u32, reference: &[u8], test: &[u8], percentile: 
         reference.len() == expected && test.len() == expected,
         "flip: RGB8 buffers of {width}x{height} must be {expected} bytes"
     );
+    if reference == test {
+        return identical(width, height);
+    }
+    full(width, height, reference, test, percentile)
+}
+
+/// The result for identical images without computing it: FLIP's error of a pixel against
+/// itself is zero, so every statistic is zero and the map is the colour of zero. (Most tests
+/// of a suite on the driver that made its goldens are byte-identical; FLIP is the most
+/// expensive part of judging them.)
+fn identical(width: u32, height: u32) -> FlipResult {
+    let zero = nv_flip::FlipImageFloat::new(1, 1)
+        .apply_color_lut(&nv_flip::magma_lut())
+        .to_vec();
+    FlipResult {
+        mean: 0.0,
+        percentile: 0.0,
+        heat: zero.repeat(width as usize * height as usize),
+        width,
+        height,
+    }
+}
+
+fn full(width: u32, height: u32, reference: &[u8], test: &[u8], percentile: f32) -> FlipResult {
     let r = nv_flip::FlipImageRgb8::with_data(width, height, reference);
     let t = nv_flip::FlipImageRgb8::with_data(width, height, test);
     let error = nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
@@ -63,6 +87,11 @@ mod tests {
         let same = flip(16, 16, &a, &a, 99.0);
         assert_eq!((same.mean, same.percentile), (0.0, 0.0));
         assert_eq!(same.heat.len(), a.len());
+        assert_eq!(
+            same,
+            full(16, 16, &a, &a, 99.0),
+            "the shortcut for identical images gives what FLIP computes"
+        );
         let b: Vec<u8> = a.iter().map(|v| v.wrapping_add(60)).collect();
         let diff = flip(16, 16, &a, &b, 99.0);
         assert!(diff.mean > 0.05 && diff.percentile >= diff.mean, "{diff:?}");

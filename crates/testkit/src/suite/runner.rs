@@ -13,30 +13,58 @@ use super::SuiteError;
 use ashlight::{RenderScene, Renderer};
 use std::collections::{BTreeMap, HashMap};
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{mpsc, Arc, Mutex, PoisonError};
+use std::sync::{mpsc, Arc, Mutex, OnceLock, PoisonError};
 use std::time::Instant;
 
-/// Scenes loaded once per runner, shared by its renderers.
+/// A scene loaded (once) or why it could not be.
+type Loaded = Result<Arc<RenderScene>, Arc<ashlight::Error>>;
+
+/// How many tests ahead of the renderers the loader thread loads scenes.
+const LOAD_AHEAD: usize = 6;
+
+fn load(source: &SceneSource) -> ashlight::Result<RenderScene> {
+    match source {
+        SceneSource::Builtin(name) => ashlight::builtin::load(name),
+        SceneSource::File(path) => ashlight::load_scene(path),
+    }
+}
+
+/// Scenes loaded once per runner, shared by its renderers and the loader thread: whoever
+/// asks first loads, anyone asking meanwhile waits for that load.
 #[derive(Default)]
-struct SceneCache(Mutex<HashMap<SceneSource, Arc<RenderScene>>>);
+struct SceneCache(Mutex<HashMap<SceneSource, Arc<OnceLock<Loaded>>>>);
 
 impl SceneCache {
-    /// The scene of `source`, loaded on first use. (Two renderers asking for the same new
-    /// scene at once may both load it; the first one stored is kept.)
-    fn get(&self, source: &SceneSource) -> ashlight::Result<Arc<RenderScene>> {
-        let cached = self.lock().get(source).cloned();
-        if let Some(scene) = cached {
-            return Ok(scene);
-        }
-        let scene = Arc::new(match source {
-            SceneSource::Builtin(name) => ashlight::builtin::load(name)?,
-            SceneSource::File(path) => ashlight::load_scene(path)?,
-        });
-        Ok(self.lock().entry(source.clone()).or_insert(scene).clone())
+    /// The scene of `source`, loaded on first use.
+    fn get(&self, source: &SceneSource) -> Loaded {
+        let cell = self
+            .0
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .entry(source.clone())
+            .or_default()
+            .clone();
+        cell.get_or_init(|| load(source).map(Arc::new).map_err(Arc::new))
+            .clone()
     }
 
-    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<SceneSource, Arc<RenderScene>>> {
-        self.0.lock().unwrap_or_else(PoisonError::into_inner)
+    /// Loads the scenes of `tests` in order, staying at most [`LOAD_AHEAD`] tests ahead of
+    /// `next` (the next test a renderer takes) so that a long suite does not hold every scene
+    /// at once before it is needed.
+    fn load_ahead(&self, tests: &[&TestCase], next: &AtomicUsize) {
+        for (index, test) in tests.iter().enumerate() {
+            loop {
+                let taken = next.load(Ordering::Relaxed);
+                if taken >= tests.len() {
+                    return;
+                }
+                if index <= taken + LOAD_AHEAD {
+                    break;
+                }
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
+            let _ = self.get(&test.scene);
+        }
     }
 }
 
@@ -62,6 +90,11 @@ impl Runner {
         &self.renderers[0]
     }
 
+    /// The renderer, to render with directly (the first, when there are several).
+    pub fn renderer_mut(&mut self) -> &mut Renderer {
+        &mut self.renderers[0]
+    }
+
     /// The device and driver this runner renders with.
     pub fn driver(&self) -> DriverRecord {
         DriverRecord::of(self.renderer().context().adapter())
@@ -69,7 +102,11 @@ impl Runner {
 
     /// A copy of a test's scene, to change before [`Runner::render`].
     pub fn scene(&mut self, test: &TestCase) -> ashlight::Result<RenderScene> {
-        Ok(self.scenes.get(&test.scene)?.as_ref().clone())
+        match self.scenes.get(&test.scene) {
+            Ok(scene) => Ok(scene.as_ref().clone()),
+            // Loading again gives the error to return (the cache shares its copy).
+            Err(_) => load(&test.scene),
+        }
     }
 
     /// Renders `scene` with `test`'s options; returns the image and its PNG encoding.
@@ -162,6 +199,7 @@ impl Runner {
         let scenes = &self.scenes;
         let (sender, receiver) = mpsc::channel();
         std::thread::scope(|scope| {
+            scope.spawn(|| scenes.load_ahead(tests, &next));
             for renderer in self.renderers.iter_mut().take(jobs) {
                 let (sender, next) = (sender.clone(), &next);
                 scope.spawn(move || loop {
@@ -223,9 +261,10 @@ fn run_test(
     let validation = renderer.context().validation();
     let errors_before = validation.errors();
     let start = Instant::now();
-    let rendered = scenes
-        .get(&test.scene)
-        .and_then(|scene| render(renderer, test, &scene));
+    let rendered = match scenes.get(&test.scene) {
+        Ok(scene) => render(renderer, test, &scene).map_err(|e| e.to_string()),
+        Err(e) => Err(e.to_string()),
+    };
     let render_ms = start.elapsed().as_secs_f64() * 1e3;
     let new_errors = validation.errors() - errors_before;
     let failed = |kind, reason| Judged {
