@@ -91,15 +91,23 @@ fn check_filter(manifest: &Manifest, args: &TestArgs) -> Result<(), Failure> {
     ))
 }
 
+/// Prints one line of the run's progress. A closed standard output (`ashlight test … |
+/// head`) is no reason to stop: the run goes on, writes its reports and exits as its
+/// tests say.
+fn say(line: impl std::fmt::Display) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stdout().lock(), "{line}");
+}
+
 /// Writes the reports asked for.
 fn write_reports(report: &Report, args: &TestArgs) -> Result<(), Failure> {
     if let Some(path) = &args.junit {
         write_junit(report, path)?;
-        println!("JUnit report: {}", path.display());
+        say(format_args!("JUnit report: {}", path.display()));
     }
     if let Some(dir) = &args.html {
         let page = write_html_report(report, dir)?;
-        println!("HTML report: {}", page.display());
+        say(format_args!("HTML report: {}", page.display()));
     }
     Ok(())
 }
@@ -127,9 +135,9 @@ pub fn run(args: &TestArgs) -> Result<(), Failure> {
         jobs: usize::from(args.jobs),
         ..RunConfig::new(PathBuf::new())
     };
-    let report = runner.run_with(&manifest, &config, |r| println!("{}", r.line()))?;
+    let report = runner.run_with(&manifest, &config, |r| say(r.line()))?;
     for line in report.closing_lines() {
-        println!("{line}");
+        say(line);
     }
     write_reports(&report, args)?;
     if report.success() {

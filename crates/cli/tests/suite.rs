@@ -290,3 +290,36 @@ fn a_filter_that_matches_nothing_is_a_usage_error_naming_the_tests() {
     let exact = assert_exit(test_cmd(dir.path()).args(["--filter", "cub", "--exact"]), 2);
     assert!(String::from_utf8_lossy(&exact.stderr).contains("is the name of no test"));
 }
+
+#[test]
+fn a_closed_standard_output_neither_hangs_nor_stops_the_run() {
+    // `ashlight test … | head -1`: the reader goes away before the first line.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("suite.toml"), SUITE).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ashlight"))
+        .current_dir(dir.path())
+        .env_remove("CI")
+        .args(["test", "suite.toml", "--bless", "--jobs", "2"])
+        .args(["--junit", "report.xml"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if start.elapsed() > Duration::from_secs(120) {
+            let _ = child.kill();
+            panic!("ashlight test did not finish with its output closed");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    let mut stderr = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut stderr).unwrap();
+    assert!(status.success(), "{status}: {stderr}");
+    let report = std::fs::read_to_string(dir.path().join("report.xml")).unwrap();
+    assert_eq!(attribute(&report, "testsuites", "tests"), "3", "{report}");
+}

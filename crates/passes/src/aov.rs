@@ -71,7 +71,7 @@ pub(super) fn add<'a>(
     let set = SceneSet::graphics(resources, scene, frame.slot);
     let viewport = frame.viewport;
     pass.execute(move |pc| -> Result<(), GraphError> {
-        bind_graphics(pc, resources.pipelines.get(AovPipeline, 1)?, viewport);
+        bind_graphics(pc, &*resources.pipelines.get(AovPipeline, 1)?, viewport);
         set.bind(pc, None)?;
         let mut material = None;
         for (i, draw) in scene.draws.iter().enumerate() {

@@ -49,7 +49,7 @@ pub(super) fn add<'a>(
     pass.execute(move |pc| -> Result<(), GraphError> {
         bind_graphics(
             pc,
-            resources.pipelines.get(DebugNormalsPipeline, 1)?,
+            &*resources.pipelines.get(DebugNormalsPipeline, 1)?,
             viewport,
         );
         set.bind(pc, None)?;

@@ -54,7 +54,7 @@ pub(super) fn add<'a>(
     pass.side_effect();
     let set = SceneSet::graphics(resources, scene, frame.slot);
     pass.execute(move |pc| -> Result<(), GraphError> {
-        bind_graphics(pc, resources.pipelines.get(FloorPipeline, samples)?, None);
+        bind_graphics(pc, &*resources.pipelines.get(FloorPipeline, samples)?, None);
         set.bind(pc, None)?;
         for (i, draw) in scene.draws.iter().enumerate() {
             set.push_constants(pc, &(i as u32).to_le_bytes());

@@ -173,7 +173,7 @@ impl ForwardDraw<'_> {
             let pipelines = &self.set.resources.pipelines;
             bind_graphics(
                 pc,
-                pipelines.get(kind, sample_count(&self.settings))?,
+                &*pipelines.get(kind, sample_count(&self.settings))?,
                 self.viewport,
             );
             state.bound = Some(kind);

@@ -29,8 +29,9 @@ pub(super) struct EnvironmentSetup {
 /// The read-only context of a lit frame's passes.
 pub(super) struct FrameResources {
     pub(super) ctx: Context,
-    /// The scene passes' pipelines, made as frames need them.
-    pub(super) pipelines: LightingPipelines,
+    /// The scene passes' pipelines, made as frames need them (shared with the renderers
+    /// made by `LightingRenderer::sharing_pipelines`).
+    pub(super) pipelines: Arc<LightingPipelines>,
     /// The image-to-image compute passes' pipelines.
     pub(super) image_pipelines: ImagePipelines,
     /// The depth-comparison sampler of the shadow maps.
@@ -48,8 +49,17 @@ pub(super) struct FrameResources {
 }
 
 impl FrameResources {
-    /// The resources of a ring of `frames_in_flight` frames.
-    pub(super) fn new(ctx: &Context, frames_in_flight: usize) -> Result<Self, GraphError> {
+    /// The resources of a ring of `frames_in_flight` frames, with `pipelines` (`None`: a
+    /// cache of its own).
+    pub(super) fn new(
+        ctx: &Context,
+        frames_in_flight: usize,
+        pipelines: Option<Arc<LightingPipelines>>,
+    ) -> Result<Self, GraphError> {
+        let pipelines = match pipelines {
+            Some(shared) => shared,
+            None => Arc::new(LightingPipelines::new(ctx)?),
+        };
         let shadow_sampler = Sampler::new(
             ctx,
             &SamplerDesc {
@@ -84,7 +94,7 @@ impl FrameResources {
         )?;
         Ok(Self {
             ctx: ctx.clone(),
-            pipelines: LightingPipelines::new(ctx)?,
+            pipelines,
             image_pipelines: ImagePipelines::new(ctx)?,
             shadow_sampler,
             uniforms,

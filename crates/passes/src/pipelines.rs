@@ -3,6 +3,10 @@
 //! state); this module builds them on demand, several at a time, and caches them by key.
 //! Every scene pipeline shares one layout: set 0 (push descriptors, the union of the scene
 //! shaders' bindings) and one push-constant range.
+//!
+//! Renderers on one context can share the cache (`LightingRenderer::sharing_pipelines`):
+//! a pipeline one of them makes serves all, and a renderer that needs a pipeline another is
+//! making waits for it rather than making it again.
 
 use super::formats::{AOV_DEPTH_FORMAT, DEPTH_FORMAT, HDR_FORMAT};
 use super::scene::MeshVertex;
@@ -16,7 +20,7 @@ use ashlight_shaders::{builtin, EntryPoint, ShaderModule, Specializable, Stage};
 use std::any::{Any, TypeId};
 use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
-use std::sync::OnceLock;
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// The dynamic state of the pipelines drawn inside the forward pass (forward draws, planar
 /// shadows, the skybox), which set it draw by draw.
@@ -208,8 +212,20 @@ fn hash_code<K: Hash>(key: &K) -> u64 {
 /// share the bucket and are told apart by comparing them).
 type Bucket = (TypeId, u64, u32);
 
+/// A pipeline made or being made: set once, by the renderer that makes it (a failure as its
+/// message); renderers that need it meanwhile wait for it.
+type Slot = Arc<OnceLock<Result<Arc<Pipeline>, String>>>;
+
 /// The pipelines of one bucket, each with its key.
-type Keyed = Vec<(Box<dyn ErasedKey>, Pipeline)>;
+type Keyed = Vec<(Box<dyn ErasedKey>, Slot)>;
+
+/// A pipeline to make: its name, recipe, cost rank and the slot it goes in.
+struct Job {
+    name: String,
+    recipe: PipelineRecipe,
+    cost: u32,
+    slot: Slot,
+}
 
 /// Pipelines of the scene passes, and the layout they share.
 pub struct LightingPipelines {
@@ -218,7 +234,7 @@ pub struct LightingPipelines {
     pub(crate) scene_layout: PipelineLayout,
     /// Where in set 0 each binding the scene passes push is.
     pub(super) bindings: SceneBindings,
-    cache: HashMap<Bucket, Keyed>,
+    cache: Mutex<HashMap<Bucket, Keyed>>,
     /// The scene shaders as naga IR (in `SCENE_SHADERS` order), parsed on first use, for
     /// specialized pipelines.
     specializable: [OnceLock<Specializable>; SCENE_SHADERS.len()],
@@ -288,18 +304,26 @@ impl LightingPipelines {
             ctx: ctx.clone(),
             scene_layout,
             bindings: SceneBindings::resolve(&SCENE_SHADERS)?,
-            cache: HashMap::new(),
+            cache: Mutex::new(HashMap::new()),
             specializable: Default::default(),
         })
     }
 
-    fn find(&self, key: &dyn ErasedKey, samples: u32) -> Option<&Pipeline> {
-        let bucket = (key.as_any().type_id(), key.hash_code(), samples);
+    /// The cache, locked (a renderer that panicked holding it left nothing half-written:
+    /// every change is one insertion or removal).
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<Bucket, Keyed>> {
         self.cache
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    fn find(&self, key: &dyn ErasedKey, samples: u32) -> Option<Slot> {
+        let bucket = (key.as_any().type_id(), key.hash_code(), samples);
+        self.lock()
             .get(&bucket)?
             .iter()
             .find(|(k, _)| same_key(k.as_ref(), key))
-            .map(|(_, p)| p)
+            .map(|(_, slot)| slot.clone())
     }
 
     /// A prepared pipeline.
@@ -307,79 +331,140 @@ impl LightingPipelines {
         &self,
         key: K,
         samples: u32,
-    ) -> Result<&Pipeline, GraphError> {
-        self.find(&key, samples)
-            .ok_or_else(|| GraphError::OutOfOrder {
+    ) -> Result<Arc<Pipeline>, GraphError> {
+        match self.find(&key, samples).as_deref().and_then(OnceLock::get) {
+            Some(Ok(pipeline)) => Ok(pipeline.clone()),
+            _ => Err(GraphError::OutOfOrder {
                 what: format!("pipeline {key:?}"),
                 detail: "it is made by preparing the frame".into(),
-            })
+            }),
+        }
     }
 
     /// Creates `key`'s pipeline for `samples` if it is not cached yet.
-    pub(super) fn prepare(
-        &mut self,
-        key: impl PipelineKey,
-        samples: u32,
-    ) -> Result<(), GraphError> {
+    pub(super) fn prepare(&self, key: impl PipelineKey, samples: u32) -> Result<(), GraphError> {
         self.prepare_all(vec![AnyKey::new(key)], samples)
     }
 
     /// Creates every pipeline of `keys` for `samples` that is not cached yet, several at a
-    /// time: creating a pipeline is mostly the driver compiling its shaders (about 45 ms for a
-    /// forward pipeline on lavapipe), and Vulkan lets threads do that concurrently.
-    pub(super) fn prepare_all(
-        &mut self,
-        keys: Vec<AnyKey>,
-        samples: u32,
-    ) -> Result<(), GraphError> {
-        let mut missing: Vec<(Box<dyn ErasedKey>, PipelineRecipe)> = Vec::new();
-        for AnyKey(key) in keys {
-            let new = self.find(key.as_ref(), samples).is_none()
-                && !missing
-                    .iter()
-                    .any(|(m, _)| same_key(m.as_ref(), key.as_ref()));
-            if new {
-                let recipe = key.recipe();
-                missing.push((key, recipe));
+    /// time: creating a pipeline is mostly the driver compiling its shaders (about 30 ms for a
+    /// forward pipeline on lavapipe), and Vulkan lets threads do that concurrently. Waits for
+    /// those another renderer sharing the cache is making.
+    pub(super) fn prepare_all(&self, keys: Vec<AnyKey>, samples: u32) -> Result<(), GraphError> {
+        let (mut jobs, others) = self.claim(keys, samples);
+        if !jobs.is_empty() {
+            let start = std::time::Instant::now();
+            let threads = std::thread::available_parallelism()
+                .map_or(2, |n| n.get())
+                .min(jobs.len());
+            // The costliest first (the big fragment shaders take lavapipe tens of
+            // milliseconds, the small ones one or two), each thread taking the next one left:
+            // the longest creations then run side by side.
+            jobs.sort_by_key(|j| std::cmp::Reverse(j.cost));
+            let created = self.create_on_threads(&jobs, samples, threads);
+            let count = jobs.len();
+            let mut first_error = None;
+            for (job, pipeline) in jobs.iter().zip(created) {
+                let filled = match pipeline {
+                    Ok(p) => Ok(Arc::new(p)),
+                    Err(e) => {
+                        let message = e.to_string();
+                        first_error.get_or_insert(e);
+                        // A later frame tries again.
+                        self.forget(&job.slot);
+                        Err(message)
+                    }
+                };
+                // Only this renderer fills the slots it claimed.
+                let _ = job.slot.set(filled);
+            }
+            if let Some(e) = first_error {
+                return Err(e);
+            }
+            tracing::debug!(
+                "created {count} pipelines on {threads} threads in {:.1} ms",
+                start.elapsed().as_secs_f64() * 1e3
+            );
+        }
+        for (name, slot) in others {
+            if let Err(detail) = slot.wait() {
+                return Err(GraphError::OutOfOrder {
+                    what: format!("pipeline {name}"),
+                    detail: format!("the renderer that made it failed: {detail}"),
+                });
             }
         }
-        if missing.is_empty() {
-            return Ok(());
-        }
-        // Parse the specialized shaders once, before the threads need them.
-        for (_, recipe) in missing.iter().filter(|(_, r)| r.constants.is_some()) {
-            self.specializable(recipe.shader)?;
-        }
-        let start = std::time::Instant::now();
-        let threads = std::thread::available_parallelism()
-            .map_or(2, |n| n.get())
-            .min(missing.len());
-        // The costliest first (the big fragment shaders take lavapipe tens of milliseconds,
-        // the small ones one or two), each thread taking the next one left: the longest
-        // creations then run side by side.
-        missing.sort_by_key(|(k, _)| std::cmp::Reverse(k.creation_cost()));
-        let created = self.create_on_threads(&missing, samples, threads)?;
-        let count = missing.len();
-        for ((key, _), pipeline) in missing.into_iter().zip(created) {
-            let bucket = (key.as_any().type_id(), key.hash_code(), samples);
-            self.cache.entry(bucket).or_default().push((key, pipeline?));
-        }
-        tracing::debug!(
-            "created {count} pipelines on {threads} threads in {:.1} ms",
-            start.elapsed().as_secs_f64() * 1e3
-        );
         Ok(())
+    }
+
+    /// Claims the slots of the pipelines of `keys` nobody has made or is making (the jobs
+    /// this renderer does), and names those another renderer is making (to wait for).
+    fn claim(&self, keys: Vec<AnyKey>, samples: u32) -> (Vec<Job>, Vec<(String, Slot)>) {
+        let mut jobs = Vec::new();
+        let mut others = Vec::new();
+        let mut cache = self.lock();
+        for AnyKey(key) in keys {
+            let bucket = (key.as_any().type_id(), key.hash_code(), samples);
+            let keyed = cache.entry(bucket).or_default();
+            match keyed
+                .iter()
+                .find(|(k, _)| same_key(k.as_ref(), key.as_ref()))
+            {
+                Some((_, slot)) => {
+                    let mine = jobs.iter().any(|j: &Job| Arc::ptr_eq(&j.slot, slot));
+                    if slot.get().is_none() && !mine {
+                        others.push((key.name(), slot.clone()));
+                    }
+                }
+                None => {
+                    let slot = Slot::default();
+                    jobs.push(Job {
+                        name: format!("{} x{samples}", key.name()),
+                        recipe: key.recipe(),
+                        cost: key.creation_cost(),
+                        slot: slot.clone(),
+                    });
+                    keyed.push((key, slot));
+                }
+            }
+        }
+        (jobs, others)
+    }
+
+    /// How many pipelines have been made (all the renderers sharing the cache together).
+    pub(super) fn made(&self) -> usize {
+        self.lock()
+            .values()
+            .flatten()
+            .filter(|(_, slot)| matches!(slot.get(), Some(Ok(_))))
+            .count()
+    }
+
+    /// Removes the cache entry of `slot` (its pipeline failed to be made).
+    fn forget(&self, slot: &Slot) {
+        for keyed in self.lock().values_mut() {
+            keyed.retain(|(_, s)| !Arc::ptr_eq(s, slot));
+        }
     }
 
     /// Creates `jobs`' pipelines on `threads` threads; returns them in `jobs`' order.
     fn create_on_threads(
         &self,
-        jobs: &[(Box<dyn ErasedKey>, PipelineRecipe)],
+        jobs: &[Job],
         samples: u32,
         threads: usize,
-    ) -> Result<Vec<Result<Pipeline, GraphError>>, GraphError> {
+    ) -> Vec<Result<Pipeline, GraphError>> {
+        // Parse the specialized shaders once, before the threads need them (a failure is
+        // then each such job's).
+        for job in jobs.iter().filter(|j| j.recipe.constants.is_some()) {
+            if let Err(e) = self.specializable(job.recipe.shader) {
+                return jobs.iter().map(|_| Err(shader_error_again(&e))).collect();
+            }
+        }
         let next = std::sync::atomic::AtomicUsize::new(0);
         let next = &next;
+        let mut created: Vec<Option<Result<Pipeline, GraphError>>> =
+            jobs.iter().map(|_| None).collect();
         std::thread::scope(|scope| {
             let workers: Vec<_> = (0..threads)
                 .map(|_| {
@@ -387,30 +472,38 @@ impl LightingPipelines {
                         let mut made = Vec::new();
                         loop {
                             let n = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                            let Some((key, recipe)) = jobs.get(n) else {
+                            let Some(job) = jobs.get(n) else {
                                 return made;
                             };
                             let start = std::time::Instant::now();
-                            let name = format!("{} x{samples}", key.name());
-                            made.push((n, self.create(&name, recipe, samples)));
+                            made.push((n, self.create(&job.name, &job.recipe, samples)));
                             tracing::trace!(
-                                "pipeline {name} in {:.1} ms",
+                                "pipeline {} in {:.1} ms",
+                                job.name,
                                 start.elapsed().as_secs_f64() * 1e3
                             );
                         }
                     })
                 })
                 .collect();
-            let mut created: Vec<(usize, Result<Pipeline, GraphError>)> = Vec::new();
-            for worker in workers {
-                created.extend(worker.join().map_err(|_| GraphError::OutOfOrder {
-                    what: "pipeline creation".into(),
-                    detail: "a pipeline-creation thread panicked".into(),
-                })?);
+            for made in workers.into_iter().filter_map(|w| w.join().ok()) {
+                for (n, pipeline) in made {
+                    created[n] = Some(pipeline);
+                }
             }
-            created.sort_by_key(|(n, _)| *n);
-            Ok(created.into_iter().map(|(_, p)| p).collect())
-        })
+        });
+        // A thread that panicked made none of its jobs.
+        created
+            .into_iter()
+            .map(|p| {
+                p.unwrap_or_else(|| {
+                    Err(GraphError::OutOfOrder {
+                        what: "pipeline creation".into(),
+                        detail: "a pipeline-creation thread panicked".into(),
+                    })
+                })
+            })
+            .collect()
     }
 
     /// `shader` as naga IR, ready to specialize.
@@ -504,6 +597,20 @@ impl LightingPipelines {
 /// Whether two erased keys are the same key (same type and equal).
 fn same_key(a: &dyn ErasedKey, b: &dyn ErasedKey) -> bool {
     a.eq_dyn(b.as_any())
+}
+
+/// A built-in shader's failure, for each job that needed the shader.
+fn shader_error_again(e: &GraphError) -> GraphError {
+    match e {
+        GraphError::BuiltinShader { shader, detail } => GraphError::BuiltinShader {
+            shader: shader.clone(),
+            detail: detail.clone(),
+        },
+        other => GraphError::OutOfOrder {
+            what: "a built-in shader".into(),
+            detail: other.to_string(),
+        },
+    }
 }
 
 /// Reports a failure to specialize or translate the built-in `shader` again.

@@ -58,9 +58,27 @@ impl LightingRenderer {
     /// A renderer for a ring of `frames_in_flight` frames.
     pub fn new(ctx: &Context, frames_in_flight: usize) -> Result<Self, GraphError> {
         Ok(Self {
-            resources: FrameResources::new(ctx, frames_in_flight)?,
+            resources: FrameResources::new(ctx, frames_in_flight, None)?,
             shadow_cache: ShadowCache::new(frames_in_flight),
         })
+    }
+
+    /// Another renderer on this one's context for a ring of `frames_in_flight` frames that
+    /// shares its pipelines: what either makes, both use; neither makes one the other is
+    /// making. Renderers that draw on several threads at once (a test suite's jobs) then
+    /// compile each pipeline once between them. Everything else is its own.
+    pub fn sharing_pipelines(&self, frames_in_flight: usize) -> Result<Self, GraphError> {
+        let ctx = &self.resources.ctx;
+        let shared = Some(self.resources.pipelines.clone());
+        Ok(Self {
+            resources: FrameResources::new(ctx, frames_in_flight, shared)?,
+            shadow_cache: ShadowCache::new(frames_in_flight),
+        })
+    }
+
+    /// How many scene pipelines it (with the renderers it shares them with) has made.
+    pub fn pipelines_made(&self) -> usize {
+        self.resources.pipelines.made()
     }
 
     /// Tells the renderer that the last frame it added passes for in frame slot `slot` has

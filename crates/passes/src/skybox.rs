@@ -40,7 +40,7 @@ pub(super) fn record(
 ) -> Result<(), GraphError> {
     bind_graphics(
         pc,
-        set.resources.pipelines.get(SkyboxPipeline, samples)?,
+        &*set.resources.pipelines.get(SkyboxPipeline, samples)?,
         viewport,
     );
     set_bias_and_stencil(

@@ -74,10 +74,31 @@ impl Renderer {
     /// ([`CacheDir::Disabled`]: none).
     pub fn with_context_and_cache(ctx: Context, cache: &CacheDir) -> Result<Self> {
         embed::check_renderer_requirements(&ctx)?;
+        let lighting = LightingRenderer::new(&ctx, 1)?;
+        Self::assemble(ctx, cache, lighting)
+    }
+
+    /// Another renderer on this one's context that shares its pipelines (and no pipeline
+    /// cache file): renderers drawing on several threads at once compile each pipeline
+    /// once between them, and one that needs a pipeline the other is compiling waits for
+    /// it. Scenes, frames and everything else are each renderer's own.
+    pub fn sharing_pipelines(&self) -> Result<Self> {
+        let lighting = self.lighting.sharing_pipelines(1)?;
+        Self::assemble(self.ctx.clone(), &CacheDir::Disabled, lighting)
+    }
+
+    /// How many scene pipelines (forward, shadow, deferred, …) it has made so far, with the
+    /// renderers it shares them with: each is made once, when a frame first needs it.
+    pub fn pipelines_made(&self) -> usize {
+        self.lighting.pipelines_made()
+    }
+
+    /// A renderer of `lighting` on `ctx` with the pipeline cache file in `cache`.
+    fn assemble(ctx: Context, cache: &CacheDir, lighting: LightingRenderer) -> Result<Self> {
         let pipeline_cache = PipelineCacheFile::load(&ctx, cache);
         Ok(Self {
             pipeline_cache,
-            lighting: LightingRenderer::new(&ctx, 1)?,
+            lighting,
             executor: Executor::new(&ctx, 1),
             ring: FrameRing::new(&ctx, 1)?,
             recorded: None,

@@ -64,7 +64,7 @@ fn record(
     viewport: Option<vk::Rect2D>,
 ) -> Result<(), GraphError> {
     let pipeline = set.resources.pipelines.get(VisibilityPipeline, samples)?;
-    bind_graphics(pc, pipeline, viewport);
+    bind_graphics(pc, &pipeline, viewport);
     set.bind(pc, None)?;
     for (i, draw) in set
         .scene

@@ -119,13 +119,11 @@ impl Runner {
     }
 
     /// Makes sure there are `jobs` renderers. The extra ones share the first one's device,
-    /// queue and pipeline cache (which the first one loads and saves).
+    /// queue and pipelines (`Renderer::sharing_pipelines`: each is compiled once for all).
     fn add_renderers(&mut self, jobs: usize) -> Result<(), SuiteError> {
-        let ctx = self.renderer().context().clone();
         while self.renderers.len() < jobs {
-            let cache = ashlight::CacheDir::Disabled;
-            self.renderers
-                .push(Renderer::with_context_and_cache(ctx.clone(), &cache)?);
+            let renderer = self.renderer().sharing_pipelines()?;
+            self.renderers.push(renderer);
         }
         Ok(())
     }
@@ -200,6 +198,13 @@ impl Runner {
         let (sender, receiver) = mpsc::channel();
         std::thread::scope(|scope| {
             scope.spawn(|| scenes.load_ahead(tests, &next));
+            // However this closure ends — done, an error, a panic in `each` (printing to a
+            // closed pipe) — the loader and the renderers stop taking tests, so that the
+            // scope's threads end and the error or panic comes out instead of a hang.
+            let _stop = StopTaking {
+                next: &next,
+                end: tests.len(),
+            };
             for renderer in self.renderers.iter_mut().take(jobs) {
                 let (sender, next) = (sender.clone(), &next);
                 scope.spawn(move || loop {
@@ -218,10 +223,7 @@ impl Runner {
             for (index, result) in receiver {
                 match result {
                     Ok(result) => done.insert(index, result),
-                    Err(e) => {
-                        next.store(tests.len(), Ordering::Relaxed);
-                        return Err(e);
-                    }
+                    Err(e) => return Err(e),
                 };
                 while let Some(result) = done.remove(&results.len()) {
                     each(&result);
@@ -235,6 +237,18 @@ impl Runner {
     /// Runs the selected tests of `manifest`.
     pub fn run(&mut self, manifest: &Manifest, config: &RunConfig) -> Result<Report, SuiteError> {
         self.run_with(manifest, config, |_| {})
+    }
+}
+
+/// On drop, moves the next test to take past the end: no thread starts another test.
+struct StopTaking<'a> {
+    next: &'a AtomicUsize,
+    end: usize,
+}
+
+impl Drop for StopTaking<'_> {
+    fn drop(&mut self) {
+        self.next.fetch_max(self.end, Ordering::Relaxed);
     }
 }
 
