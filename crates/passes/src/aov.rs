@@ -5,7 +5,7 @@ use super::draw::{bind_graphics, draw_indexed, set_facing};
 use super::formats::{AOV_DEPTH_FORMAT, AOV_FORMATS};
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
-use super::pipelines::{PipelineKey, PipelineRecipe};
+use super::pipeline_recipe::{PipelineKey, PipelineRecipe};
 use super::scene::GpuScene;
 use super::scene_set::SceneSet;
 use ash::vk;

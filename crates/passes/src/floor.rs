@@ -6,7 +6,7 @@ use super::draw::{bind_graphics, draw_indexed, sample_count};
 use super::formats::{DEPTH_FORMAT, HDR_FORMAT};
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
-use super::pipelines::{depth_test, hdr_target, PipelineKey, PipelineRecipe};
+use super::pipeline_recipe::{depth_test, hdr_target, PipelineKey, PipelineRecipe};
 use super::scene::GpuScene;
 use super::scene_set::SceneSet;
 use ash::vk;

@@ -4,7 +4,7 @@
 
 use super::draw::{bind_graphics, draw_indexed, sample_count, set_bias_and_stencil, set_facing};
 use super::formats::{DEFERRED_DEPTH_FORMAT, DEPTH_FORMAT};
-use super::pipelines::{depth_test, forward_pass_state, PipelineKey, PipelineRecipe};
+use super::pipeline_recipe::{depth_test, forward_pass_state, PipelineKey, PipelineRecipe};
 use super::scene::SceneLayout;
 use super::scene_set::{DrawSet, SceneSet};
 use super::settings::LightingSettings;

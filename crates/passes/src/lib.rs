@@ -17,7 +17,7 @@
 //!   `debug_normals`, `floor`, `tonemap`, and `image_pass` (resolve, downsample);
 //! - what they share: `frame_resources` (the read-only context), `frame_plan` (the
 //!   prepared frame), `scene_set` and `scene_bindings` (set 0 by name), `draw`,
-//!   `forward_draw`, `pipelines`, `specialization`;
+//!   `forward_draw`, `pipeline_recipe` and `pipelines` (pipelines by key), `specialization`;
 //! - the frame's composition: `renderer`;
 //! - the scene on the GPU and the lights: `scene`, `gpu_types`, `lights`, `screen`,
 //!   `settings`, `camera`;
@@ -44,6 +44,7 @@ mod gpu_types;
 mod image_pass;
 mod image_pipelines;
 mod lights;
+mod pipeline_recipe;
 mod pipelines;
 mod renderer;
 mod scene;

@@ -17,7 +17,7 @@ use super::frame_resources::{EnvironmentSetup, FrameResources};
 use super::gpu_types::{GpuLight, MAX_LIGHTS};
 use super::image_pass::Average;
 use super::lights::LightDesc;
-use super::pipelines::AnyKey;
+use super::pipeline_recipe::AnyKey;
 use super::scene::{GpuScene, SceneLayout};
 use super::scene_set::SceneSet;
 use super::screen::{ndc_bounds, NdcBounds};

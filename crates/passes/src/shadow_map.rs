@@ -11,7 +11,7 @@ use super::formats::SHADOW_FORMAT;
 use super::frame_resources::FrameResources;
 use super::gpu_types::GpuLight;
 use super::lights::{directional_shadow, point_shadow, spot_shadow, LightDesc, LightKind};
-use super::pipelines::{depth_test, PipelineKey, PipelineRecipe};
+use super::pipeline_recipe::{depth_test, PipelineKey, PipelineRecipe};
 use super::scene::{GpuScene, SceneLayout};
 use super::scene_set::SceneSet;
 use super::settings::ShadowSettings;

@@ -6,7 +6,7 @@
 
 use super::draw::{draw_indexed, set_bias_and_stencil};
 use super::lights::{planar_shadow_allowed, planar_shadow_matrix, LightDesc};
-use super::pipelines::{depth_test, forward_pass_state, PipelineKey, PipelineRecipe};
+use super::pipeline_recipe::{depth_test, forward_pass_state, PipelineKey, PipelineRecipe};
 use super::scene_set::SceneSet;
 use super::settings::LightingSettings;
 use ash::vk;

@@ -3,7 +3,7 @@
 //! it behind them.
 
 use super::draw::{bind_graphics, set_bias_and_stencil};
-use super::pipelines::{depth_test, forward_pass_state, PipelineKey, PipelineRecipe};
+use super::pipeline_recipe::{depth_test, forward_pass_state, PipelineKey, PipelineRecipe};
 use super::scene_set::SceneSet;
 use ash::vk;
 use ashlight_device::Blend;

@@ -7,7 +7,7 @@ use super::full_screen::{full_screen_recipe, DeferredFrame, DeferredInputs, Full
 use super::groups::GroupStencil;
 use crate::draw::set_scissor;
 use crate::formats::{GROUP_RANGE_FORMAT, HDR_FORMAT};
-use crate::pipelines::{PipelineKey, PipelineRecipe};
+use crate::pipeline_recipe::{PipelineKey, PipelineRecipe};
 use crate::scene_set::SceneSet;
 use crate::screen::{difference, intersection};
 use crate::specialization::ForwardConstants;

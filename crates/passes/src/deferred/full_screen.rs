@@ -4,7 +4,7 @@
 
 use super::groups::GroupStencil;
 use crate::draw::set_viewport;
-use crate::pipelines::{PipelineKey, PipelineRecipe};
+use crate::pipeline_recipe::{PipelineKey, PipelineRecipe};
 use crate::scene_set::{image_info, SceneSet};
 use crate::screen::NdcBounds;
 use crate::settings::LightingSettings;

@@ -29,7 +29,7 @@ use super::draw::sample_count;
 use super::forward_draw::forward_kind;
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
-use super::pipelines::AnyKey;
+use super::pipeline_recipe::AnyKey;
 use super::scene::{GpuScene, SceneLayout};
 use super::scene_set::SceneSet;
 use super::screen::screen_rect;

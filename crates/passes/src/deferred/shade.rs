@@ -9,7 +9,7 @@ use super::full_screen::{full_screen_recipe, DeferredFrame, DeferredInputs, Full
 use super::groups::{group_depth, opaque_draws_by_group, surface_tests};
 use crate::draw::set_scissor;
 use crate::formats::{GROUP_RANGE_FORMAT, HDR_FORMAT};
-use crate::pipelines::{PipelineKey, PipelineRecipe};
+use crate::pipeline_recipe::{PipelineKey, PipelineRecipe};
 use crate::scene::SceneLayout;
 use crate::scene_set::{DrawSet, SceneSet};
 use crate::screen::screen_rect;

@@ -3,7 +3,7 @@
 
 use crate::draw::{bind_graphics, draw_indexed, set_facing};
 use crate::formats::{DEFERRED_DEPTH_FORMAT, VISIBILITY_FORMAT};
-use crate::pipelines::{depth_test, PipelineKey, PipelineRecipe, FACING_DYNAMIC};
+use crate::pipeline_recipe::{depth_test, PipelineKey, PipelineRecipe, FACING_DYNAMIC};
 use crate::scene_set::SceneSet;
 use ash::vk;
 use ashlight_device::{Blend, GraphicsPipelineDesc};
