@@ -108,8 +108,9 @@ impl RenderScene {
         })
     }
 
-    /// Converts an imported glTF scene: every triangle primitive becomes an object (flat
-    /// ones also receive planar shadows), `KHR_lights_punctual` lights are mapped to the
+    /// Converts an imported glTF scene: every primitive becomes an object (flat triangle
+    /// ones also receive planar shadows; lines and points, drawn one pixel wide, cast no
+    /// shadows), `KHR_lights_punctual` lights are mapped to the
     /// course's light model (docs/equations.md S3.8: colour × intensity as diffuse and specular,
     /// inverse-square attenuation, the spot cone's outer angle as the cut-off), and the
     /// preset is the glTF BRDF with shadow maps.
@@ -119,13 +120,12 @@ impl RenderScene {
         materials.push(scene.default_material.clone());
         let objects = scene
             .draws()
-            .filter(|d| d.primitive.topology.is_triangles())
             .map(|d| Object {
                 planar_receiver: plane_of(d.primitive, &d.world),
                 primitive: d.primitive.clone(),
                 world: d.world,
                 material: d.primitive.material.unwrap_or(default_material),
-                casts_shadows: true,
+                casts_shadows: d.primitive.topology.is_triangles(),
             })
             .collect();
         let lights: Vec<LightDesc> = scene

@@ -74,7 +74,13 @@ pub(super) fn add<'a>(
         bind_graphics(pc, &*resources.pipelines.get(AovPipeline, 1)?, viewport);
         set.bind(pc, None)?;
         let mut material = None;
-        for (i, draw) in scene.draws.iter().enumerate() {
+        // AOVs describe surfaces: lines and points have none.
+        for (i, draw) in scene
+            .draws
+            .iter()
+            .enumerate()
+            .filter(|(_, d)| d.triangles())
+        {
             if material != Some(draw.material) {
                 set.push_material(pc, draw.material)?;
                 material = Some(draw.material);

@@ -5,7 +5,7 @@
 use super::draw::{bind_graphics, draw_indexed, sample_count, set_bias_and_stencil, set_facing};
 use super::formats::{DEFERRED_DEPTH_FORMAT, DEPTH_FORMAT};
 use super::pipeline_recipe::{depth_test, forward_pass_state, PipelineKey, PipelineRecipe};
-use super::scene::SceneLayout;
+use super::scene::{DrawTopology, SceneLayout};
 use super::scene_set::{DrawSet, SceneSet};
 use super::settings::LightingSettings;
 use super::settings::PhongMode;
@@ -81,6 +81,8 @@ pub(super) struct ForwardState {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(super) struct ForwardPipeline {
     mode: PhongMode,
+    /// Triangles, lines or points (glTF modes 0–3 draw the last two one pixel wide).
+    topology: DrawTopology,
     wireframe: bool,
     blend: bool,
     /// Blended into deferred shading's overlay (`Blend::AlphaTransmittance`) instead of over
@@ -109,6 +111,7 @@ impl PipelineKey for ForwardPipeline {
             ..PipelineRecipe::scene(
                 &builtin::FORWARD,
                 GraphicsPipelineDesc {
+                    topology: self.topology.vk(),
                     polygon_mode: if self.wireframe {
                         vk::PolygonMode::LINE
                     } else {
@@ -143,6 +146,7 @@ pub(super) fn forward_kind(
     let draw = &scene.draws[i];
     ForwardPipeline {
         mode: settings.mode,
+        topology: draw.topology,
         wireframe: settings.wireframe,
         blend: draw.blended,
         overlay: overlay && draw.blended,

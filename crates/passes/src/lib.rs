@@ -72,7 +72,8 @@ pub use lights::{
 };
 pub use renderer::{FrameTargets, LightingRenderer};
 pub use scene::{
-    gpu_material, DrawItem, GpuScene, MeshVertex, PendingScene, SceneLayout, SceneObject,
+    gpu_material, DrawItem, DrawTopology, GpuScene, MeshVertex, PendingScene, SceneLayout,
+    SceneObject,
 };
 pub use settings::{
     LightingSettings, MsaaShading, PhongMode, ShadingModel, ShadowSettings, ShadowTechniques,

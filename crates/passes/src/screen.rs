@@ -164,6 +164,7 @@ mod tests {
             bounds: Aabb { min, max },
             blended: false,
             group: 0,
+            topology: crate::scene::DrawTopology::Triangles,
         }
     }
 

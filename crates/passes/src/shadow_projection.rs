@@ -99,6 +99,7 @@ pub(super) fn record(
             push[64..80].copy_from_slice(bytemuck::cast_slice(&[0.0f32, 0.0, 0.0, opacity]));
             for (i, draw) in scene.draws.iter().enumerate() {
                 if !draw.casts_shadows
+                    || !draw.triangles()
                     || draw.planar_receiver == Some(*plane)
                     || !planar_shadow_allowed(*plane, *light, &draw.bounds)
                 {

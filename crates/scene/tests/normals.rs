@@ -125,3 +125,30 @@ fn strips_and_fans_triangulate_ccw() {
     };
     assert_eq!(fan.triangles(), vec![[0, 1, 2], [0, 2, 3]]);
 }
+
+#[test]
+fn lines_strips_loops_and_points_expand_to_their_elements() {
+    let p = Primitive {
+        positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::new(1.0, 1.0, 0.0)],
+        topology: Topology::Lines,
+        ..Primitive::default()
+    };
+    assert_eq!(p.line_segments(), vec![[0, 1], [2, 3]]);
+    assert!(p.points().is_empty() && p.triangles().is_empty());
+    let strip = Primitive {
+        topology: Topology::LineStrip,
+        ..p.clone()
+    };
+    assert_eq!(strip.line_segments(), vec![[0, 1], [1, 2], [2, 3]]);
+    let lp = Primitive {
+        topology: Topology::LineLoop,
+        ..p.clone()
+    };
+    assert_eq!(lp.line_segments(), vec![[0, 1], [1, 2], [2, 3], [3, 0]]);
+    let points = Primitive {
+        topology: Topology::Points,
+        ..p
+    };
+    assert_eq!(points.points(), vec![0, 1, 2, 3]);
+    assert!(points.line_segments().is_empty());
+}

@@ -14,8 +14,10 @@
 //! - **No** `ADJUST_COORDINATE_SPACE`: shaders write Vulkan clip space as it is (y down in
 //!   framebuffer terms, depth 0..1); ashlight's projection matrices contain the y flip
 //!   (see [`crate::convention`]). `LABEL_VARYINGS` for readable disassembly;
-//!   `CLAMP_FRAG_DEPTH` keeps written depth in 0..1; `DEBUG` (OpLine/OpName) is off so the
-//!   SPIR-V is the same in debug and release builds.
+//!   `CLAMP_FRAG_DEPTH` keeps written depth in 0..1; `FORCE_POINT_SIZE` writes a point size
+//!   of 1 from every vertex shader (WGSL cannot, and a point-list pipeline must: glTF points
+//!   are drawn one pixel wide); `DEBUG` (OpLine/OpName) is off so the SPIR-V is the same in
+//!   debug and release builds.
 //! - Bounds checks: no out-of-range access from bad input data can touch memory outside a
 //!   resource. Indices into arrays, vectors and matrices and `textureLoad` coordinates are
 //!   clamped into range (`Restrict`, one of the behaviours WGSL allows): a clamp is a `min`,
@@ -376,7 +378,9 @@ pub fn compile(
 pub fn spirv_options() -> spv::Options<'static> {
     spv::Options {
         lang_version: (1, 3),
-        flags: spv::WriterFlags::LABEL_VARYINGS | spv::WriterFlags::CLAMP_FRAG_DEPTH,
+        flags: spv::WriterFlags::LABEL_VARYINGS
+            | spv::WriterFlags::CLAMP_FRAG_DEPTH
+            | spv::WriterFlags::FORCE_POINT_SIZE,
         fake_missing_bindings: true,
         bounds_check_policies: BoundsCheckPolicies {
             index: BoundsCheckPolicy::Restrict,

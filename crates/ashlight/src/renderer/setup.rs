@@ -171,7 +171,7 @@ impl Renderer {
         options.validate()?;
         if scene.objects.is_empty() {
             tracing::warn!(
-                "scene {:?} has no triangles to draw: the image shows only its background",
+                "scene {:?} has nothing to draw: the image shows only its background",
                 scene.name
             );
         }

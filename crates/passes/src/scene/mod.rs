@@ -15,7 +15,7 @@ use crate::textures::{TextureBinding, TextureSet};
 use ash::vk;
 use ashlight_device::{Buffer, Context};
 use ashlight_graph::GraphError;
-use ashlight_scene::{Aabb, AlphaMode, Material, Primitive, Scene, Texture, TextureRef};
+use ashlight_scene::{Aabb, AlphaMode, Material, Primitive, Scene, Texture, TextureRef, Topology};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec4};
 use std::collections::HashMap;
@@ -90,6 +90,65 @@ pub struct DrawItem {
     pub blended: bool,
     /// Its shading group (index into the scene's (material, textures) pairs).
     pub group: u32,
+    /// What its indices form: triangles, which every pass draws, or the lines or points
+    /// only the forward pass draws (glTF modes 0–3).
+    pub topology: DrawTopology,
+}
+
+/// What a draw's indices form (glTF strips, fans and loops are expanded on upload).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum DrawTopology {
+    /// A triangle list: lit surfaces, shadows, every pass.
+    #[default]
+    Triangles,
+    /// A line list, one pixel wide, drawn by the forward pass only.
+    Lines,
+    /// A point list, one pixel each, drawn by the forward pass only.
+    Points,
+}
+
+impl DrawTopology {
+    /// The topology a primitive of `topology` is uploaded as.
+    pub fn of(topology: Topology) -> Self {
+        match topology {
+            Topology::Points => Self::Points,
+            Topology::Lines | Topology::LineStrip | Topology::LineLoop => Self::Lines,
+            Topology::Triangles | Topology::TriangleStrip | Topology::TriangleFan => {
+                Self::Triangles
+            }
+        }
+    }
+
+    /// `primitive`'s vertex indices as a list of this topology.
+    fn elements(self, primitive: &Primitive) -> Vec<u32> {
+        match self {
+            Self::Triangles => primitive.triangles().into_iter().flatten().collect(),
+            Self::Lines => primitive.line_segments().into_iter().flatten().collect(),
+            Self::Points => primitive.points(),
+        }
+    }
+
+    /// Whether `primitive` drawn this way shows its base colour unlit: lines and points
+    /// without normals have nothing to light (they look as an unlit material does).
+    fn unlit(self, primitive: &Primitive) -> bool {
+        self != Self::Triangles && primitive.normals.is_empty()
+    }
+
+    /// The Vulkan topology of its pipelines.
+    pub(crate) fn vk(self) -> vk::PrimitiveTopology {
+        match self {
+            Self::Triangles => vk::PrimitiveTopology::TRIANGLE_LIST,
+            Self::Lines => vk::PrimitiveTopology::LINE_LIST,
+            Self::Points => vk::PrimitiveTopology::POINT_LIST,
+        }
+    }
+}
+
+impl DrawItem {
+    /// Whether it draws triangles (the only draws of every pass but the forward one).
+    pub fn triangles(&self) -> bool {
+        self.topology == DrawTopology::Triangles
+    }
 }
 
 /// One object to upload: a primitive, where it is, how it looks.
@@ -199,18 +258,17 @@ impl GpuScene {
         &self.textures
     }
 
-    /// Uploads every draw of an imported or procedural scene (triangle primitives only;
-    /// others are skipped). Every draw casts shadows.
+    /// Uploads every draw of an imported or procedural scene. Every triangle draw casts
+    /// shadows.
     pub fn from_scene(ctx: &Context, scene: &Scene) -> Result<Self, GraphError> {
         let textures = &scene.textures;
         let objects: Vec<SceneObject<'_>> = scene
             .draws()
-            .filter(|d| d.primitive.topology.is_triangles())
             .map(|d| SceneObject {
                 primitive: d.primitive,
                 world: d.world,
                 material: d.material,
-                casts_shadows: true,
+                casts_shadows: d.primitive.topology.is_triangles(),
                 planar_receiver: None,
             })
             .collect();
@@ -283,12 +341,14 @@ impl GpuScene {
                     color: prim.colors.get(i).map_or([1.0; 4], |c| c.to_array()),
                 });
             }
-            indices.extend(prim.triangles().iter().flatten());
+            let topology = DrawTopology::of(prim.topology);
+            indices.extend(topology.elements(prim));
             let index_count = indices.len() as u32 - first_index;
             // Colours that are all white multiply by one: such a draw's shaders need not
             // read them (the deferred shading then loads three texels a vertex, not five).
             let vertex_colours = prim.colors.iter().any(|c| *c != Vec4::ONE);
-            let material = gpu_material(o.material, vertex_colours);
+            let mut material = gpu_material(o.material, vertex_colours);
+            material.unlit |= u32::from(topology.unlit(prim));
             let material_index = *material_of
                 .entry(bytemuck::bytes_of(&material).to_vec())
                 .or_insert_with(|| {
@@ -325,6 +385,7 @@ impl GpuScene {
                 bounds: world_bounds,
                 blended: o.material.alpha_mode == AlphaMode::Blend,
                 group: group_index,
+                topology,
             });
         }
         if vertices.is_empty() || indices.is_empty() {
@@ -333,8 +394,11 @@ impl GpuScene {
             vertices.push(MeshVertex::zeroed());
             indices.extend([0, 0, 0]);
         }
+        // Deferred shading reads triangles from its geometry textures: a scene with lines or
+        // points is shaded forward.
         let deferred_geometry = may_defer
             && !draws.is_empty()
+            && draws.iter().all(DrawItem::triangles)
             && ctx.capabilities().primitive_id
             && DeferredGeometry::fits(ctx, vertices.len(), indices.len() / 3);
         let layout = SceneLayout {

@@ -210,6 +210,31 @@ impl Primitive {
         }
     }
 
+    /// The line segments this primitive draws as vertex-index pairs, with strips and loops
+    /// expanded (glTF: a loop also joins its last vertex to its first; empty for point and
+    /// triangle topologies).
+    pub fn line_segments(&self) -> Vec<[u32; 2]> {
+        let e: Vec<u32> = self.element_indices().collect();
+        match self.topology {
+            Topology::Lines => e.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
+            Topology::LineStrip => e.windows(2).map(|w| [w[0], w[1]]).collect(),
+            Topology::LineLoop if e.len() >= 2 => e
+                .windows(2)
+                .map(|w| [w[0], w[1]])
+                .chain(std::iter::once([e[e.len() - 1], e[0]]))
+                .collect(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The vertices this primitive draws as points (empty for line and triangle topologies).
+    pub fn points(&self) -> Vec<u32> {
+        match self.topology {
+            Topology::Points => self.element_indices().collect(),
+            _ => Vec::new(),
+        }
+    }
+
     /// Recomputes [`Primitive::bounds`] from the positions.
     pub fn update_bounds(&mut self) {
         self.bounds = Aabb::from_points(&self.positions);
