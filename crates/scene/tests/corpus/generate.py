@@ -246,6 +246,47 @@ d = base()
 d["meshes"][0]["primitives"][0]["mode"] = 0  # points
 del d["meshes"][0]["primitives"][0]["indices"]
 write("valid_points_only.gltf", d)
+
+def lines_and_points():
+    """A grey quad framed by a red line loop, crossed by a green line strip, with a 3x3 grid
+    of blue points in front: modes 4, 2, 3 and 0 (the render suite has a golden of it)."""
+    blocks = [
+        [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)],
+        [(-0.1, -0.1, 0.01), (1.1, -0.1, 0.01), (1.1, 1.1, 0.01), (-0.1, 1.1, 0.01)],
+        [(0, 0, 0.02), (0.5, 0.8, 0.02), (1, 0, 0.02)],
+        [(x / 4, y / 4, 0.03) for x in (1, 2, 3) for y in (1, 2, 3)],
+    ]
+    data, views, accessors = b"", [], []
+    for pts in blocks:
+        block = b"".join(struct.pack("<3f", *p) for p in pts)
+        views.append({"buffer": 0, "byteOffset": len(data), "byteLength": len(block)})
+        accessors.append({"bufferView": len(views) - 1, "componentType": 5126,
+                          "count": len(pts), "type": "VEC3",
+                          "min": [min(p[i] for p in pts) for i in range(3)],
+                          "max": [max(p[i] for p in pts) for i in range(3)]})
+        data += block
+    quad = struct.pack("<6H", 0, 1, 2, 0, 2, 3)
+    views.append({"buffer": 0, "byteOffset": len(data), "byteLength": len(quad)})
+    accessors.append({"bufferView": len(views) - 1, "componentType": 5123, "count": 6,
+                      "type": "SCALAR"})
+    data += quad
+    colours = [(0.5, 0.5, 0.5, 1), (1, 0, 0, 1), (0, 1, 0, 1), (0, 0, 1, 1)]
+    modes = [4, 2, 3, 0]
+    prims = [{"attributes": {"POSITION": i}, "mode": modes[i], "material": i} for i in range(4)]
+    prims[0]["indices"] = 4
+    return {
+        "asset": {"version": "2.0"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "materials": [{"pbrMetallicRoughness": {"baseColorFactor": list(c), "metallicFactor": 0}}
+                      for c in colours],
+        "meshes": [{"primitives": prims}],
+        "buffers": [{"byteLength": len(data), "uri": uri(data)}],
+        "bufferViews": views,
+        "accessors": accessors,
+    }
+write("valid_lines_and_points.gltf", lines_and_points())
 d = base()
 d["buffers"].append({"byteLength": 4})  # the BIN chunk's buffer: absent, and nothing reads it
 open("valid_glb_unused_bin.glb", "wb").write(glb(d, None))
