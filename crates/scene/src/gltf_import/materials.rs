@@ -69,15 +69,22 @@ fn convert(
     let spec_gloss = m.pbr_specular_glossiness();
     let (base_color_texture, metallic_roughness_texture) = match &spec_gloss {
         // Converted to metallic-roughness (spec_gloss.rs): the diffuse texture stands for
-        // the base colour's; the specular-glossiness texture has no per-texel conversion.
+        // the base colour's; with a specular-glossiness texture both are converted texel by
+        // texel once the images are decoded.
         Some(sg) => {
-            if sg.specular_glossiness_texture().is_some() {
-                ctx.warn(format!(
-                    "material {index}: KHR_materials_pbrSpecularGlossiness's \
-                     specularGlossinessTexture is not converted; its factors are"
-                ));
+            let diffuse = info_ref(sg.diffuse_texture(), ctx);
+            if let Some(specular_glossiness) = info_ref(sg.specular_glossiness_texture(), ctx) {
+                ctx.spec_gloss_bakes.push(super::spec_gloss::PendingBake {
+                    material: index,
+                    diffuse,
+                    specular_glossiness,
+                    diffuse_factor: Vec4::from(sg.diffuse_factor()),
+                    specular_factor: Vec3::from(sg.specular_factor()),
+                    glossiness_factor: sg.glossiness_factor(),
+                    overridden: m.extras().is_some(),
+                });
             }
-            (info_ref(sg.diffuse_texture(), ctx), None)
+            (diffuse, None)
         }
         None => (
             info_ref(pbr.base_color_texture(), ctx),

@@ -38,6 +38,9 @@ pub(crate) struct Ctx {
     /// else `source`; `None` where neither names an image (an extension ashlight does not
     /// implement, such as `KHR_texture_basisu`, supplies it), so materials draw without it.
     pub texture_images: Vec<Option<usize>>,
+    /// Materials whose specular-glossiness textures are converted once the images are
+    /// decoded (spec_gloss.rs).
+    pub spec_gloss_bakes: Vec<spec_gloss::PendingBake>,
 }
 
 impl Ctx {
@@ -97,6 +100,7 @@ fn import(
         warnings: Vec::new(),
         variant: None,
         texture_images: Vec::new(),
+        spec_gloss_bakes: Vec::new(),
     };
     let parts = container::split(bytes, &ctx.file, expect_glb)?;
     let (doc, extensions_required) = document(parts.json, &mut ctx)?;
@@ -127,6 +131,7 @@ fn import(
         warnings: Vec::new(),
         variant: None,
         texture_images: Vec::new(),
+        spec_gloss_bakes: Vec::new(),
     };
     let load_images = || images::load_images(&doc, &buffers, &image_ctx);
     let load_meshes = |ctx: &mut Ctx| -> Result<_, SceneError> {
@@ -165,6 +170,10 @@ fn import(
             }
         })
         .collect();
+    let mut textures: Vec<Texture> = textures;
+    let mut materials = materials;
+    let bakes = std::mem::take(&mut ctx.spec_gloss_bakes);
+    spec_gloss::bake(&bakes, &mut materials, &mut textures, &mut ctx.warnings);
     let skins = animation::load_skins(&doc, &reader)?;
     let animations = animation::load_animations(&doc, &reader)?;
 

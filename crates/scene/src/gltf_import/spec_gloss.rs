@@ -3,8 +3,15 @@
 //! roughness `1 − glossiness`; metalness solved from the perceived brightness of the
 //! diffuse and specular colours with a dielectric `F₀` of 0.04; the base colour blended
 //! between the diffuse and the specular colour by metalness².
+//!
+//! A material with a `specularGlossinessTexture` is converted texel by texel once the images
+//! are decoded ([`bake`]): a base-colour and a metallic-roughness texture of the larger of
+//! the two textures' sizes replace the diffuse texture and the factors.
 
+use crate::model::{ColorSpace, ImageData, Material, Texture, TextureRef};
+use crate::srgb::{linear_to_srgb, srgb_to_linear};
 use glam::{Vec3, Vec4};
+use std::sync::Arc;
 
 /// The dielectric reflectance the conversion assumes.
 const DIELECTRIC_F0: f32 = 0.04;
@@ -35,6 +42,150 @@ pub(crate) fn to_metallic_roughness(
         metallic,
         (1.0 - glossiness).clamp(0.0, 1.0),
     )
+}
+
+/// A material whose specular-glossiness texture waits for its image to be converted texel
+/// by texel (materials.rs records it, [`bake`] converts it).
+pub(crate) struct PendingBake {
+    /// The material's index.
+    pub material: usize,
+    /// Its diffuse texture, if any (sRGB colour, linear alpha).
+    pub diffuse: Option<TextureRef>,
+    /// Its specular-glossiness texture (sRGB specular colour, linear glossiness in alpha).
+    pub specular_glossiness: TextureRef,
+    /// `diffuseFactor`.
+    pub diffuse_factor: Vec4,
+    /// `specularFactor`.
+    pub specular_factor: Vec3,
+    /// `glossinessFactor`.
+    pub glossiness_factor: f32,
+    /// The material's `extras` override its lighting parameters: they are not derived again.
+    pub overridden: bool,
+}
+
+/// Converts each pending material texel by texel: appends its base-colour (sRGB) and
+/// metallic-roughness (linear: roughness in G, metalness in B) textures to `textures` and
+/// points the material at them, with factors of one. A diffuse texture read through other
+/// coordinates than the specular-glossiness one cannot be combined texel by texel: such a
+/// material keeps its converted factors, with a warning.
+pub(crate) fn bake(
+    pending: &[PendingBake],
+    materials: &mut [Material],
+    textures: &mut Vec<Texture>,
+    warnings: &mut Vec<String>,
+) {
+    for p in pending {
+        let sg = p.specular_glossiness;
+        let diffuse = p
+            .diffuse
+            .filter(|d| (d.tex_coord, d.transform) == (sg.tex_coord, sg.transform));
+        if p.diffuse.is_some() && diffuse.is_none() {
+            warnings.push(format!(
+                "material {}: KHR_materials_pbrSpecularGlossiness's diffuse and                  specularGlossiness textures use different texture coordinates; only the                  factors are converted",
+                p.material
+            ));
+            continue;
+        }
+        let source = &textures[sg.texture];
+        let (sampler, image_index) = (source.sampler, source.image_index);
+        let specular_image = source.image.clone();
+        let diffuse_image = diffuse.map(|d| textures[d.texture].image.clone());
+        let (base, metal_rough) = convert_texels(p, &specular_image, diffuse_image.as_deref());
+        let mut add = |name: &str, image: ImageData, color_space| {
+            textures.push(Texture {
+                name: Some(format!("material {} {name}", p.material)),
+                image_index,
+                image: Arc::new(image),
+                sampler,
+                color_space,
+            });
+            TextureRef {
+                texture: textures.len() - 1,
+                ..sg
+            }
+        };
+        let base_ref = add(
+            "base colour (from specular-glossiness)",
+            base,
+            ColorSpace::Srgb,
+        );
+        let mr_ref = add(
+            "metallic-roughness (from specular-glossiness)",
+            metal_rough,
+            ColorSpace::Linear,
+        );
+        let m = &mut materials[p.material];
+        m.base_color_texture = Some(base_ref);
+        m.base_color_factor = Vec4::ONE;
+        m.metallic_roughness_texture = Some(mr_ref);
+        m.metallic_factor = 1.0;
+        m.roughness_factor = 1.0;
+        if !p.overridden {
+            m.derive_lighting_params();
+        }
+    }
+}
+
+/// The base-colour and metallic-roughness images of `p`: each texel of the larger of the
+/// two images converted by [`to_metallic_roughness`] (the smaller sampled at the nearest
+/// texel).
+fn convert_texels(
+    p: &PendingBake,
+    specular: &ImageData,
+    diffuse: Option<&ImageData>,
+) -> (ImageData, ImageData) {
+    let (w, h) = diffuse.map_or((specular.width, specular.height), |d| {
+        (d.width.max(specular.width), d.height.max(specular.height))
+    });
+    let mut base = Vec::with_capacity((w * h * 4) as usize);
+    let mut metal_rough = Vec::with_capacity((w * h * 4) as usize);
+    for y in 0..h {
+        for x in 0..w {
+            let uv = ((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
+            let s = nearest(specular, uv);
+            let d = diffuse.map_or(Vec4::ONE, |d| decode_colour(nearest(d, uv)));
+            let (colour, metallic, roughness) = to_metallic_roughness(
+                p.diffuse_factor * d,
+                p.specular_factor * decode_colour(s).truncate(),
+                p.glossiness_factor * f32::from(s[3]) / 255.0,
+            );
+            let c = colour
+                .truncate()
+                .to_array()
+                .map(|c| unorm8(linear_to_srgb(c)));
+            base.extend_from_slice(&[c[0], c[1], c[2], unorm8(colour.w)]);
+            metal_rough.extend_from_slice(&[255, unorm8(roughness), unorm8(metallic), 255]);
+        }
+    }
+    let image = |pixels| ImageData {
+        name: None,
+        width: w,
+        height: h,
+        pixels,
+    };
+    (image(base), image(metal_rough))
+}
+
+/// The texel of `image` nearest `uv` (in 0..1).
+fn nearest(image: &ImageData, (u, v): (f32, f32)) -> [u8; 4] {
+    let x = ((u * image.width as f32) as u32).min(image.width.saturating_sub(1));
+    let y = ((v * image.height as f32) as u32).min(image.height.saturating_sub(1));
+    let i = ((y * image.width + x) * 4) as usize;
+    match image.pixels.get(i..i + 4) {
+        Some(p) => [p[0], p[1], p[2], p[3]],
+        None => [255; 4],
+    }
+}
+
+/// An RGBA8 texel with sRGB colour and linear alpha, as linear RGBA.
+fn decode_colour(t: [u8; 4]) -> Vec4 {
+    let c = |v: u8| srgb_to_linear(f32::from(v) / 255.0);
+    Vec4::new(c(t[0]), c(t[1]), c(t[2]), f32::from(t[3]) / 255.0)
+}
+
+/// `x` in 0..1 as an 8-bit value.
+fn unorm8(x: f32) -> u8 {
+    (x.clamp(0.0, 1.0) * 255.0).round() as u8
 }
 
 /// `sqrt(0.299 r² + 0.587 g² + 0.114 b²)`.

@@ -287,6 +287,23 @@ def lines_and_points():
         "accessors": accessors,
     }
 write("valid_lines_and_points.gltf", lines_and_points())
+# KHR_materials_pbrSpecularGlossiness with a diffuse and a specularGlossiness texture (2x2):
+# converted texel by texel on import. The triangle needs texture coordinates to sample them.
+d = base()
+UV = struct.pack("<6f", 0, 0, 1, 0, 0, 1)
+d["buffers"][0] = {"byteLength": len(DATA + UV), "uri": uri(DATA + UV)}
+d["bufferViews"].append({"buffer": 0, "byteOffset": len(DATA), "byteLength": len(UV)})
+d["accessors"].append({"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC2"})
+d["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 2
+d["meshes"][0]["primitives"][0]["material"] = 0
+diffuse = png(2, 2, bytes([200, 60, 60, 255] * 2 + [60, 60, 200, 255] * 2))
+spec_gloss = png(2, 2, bytes([255, 226, 156, 204, 56, 56, 56, 128] * 2))
+d["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(b).decode()} for b in (diffuse, spec_gloss)]
+d["textures"] = [{"source": 0}, {"source": 1}]
+d["extensionsUsed"] = ["KHR_materials_pbrSpecularGlossiness"]
+d["materials"] = [{"extensions": {"KHR_materials_pbrSpecularGlossiness": {
+    "diffuseTexture": {"index": 0}, "specularGlossinessTexture": {"index": 1}}}}]
+write("valid_spec_gloss_textures.gltf", d)
 d = base()
 d["buffers"].append({"byteLength": 4})  # the BIN chunk's buffer: absent, and nothing reads it
 open("valid_glb_unused_bin.glb", "wb").write(glb(d, None))
