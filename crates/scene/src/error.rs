@@ -121,6 +121,16 @@ pub enum SceneError {
         actual: u64,
     },
 
+    /// An `EXT_meshopt_compression` buffer view cannot be decoded.
+    #[error("{file}: bufferView {view} (EXT_meshopt_compression): {reason}")]
+    CompressedView {
+        /// The file.
+        file: PathBuf,
+        /// The glTF buffer view index.
+        view: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// A buffer view reaches past the end of its buffer.
     #[error("{file}: bufferView {view} ends at byte {end} but buffer {buffer} holds {len} bytes")]
     ViewOutOfBounds {
@@ -322,6 +332,7 @@ impl SceneError {
             SceneError::MissingBuffer { .. } => "MissingBuffer",
             SceneError::BufferTooShort { .. } => "BufferTooShort",
             SceneError::ViewOutOfBounds { .. } => "ViewOutOfBounds",
+            SceneError::CompressedView { .. } => "CompressedView",
             SceneError::AccessorOutOfBounds { .. } => "AccessorOutOfBounds",
             SceneError::AccessorTooLarge { .. } => "AccessorTooLarge",
             SceneError::BadAccessor { .. } => "BadAccessor",

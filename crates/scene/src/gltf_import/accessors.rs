@@ -14,6 +14,9 @@ use crate::error::SceneError;
 /// Reads accessors from resolved buffers.
 pub(crate) struct Reader<'a> {
     pub buffers: &'a [Cow<'a, [u8]>],
+    /// The `EXT_meshopt_compression` views, decoded (meshopt.rs), by view index: read
+    /// instead of their fallback buffer's bytes.
+    pub decoded: &'a std::collections::HashMap<usize, Vec<u8>>,
     pub file: PathBuf,
     pub max_elements: u64,
 }
@@ -183,6 +186,9 @@ impl<'a> Reader<'a> {
 
     /// The bytes of a buffer view, checked against its buffer.
     fn view_bytes(&self, view: &gltf::buffer::View) -> Result<&'a [u8], SceneError> {
+        if let Some(decoded) = self.decoded.get(&view.index()) {
+            return Ok(decoded);
+        }
         let buffer = view.buffer().index();
         let data: &'a [u8] = self.buffers.get(buffer).map_or(&[], |b| b.as_ref());
         let start = view.offset() as u64;

@@ -6,7 +6,8 @@ use super::Ctx;
 use crate::error::SceneError;
 
 /// Loads every buffer of `doc`: the GLB `BIN` chunk, a data URI or an external file. A
-/// buffer that no buffer view reads may be missing (it loads as no bytes).
+/// buffer that no buffer view reads, or an `EXT_meshopt_compression` fallback (whose views
+/// are decoded from another buffer), may be missing: it loads as no bytes.
 pub(crate) fn load_buffers<'a>(
     doc: &gltf::Document,
     bin: Option<&'a [u8]>,
@@ -21,6 +22,11 @@ pub(crate) fn load_buffers<'a>(
     let mut out = Vec::new();
     for buffer in doc.buffers() {
         let index = buffer.index();
+        if super::meshopt::is_fallback(&buffer) {
+            // Only compressed views refer to it, and they are read decoded.
+            out.push(Cow::Borrowed(&[][..]));
+            continue;
+        }
         let data: Cow<'a, [u8]> = match buffer.source() {
             gltf::buffer::Source::Bin => match bin {
                 Some(b) => Cow::Borrowed(b),

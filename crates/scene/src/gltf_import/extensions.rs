@@ -14,6 +14,7 @@ pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_materials_pbrSpecularGlossiness",
     "EXT_texture_webp",
     "KHR_mesh_quantization",
+    "EXT_meshopt_compression",
 ];
 
 /// Whether `name` is in [`SUPPORTED_EXTENSIONS`].

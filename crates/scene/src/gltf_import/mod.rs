@@ -14,6 +14,7 @@ pub mod extensions;
 mod images;
 mod materials;
 mod meshes;
+mod meshopt;
 mod morph;
 mod nodes;
 mod spec_gloss;
@@ -113,15 +114,17 @@ fn import(
     extensions::warn_unsupported_used(&extensions_used, &mut ctx);
 
     let buffers = buffers::load_buffers(&doc, parts.bin, &ctx)?;
+    let decoded = meshopt::decode_views(&doc, &buffers, &ctx)?;
     let reader = accessors::Reader {
         buffers: &buffers,
+        decoded: &decoded,
         file: ctx.file.clone(),
         max_elements: ctx.options.max_accessor_elements,
     };
     let nodes = nodes::load_nodes(&doc, &mut ctx)?;
     let roots = nodes::scene_roots(&doc, &nodes, &ctx)?;
     let mut usage = vec![None; doc.textures().len()];
-    let materials = materials::load_materials(&doc, &mut usage, &mut ctx)?;
+    let mut materials = materials::load_materials(&doc, &mut usage, &mut ctx)?;
     // The images decode on the other workers while this one reads the meshes (and makes
     // their tangents): both take milliseconds to tens of them.
     let image_ctx = Ctx {
@@ -151,7 +154,7 @@ fn import(
     for (node, mesh) in node_meshes {
         nodes[node].mesh = Some(mesh);
     }
-    let textures = doc
+    let mut textures: Vec<Texture> = doc
         .textures()
         .map(|t| {
             let color_space = usage[t.index()].unwrap_or(ColorSpace::Linear);
@@ -170,8 +173,6 @@ fn import(
             }
         })
         .collect();
-    let mut textures: Vec<Texture> = textures;
-    let mut materials = materials;
     let bakes = std::mem::take(&mut ctx.spec_gloss_bakes);
     spec_gloss::bake(&bakes, &mut materials, &mut textures, &mut ctx.warnings);
     let skins = animation::load_skins(&doc, &reader)?;

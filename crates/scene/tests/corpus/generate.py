@@ -2,7 +2,8 @@
 """Writes the broken-file corpus (and valid_features.gltf) used by tests/corpus.rs.
 
 Run from this directory: python3 generate.py. Files are small and committed; this script
-documents how each was made.
+documents how each was made — except valid_meshopt_compression.gltf, whose compressed streams
+come from meshoptimizer's encoders: it is the file tests/meshopt.rs builds (`gltf(encoded())`).
 """
 import base64, json, struct, zlib, copy
 
