@@ -2,9 +2,10 @@
 //!
 //! The pipeline: split the container ([`container`]) → parse the JSON → reject unsupported
 //! required extensions ([`extensions`]) → validate with the `gltf` crate → resolve buffers
-//! ([`buffers`]) → decode images ([`images`]) → materials ([`materials`]) → meshes
-//! ([`meshes`], reading through [`accessors`]) → nodes, cameras, lights ([`nodes`]) → skins
-//! and animations ([`animation`]) → tangents and bounds.
+//! ([`buffers`]) and decode compressed views ([`meshopt`]) → decode images ([`images`]) →
+//! materials ([`materials`]) → meshes ([`meshes`], reading through [`accessors`]) → nodes,
+//! cameras, lights ([`nodes`]) → specular-glossiness textures converted ([`spec_gloss`]) →
+//! skins and animations ([`animation`]) → tangents and bounds.
 
 mod accessors;
 mod animation;
