@@ -1,6 +1,7 @@
 //! The scene passes' pipelines: each pass describes its own (a [`PipelineKey`] of its own
 //! type whose [`PipelineKey::recipe`] names the shader entry points and the fixed-function
-//! state: `pipeline_recipe.rs`); this module builds them on demand, several at a time, and caches them by key.
+//! state: `pipeline_recipe.rs`); this module builds them on demand, several at a time, and
+//! caches them by key.
 //! Every scene pipeline shares one layout: set 0 (push descriptors, the union of the scene
 //! shaders' bindings) and one push-constant range.
 //!

@@ -80,23 +80,31 @@ fn png_uri(texels: [[u8; 4]; 2]) -> String {
     )
 }
 
+/// A one-triangle file whose material is `KHR_materials_pbrSpecularGlossiness` with
+/// `members`, texture 0 sampling the image at `image_uri`.
+fn spec_gloss_scene(image_uri: &str, members: &str) -> Scene {
+    let json = format!(
+        r#"{{"asset":{{"version":"2.0"}},"extensionsUsed":["KHR_materials_pbrSpecularGlossiness"],
+"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"material":0}}]}}],
+"materials":[{{"extensions":{{"KHR_materials_pbrSpecularGlossiness":{{{members}}}}}}}],
+"textures":[{{"source":0}}],"images":[{{"uri":"{image_uri}"}}],
+"accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}}],
+"bufferViews":[{{"buffer":0,"byteLength":36}}],
+"buffers":[{{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}}]}}"#
+    );
+    Scene::from_slice(json.as_bytes(), None, &LoadOptions::default()).unwrap()
+}
+
 #[test]
 fn a_specular_glossiness_texture_is_converted_texel_by_texel() {
     // Texel 0: gold's specular colour (sRGB-encoded), glossiness 0.8; texel 1: a dielectric's
     // specular just under 0.04 (sRGB 56), glossiness 0.5 — under one diffuse factor.
     let texture = png_uri([[255, 226, 156, 204], [56, 56, 56, 128]]);
-    let json = format!(
-        r#"{{"asset":{{"version":"2.0"}},"extensionsUsed":["KHR_materials_pbrSpecularGlossiness"],
-"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
-"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"material":0}}]}}],
-"materials":[{{"extensions":{{"KHR_materials_pbrSpecularGlossiness":{{
-  "diffuseFactor":[0.8,0.2,0.2,1],"specularGlossinessTexture":{{"index":0}}}}}}}}],
-"textures":[{{"source":0}}],"images":[{{"uri":"{texture}"}}],
-"accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}}],
-"bufferViews":[{{"buffer":0,"byteLength":36}}],
-"buffers":[{{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}}]}}"#
+    let scene = spec_gloss_scene(
+        &texture,
+        r#""diffuseFactor":[0.8,0.2,0.2,1],"specularGlossinessTexture":{"index":0}"#,
     );
-    let scene = Scene::from_slice(json.as_bytes(), None, &LoadOptions::default()).unwrap();
     let m = &scene.materials[0];
     assert_eq!((m.metallic_factor, m.roughness_factor), (1.0, 1.0));
     assert_eq!(m.base_color_factor, glam::Vec4::ONE);
@@ -126,4 +134,24 @@ fn a_specular_glossiness_texture_is_converted_texel_by_texel() {
     let gold = texel(base, 0);
     assert!(gold[0] > 240 && gold[1] > 200 && gold[2] < 190, "{gold:?}");
     assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+}
+
+#[test]
+fn textures_read_through_different_coordinates_keep_the_factor_conversion_with_a_warning() {
+    let texture = png_uri([[255, 226, 156, 204], [56, 56, 56, 128]]);
+    let scene = spec_gloss_scene(
+        &texture,
+        r#""diffuseTexture":{"index":0,"texCoord":1},"specularGlossinessTexture":{"index":0}"#,
+    );
+    let m = &scene.materials[0];
+    assert!(m.metallic_roughness_texture.is_none());
+    assert_eq!(m.base_color_texture.map(|t| t.tex_coord), Some(1));
+    assert!(
+        scene
+            .warnings
+            .iter()
+            .any(|w| w.contains("different texture coordinates")),
+        "{:?}",
+        scene.warnings
+    );
 }

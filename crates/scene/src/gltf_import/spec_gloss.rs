@@ -81,7 +81,9 @@ pub(crate) fn bake(
             .filter(|d| (d.tex_coord, d.transform) == (sg.tex_coord, sg.transform));
         if p.diffuse.is_some() && diffuse.is_none() {
             warnings.push(format!(
-                "material {}: KHR_materials_pbrSpecularGlossiness's diffuse and                  specularGlossiness textures use different texture coordinates; only the                  factors are converted",
+                "material {}: KHR_materials_pbrSpecularGlossiness's diffuse and \
+                 specularGlossiness textures use different texture coordinates; only the \
+                 factors are converted",
                 p.material
             ));
             continue;
