@@ -5,6 +5,7 @@
 
 mod support;
 
+use base64::Engine as _;
 use std::path::Path;
 use support::{ashlight, assert_success, read_png};
 
@@ -28,7 +29,10 @@ fn write_gltf(path: &Path, positions: &[[f32; 3]], mode: u32) {
     };
     let min: Vec<f32> = (0..3).map(|i| axis(i, f32::min)).collect();
     let max: Vec<f32> = (0..3).map(|i| axis(i, f32::max)).collect();
-    let uri = format!("data:application/octet-stream;base64,{}", base64(&bytes));
+    let uri = format!(
+        "data:application/octet-stream;base64,{}",
+        base64::engine::general_purpose::STANDARD.encode(&bytes)
+    );
     let gltf = serde_json::json!({
         "asset": {"version": "2.0"},
         "scene": 0,
@@ -44,28 +48,6 @@ fn write_gltf(path: &Path, positions: &[[f32; 3]], mode: u32) {
         }]
     });
     std::fs::write(path, gltf.to_string()).unwrap();
-}
-
-/// Standard base64 (RFC 4648) with padding.
-fn base64(bytes: &[u8]) -> String {
-    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut out = String::new();
-    for chunk in bytes.chunks(3) {
-        let b = [
-            chunk[0],
-            *chunk.get(1).unwrap_or(&0),
-            *chunk.get(2).unwrap_or(&0),
-        ];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        for k in 0..4 {
-            if k <= chunk.len() {
-                out.push(ALPHABET[(n >> (18 - 6 * k) & 63) as usize] as char);
-            } else {
-                out.push('=');
-            }
-        }
-    }
-    out
 }
 
 /// Renders `positions` as a primitive of `mode` at 64×64; returns the colours of the pixels

@@ -51,16 +51,25 @@ fn stdout(out: &std::process::Output) -> String {
 
 /// Runs `cmd`, killing it after `limit`; panics when it does not finish.
 fn run_with_limit(cmd: &mut Command, limit: Duration) -> std::process::Output {
-    let mut child = cmd
+    let child = cmd
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap_or_else(|e| panic!("{cmd:?}: {e}"));
+    wait_with_limit(child, &format!("{cmd:?}"), limit)
+}
+
+/// Waits for `child` (`what`), killing it after `limit`; panics when it does not finish.
+fn wait_with_limit(
+    mut child: std::process::Child,
+    what: &str,
+    limit: Duration,
+) -> std::process::Output {
     let start = Instant::now();
     while child.try_wait().unwrap().is_none() {
         if start.elapsed() > limit {
             let _ = child.kill();
-            panic!("{cmd:?} did not finish in {limit:?}");
+            panic!("{what} did not finish in {limit:?}");
         }
         std::thread::sleep(Duration::from_millis(50));
     }
@@ -298,6 +307,7 @@ fn a_closed_standard_output_neither_hangs_nor_stops_the_run() {
     std::fs::write(dir.path().join("suite.toml"), SUITE).unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_ashlight"))
         .current_dir(dir.path())
+        .env("ASHLIGHT_VALIDATION", "1")
         .env_remove("CI")
         .args(["test", "suite.toml", "--bless", "--jobs", "2"])
         .args(["--junit", "report.xml"])
@@ -306,20 +316,13 @@ fn a_closed_standard_output_neither_hangs_nor_stops_the_run() {
         .spawn()
         .unwrap();
     drop(child.stdout.take());
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break status;
-        }
-        if start.elapsed() > Duration::from_secs(120) {
-            let _ = child.kill();
-            panic!("ashlight test did not finish with its output closed");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    };
-    let mut stderr = String::new();
-    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut stderr).unwrap();
-    assert!(status.success(), "{status}: {stderr}");
+    let out = wait_with_limit(
+        child,
+        "ashlight test with its output closed",
+        Duration::from_secs(120),
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{}: {stderr}", out.status);
     let report = std::fs::read_to_string(dir.path().join("report.xml")).unwrap();
     assert_eq!(attribute(&report, "testsuites", "tests"), "3", "{report}");
 }

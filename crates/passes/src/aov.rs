@@ -75,12 +75,7 @@ pub(super) fn add<'a>(
         set.bind(pc, None)?;
         let mut material = None;
         // AOVs describe surfaces: lines and points have none.
-        for (i, draw) in scene
-            .draws
-            .iter()
-            .enumerate()
-            .filter(|(_, d)| d.triangles())
-        {
+        for (i, draw) in scene.triangle_draws() {
             if material != Some(draw.material) {
                 set.push_material(pc, draw.material)?;
                 material = Some(draw.material);

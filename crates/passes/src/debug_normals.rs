@@ -53,12 +53,7 @@ pub(super) fn add<'a>(
             viewport,
         );
         set.bind(pc, None)?;
-        for (i, draw) in scene
-            .draws
-            .iter()
-            .enumerate()
-            .filter(|(_, d)| d.triangles())
-        {
+        for (i, draw) in scene.triangle_draws() {
             set_facing(pc, draw);
             set.push_constants(pc, &(i as u32).to_le_bytes());
             draw_indexed(pc, draw);

@@ -56,12 +56,7 @@ pub(super) fn add<'a>(
     pass.execute(move |pc| -> Result<(), GraphError> {
         bind_graphics(pc, &*resources.pipelines.get(FloorPipeline, samples)?, None);
         set.bind(pc, None)?;
-        for (i, draw) in scene
-            .draws
-            .iter()
-            .enumerate()
-            .filter(|(_, d)| d.triangles())
-        {
+        for (i, draw) in scene.triangle_draws() {
             set.push_constants(pc, &(i as u32).to_le_bytes());
             draw_indexed(pc, draw);
         }

@@ -294,12 +294,7 @@ fn record(
         d.cmd_set_depth_bias(pc.cmd, bias.0, 0.0, bias.1);
     }
     set.bind(pc, None)?;
-    for draw in set
-        .scene
-        .draws
-        .iter()
-        .filter(|d| d.casts_shadows && d.triangles())
-    {
+    for (_, draw) in set.scene.triangle_draws().filter(|(_, d)| d.casts_shadows) {
         let clip_from_local = clip_from_world * draw.world;
         set.push_constants(pc, bytemuck::cast_slice(&clip_from_local.to_cols_array()));
         draw_indexed(pc, draw);

@@ -5,18 +5,25 @@
 use ashlight_scene::{ColorSpace, LoadOptions, Scene};
 use base64::Engine as _;
 
-/// A one-triangle file whose material carries `extensions` (a JSON object's members).
-fn with_material_extensions(extensions: &str) -> Scene {
+/// A one-triangle file whose material carries `extensions` (a JSON object's members), with
+/// `more` top-level members after them (each starting with a comma).
+fn triangle_with_material(extensions: &str, more: &str) -> Scene {
     let json = format!(
-        r#"{{"asset":{{"version":"2.0"}},"extensionsUsed":["KHR_materials_ior"],
+        r#"{{"asset":{{"version":"2.0"}},
+"extensionsUsed":["KHR_materials_ior","KHR_materials_pbrSpecularGlossiness"],
 "scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
 "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"material":0}}]}}],
 "materials":[{{"extensions":{{{extensions}}}}}],
 "accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}}],
 "bufferViews":[{{"buffer":0,"byteLength":36}}],
-"buffers":[{{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}}]}}"#
+"buffers":[{{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}}]{more}}}"#
     );
     Scene::from_slice(json.as_bytes(), None, &LoadOptions::default()).unwrap()
+}
+
+/// A one-triangle file whose material carries `extensions` (a JSON object's members).
+fn with_material_extensions(extensions: &str) -> Scene {
+    triangle_with_material(extensions, "")
 }
 
 #[test]
@@ -83,17 +90,10 @@ fn png_uri(texels: [[u8; 4]; 2]) -> String {
 /// A one-triangle file whose material is `KHR_materials_pbrSpecularGlossiness` with
 /// `members`, texture 0 sampling the image at `image_uri`.
 fn spec_gloss_scene(image_uri: &str, members: &str) -> Scene {
-    let json = format!(
-        r#"{{"asset":{{"version":"2.0"}},"extensionsUsed":["KHR_materials_pbrSpecularGlossiness"],
-"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
-"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"material":0}}]}}],
-"materials":[{{"extensions":{{"KHR_materials_pbrSpecularGlossiness":{{{members}}}}}}}],
-"textures":[{{"source":0}}],"images":[{{"uri":"{image_uri}"}}],
-"accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}}],
-"bufferViews":[{{"buffer":0,"byteLength":36}}],
-"buffers":[{{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}}]}}"#
-    );
-    Scene::from_slice(json.as_bytes(), None, &LoadOptions::default()).unwrap()
+    triangle_with_material(
+        &format!(r#""KHR_materials_pbrSpecularGlossiness":{{{members}}}"#),
+        &format!(r#","textures":[{{"source":0}}],"images":[{{"uri":"{image_uri}"}}]"#),
+    )
 }
 
 #[test]

@@ -184,6 +184,15 @@ pub struct SceneLayout {
     pub(crate) deferred_geometry: bool,
 }
 
+impl SceneLayout {
+    /// The draws of triangles with their indices: all that the passes drawing surfaces
+    /// (shadow maps, AOVs, debug normals, the bench floor) draw; lines and points are the
+    /// forward pass's alone.
+    pub fn triangle_draws(&self) -> impl Iterator<Item = (usize, &DrawItem)> {
+        self.draws.iter().enumerate().filter(|(_, d)| d.triangles())
+    }
+}
+
 /// The scene's geometry, draws and materials on the GPU.
 pub struct GpuScene {
     pub(crate) layout: Arc<SceneLayout>,

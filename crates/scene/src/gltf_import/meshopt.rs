@@ -84,8 +84,7 @@ pub(crate) fn decode_views(
             view: view.index(),
             reason,
         };
-        let c: Compressed =
-            serde_json::from_value(raw.clone()).map_err(|e| failed(e.to_string()))?;
+        let c = Compressed::deserialize(raw).map_err(|e| failed(e.to_string()))?;
         let source = buffers
             .get(c.buffer)
             .ok_or_else(|| failed(format!("buffer {} does not exist", c.buffer)))?;
