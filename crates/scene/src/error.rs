@@ -274,6 +274,29 @@ pub enum SceneError {
         reason: String,
     },
 
+    /// An animation breaks a rule of glTF 2.0 §3.11: key times not increasing, outputs that
+    /// do not fit the property or the interpolation, a channel on a node given by `matrix`.
+    #[error("{file}: animation {animation}: {reason}")]
+    BadAnimation {
+        /// The file.
+        file: PathBuf,
+        /// The glTF animation index.
+        animation: usize,
+        /// What is wrong, naming the sampler or channel.
+        reason: String,
+    },
+
+    /// A skin breaks a rule of glTF 2.0 §3.7.3: a vertex names a joint the skin lacks.
+    #[error("{file}: skin {skin}: {reason}")]
+    BadSkin {
+        /// The file.
+        file: PathBuf,
+        /// The glTF skin index.
+        skin: usize,
+        /// What is wrong, naming the mesh and primitive.
+        reason: String,
+    },
+
     /// A material's `extras.ashlight` override is malformed.
     #[error("{file}: material {material}: bad extras.ashlight override: {reason}")]
     BadMaterialOverride {
@@ -342,6 +365,8 @@ impl SceneError {
             SceneError::MissingImage { .. } => "MissingImage",
             SceneError::ImageDecode { .. } => "ImageDecode",
             SceneError::BadHierarchy { .. } => "BadHierarchy",
+            SceneError::BadAnimation { .. } => "BadAnimation",
+            SceneError::BadSkin { .. } => "BadSkin",
             SceneError::BadMaterialOverride { .. } => "BadMaterialOverride",
             SceneError::NoSuchVariant { .. } => "NoSuchVariant",
             SceneError::ImporterPanic { .. } => "ImporterPanic",

@@ -93,6 +93,7 @@
 
 #![deny(missing_docs)]
 
+pub mod animate;
 mod error;
 mod gltf_import;
 pub mod image_decode;

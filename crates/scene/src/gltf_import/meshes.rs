@@ -60,9 +60,15 @@ fn load_mesh(
             ctx,
         )?);
     }
+    let has_targets = primitives.iter().any(|p| p.morph.is_some());
     Ok(Mesh {
         name: mesh.name().map(str::to_owned),
         primitives,
+        morph_weights: if has_targets {
+            weights.to_vec()
+        } else {
+            Vec::new()
+        },
     })
 }
 
@@ -137,11 +143,14 @@ fn load_primitive(
     let ignored = load_attributes(&site, prim, reader, &mut out)?;
     warn_unimported(&site, &ignored, ctx);
     let targets = super::morph::read_targets(prim, reader, out.positions.len())?;
-    super::morph::apply(&mut out, &targets, weights);
+    super::morph::apply(&mut out, targets, weights);
     if let Some(acc) = prim.indices() {
         out.indices = Some(load_indices(&site, &acc, reader, out.positions.len())?);
     }
+    let generated = out.normals.is_empty() && out.topology.is_triangles();
     finish_normals(&mut out, ctx);
+    let (flat, weighting) = (ctx.options.flat_normals, ctx.options.normal_weighting);
+    super::morph::set_normal_source(&mut out, generated, flat, weighting);
     out.bounds = Aabb::from_points(&out.positions);
     Ok(out)
 }
@@ -238,6 +247,14 @@ fn load_attribute(
             out.weights = vec4s(&reader.floats(acc, &[Dimensions::Vec4], name)?);
             out.weights.len()
         }
+        Semantic::Joints(1) => {
+            out.joints_1 = read_joints(site, acc, name, reader)?;
+            out.joints_1.len()
+        }
+        Semantic::Weights(1) => {
+            out.weights_1 = vec4s(&reader.floats(acc, &[Dimensions::Vec4], name)?);
+            out.weights_1.len()
+        }
         _ => return Ok(false),
     };
     site.check_count(name, out.positions.len(), len)?;
@@ -254,7 +271,7 @@ fn read_colors(acc: &gltf::Accessor, name: &str, reader: &Reader) -> Result<Vec<
     })
 }
 
-/// Reads `JOINTS_0`, checking every joint index fits 16 bits.
+/// Reads `JOINTS_0` or `JOINTS_1`, checking every joint index fits 16 bits.
 fn read_joints(
     site: &Site,
     acc: &gltf::Accessor,

@@ -18,6 +18,7 @@ mod meshes;
 mod meshopt;
 mod morph;
 mod nodes;
+mod rigging;
 mod spec_gloss;
 mod uri;
 
@@ -150,7 +151,7 @@ fn import(
     } else {
         (load_images(), load_meshes(&mut ctx))
     };
-    let (images, (meshes, node_meshes)) = (images?, meshes?);
+    let (images, (mut meshes, node_meshes)) = (images?, meshes?);
     let mut nodes = nodes;
     for (node, mesh) in node_meshes {
         nodes[node].mesh = Some(mesh);
@@ -176,8 +177,7 @@ fn import(
         .collect();
     let bakes = std::mem::take(&mut ctx.spec_gloss_bakes);
     spec_gloss::bake(&bakes, &mut materials, &mut textures, &mut ctx.warnings);
-    let skins = animation::load_skins(&doc, &reader)?;
-    let animations = animation::load_animations(&doc, &reader)?;
+    let (skins, animations) = rigging::load(&doc, &reader, &nodes, &mut meshes, &mut ctx)?;
 
     for w in &ctx.warnings {
         tracing::warn!(file = %ctx.file.display(), "{w}");

@@ -3,18 +3,13 @@
 //! normalised), with the mesh's default `weights` — or a node's own `weights`, which give
 //! that node a copy of the mesh (`variants`). Animated weights come with animation.
 
-use glam::{Vec3, Vec4};
+use std::sync::Arc;
+
+use glam::Vec3;
 
 use super::accessors::Reader;
 use crate::error::SceneError;
-use crate::model::Primitive;
-
-/// One morph target's displacements (empty where the target does not move an attribute).
-pub(crate) struct Target {
-    positions: Vec<Vec3>,
-    normals: Vec<Vec3>,
-    tangents: Vec<Vec3>,
-}
+use crate::model::{MorphTarget, MorphTargets, NormalSource, Primitive};
 
 /// Reads the morph targets of `prim`, each displacement checked to have one element per
 /// vertex (`vertex_count`).
@@ -22,7 +17,7 @@ pub(crate) fn read_targets(
     prim: &gltf::Primitive,
     reader: &Reader,
     vertex_count: usize,
-) -> Result<Vec<Target>, SceneError> {
+) -> Result<Vec<MorphTarget>, SceneError> {
     let read = |acc: Option<gltf::Accessor>, what: &str| -> Result<Vec<Vec3>, SceneError> {
         let Some(acc) = acc else {
             return Ok(Vec::new());
@@ -43,7 +38,7 @@ pub(crate) fn read_targets(
     };
     prim.morph_targets()
         .map(|t| {
-            Ok(Target {
+            Ok(MorphTarget {
                 positions: read(t.positions(), "POSITION")?,
                 normals: read(t.normals(), "NORMAL")?,
                 tangents: read(t.tangents(), "TANGENT")?,
@@ -52,29 +47,38 @@ pub(crate) fn read_targets(
         .collect()
 }
 
-/// Displaces `prim` (before normals are generated or vertices split) by `targets` at
-/// `weights` (missing weights are 0).
-pub(crate) fn apply(prim: &mut Primitive, targets: &[Target], weights: &[f32]) {
-    for (target, &w) in targets.iter().zip(weights) {
-        if w == 0.0 || !w.is_finite() {
-            continue;
-        }
-        for (p, d) in prim.positions.iter_mut().zip(&target.positions) {
-            *p += w * *d;
-        }
-        for (n, d) in prim.normals.iter_mut().zip(&target.normals) {
-            *n += w * *d;
-        }
-        for (t, d) in prim.tangents.iter_mut().zip(&target.tangents) {
-            *t += Vec4::from((w * *d, 0.0));
-        }
+/// Keeps `targets` with `prim` (its attributes as they are now as the base) and displaces
+/// it by them at `weights` (missing weights are 0), before normals are generated or vertices
+/// split; [`set_normal_source`] records afterwards how its normals came about.
+pub(crate) fn apply(prim: &mut Primitive, targets: Vec<MorphTarget>, weights: &[f32]) {
+    if targets.is_empty() {
+        return;
     }
-    for n in &mut prim.normals {
-        *n = n.normalize_or_zero();
-    }
-    for t in &mut prim.tangents {
-        let xyz = t.truncate().normalize_or_zero();
-        *t = Vec4::from((xyz, t.w));
+    let morph = MorphTargets {
+        base_positions: prim.positions.clone(),
+        base_normals: prim.normals.clone(),
+        base_tangents: prim.tangents.clone(),
+        targets,
+        normals: NormalSource::File,
+    };
+    crate::animate::displace(prim, &morph, weights);
+    prim.morph = Some(Arc::new(morph));
+}
+
+/// Records in `prim`'s morph targets how its normals came about (`generated`: by import,
+/// with `flat` or smooth normals weighted by `weighting`).
+pub(crate) fn set_normal_source(
+    prim: &mut Primitive,
+    generated: bool,
+    flat: bool,
+    weighting: crate::NormalWeighting,
+) {
+    if let Some(morph) = &mut prim.morph {
+        Arc::make_mut(morph).normals = match (generated, flat) {
+            (false, _) => NormalSource::File,
+            (true, true) => NormalSource::Flat,
+            (true, false) => NormalSource::Smooth(weighting),
+        };
     }
 }
 

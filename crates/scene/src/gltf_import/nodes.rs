@@ -1,10 +1,10 @@
 //! The node hierarchy (with cycle detection), world transforms, cameras and lights.
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Quat, Vec3};
 
 use super::Ctx;
 use crate::error::SceneError;
-use crate::model::{Camera, Light, LightKind, Node, Projection};
+use crate::model::{Camera, Light, LightKind, Node, Projection, Trs};
 
 /// Builds every node with its parent link and world transform; fails on cycles and on nodes
 /// with two parents.
@@ -21,11 +21,24 @@ pub(crate) fn load_nodes(doc: &gltf::Document, ctx: &mut Ctx) -> Result<Vec<Node
             ));
             Mat4::IDENTITY
         };
+        let trs = match n.transform() {
+            gltf::scene::Transform::Decomposed {
+                translation,
+                rotation,
+                scale,
+            } if local == m => Some(Trs {
+                translation: Vec3::from(translation),
+                rotation: Quat::from_array(rotation),
+                scale: Vec3::from(scale),
+            }),
+            _ => None,
+        };
         nodes.push(Node {
             name: n.name().map(str::to_owned),
             parent: None,
             children: n.children().map(|c| c.index()).collect(),
             local,
+            trs,
             world: local,
             mesh: n.mesh().map(|m| m.index()),
             camera: n.camera().map(|c| c.index()),

@@ -1,6 +1,6 @@
 //! Skins and keyframe animations, parsed into plain data (no evaluation here).
 
-use glam::Mat4;
+use glam::{Mat4, Quat, Vec3};
 
 /// A skin: joints and their inverse bind matrices.
 #[derive(Clone, Debug, PartialEq)]
@@ -84,5 +84,30 @@ impl Animation {
             .iter()
             .filter_map(|s| s.times.last().copied())
             .fold(0.0, f32::max)
+    }
+}
+
+/// A node's translation, rotation and scale: the local matrix `T · R · S` (scale first).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trs {
+    /// Translation.
+    pub translation: Vec3,
+    /// Rotation (unit quaternion, glam's `xyzw`).
+    pub rotation: Quat,
+    /// Scale.
+    pub scale: Vec3,
+}
+
+impl Trs {
+    /// No translation, rotation or scaling.
+    pub const IDENTITY: Trs = Trs {
+        translation: Vec3::ZERO,
+        rotation: Quat::IDENTITY,
+        scale: Vec3::ONE,
+    };
+
+    /// `T · R · S`.
+    pub fn matrix(&self) -> Mat4 {
+        Mat4::from_scale_rotation_translation(self.scale, self.rotation, self.translation)
     }
 }

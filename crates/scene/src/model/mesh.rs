@@ -2,6 +2,8 @@
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
+use super::morph::MorphTargets;
+
 /// How a primitive's vertices (or indices) form geometry (glTF `mode`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Topology {
@@ -154,8 +156,16 @@ pub struct Primitive {
     pub colors: Vec<Vec4>,
     /// Skinning joint indices (`JOINTS_0`), indices into the skin's joint list.
     pub joints: Vec<[u16; 4]>,
-    /// Skinning weights (`WEIGHTS_0`).
+    /// Skinning weights (`WEIGHTS_0`), normalised on import to sum to 1 with
+    /// [`Primitive::weights_1`].
     pub weights: Vec<Vec4>,
+    /// A second set of four joints (`JOINTS_1`), empty when the file has none.
+    pub joints_1: Vec<[u16; 4]>,
+    /// Their weights (`WEIGHTS_1`), empty when the file has none.
+    pub weights_1: Vec<Vec4>,
+    /// The morph targets and the unmorphed attributes they displace, `None` without targets
+    /// (shared between copies: a posed scene morphs from them, [`Primitive::morphed`]).
+    pub morph: Option<std::sync::Arc<MorphTargets>>,
     /// The index buffer, or `None` for non-indexed geometry (draw vertices in order).
     pub indices: Option<Indices>,
     /// How the vertices form geometry.
@@ -263,6 +273,11 @@ impl Primitive {
         self.colors = pick(&self.colors, &order);
         self.joints = pick(&self.joints, &order);
         self.weights = pick(&self.weights, &order);
+        self.joints_1 = pick(&self.joints_1, &order);
+        self.weights_1 = pick(&self.weights_1, &order);
+        if let Some(morph) = &self.morph {
+            self.morph = Some(std::sync::Arc::new(morph.reordered(&order)));
+        }
         self.indices = None;
         self.topology = Topology::Triangles;
     }
@@ -275,4 +290,7 @@ pub struct Mesh {
     pub name: Option<String>,
     /// Its primitives.
     pub primitives: Vec<Primitive>,
+    /// The morph weights its primitives' vertices are displaced by (empty: none, or no
+    /// targets).
+    pub morph_weights: Vec<f32>,
 }

@@ -4,15 +4,19 @@ mod animation;
 mod camera_light;
 mod material;
 mod mesh;
+mod morph;
 mod texture;
 
-pub use animation::{AnimatedProperty, Animation, AnimationSampler, Channel, Interpolation, Skin};
+pub use animation::{
+    AnimatedProperty, Animation, AnimationSampler, Channel, Interpolation, Skin, Trs,
+};
 pub use camera_light::{Camera, Light, LightKind, Projection};
 pub use material::{
     f0_from_ior, ior_from_f0, AlphaMode, CookTorranceParams, FresnelMode, Material, PhongParams,
     TextureRef, TextureTransform,
 };
 pub use mesh::{Aabb, IndexType, Indices, Mesh, Primitive, Topology};
+pub use morph::{MorphTarget, MorphTargets, NormalSource};
 pub use texture::{ColorSpace, Filter, ImageData, MipmapFilter, Sampler, Texture, Wrap};
 
 use glam::Mat4;
@@ -28,6 +32,9 @@ pub struct Node {
     pub children: Vec<usize>,
     /// Transform relative to the parent (from TRS or `matrix`).
     pub local: Mat4,
+    /// The translation, rotation and scale `local` was made from; `None` for a node given
+    /// by `matrix` (which animations cannot target).
+    pub trs: Option<Trs>,
     /// Transform to world space: the product of the local transforms from the root down.
     pub world: Mat4,
     /// The mesh drawn at this node.
@@ -110,6 +117,7 @@ impl Scene {
                 parent: None,
                 children: Vec::new(),
                 local: Mat4::IDENTITY,
+                trs: Some(Trs::IDENTITY),
                 world: Mat4::IDENTITY,
                 mesh: Some(0),
                 camera: None,
@@ -120,6 +128,7 @@ impl Scene {
             meshes: vec![Mesh {
                 name: Some(name.to_owned()),
                 primitives: vec![primitive],
+                morph_weights: Vec::new(),
             }],
             bounds,
             ..Scene::default()
