@@ -40,6 +40,16 @@ pub enum Error {
         /// The names there are.
         available: String,
     },
+    /// The scene has no animation of this name or index.
+    #[error("{scene}: no animation {asked:?}; available: {available}")]
+    UnknownAnimation {
+        /// The scene's name.
+        scene: String,
+        /// The name or index asked for.
+        asked: String,
+        /// The scene's animations, by index and name (or "none").
+        available: String,
+    },
     /// Reading or writing a file failed.
     #[error("{path}: {source}")]
     Io {

@@ -16,6 +16,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod animated;
 pub mod bench;
 pub mod builtin;
 pub mod camera;
@@ -25,6 +26,7 @@ mod output;
 mod render_scene;
 mod renderer;
 
+pub use animated::{AnimatedScene, Playback};
 pub use embed::{FrameToken, HostTarget};
 pub use error::{Error, Result};
 pub use options::{Aov, CameraOptions, RenderOptions, ShadowMode, UpAxis};
@@ -45,15 +47,20 @@ pub fn load_scene(path: &std::path::Path) -> Result<RenderScene> {
 }
 
 /// [`load_scene`] with import options: which glTF scene, normals, limits, and the folder
-/// tree external URIs may resolve inside (`LoadOptions::asset_root`).
+/// tree external URIs may resolve inside (`LoadOptions::asset_root`). Skinned meshes are
+/// drawn where their joints put them; no animation plays ([`load_scene_at`] plays one).
 pub fn load_scene_with(
     path: &std::path::Path,
     options: &ashlight_scene::LoadOptions,
 ) -> Result<RenderScene> {
-    let scene = ashlight_scene::Scene::load(path, options)?;
-    let name = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "scene".into());
-    Ok(RenderScene::from_gltf(&scene, &name))
+    load_scene_at(path, options, &Playback::default())
+}
+
+/// [`load_scene_with`] at a moment of one of the file's animations.
+pub fn load_scene_at(
+    path: &std::path::Path,
+    options: &ashlight_scene::LoadOptions,
+    playback: &Playback,
+) -> Result<RenderScene> {
+    AnimatedScene::load(path, options)?.posed(playback)
 }

@@ -51,7 +51,9 @@ impl From<ashlight::Error> for Failure {
             BAD_INPUT
         } else if matches!(
             e,
-            ashlight::Error::InvalidOption(_) | ashlight::Error::UnknownBuiltin { .. }
+            ashlight::Error::InvalidOption(_)
+                | ashlight::Error::UnknownBuiltin { .. }
+                | ashlight::Error::UnknownAnimation { .. }
         ) {
             USAGE
         } else {

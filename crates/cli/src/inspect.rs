@@ -74,7 +74,7 @@ pub fn summary(scene: &Scene) -> Value {
             "range": l.range,
         })).collect::<Vec<_>>(),
         "skins": scene.skins.len(),
-        "animations": scene.animations.iter().map(|a| json!({ "name": a.name, "channels": a.channels.len() })).collect::<Vec<_>>(),
+        "animations": scene.animations.iter().enumerate().map(|(i, a)| json!({ "index": i, "name": a.name, "channels": a.channels.len(), "duration_seconds": a.duration() })).collect::<Vec<_>>(),
         "extensions_used": scene.extensions_used,
         "extensions_required": scene.extensions_required,
         "extensions_unsupported": unsupported,
@@ -149,6 +149,15 @@ pub fn run(args: &InspectArgs) -> Result<(), Failure> {
     );
     if !scene.variants.is_empty() {
         println!("  material variants: {}", scene.variants.join(", "));
+    }
+    for a in s["animations"].as_array().into_iter().flatten() {
+        println!(
+            "    animation {} {}: {:.3} s, {} channels",
+            a["index"],
+            a["name"],
+            a["duration_seconds"].as_f64().unwrap_or(0.0),
+            a["channels"]
+        );
     }
     for w in s["warnings"].as_array().into_iter().flatten() {
         println!("  warning: {}", w.as_str().unwrap_or(""));

@@ -48,6 +48,11 @@ pub fn rgba(s: &str) -> Result<[f32; 4], String> {
     Ok([v[0], v[1], v[2], v.get(3).copied().unwrap_or(1.0)])
 }
 
+/// A finite number (seconds, …).
+pub fn finite_f32(s: &str) -> Result<f32, String> {
+    floats(s, 1..=1).map(|v| v[0])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -58,6 +63,8 @@ mod tests {
         assert!(size("256").is_err() && size("0x5").is_err() && size("ax5").is_err());
         assert_eq!(vec3("1, 2,3").unwrap(), glam::Vec3::new(1.0, 2.0, 3.0));
         assert!(vec3("1,2").is_err() && vec3("1,2,nan").is_err());
+        assert_eq!(finite_f32("1.5"), Ok(1.5));
+        assert!(finite_f32("inf").is_err() && finite_f32("1,2").is_err());
         assert_eq!(rgba("0.1,0.2,0.3").unwrap(), [0.1, 0.2, 0.3, 1.0]);
         assert_eq!(rgba("0,0,0,0").unwrap(), [0.0; 4]);
     }

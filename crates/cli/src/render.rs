@@ -4,8 +4,9 @@ use crate::failure::{self, Failure};
 use crate::parse;
 use ashlight::scene::LoadOptions;
 use ashlight::{
-    builtin, camera_meta, Aov, CameraOptions, MsaaShading, PhongMode, Readback, RenderOptions,
-    RenderOutput, RenderScene, Renderer, ShadingModel, ShadowMode, Tonemap, UpAxis, Viewer,
+    builtin, camera_meta, Aov, CameraOptions, MsaaShading, PhongMode, Playback, Readback,
+    RenderOptions, RenderOutput, RenderScene, Renderer, ShadingModel, ShadowMode, Tonemap, UpAxis,
+    Viewer,
 };
 use ashlight_device::{AdapterInfo, Context, ContextDesc, DeviceSelector};
 use clap::Args;
@@ -129,6 +130,13 @@ pub struct RenderArgs {
     /// them).
     #[arg(long, value_name = "NAME")]
     variant: Option<String>,
+    /// Play this animation of a glTF file, by name or index (`inspect` lists them; default
+    /// with --time: the first).
+    #[arg(long, value_name = "NAME|INDEX")]
+    animation: Option<String>,
+    /// Seconds into the animation (times outside its keys hold its first or last pose).
+    #[arg(long, value_name = "SECONDS", value_parser = parse::finite_f32)]
+    time: Option<f32>,
     /// Auxiliary outputs, comma separated: EXR channels, or extra files beside a PNG.
     #[arg(long, value_enum, value_delimiter = ',')]
     aov: Vec<Aov>,
@@ -158,18 +166,34 @@ enum Job {
     Builtin(String),
 }
 
+/// How to load a job's scene: the import options and the moment of which animation.
+pub(crate) struct Loading {
+    /// Import options.
+    pub options: LoadOptions,
+    /// The animation and time.
+    pub playback: Playback,
+}
+
 impl Job {
-    fn load(&self, options: &LoadOptions) -> Result<RenderScene, ashlight::Error> {
+    fn load(&self, loading: &Loading) -> Result<RenderScene, ashlight::Error> {
         match self {
-            Job::File(p) => ashlight::load_scene_with(p, options),
-            Job::Builtin(name) => builtin::load(name),
+            Job::File(p) => ashlight::load_scene_at(p, &loading.options, &loading.playback),
+            Job::Builtin(name) => match &loading.playback.animation {
+                // The built-ins have no animations.
+                Some(asked) => Err(ashlight::Error::UnknownAnimation {
+                    scene: name.clone(),
+                    asked: asked.clone(),
+                    available: "none".into(),
+                }),
+                None => builtin::load(name),
+            },
         }
     }
 
     /// [`Job::load`], logging how long it took.
-    fn timed_load(&self, options: &LoadOptions) -> Result<RenderScene, ashlight::Error> {
+    fn timed_load(&self, loading: &Loading) -> Result<RenderScene, ashlight::Error> {
         let start = Instant::now();
-        let scene = self.load(options)?;
+        let scene = self.load(loading)?;
         tracing::debug!("scene {} loaded in {:.1} ms", scene.name, ms_since(start));
         Ok(scene)
     }
@@ -240,9 +264,15 @@ pub(crate) fn load_options(asset_root: Option<&Path>, variant: Option<&str>) -> 
 }
 
 impl RenderArgs {
-    /// The import options the arguments ask for.
-    fn load_options(&self) -> LoadOptions {
-        load_options(self.asset_root.as_deref(), self.variant.as_deref())
+    /// The import options and the animation the arguments ask for.
+    fn loading(&self) -> Loading {
+        Loading {
+            options: load_options(self.asset_root.as_deref(), self.variant.as_deref()),
+            playback: Playback {
+                animation: self.animation.clone(),
+                time: self.time,
+            },
+        }
     }
 }
 
@@ -260,7 +290,7 @@ pub(crate) fn first_scene(args: &RenderArgs) -> Result<(RenderScene, ContextDesc
         (None, Some(b)) => Job::Builtin(b.clone()),
         (None, None) => Job::Builtin(builtin::DEFAULT.into()),
     };
-    let scene = job.load(&args.load_options())?;
+    let scene = job.load(&args.loading())?;
     Ok((scene, context_desc(args)))
 }
 
@@ -286,8 +316,7 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     let jobs = jobs_of(args);
     let to_stdout = args.output == "-";
     check_jobs(args, &jobs, to_stdout)?;
-    let (mut renderer, first) =
-        start_renderer(context_desc(args), (&jobs[0], &args.load_options()))?;
+    let (mut renderer, first) = start_renderer(context_desc(args), (&jobs[0], &args.loading()))?;
     let mut first = Some(first);
     let batch = Batch {
         args,
@@ -302,7 +331,7 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
     for (n, job) in jobs.iter().enumerate() {
         let scene = match first.take() {
             Some(scene) => scene,
-            None => job.timed_load(&args.load_options())?,
+            None => job.timed_load(&args.loading())?,
         };
         let (path, render_ms) = batch.render_job(&mut renderer, job, n, &scene)?;
         if let Some(p) = &progress {
@@ -368,16 +397,16 @@ fn context_desc(args: &RenderArgs) -> ContextDesc {
     desc
 }
 
-/// Creates the Vulkan context and the renderer while `first` loads (with `options`) on
+/// Creates the Vulkan context and the renderer while `first` loads (as `loading` says) on
 /// another thread; returns both.
 fn start_renderer(
     desc: ContextDesc,
-    (first, options): (&Job, &LoadOptions),
+    (first, loading): (&Job, &Loading),
 ) -> Result<(Renderer, RenderScene), Failure> {
     // The first scene loads (its images decode on the other cores) while the Vulkan context
     // and the renderer are created: both take tens of milliseconds.
     let (renderer, first) = std::thread::scope(|scope| {
-        let loader = scope.spawn(|| first.timed_load(options));
+        let loader = scope.spawn(|| first.timed_load(loading));
         let ctx_start = Instant::now();
         let renderer = Context::new(desc).map_err(Failure::from).and_then(|ctx| {
             tracing::debug!("Vulkan context created in {:.1} ms", ms_since(ctx_start));

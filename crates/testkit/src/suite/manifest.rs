@@ -11,6 +11,25 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
+/// `scene` posed as `settings`' `animation` and `time` say (unchanged when they say nothing).
+fn posed(scene: SceneSource, settings: &Settings) -> Result<SceneSource, String> {
+    if settings.animation.is_none() && settings.time.is_none() {
+        return Ok(scene);
+    }
+    let SceneSource::File(path) = scene else {
+        return Err("`animation` and `time` need a glTF scene (the built-ins have none)".into());
+    };
+    let time = settings.time.unwrap_or(0.0);
+    if !time.is_finite() {
+        return Err(format!("time = {time} is not a finite number of seconds"));
+    }
+    Ok(SceneSource::Posed {
+        path,
+        animation: settings.animation.clone(),
+        time_bits: time.to_bits(),
+    })
+}
+
 /// The largest width and height a test may render at.
 pub const MAX_SIZE: u32 = 256;
 
@@ -31,6 +50,32 @@ pub enum SceneSource {
     Builtin(String),
     /// A glTF file (resolved against the manifest's folder).
     File(PathBuf),
+    /// A glTF file posed at a moment of one of its animations.
+    Posed {
+        /// The file (resolved against the manifest's folder).
+        path: PathBuf,
+        /// The animation by name or index (`None`: the first).
+        animation: Option<String>,
+        /// The time in seconds, as `f32::to_bits` (so that sources compare and hash).
+        time_bits: u32,
+    },
+}
+
+impl SceneSource {
+    /// What [`SceneSource::Posed`] plays (the default for the others).
+    pub fn playback(&self) -> ashlight::Playback {
+        match self {
+            SceneSource::Posed {
+                animation,
+                time_bits,
+                ..
+            } => ashlight::Playback {
+                animation: animation.clone(),
+                time: Some(f32::from_bits(*time_bits)),
+            },
+            _ => ashlight::Playback::default(),
+        }
+    }
 }
 
 impl std::fmt::Display for SceneSource {
@@ -38,6 +83,15 @@ impl std::fmt::Display for SceneSource {
         match self {
             SceneSource::Builtin(name) => write!(f, "builtin:{name}"),
             SceneSource::File(path) => write!(f, "{}", path.display()),
+            SceneSource::Posed {
+                path,
+                animation,
+                time_bits,
+            } => {
+                let which = animation.as_deref().unwrap_or("0");
+                let time = f32::from_bits(*time_bits);
+                write!(f, "{} (animation {which} at {time} s)", path.display())
+            }
         }
     }
 }
@@ -153,6 +207,7 @@ impl Parser<'_> {
             .as_deref()
             .ok_or_else(|| at("needs a `scene` (\"builtin:NAME\" or a glTF path)".into()))?;
         let scene = self.scene_source(scene).map_err(&at)?;
+        let scene = posed(scene, &settings).map_err(&at)?;
         check_size(&settings).map_err(&at)?;
         let options = settings.render_options().map_err(&at)?;
         let thresholds = settings.thresholds().map_err(&at)?;
@@ -327,6 +382,30 @@ max_abs_diff = 4
         assert_eq!(m.selected(Some("tori"), false).count(), 1);
         assert_eq!(m.selected(Some("tor"), true).count(), 0);
         assert_eq!(m.selected(None, false).count(), 2);
+    }
+
+    #[test]
+    fn an_animation_and_time_pose_a_gltf_scene_and_are_refused_for_built_ins() {
+        let m = parse(
+            "[[test]]\nname = \"a\"\nscene = \"fox.glb\"\nanimation = \"Walk\"\ntime = 0.25\n",
+        )
+        .unwrap();
+        let t = &m.tests[0];
+        assert_eq!(
+            t.scene.playback(),
+            ashlight::Playback {
+                animation: Some("Walk".into()),
+                time: Some(0.25)
+            }
+        );
+        assert_eq!(
+            t.scene.to_string(),
+            "suite/fox.glb (animation Walk at 0.25 s)"
+        );
+        let (_, msg) = message(
+            parse("[[test]]\nname = \"a\"\nscene = \"builtin:tori\"\ntime = 1.0\n").unwrap_err(),
+        );
+        assert!(msg.contains("need a glTF scene"), "{msg}");
     }
 
     #[test]

@@ -26,6 +26,9 @@ fn load(source: &SceneSource) -> ashlight::Result<RenderScene> {
     match source {
         SceneSource::Builtin(name) => ashlight::builtin::load(name),
         SceneSource::File(path) => ashlight::load_scene(path),
+        SceneSource::Posed { path, .. } => {
+            ashlight::load_scene_at(path, &Default::default(), &source.playback())
+        }
     }
 }
 

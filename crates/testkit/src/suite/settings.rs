@@ -23,6 +23,11 @@ pub struct Settings {
     pub scene: Option<String>,
     /// The preset whose keys this test inherits.
     pub preset: Option<String>,
+    /// A glTF scene's animation to pose it with, by name or index (default with `time`:
+    /// the first).
+    pub animation: Option<String>,
+    /// Seconds into that animation.
+    pub time: Option<f32>,
     /// `[width, height]`, each at most 256 (default `[128, 128]`).
     pub size: Option<[u32; 2]>,
     /// Lighting model (default: the scene's).
@@ -97,7 +102,7 @@ impl Settings {
     /// These settings with every key they lack taken from `base` (a preset).
     pub fn over(&self, base: &Settings) -> Settings {
         merge_fields!(self, base;
-            name, scene, preset, size, shading, phong_mode, wireframe, viewer, shadows,
+            name, scene, preset, animation, time, size, shading, phong_mode, wireframe, viewer, shadows,
             shadow_map_size, pcf, msaa, msaa_shading, ssaa, background, transparent, camera_index,
             camera_position, camera_target, up, fov, orthographic, azimuth, elevation,
             light_scale, ambient, tonemap, exposure, flip_mean, flip_percentile, percentile,
