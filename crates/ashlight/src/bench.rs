@@ -219,13 +219,13 @@ fn run_frame(renderer: &mut Renderer, setup: &FrameSetup, kind: FrameKind) -> Re
     let cmd = renderer.ring.begin()?;
     let record = Instant::now();
     let mut graph = Graph::new();
+    let lighting = &renderer.lighting;
+    let input = lighting.add_deformation(&mut graph, &setup.prepared, &setup.scene);
     if kind == FrameKind::Floor {
-        renderer
-            .lighting
-            .add_floor(&mut graph, &setup.prepared, &setup.scene)?;
+        lighting.add_floor(&mut graph, &setup.prepared, input)?;
     } else {
         // The image is kept (exported) as a render would read it back.
-        let (_, ldr) = add_colour(&renderer.lighting, &mut graph, setup, TonemapOutput::Unorm8)?;
+        let (_, ldr) = add_colour(lighting, &mut graph, (setup, input), TonemapOutput::Unorm8)?;
         graph.export(ldr, ashlight_device::Access::TransferRead);
     }
     let compiled = graph.compile()?;

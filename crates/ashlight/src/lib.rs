@@ -31,7 +31,9 @@ pub use embed::{FrameToken, HostTarget};
 pub use error::{Error, Result};
 pub use options::{Aov, CameraOptions, RenderOptions, ShadowMode, UpAxis};
 pub use output::{sibling, write_atomically, AovImage, Readback, RenderOutput, Timings};
-pub use render_scene::{default_light_rig, LookAt, Object, Preset, RenderScene, SceneCamera};
+pub use render_scene::{
+    default_light_rig, Deforming, LookAt, Object, Preset, RenderScene, SceneCamera,
+};
 pub use renderer::embed;
 pub use renderer::{camera_meta, effective_settings, Renderer};
 

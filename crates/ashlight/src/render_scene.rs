@@ -1,7 +1,9 @@
 //! [`RenderScene`]: what one render draws — objects with materials, the course's lights,
 //! cameras, and a preset of lighting settings — made from a glTF scene or a built-in one.
 
-use ashlight_passes::{LightDesc, LightKind, LightingSettings, ShadingModel};
+use ashlight_passes::{
+    Deformable, LightDesc, LightKind, LightingSettings, ObjectPose, ShadingModel,
+};
 use ashlight_scene::{
     Aabb, LightKind as GltfLightKind, Material, Primitive, Projection, Scene, Texture,
 };
@@ -20,6 +22,19 @@ pub struct Object {
     pub casts_shadows: bool,
     /// Receives planar projected shadows on this world plane `(a, b, c, d)`.
     pub planar_receiver: Option<Vec4>,
+    /// Its vertices move (skinned, morphed) on the GPU: `primitive` is then its rest pose.
+    pub deforming: Option<Deforming>,
+}
+
+/// How an object's vertices move, and where they are in this scene
+/// (docs/animation.md §6–§7).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Deforming {
+    /// What stays from frame to frame: its joint count and the bounds of all its poses
+    /// (scenes that differ only in their poses share one upload).
+    pub deformable: Deformable,
+    /// This scene's pose: joint matrices and morph weights.
+    pub pose: ObjectPose,
 }
 
 /// A camera placed in the scene.
@@ -101,10 +116,14 @@ fn plane_of(primitive: &Primitive, world: &Mat4) -> Option<Vec4> {
 }
 
 impl RenderScene {
-    /// World bounds of all objects.
+    /// World bounds of all objects (of every pose, for deforming ones).
     pub fn bounds(&self) -> Aabb {
         self.objects.iter().fold(Aabb::EMPTY, |b, o| {
-            b.union(o.primitive.bounds.transformed(&o.world))
+            let local = o
+                .deforming
+                .as_ref()
+                .map_or(o.primitive.bounds, |d| d.deformable.extent);
+            b.union(local.transformed(&o.world))
         })
     }
 
@@ -115,21 +134,32 @@ impl RenderScene {
     /// inverse-square attenuation, the spot cone's outer angle as the cut-off), and the
     /// preset is the glTF BRDF with shadow maps.
     pub fn from_gltf(scene: &Scene, name: &str) -> Self {
+        let worlds: Vec<Mat4> = scene.nodes.iter().map(|n| n.world).collect();
+        Self::from_gltf_placed(scene, name, &worlds)
+    }
+
+    /// [`RenderScene::from_gltf`] with every node's world transform taken from `worlds`
+    /// (a pose of the scene's nodes, one per node) instead of the node's own.
+    pub fn from_gltf_placed(scene: &Scene, name: &str, worlds: &[Mat4]) -> Self {
+        let world_of = |node: usize, own: Mat4| worlds.get(node).copied().unwrap_or(own);
         let mut materials = scene.materials.clone();
         let default_material = materials.len();
         materials.push(scene.default_material.clone());
         let objects = scene
             .draws()
-            .map(|d| Object {
-                planar_receiver: plane_of(d.primitive, &d.world),
+            .map(|d| (d, world_of(d.node, d.world)))
+            .map(|(d, world)| Object {
+                planar_receiver: plane_of(d.primitive, &world),
                 primitive: d.primitive.clone(),
-                world: d.world,
+                world,
                 material: d.primitive.material.unwrap_or(default_material),
                 casts_shadows: d.primitive.topology.is_triangles(),
+                deforming: None,
             })
             .collect();
         let lights: Vec<LightDesc> = scene
             .light_instances()
+            .map(|(node, world, light)| (world_of(node, world), light))
             .map(|(world, light)| {
                 let colour = light.color * light.intensity;
                 let position = world.transform_point3(Vec3::ZERO);
@@ -156,8 +186,8 @@ impl RenderScene {
             .collect();
         let cameras = scene
             .camera_instances()
-            .map(|(world, c)| SceneCamera {
-                world,
+            .map(|(node, world, c)| SceneCamera {
+                world: world_of(node, world),
                 projection: c.projection,
             })
             .collect();

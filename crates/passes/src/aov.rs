@@ -6,7 +6,7 @@ use super::formats::{AOV_DEPTH_FORMAT, AOV_FORMATS};
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
 use super::pipeline_recipe::{PipelineKey, PipelineRecipe};
-use super::scene::GpuScene;
+use super::scene::SceneInput;
 use super::scene_set::SceneSet;
 use ash::vk;
 use ashlight_device::Blend;
@@ -52,8 +52,9 @@ pub(super) fn add<'a>(
     graph: &mut Graph<'a>,
     resources: &'a FrameResources,
     frame: &PreparedFrame,
-    scene: &'a GpuScene,
+    input: SceneInput<'a>,
 ) -> AovTargets {
+    let scene = input.scene();
     let (w, h) = (frame.extent.width, frame.extent.height);
     let names = ["aov depth", "aov normal", "aov albedo", "aov instance"];
     let images: Vec<Handle<Image>> = names
@@ -63,6 +64,7 @@ pub(super) fn add<'a>(
         .collect();
     let depth = graph.create_image(ImageInfo::d2("aov depth buffer", AOV_DEPTH_FORMAT, w, h));
     let mut pass = graph.add_pass("aovs", PassKind::Graphics);
+    input.declare_reads(&mut pass);
     let written: Vec<Handle<Image>> = images
         .iter()
         .map(|i| pass.color_attachment(*i, LoadOp::Clear([0.0; 4])))

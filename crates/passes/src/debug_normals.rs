@@ -9,7 +9,7 @@ use super::formats::{AOV_DEPTH_FORMAT, LDR_FORMAT};
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
 use super::pipeline_recipe::{PipelineKey, PipelineRecipe};
-use super::scene::GpuScene;
+use super::scene::SceneInput;
 use super::scene_set::SceneSet;
 use ashlight_device::Blend;
 use ashlight_graph::GraphError;
@@ -36,12 +36,14 @@ pub(super) fn add<'a>(
     graph: &mut Graph<'a>,
     resources: &'a FrameResources,
     frame: &PreparedFrame,
-    scene: &'a GpuScene,
+    input: SceneInput<'a>,
 ) -> Handle<Image> {
+    let scene = input.scene();
     let (w, h) = (frame.extent.width, frame.extent.height);
     let colour = graph.create_image(ImageInfo::d2("debug normals", LDR_FORMAT, w, h));
     let depth = graph.create_image(ImageInfo::d2("debug normals depth", AOV_DEPTH_FORMAT, w, h));
     let mut pass = graph.add_pass("debug normals", PassKind::Graphics);
+    input.declare_reads(&mut pass);
     let colour = pass.color_attachment(colour, LoadOp::Clear([0.0; 4]));
     pass.depth_attachment(depth, LoadOp::Clear((1.0, 0)));
     let set = SceneSet::graphics(resources, scene, frame.slot);

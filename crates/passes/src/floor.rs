@@ -7,7 +7,7 @@ use super::formats::{DEPTH_FORMAT, HDR_FORMAT};
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
 use super::pipeline_recipe::{depth_test, hdr_target, PipelineKey, PipelineRecipe};
-use super::scene::GpuScene;
+use super::scene::SceneInput;
 use super::scene_set::SceneSet;
 use ash::vk;
 use ashlight_device::{Blend, GraphicsPipelineDesc};
@@ -40,8 +40,9 @@ pub(super) fn add<'a>(
     graph: &mut Graph<'a>,
     resources: &'a FrameResources,
     frame: &PreparedFrame,
-    scene: &'a GpuScene,
+    input: SceneInput<'a>,
 ) -> Handle<Image> {
+    let scene = input.scene();
     let (w, h) = (frame.extent.width, frame.extent.height);
     let samples = sample_count(&frame.settings);
     let colour =
@@ -49,6 +50,7 @@ pub(super) fn add<'a>(
     let depth =
         graph.create_image(ImageInfo::d2("floor depth", DEPTH_FORMAT, w, h).with_samples(samples));
     let mut pass = graph.add_pass("floor", PassKind::Graphics);
+    input.declare_reads(&mut pass);
     let colour = pass.color_attachment(colour, LoadOp::Clear([0.0, 0.0, 0.0, 1.0]));
     pass.depth_attachment(depth, LoadOp::Clear((1.0, 0)));
     pass.side_effect();

@@ -8,7 +8,7 @@ use super::formats::{DEPTH_FORMAT, HDR_FORMAT};
 use super::forward_draw::{ForwardDraw, ForwardState, ForwardTarget};
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
-use super::scene::GpuScene;
+use super::scene::SceneInput;
 use super::scene_set::SceneSet;
 use ashlight_device::ShaderStages;
 use ashlight_graph::GraphError;
@@ -27,10 +27,11 @@ pub(super) fn add<'a>(
     graph: &mut Graph<'a>,
     resources: &'a FrameResources,
     frame: &PreparedFrame,
-    scene: &'a GpuScene,
+    input: SceneInput<'a>,
     (maps, cubes): (Handle<Image>, Handle<Image>),
     steps: Vec<ForwardStep<'a>>,
 ) -> Handle<Image> {
+    let scene = input.scene();
     let settings = frame.settings;
     let samples = sample_count(&settings);
     let (w, h) = (frame.extent.width, frame.extent.height);
@@ -38,6 +39,7 @@ pub(super) fn add<'a>(
     let depth =
         graph.create_image(ImageInfo::d2("depth", DEPTH_FORMAT, w, h).with_samples(samples));
     let mut pass = graph.add_pass("lighting", PassKind::Graphics);
+    input.declare_reads(&mut pass);
     pass.depth_sampled(maps, ShaderStages::GRAPHICS);
     pass.depth_sampled(cubes, ShaderStages::GRAPHICS);
     let hdr = pass.color_attachment(colour, LoadOp::Clear(settings.background));

@@ -33,6 +33,7 @@ mod aov;
 mod camera;
 mod debug_normals;
 mod deferred;
+mod deform;
 mod draw;
 mod floor;
 mod formats;
@@ -72,8 +73,8 @@ pub use lights::{
 };
 pub use renderer::{FrameTargets, LightingRenderer};
 pub use scene::{
-    gpu_material, DrawItem, DrawTopology, GpuScene, MeshVertex, PendingScene, SceneLayout,
-    SceneObject,
+    gpu_material, Deformable, DrawItem, DrawTopology, GpuScene, MeshVertex, ObjectPose,
+    PendingScene, SceneInput, SceneLayout, SceneObject,
 };
 pub use settings::{
     LightingSettings, MsaaShading, PhongMode, ShadingModel, ShadowSettings, ShadowTechniques,

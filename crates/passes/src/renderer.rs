@@ -8,6 +8,7 @@ use super::aov::AovPipeline;
 use super::camera::Camera;
 use super::debug_normals::DebugNormalsPipeline;
 use super::deferred;
+use super::deform::Deformation;
 use super::draw::sample_count;
 use super::floor::FloorPipeline;
 use super::forward::{self, ForwardStep};
@@ -18,7 +19,7 @@ use super::gpu_types::{GpuLight, MAX_LIGHTS};
 use super::image_pass::Average;
 use super::lights::LightDesc;
 use super::pipeline_recipe::AnyKey;
-use super::scene::{GpuScene, SceneLayout};
+use super::scene::{GpuScene, ObjectPose, SceneInput, SceneLayout};
 use super::scene_set::SceneSet;
 use super::screen::{ndc_bounds, NdcBounds};
 use super::settings::LightingSettings;
@@ -52,6 +53,8 @@ pub struct LightingRenderer {
     resources: FrameResources,
     /// The shadow maps, kept for frames that would draw them the same (shadow_map.rs).
     shadow_cache: ShadowCache,
+    /// The deformation pass's pipeline and pose buffers (deform.rs).
+    deformation: Deformation,
 }
 
 impl LightingRenderer {
@@ -60,6 +63,7 @@ impl LightingRenderer {
         Ok(Self {
             resources: FrameResources::new(ctx, frames_in_flight, None)?,
             shadow_cache: ShadowCache::new(frames_in_flight),
+            deformation: Deformation::default(),
         })
     }
 
@@ -73,6 +77,7 @@ impl LightingRenderer {
         Ok(Self {
             resources: FrameResources::new(ctx, frames_in_flight, shared)?,
             shadow_cache: ShadowCache::new(frames_in_flight),
+            deformation: Deformation::default(),
         })
     }
 
@@ -214,14 +219,45 @@ impl LightingRenderer {
         self.resources.pipelines.prepare_all(kinds, samples)
     }
 
+    /// Writes `frame`'s pose of `scene`'s deformable draws (`poses` per draw; `None` or
+    /// missing: the rest pose) for [`LightingRenderer::add_deformation`], and makes its
+    /// pipeline on first use. The frame's shadow maps are then kept only for frames of the
+    /// same pose. Does nothing for a scene without deformable draws.
+    pub fn prepare_deformation(
+        &mut self,
+        frame: &mut PreparedFrame,
+        scene: &GpuScene,
+        poses: &[Option<&ObjectPose>],
+    ) -> Result<(), GraphError> {
+        let ctx = &self.resources.ctx;
+        frame.shadow.pose = self.deformation.prepare(ctx, frame.slot, scene, poses)?;
+        Ok(())
+    }
+
+    /// Adds the deformation pass (deform.rs) when `scene` has deformable draws: their
+    /// vertices skinned and morphed into the scene's vertex buffer, as
+    /// [`LightingRenderer::prepare_deformation`] posed them. Returns the scene as this frame's
+    /// passes read it — what [`LightingRenderer::add_lighting`], `add_aovs` and the others
+    /// take to draw the posed vertices.
+    pub fn add_deformation<'a>(
+        &'a self,
+        graph: &mut Graph<'a>,
+        frame: &PreparedFrame,
+        scene: &'a GpuScene,
+    ) -> SceneInput<'a> {
+        let ctx = &self.resources.ctx;
+        self.deformation.add(ctx, graph, frame.slot, scene)
+    }
+
     /// Adds the frame's passes to `graph`, tone map included; returns the HDR and
     /// tone-mapped images.
     pub fn add_passes<'a>(
         &'a self,
         graph: &mut Graph<'a>,
         frame: &PreparedFrame,
-        scene: &'a GpuScene,
+        scene: impl Into<SceneInput<'a>>,
     ) -> Result<FrameTargets, GraphError> {
+        let scene = scene.into();
         let hdr = self.add_lighting(graph, frame, scene)?;
         let s = &frame.settings;
         let params = TonemapParams {
@@ -229,7 +265,7 @@ impl LightingRenderer {
             exposure_ev: s.exposure_ev,
             output: TonemapOutput::Unorm8,
             unpremultiply: false,
-            drawn: self.drawn_region(frame, scene),
+            drawn: self.drawn_region(frame, &scene),
         };
         let ldr = self.add_tonemap(graph, hdr, frame.extent, params);
         Ok(FrameTargets { hdr, ldr })
@@ -241,8 +277,9 @@ impl LightingRenderer {
         &'a self,
         graph: &mut Graph<'a>,
         frame: &PreparedFrame,
-        scene: &'a GpuScene,
+        scene: impl Into<SceneInput<'a>>,
     ) -> Result<Handle<Image>, GraphError> {
+        let scene = scene.into();
         let r = &self.resources;
         let shadow = shadow_map::add(
             r,
@@ -255,7 +292,7 @@ impl LightingRenderer {
             return Ok(deferred::add(graph, r, frame, scene, shadow));
         }
         let samples = sample_count(&frame.settings);
-        let set = SceneSet::graphics(r, scene, frame.slot);
+        let set = SceneSet::graphics(r, scene.scene(), frame.slot);
         let mut steps: Vec<ForwardStep<'a>> = Vec::new();
         if !frame.planar_lights.is_empty() {
             let (settings, planar) = (frame.settings, frame.planar_lights.clone());
@@ -294,9 +331,9 @@ impl LightingRenderer {
         &'a self,
         graph: &mut Graph<'a>,
         frame: &PreparedFrame,
-        scene: &'a GpuScene,
+        scene: impl Into<SceneInput<'a>>,
     ) -> Result<Handle<Image>, GraphError> {
-        Ok(floor::add(graph, &self.resources, frame, scene))
+        Ok(floor::add(graph, &self.resources, frame, scene.into()))
     }
 
     /// Creates the pipeline of [`LightingRenderer::add_aovs`].
@@ -311,9 +348,9 @@ impl LightingRenderer {
         &'a self,
         graph: &mut Graph<'a>,
         frame: &PreparedFrame,
-        scene: &'a GpuScene,
+        scene: impl Into<SceneInput<'a>>,
     ) -> Result<AovTargets, GraphError> {
-        Ok(aov::add(graph, &self.resources, frame, scene))
+        Ok(aov::add(graph, &self.resources, frame, scene.into()))
     }
 
     /// Creates the pipeline of [`LightingRenderer::add_debug_normals`].
@@ -328,9 +365,9 @@ impl LightingRenderer {
         &'a self,
         graph: &mut Graph<'a>,
         frame: &PreparedFrame,
-        scene: &'a GpuScene,
+        scene: impl Into<SceneInput<'a>>,
     ) -> Handle<Image> {
-        debug_normals::add(graph, &self.resources, frame, scene)
+        debug_normals::add(graph, &self.resources, frame, scene.into())
     }
 
     /// Adds a compute pass averaging blocks of `hdr` into an image of size `small`

@@ -12,7 +12,7 @@ use super::frame_resources::FrameResources;
 use super::gpu_types::GpuLight;
 use super::lights::{directional_shadow, point_shadow, spot_shadow, LightDesc, LightKind};
 use super::pipeline_recipe::{depth_test, PipelineKey, PipelineRecipe};
-use super::scene::{GpuScene, SceneLayout};
+use super::scene::{GpuScene, SceneInput, SceneLayout};
 use super::scene_set::SceneSet;
 use super::settings::ShadowSettings;
 use ash::vk;
@@ -45,6 +45,9 @@ pub(super) struct ShadowPlan {
     /// The map size and depth bias (constant, slope) they are drawn with.
     pub(super) map_size: u32,
     pub(super) bias: (f32, f32),
+    /// A hash of the pose of the scene's deformable draws (0: none deform): maps drawn of
+    /// one pose are kept only for frames of the same pose.
+    pub(super) pose: u64,
 }
 
 impl ShadowPlan {
@@ -123,6 +126,8 @@ pub(super) struct ShadowKey {
     /// [`GpuScene::id`]: the casters, where they are, which cast.
     scene: u64,
     map_size: u32,
+    /// [`ShadowPlan::pose`].
+    pose: u64,
     /// The depth bias (constant, slope), as bits.
     bias: [u32; 2],
     /// Per job: cube or not, and its layers.
@@ -139,6 +144,7 @@ impl ShadowKey {
         Self {
             scene: scene.id(),
             map_size: plan.map_size,
+            pose: plan.pose,
             bias: [plan.bias.0.to_bits(), plan.bias.1.to_bits()],
             jobs: plan
                 .jobs
@@ -202,8 +208,9 @@ pub(super) fn add<'a>(
     cache: &ShadowCache,
     graph: &mut Graph<'a>,
     (plan, slot): (&ShadowPlan, usize),
-    scene: &'a GpuScene,
+    input: SceneInput<'a>,
 ) -> Result<(Handle<Image>, Handle<Image>), GraphError> {
+    let scene = input.scene();
     let key = ShadowKey::of(plan, scene);
     // The images' shape is not part of the key: new images hold nothing to reuse.
     let shape = (key.map_size, plan.layers_2d, plan.cubes);
@@ -221,7 +228,7 @@ pub(super) fn add<'a>(
     }
     let set = SceneSet::graphics(resources, scene, 0);
     for job in &plan.jobs {
-        add_job(graph, job, set, plan.bias, (&mut maps, &mut cubes));
+        add_job(graph, job, (set, input), plan.bias, (&mut maps, &mut cubes));
     }
     // Images no light renders into still get defined contents (depth 1: lit).
     for (used, target, name) in [
@@ -239,13 +246,14 @@ pub(super) fn add<'a>(
 fn add_job<'a>(
     graph: &mut Graph<'a>,
     job: &ShadowJob,
-    set: SceneSet<'a>,
+    (set, input): (SceneSet<'a>, SceneInput<'a>),
     bias: (f32, f32),
     (maps, cubes): (&mut Handle<Image>, &mut Handle<Image>),
 ) {
     for (layer, clip_from_world) in &job.layers {
         let target = if job.cube { &mut *cubes } else { &mut *maps };
         let mut pass = graph.add_pass(&format!("{} layer {layer}", job.name), PassKind::Graphics);
+        input.declare_reads(&mut pass);
         *target = pass.depth_attachment_layer(*target, *layer, LoadOp::Clear((1.0, 0)));
         let clip_from_world = *clip_from_world;
         pass.execute(move |pc| record(pc, set, clip_from_world, bias));

@@ -25,6 +25,7 @@ fn render_normals(ctx: &ashlight_device::Context, eye: Vec3, up: Vec3) -> Vec<[u
         material: &material,
         casts_shadows: false,
         planar_receiver: None,
+        deformable: None,
     }];
     let scene = GpuScene::upload(ctx, &objects, &[]).expect("upload");
     let camera =

@@ -168,6 +168,7 @@ fn object<'a>(primitive: &'a Primitive, world: Mat4, material: &'a Material) -> 
         material,
         casts_shadows: true,
         planar_receiver: None,
+        deformable: None,
     }
 }
 

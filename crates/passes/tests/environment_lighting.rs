@@ -60,6 +60,7 @@ fn render_sphere(
         material,
         casts_shadows: false,
         planar_receiver: None,
+        deformable: None,
     }];
     let camera = Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y).orthographic(
         (-1.2, 1.2),

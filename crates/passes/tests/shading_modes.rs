@@ -215,6 +215,7 @@ fn back_faces_of_single_sided_materials_are_culled_and_wireframe_draws_edges_onl
                 material,
                 casts_shadows: false,
                 planar_receiver: None,
+                deformable: None,
             }];
             common::render(ctx, &objects, &below, &light, settings, 64, 64)
         };

@@ -112,6 +112,7 @@ fn object<'a>(primitive: &'a ashlight_scene::Primitive, material: &'a Material) 
         material,
         casts_shadows: false,
         planar_receiver: None,
+        deformable: None,
     }
 }
 

@@ -116,6 +116,7 @@ fn object(primitive: Primitive, world: Mat4, material: usize) -> Object {
         material,
         casts_shadows: true,
         planar_receiver: None,
+        deforming: None,
     }
 }
 

@@ -360,8 +360,15 @@ impl Renderer {
         let setup = self.setup_frame(scene, &options)?;
         let outputs = {
             let mut graph = Graph::new();
-            let (_hdr, ldr) =
-                add_colour(&self.lighting, &mut graph, &setup, TonemapOutput::Unorm8)?;
+            let input = self
+                .lighting
+                .add_deformation(&mut graph, &setup.prepared, &setup.scene);
+            let (_hdr, ldr) = add_colour(
+                &self.lighting,
+                &mut graph,
+                (&setup, input),
+                TonemapOutput::Unorm8,
+            )?;
             add_host_output(&mut graph, ldr, target);
             let compiled = graph.compile()?;
             self.executor.execute(compiled, cmd, self.ring.slot())?

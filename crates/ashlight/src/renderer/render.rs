@@ -149,16 +149,17 @@ impl Renderer {
         } else {
             TonemapOutput::Unorm8
         };
-        let (hdr, ldr) = add_colour(&self.lighting, &mut graph, setup, output)?;
+        let input = self
+            .lighting
+            .add_deformation(&mut graph, &setup.prepared, &setup.scene);
+        let (hdr, ldr) = add_colour(&self.lighting, &mut graph, (setup, input), output)?;
         let read_hdr = readback == Readback::Hdr;
         if read_hdr {
             graph.export(hdr, Access::TransferRead);
         }
         graph.export(ldr, Access::TransferRead);
         let aov_targets = if let Some(aov_frame) = aov_frame {
-            let t = self
-                .lighting
-                .add_aovs(&mut graph, aov_frame, &setup.scene)?;
+            let t = self.lighting.add_aovs(&mut graph, aov_frame, input)?;
             for h in [t.depth, t.normal, t.albedo, t.instance] {
                 graph.export(h, Access::TransferRead);
             }

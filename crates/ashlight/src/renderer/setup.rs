@@ -11,8 +11,8 @@ use ash::vk;
 use ashlight_graph::{Graph, Handle, Image};
 use ashlight_passes::textures::{EnvironmentMaps, EnvironmentOptions};
 use ashlight_passes::{
-    Camera, GpuScene, LightDesc, LightingRenderer, LightingSettings, PreparedFrame, SceneObject,
-    ShadowTechniques, TonemapOutput, TonemapParams,
+    Camera, GpuScene, LightDesc, LightingRenderer, LightingSettings, PreparedFrame, SceneInput,
+    SceneObject, ShadowTechniques, TonemapOutput, TonemapParams,
 };
 use ashlight_scene::{Material, Texture};
 use std::sync::Arc;
@@ -34,11 +34,14 @@ impl UploadedScene {
     /// object is and what it is made of before its vertices), and the geometry textures of
     /// deferred shading when the frames may use them.
     fn made_from(&self, scene: &RenderScene, may_defer: bool) -> bool {
+        // Poses are the frame's: objects that differ only in them share the upload.
         let placed_alike = |a: &Object, b: &Object| {
             a.world == b.world
                 && a.material == b.material
                 && a.casts_shadows == b.casts_shadows
                 && a.planar_receiver == b.planar_receiver
+                && a.deforming.as_ref().map(|d| d.deformable)
+                    == b.deforming.as_ref().map(|d| d.deformable)
         };
         (self.may_defer || !may_defer)
             && self.objects.len() == scene.objects.len()
@@ -75,16 +78,16 @@ pub(crate) struct FrameSetup {
     pub(crate) transparent: bool,
 }
 
-/// Adds the lighting, the supersampling downsample and the tone map of `setup` to `graph`;
-/// returns the linear HDR image and the tone-mapped, sRGB-encoded one, both of the output
-/// size.
+/// Adds the lighting, the supersampling downsample and the tone map of `setup` to `graph`,
+/// drawing the scene as `input` (from `LightingRenderer::add_deformation`) has it; returns the
+/// linear HDR image and the tone-mapped, sRGB-encoded one, both of the output size.
 pub(crate) fn add_colour<'a>(
     lighting: &'a LightingRenderer,
     graph: &mut Graph<'a>,
-    setup: &'a FrameSetup,
+    (setup, input): (&'a FrameSetup, SceneInput<'a>),
     output: TonemapOutput,
 ) -> Result<(Handle<Image>, Handle<Image>)> {
-    let mut hdr = lighting.add_lighting(graph, &setup.prepared, &setup.scene)?;
+    let mut hdr = lighting.add_lighting(graph, &setup.prepared, input)?;
     // Supersampled frames are averaged down first: their drawn region is left unknown.
     let mut drawn = lighting.drawn_region(&setup.prepared, &setup.scene);
     if setup.factor > 1 {
@@ -104,6 +107,30 @@ pub(crate) fn add_colour<'a>(
         },
     );
     Ok((hdr, ldr))
+}
+
+/// The lights a render uses: the scene's (the default rig when it has none), scaled by
+/// `options.light_scale`, at most `MAX_LIGHTS`.
+fn frame_lights(scene: &RenderScene, options: &RenderOptions) -> Vec<LightDesc> {
+    let mut lights: Vec<LightDesc> = if scene.lights.is_empty() {
+        default_light_rig(&scene.bounds())
+    } else {
+        scene.lights.clone()
+    };
+    for l in &mut lights {
+        l.ambient *= options.light_scale;
+        l.diffuse *= options.light_scale;
+        l.specular *= options.light_scale;
+    }
+    if lights.len() > ashlight_passes::MAX_LIGHTS {
+        tracing::warn!(
+            "the scene has {} lights; the first {} are used",
+            lights.len(),
+            ashlight_passes::MAX_LIGHTS
+        );
+        lights.truncate(ashlight_passes::MAX_LIGHTS);
+    }
+    lights
 }
 
 /// The settings a render uses: the scene's preset with the options applied.
@@ -179,25 +206,7 @@ impl Renderer {
         let factor = options.ssaa.max(1);
         let camera = camera::resolve(scene, &options.camera, w, h)?;
         let settings = effective_settings(scene, options);
-        let bounds = scene.bounds();
-        let mut lights: Vec<LightDesc> = if scene.lights.is_empty() {
-            default_light_rig(&bounds)
-        } else {
-            scene.lights.clone()
-        };
-        for l in &mut lights {
-            l.ambient *= options.light_scale;
-            l.diffuse *= options.light_scale;
-            l.specular *= options.light_scale;
-        }
-        if lights.len() > ashlight_passes::MAX_LIGHTS {
-            tracing::warn!(
-                "the scene has {} lights; the first {} are used",
-                lights.len(),
-                ashlight_passes::MAX_LIGHTS
-            );
-            lights.truncate(ashlight_passes::MAX_LIGHTS);
-        }
+        let lights = frame_lights(scene, options);
 
         self.configure_environment(scene, options)?;
         let big = vk::Extent2D {
@@ -237,6 +246,13 @@ impl Renderer {
             });
             (gpu_scene, prepared, upload_ms, false)
         };
+        let poses: Vec<Option<&ashlight_passes::ObjectPose>> = scene
+            .objects
+            .iter()
+            .map(|o| o.deforming.as_ref().map(|d| &d.pose))
+            .collect();
+        self.lighting
+            .prepare_deformation(&mut prepared, &gpu_scene, &poses)?;
         let v = camera.viewport;
         if v.extent.width != w || v.extent.height != h {
             prepared.set_viewport(vk::Rect2D {
@@ -288,6 +304,7 @@ impl Renderer {
                 material: &scene.materials[o.material.min(scene.materials.len().saturating_sub(1))],
                 casts_shadows: o.casts_shadows,
                 planar_receiver: o.planar_receiver,
+                deformable: o.deforming.as_ref().map(|d| d.deformable),
             })
             .collect();
         let pending = GpuScene::prepare(&self.ctx, &objects, Some(settings))?;

@@ -30,7 +30,7 @@ use super::forward_draw::forward_kind;
 use super::frame_plan::PreparedFrame;
 use super::frame_resources::FrameResources;
 use super::pipeline_recipe::AnyKey;
-use super::scene::{GpuScene, SceneLayout};
+use super::scene::{SceneInput, SceneLayout};
 use super::scene_set::SceneSet;
 use super::screen::screen_rect;
 use super::settings::{LightingSettings, MsaaShading, PhongMode, DEFERRED_MIN_TEXTURE_SAMPLES};
@@ -130,9 +130,13 @@ pub(super) fn add<'a>(
     graph: &mut Graph<'a>,
     resources: &'a FrameResources,
     frame: &PreparedFrame,
-    scene: &'a GpuScene,
+    input: SceneInput<'a>,
     shadow: (Handle<Image>, Handle<Image>),
 ) -> Handle<Image> {
+    // Scenes whose vertices move are shaded forward (scene/mod.rs), so no pass here
+    // declares reading what the deformation pass wrote.
+    debug_assert!(input.deform.is_none());
+    let scene = input.scene();
     let samples = sample_count(&frame.settings);
     let set = SceneSet::graphics(resources, scene, frame.slot);
     // The pixels any draw can reach: the visibility pass clears only these, and every later

@@ -2,9 +2,15 @@
 //! buffer of per-draw transforms and one of materials.
 
 mod deferred_geometry;
+mod deform;
+mod input;
 mod materials;
 
 pub(crate) use deferred_geometry::DeferredGeometry;
+pub(crate) use deform::DeformBuffers;
+use deform::DeformGather;
+pub use deform::{Deformable, ObjectPose};
+pub use input::SceneInput;
 use materials::SLOT_DEFAULTS;
 pub use materials::{gpu_material, texture_slots};
 
@@ -40,6 +46,21 @@ pub struct MeshVertex {
 }
 
 impl MeshVertex {
+    /// Vertex `i` of `prim` (defaults where it lacks an attribute: normal +Z, white).
+    pub fn of(prim: &Primitive, i: usize) -> Self {
+        Self {
+            position: prim.positions[i].to_array(),
+            normal: prim
+                .normals
+                .get(i)
+                .map_or([0.0, 0.0, 1.0], |n| n.to_array()),
+            uv0: prim.uv0.get(i).map_or([0.0; 2], |t| t.to_array()),
+            uv1: prim.uv1.get(i).map_or([0.0; 2], |t| t.to_array()),
+            tangent: prim.tangents.get(i).map_or([0.0; 4], |t| t.to_array()),
+            color: prim.colors.get(i).map_or([1.0; 4], |c| c.to_array()),
+        }
+    }
+
     /// Bytes per vertex.
     pub const STRIDE: u32 = std::mem::size_of::<MeshVertex>() as u32;
 
@@ -164,6 +185,8 @@ pub struct SceneObject<'a> {
     pub casts_shadows: bool,
     /// Receives planar shadows on this plane.
     pub planar_receiver: Option<Vec4>,
+    /// Its vertices move every frame (skinned, morphed), posed by the deformation pass.
+    pub deformable: Option<Deformable>,
 }
 
 /// What the lighting passes choose their pipelines by, known before anything is uploaded:
@@ -214,11 +237,27 @@ pub struct GpuScene {
     /// The distinct (material, textures) pairs of the draws, in order of first use; each
     /// draw's is `GpuDraw::material[1]`. Deferred shading lights one group per pass.
     pub(crate) shading_groups: Vec<ShadingGroup>,
+    /// What the deformation pass reads; `None` when no draw deforms.
+    pub(crate) deform: Option<DeformBuffers>,
     /// Distinguishes this upload from every other of the process ([`GpuScene::id`]).
     id: u64,
 }
 
 impl GpuScene {
+    /// The vertex buffer as the last finished frame left it — the posed vertices of
+    /// deformable draws (the deformation pass's output, for checking it against the CPU).
+    /// Only scenes with deformable draws can be read; others are an error.
+    pub fn read_vertices(&self, ctx: &Context) -> Result<Vec<MeshVertex>, GraphError> {
+        if self.deform.is_none() {
+            return Err(GraphError::Scene {
+                detail: "only the vertices of a scene with deformable draws can be read back"
+                    .into(),
+            });
+        }
+        let bytes = ctx.read_buffer(&self.vertices, ashlight_device::Access::VertexBufferRead)?;
+        Ok(bytemuck::pod_collect_to_vec(&bytes))
+    }
+
     /// A number no other upload of this process has: what a frame drew from this scene
     /// (a shadow map) stays valid for another frame of the same id.
     pub fn id(&self) -> u64 {
@@ -250,6 +289,8 @@ pub struct PendingScene {
     draw_slots: Vec<[Option<usize>; 6]>,
     /// Per shading group, its material and the texture index of each slot.
     groups: Vec<(u32, [Option<usize>; 6])>,
+    /// The deformable objects.
+    deform: DeformGather,
 }
 
 /// What one deferred shading pass binds: a material and the textures of its slots.
@@ -279,6 +320,7 @@ impl GpuScene {
                 material: d.material,
                 casts_shadows: d.primitive.topology.is_triangles(),
                 planar_receiver: None,
+                deformable: None,
             })
             .collect();
         Self::upload(ctx, &objects, textures)
@@ -333,23 +375,12 @@ impl GpuScene {
         let mut groups: Vec<(u32, [Option<usize>; 6])> = Vec::new();
         let mut group_of: HashMap<(u32, [Option<usize>; 6]), u32> = HashMap::new();
         let mut bounds = Aabb::EMPTY;
+        let mut deform = DeformGather::default();
         for o in objects {
             let prim = o.primitive;
             let vertex_offset = vertices.len() as i32;
             let first_index = indices.len() as u32;
-            for (i, p) in prim.positions.iter().enumerate() {
-                vertices.push(MeshVertex {
-                    position: p.to_array(),
-                    normal: prim
-                        .normals
-                        .get(i)
-                        .map_or([0.0, 0.0, 1.0], |n| n.to_array()),
-                    uv0: prim.uv0.get(i).map_or([0.0; 2], |t| t.to_array()),
-                    uv1: prim.uv1.get(i).map_or([0.0; 2], |t| t.to_array()),
-                    tangent: prim.tangents.get(i).map_or([0.0; 4], |t| t.to_array()),
-                    color: prim.colors.get(i).map_or([1.0; 4], |c| c.to_array()),
-                });
-            }
+            vertices.extend((0..prim.positions.len()).map(|i| MeshVertex::of(prim, i)));
             let topology = DrawTopology::of(prim.topology);
             indices.extend(topology.elements(prim));
             let index_count = indices.len() as u32 - first_index;
@@ -379,7 +410,15 @@ impl GpuScene {
                 vertex_offset: vertex_offset as u32,
             });
             draw_slots.push(slots);
-            let world_bounds = prim.bounds.transformed(&o.world);
+            let local_bounds = match &o.deformable {
+                Some(d) => {
+                    let rest = (&vertices[vertex_offset as usize..], vertex_offset as u32);
+                    deform.add(draws.len(), prim, d, rest);
+                    d.extent
+                }
+                None => prim.bounds,
+            };
+            let world_bounds = local_bounds.transformed(&o.world);
             bounds = bounds.union(world_bounds);
             draws.push(DrawItem {
                 first_index,
@@ -403,9 +442,10 @@ impl GpuScene {
             vertices.push(MeshVertex::zeroed());
             indices.extend([0, 0, 0]);
         }
-        // Deferred shading reads triangles from its geometry textures: a scene with lines or
-        // points is shaded forward.
+        // Deferred shading reads triangles as uploaded from its geometry textures: a scene
+        // with lines or points, or whose vertices move, is shaded forward.
         let deferred_geometry = may_defer
+            && deform.is_empty()
             && !draws.is_empty()
             && draws.iter().all(DrawItem::triangles)
             && ctx.capabilities().primitive_id
@@ -425,6 +465,7 @@ impl GpuScene {
             materials,
             draw_slots,
             groups,
+            deform,
         })
     }
 }
@@ -454,10 +495,19 @@ impl PendingScene {
             let at = i * material_stride as usize;
             uniform_bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(m));
         }
+        // The deformation pass writes the vertices of deformable draws (which
+        // `GpuScene::read_vertices` can then read back).
+        let vertex_usage = if self.deform.is_empty() {
+            vk::BufferUsageFlags::VERTEX_BUFFER
+        } else {
+            vk::BufferUsageFlags::VERTEX_BUFFER
+                | vk::BufferUsageFlags::STORAGE_BUFFER
+                | vk::BufferUsageFlags::TRANSFER_SRC
+        };
         let vertex_buffer = upload(
             "scene vertices",
             bytemuck::cast_slice(&self.vertices),
-            vk::BufferUsageFlags::VERTEX_BUFFER,
+            vertex_usage,
         )?;
         let index_buffer = upload(
             "scene indices",
@@ -533,6 +583,7 @@ impl PendingScene {
             material_uniforms,
             material_stride,
             shading_groups,
+            deform: self.deform.upload(ctx)?,
             id: NEXT_SCENE_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         })
     }

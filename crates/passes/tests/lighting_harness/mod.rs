@@ -310,6 +310,7 @@ pub fn gpu_render(ctx: &Context, meshes: &Meshes, setup: &Setup) -> common::Rend
             material: &sphere_mat,
             casts_shadows: true,
             planar_receiver: None,
+            deformable: None,
         },
         ashlight_passes::SceneObject {
             primitive: &meshes.plane,
@@ -317,6 +318,7 @@ pub fn gpu_render(ctx: &Context, meshes: &Meshes, setup: &Setup) -> common::Rend
             material: &plane_mat,
             casts_shadows: false,
             planar_receiver: Some(Vec4::new(0.0, 1.0, 0.0, 1.0)),
+            deformable: None,
         },
     ];
     let extra: Vec<Mat4> = setup
@@ -331,6 +333,7 @@ pub fn gpu_render(ctx: &Context, meshes: &Meshes, setup: &Setup) -> common::Rend
             material: &sphere_mat,
             casts_shadows: true,
             planar_receiver: None,
+            deformable: None,
         });
     }
     let lights: Vec<LightDesc> = setup.lights.iter().map(|l| l.gpu()).collect();

@@ -6,6 +6,7 @@
 mod dense;
 mod ease;
 mod euler;
+mod extent;
 mod kinematics;
 mod morph;
 mod pose;
@@ -16,6 +17,7 @@ mod skinning;
 pub use dense::Matrix;
 pub use ease::{chase, chase_with_inertia, hermite_basis, EaseToRest};
 pub use euler::{unwrap_angle, YawPitchRoll};
+pub use extent::DeformExtent;
 pub use kinematics::{
     ik_step, null_space_projection, weighted_pseudo_inverse_step, Chain, ChainPose, IkGoal,
     IkMethod, Link,

@@ -78,6 +78,41 @@ pub struct Animation {
 }
 
 impl Animation {
+    /// Times that sample the whole animation for bounds: every key time, and `between`
+    /// evenly spaced times inside each interval of every sampler (sorted, without repeats,
+    /// at most 4096: spread evenly over the duration when there would be more).
+    pub fn sample_times(&self, between: usize) -> Vec<f32> {
+        let mut times: Vec<f32> = Vec::new();
+        for s in &self.samplers {
+            times.extend_from_slice(&s.times);
+            for w in s.times.windows(2) {
+                let step = (w[1] - w[0]) / (between + 1) as f32;
+                times.extend((1..=between).map(|i| w[0] + step * i as f32));
+            }
+        }
+        times.retain(|t| t.is_finite());
+        times.sort_by(f32::total_cmp);
+        times.dedup();
+        const MOST: usize = 4096;
+        if times.len() > MOST {
+            let d = self.duration();
+            times = (0..MOST)
+                .map(|i| d * i as f32 / (MOST - 1) as f32)
+                .collect();
+        }
+        if times.is_empty() {
+            times.push(0.0);
+        }
+        times
+    }
+
+    /// Whether a channel of this animation drives node `node`'s morph weights.
+    pub fn morphs(&self, node: usize) -> bool {
+        self.channels
+            .iter()
+            .any(|c| c.node == node && c.property == AnimatedProperty::MorphWeights)
+    }
+
     /// The last keyframe time over all samplers (0 for an empty animation).
     pub fn duration(&self) -> f32 {
         self.samplers

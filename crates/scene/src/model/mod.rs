@@ -180,23 +180,23 @@ impl Scene {
         })
     }
 
-    /// Every light of the chosen scene with the world transform of its node.
-    pub fn light_instances(&self) -> impl Iterator<Item = (Mat4, &Light)> + '_ {
+    /// Every light of the chosen scene with its node and the node's world transform.
+    pub fn light_instances(&self) -> impl Iterator<Item = (usize, Mat4, &Light)> + '_ {
         self.scene_nodes().into_iter().filter_map(move |n| {
             let node = &self.nodes[n];
             node.light
                 .and_then(|l| self.lights.get(l))
-                .map(|l| (node.world, l))
+                .map(|l| (n, node.world, l))
         })
     }
 
-    /// Every camera of the chosen scene with the world transform of its node.
-    pub fn camera_instances(&self) -> impl Iterator<Item = (Mat4, &Camera)> + '_ {
+    /// Every camera of the chosen scene with its node and the node's world transform.
+    pub fn camera_instances(&self) -> impl Iterator<Item = (usize, Mat4, &Camera)> + '_ {
         self.scene_nodes().into_iter().filter_map(move |n| {
             let node = &self.nodes[n];
             node.camera
                 .and_then(|c| self.cameras.get(c))
-                .map(|c| (node.world, c))
+                .map(|c| (n, node.world, c))
         })
     }
 
