@@ -98,6 +98,25 @@ fn rendering_one_scene_frame_after_frame_holds_steady() {
     });
 }
 
+#[test]
+fn a_walking_fox_reposed_every_frame_holds_steady() {
+    steady_alone("a_walking_fox_reposed_every_frame_holds_steady", || {
+        let mut renderer = owned_renderer();
+        let fox = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/assets/Fox/Fox.glb");
+        let animated = ashlight::AnimatedScene::load(&fox, &Default::default()).unwrap();
+        let walk = animated.scene.find_animation("Walk");
+        let duration = animated.scene.animations[1].duration();
+        let options = small();
+        // The skinning pass poses the fox anew each frame; the shadow maps follow.
+        assert_steady("a walking fox", &mut renderer, |r, i| {
+            let time = (i % PERIOD) as f32 / PERIOD as f32 * duration;
+            r.render(&animated.at(walk, time), &options, Readback::Ldr8)
+                .unwrap();
+        });
+        assert_clean(&renderer);
+    });
+}
+
 /// The motions repeat every this many frames, a divisor of [`MEASURED`]: both measurements
 /// see the same phase (which transients a frame needs depends on where things are).
 const PERIOD: u64 = 100;

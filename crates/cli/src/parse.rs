@@ -53,6 +53,50 @@ pub fn finite_f32(s: &str) -> Result<f32, String> {
     floats(s, 1..=1).map(|v| v[0])
 }
 
+/// A positive finite number (frames per second, …).
+pub fn positive_f32(s: &str) -> Result<f32, String> {
+    let v = finite_f32(s)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{s:?} must be positive"))
+    }
+}
+
+/// Frames `first` to `last` (both included), every `step`-th: `--frames A-B[:STEP]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FrameRange {
+    /// The first frame.
+    pub first: u32,
+    /// The last frame (no smaller than `first`).
+    pub last: u32,
+    /// Frames from one to the next (at least 1).
+    pub step: u32,
+}
+
+impl FrameRange {
+    /// The frame numbers in order.
+    pub fn frames(&self) -> impl Iterator<Item = u32> {
+        (self.first..=self.last).step_by(self.step as usize)
+    }
+}
+
+/// `A-B` or `A-B:STEP` (or a single frame `A`).
+pub fn frames(s: &str) -> Result<FrameRange, String> {
+    let bad = || format!("{s:?} is not FIRST-LAST[:STEP] (frame numbers, e.g. 0-59 or 0-120:2)");
+    let (range, step) = s.split_once(':').unwrap_or((s, "1"));
+    let number = |t: &str| t.trim().parse::<u32>().map_err(|_| bad());
+    let (first, last) = match range.split_once('-') {
+        Some((a, b)) => (number(a)?, number(b)?),
+        None => (number(range)?, number(range)?),
+    };
+    let step = number(step)?;
+    if last < first || step == 0 {
+        return Err(bad());
+    }
+    Ok(FrameRange { first, last, step })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -65,6 +109,11 @@ mod tests {
         assert!(vec3("1,2").is_err() && vec3("1,2,nan").is_err());
         assert_eq!(finite_f32("1.5"), Ok(1.5));
         assert!(finite_f32("inf").is_err() && finite_f32("1,2").is_err());
+        assert!(positive_f32("0").is_err() && positive_f32("24").is_ok());
+        let r = frames("2-10:4").unwrap();
+        assert_eq!(r.frames().collect::<Vec<_>>(), vec![2, 6, 10]);
+        assert_eq!(frames("7").unwrap().frames().collect::<Vec<_>>(), vec![7]);
+        assert!(frames("5-2").is_err() && frames("0-9:0").is_err() && frames("a-b").is_err());
         assert_eq!(rgba("0.1,0.2,0.3").unwrap(), [0.1, 0.2, 0.3, 1.0]);
         assert_eq!(rgba("0,0,0,0").unwrap(), [0.0; 4]);
     }

@@ -89,3 +89,117 @@ fn inspect_lists_the_animations_with_their_durations() {
         "{run}"
     );
 }
+
+/// Renders the Fox's Survey, frames `frames`, at 64² into `dir` with `more` arguments.
+fn survey(dir: &std::path::Path, frames: &str, more: &[&str]) -> std::process::Output {
+    let mut cmd = ashlight();
+    cmd.current_dir(dir)
+        .arg("render")
+        .arg(fox())
+        .args([
+            "--animation",
+            "Survey",
+            "--frames",
+            frames,
+            "--size",
+            "64x64",
+        ])
+        .args(more);
+    cmd.output().unwrap()
+}
+
+#[test]
+fn a_sixty_frame_sequence_is_byte_identical_between_two_runs() {
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    for dir in [&a, &b] {
+        assert_success(&survey(
+            dir.path(),
+            "0-59",
+            &["-o", "survey_{frame:03}.png"],
+        ));
+    }
+    let mut names: Vec<_> = std::fs::read_dir(a.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 60);
+    assert_eq!(names[0], "survey_000.png");
+    assert_eq!(names[59], "survey_059.png");
+    for name in &names {
+        let (x, y) = (a.path().join(name), b.path().join(name));
+        assert!(
+            std::fs::read(&x).unwrap() == std::fs::read(&y).unwrap(),
+            "{name:?} differs"
+        );
+    }
+    // The fox moves over the sequence.
+    let first = read_png(&a.path().join("survey_000.png")).2;
+    let last = read_png(&a.path().join("survey_059.png")).2;
+    assert!(first != last);
+}
+
+#[test]
+fn video_goes_through_ffmpeg_with_every_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = survey(dir.path(), "0-23:2", &["--video", "survey.mp4"]);
+    assert_success(&out);
+    let probe = std::process::Command::new("ffprobe")
+        .args(["-v", "error", "-count_frames", "-select_streams", "v:0"])
+        .args([
+            "-show_entries",
+            "stream=nb_read_frames,width,height,codec_name",
+        ])
+        .args(["-of", "csv=p=0"])
+        .arg(dir.path().join("survey.mp4"))
+        .output()
+        .expect("ffprobe is installed (tools/setup.sh installs ffmpeg)");
+    let text = String::from_utf8_lossy(&probe.stdout);
+    assert_eq!(text.trim(), "h264,64,64,12", "ffprobe says {text}");
+    // Only the video: no -o template with {frame}, so no images.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn video_without_ffmpeg_is_one_clear_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cmd = ashlight();
+    cmd.env("PATH", dir.path())
+        .arg("render")
+        .arg(fox())
+        .args(["--frames", "0-3", "--video"])
+        .arg(dir.path().join("x.mp4"));
+    let err = String::from_utf8_lossy(&assert_exit(&mut cmd, 1).stderr).into_owned();
+    assert!(
+        err.contains("ffmpeg is not installed (Debian/Ubuntu: apt-get install ffmpeg)"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+}
+
+#[test]
+fn frames_past_the_end_or_without_a_frame_template_are_usage_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cmd = ashlight();
+    cmd.current_dir(dir.path()).arg("render").arg(fox());
+    cmd.args([
+        "--animation",
+        "Walk",
+        "--frames",
+        "0-40",
+        "-o",
+        "w{frame}.png",
+    ]);
+    let err = String::from_utf8_lossy(&assert_exit(&mut cmd, 2).stderr).into_owned();
+    assert!(
+        err.contains(r#"past the end of animation 1 "Walk" (0.708 s: frames 0-21); use --loop"#),
+        "{err}"
+    );
+    // With --loop the same frames wrap around.
+    let out = survey(dir.path(), "100-104", &["--loop", "-o", "s{frame}.png"]);
+    assert_success(&out);
+    assert!(dir.path().join("s104.png").exists());
+    let out = survey(dir.path(), "0-3", &["-o", "one.png"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("must name the frame"));
+}
