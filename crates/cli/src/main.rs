@@ -36,7 +36,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Render scenes (glTF files or built-ins) to PNG or EXR.
-    Render(Box<render::RenderArgs>),
+    Render(Box<render::RenderCommand>),
     /// Describe a glTF file without rendering it.
     Inspect(inspect::InspectArgs),
     /// List Vulkan devices: type, driver, API version, and which one ashlight would choose.

@@ -333,3 +333,17 @@ fn variant_draws_a_files_material_variant_and_an_unknown_one_exits_4_listing_the
     let inspect = ashlight().arg("inspect").arg(&file).output().unwrap();
     assert!(String::from_utf8_lossy(&inspect.stdout).contains("material variants: grass, sky"));
 }
+
+/// clap checks a command's arguments (unique names among them) when it is first parsed, in
+/// debug builds: every subcommand's help must come out, not that check's panic.
+#[test]
+fn every_subcommand_describes_itself() {
+    for command in ["render", "bench", "test", "inspect", "compare", "devices"] {
+        let out = ashlight().args([command, "--help"]).output().unwrap();
+        assert_success(&out);
+        assert!(
+            String::from_utf8_lossy(&out.stdout).contains("Usage: ashlight"),
+            "{command}"
+        );
+    }
+}

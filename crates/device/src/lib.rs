@@ -37,6 +37,7 @@ mod live;
 mod pipeline;
 pub mod pipeline_cache;
 mod query;
+mod readback;
 mod requirements;
 mod resources;
 mod sampler;
@@ -62,6 +63,7 @@ pub use pipeline::{
     ShaderStage,
 };
 pub use query::TimestampPool;
+pub use readback::ImageReadback;
 pub use requirements::{DeviceFeatures, Requirements};
 pub use resources::{Buffer, BufferDesc, Image, ImageDesc, ImageKind, ImageView, MemoryLocation};
 pub use sampler::{Sampler, SamplerDesc};

@@ -110,14 +110,14 @@ impl ReadbackImage {
     }
 }
 
-fn copyable(format: vk::Format) -> Result<FormatInfo> {
+pub(crate) fn copyable(format: vk::Format) -> Result<FormatInfo> {
     FormatInfo::of(format).ok_or_else(|| {
         DeviceError::InvalidArgument(format!("format {format:?} cannot be copied by ashlight"))
     })
 }
 
 /// Only the depth aspect of a depth/stencil image is copied.
-fn copy_aspect(format: vk::Format) -> vk::ImageAspectFlags {
+pub(crate) fn copy_aspect(format: vk::Format) -> vk::ImageAspectFlags {
     if is_depth(format) {
         vk::ImageAspectFlags::DEPTH
     } else {
@@ -270,82 +270,21 @@ impl Context {
         mip_level: u32,
         layer: u32,
     ) -> Result<ReadbackImage> {
-        let desc = image.desc();
-        if mip_level >= desc.mip_levels || layer >= desc.array_layers || desc.samples != 1 {
-            return Err(DeviceError::InvalidArgument(format!(
-                "cannot read back level {mip_level} layer {layer} of {:?} ({} levels, {} layers, {} samples)",
-                desc.name, desc.mip_levels, desc.array_layers, desc.samples
-            )));
-        }
-        let info = copyable(desc.format)?;
-        let width = (desc.width >> mip_level).max(1);
-        let height = (desc.height >> mip_level).max(1);
-        let limits = unsafe {
-            self.instance()
-                .get_physical_device_properties(self.physical_device())
-        }
-        .limits;
-        let align = (limits.optimal_buffer_copy_row_pitch_alignment as usize).max(1);
-        let bpt = info.bytes_per_texel as usize;
-        let row_pitch = (width as usize * bpt).div_ceil(align) * align;
-        // bufferRowLength is in texels, so the pitch must be a whole number of texels.
-        let row_pitch = row_pitch.div_ceil(bpt) * bpt;
-        let size = row_pitch * height as usize;
+        let layout = self.copy_layout(image, mip_level, layer)?;
         let readback = Buffer::new(
             self,
             &BufferDesc {
                 name: "readback",
-                size: size as u64,
+                size: layout.size as u64,
                 usage: vk::BufferUsageFlags::TRANSFER_DST,
                 location: MemoryLocation::GpuToCpu,
             },
         )?;
         self.submit_and_wait(|cmd| {
-            self.cmd_image_transition(cmd, image, current, Access::TransferRead);
-            let region = vk::BufferImageCopy::default()
-                .buffer_row_length((row_pitch / bpt) as u32)
-                .image_subresource(vk::ImageSubresourceLayers {
-                    aspect_mask: copy_aspect(desc.format),
-                    mip_level,
-                    base_array_layer: layer,
-                    layer_count: 1,
-                })
-                .image_extent(vk::Extent3D {
-                    width,
-                    height,
-                    depth: 1,
-                });
-            // SAFETY: the image is in TRANSFER_SRC_OPTIMAL and the buffer holds the region.
-            unsafe {
-                self.device().cmd_copy_image_to_buffer(
-                    cmd,
-                    image.raw(),
-                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    readback.raw(),
-                    &[region],
-                )
-            };
-            self.cmd_buffer_barrier(cmd, &readback, Access::TransferWrite, Access::HostRead);
-            let restore = if current == Access::Nothing {
-                Access::TransferRead
-            } else {
-                current
-            };
-            self.cmd_image_transition(cmd, image, Access::TransferRead, restore);
+            self.cmd_copy_to_host(cmd, (image, current), &readback, &layout);
             Ok(())
         })?;
-        let data = readback
-            .mapped()
-            .ok_or_else(|| DeviceError::InvalidArgument("readback memory is not mapped".into()))?
-            .to_vec();
-        Ok(ReadbackImage {
-            width,
-            height,
-            format: desc.format,
-            bytes_per_texel: info.bytes_per_texel,
-            row_pitch,
-            data,
-        })
+        layout.read(&readback)
     }
 
     /// Reads a buffer's contents back to the host (`current` is how it was last written).

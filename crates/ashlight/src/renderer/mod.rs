@@ -8,7 +8,7 @@ mod render;
 mod setup;
 
 use crate::Result;
-use ashlight_device::{Context, ContextDesc, FrameRing};
+use ashlight_device::{Context, ContextDesc, FrameRing, ImageReadback};
 use ashlight_graph::Executor;
 use ashlight_passes::pipeline_cache::{PipelineCacheFile, PipelineCacheStatus};
 use ashlight_passes::textures::{CacheDir, EnvironmentMaps};
@@ -43,6 +43,15 @@ pub struct Renderer {
     /// The context's pipeline cache on disk: loaded before the first pipeline is made,
     /// saved when the renderer is dropped ([`Renderer::save_pipeline_cache`]).
     pipeline_cache: PipelineCacheFile,
+    /// Where [`Renderer::render`] copies its images for the host, kept between renders.
+    readbacks: Readbacks,
+}
+
+/// The host buffers a render's tone-mapped and HDR images are copied into.
+#[derive(Default)]
+struct Readbacks {
+    ldr: ImageReadback,
+    hdr: ImageReadback,
 }
 
 impl Drop for Renderer {
@@ -105,6 +114,7 @@ impl Renderer {
             frames_recorded: 0,
             environments: std::collections::HashMap::new(),
             uploaded: None,
+            readbacks: Readbacks::default(),
             ctx,
         })
     }

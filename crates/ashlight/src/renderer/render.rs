@@ -34,9 +34,7 @@ fn texels(image: &ReadbackImage, channels: usize) -> Vec<f32> {
 /// The render's graph, executed and waited for: what [`Renderer::render`] reads back.
 struct ExecutedFrame {
     outputs: FrameOutputs,
-    hdr: Handle<GraphImage>,
-    ldr: Handle<GraphImage>,
-    /// The HDR image was exported to be read back ([`Readback::Hdr`]).
+    /// The HDR image was read back too ([`Readback::Hdr`]), into `Renderer::readbacks`.
     read_hdr: bool,
     aov_targets: Option<AovTargets>,
     /// The compiled graph in Graphviz form.
@@ -65,9 +63,9 @@ impl Renderer {
         let outputs = &frame.outputs;
         let hdr_image = frame
             .read_hdr
-            .then(|| self.read_output(outputs, frame.hdr))
+            .then(|| self.readbacks.hdr.read())
             .transpose()?;
-        let ldr_image = self.read_output(outputs, frame.ldr)?;
+        let ldr_image = self.readbacks.ldr.read()?;
         let aovs = match &frame.aov_targets {
             Some(t) => self.read_aovs(outputs, t, options)?,
             None => BTreeMap::new(),
@@ -172,14 +170,27 @@ impl Renderer {
         let compile_ms = compile_start.elapsed().as_secs_f64() * 1e3;
         let slot = self.ring.slot();
         let outputs = self.executor.execute(compiled, cmd, slot)?;
+        // The images to read back are copied to the host in the frame's own commands.
+        let exported = |h| {
+            outputs
+                .image(h)
+                .ok_or_else(|| Error::InvalidOption("an output image was not exported".into()))
+        };
+        let read = (Access::TransferRead, &self.ctx);
+        if read_hdr {
+            self.readbacks
+                .hdr
+                .record(read.1, cmd, (&*exported(hdr)?, read.0))?;
+        }
+        self.readbacks
+            .ldr
+            .record(read.1, cmd, (&*exported(ldr)?, read.0))?;
         let wait_start = Instant::now();
         self.ring.end(&[], &[])?;
         self.ring.wait_all()?;
         self.lighting.frame_finished(setup.prepared.slot());
         Ok(ExecutedFrame {
             outputs,
-            hdr,
-            ldr,
             read_hdr,
             aov_targets,
             frame_graph,

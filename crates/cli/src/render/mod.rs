@@ -139,20 +139,6 @@ pub struct RenderArgs {
     /// Seconds into the animation (times outside its keys hold its first or last pose).
     #[arg(long, value_name = "SECONDS", value_parser = parse::finite_f32)]
     time: Option<f32>,
-    /// Render frames FIRST to LAST (every STEP-th) of the animation at --fps, in one process
-    /// with one upload, into an output template with {frame} (-o 'walk_{frame:04}.png').
-    #[arg(long, value_name = "FIRST-LAST[:STEP]", value_parser = parse::frames)]
-    frames: Option<parse::FrameRange>,
-    /// Frames per second of --frames and --video.
-    #[arg(long, default_value_t = 30.0, value_parser = parse::positive_f32)]
-    fps: f32,
-    /// Loop the animation: times past its end wrap around to its start.
-    #[arg(long = "loop")]
-    looping: bool,
-    /// Write the frames (default: the whole animation) as an H.264 MP4 video, encoded by the
-    /// system's ffmpeg; PNGs are written too only when -o has {frame}.
-    #[arg(long, value_name = "FILE.mp4")]
-    video: Option<PathBuf>,
     /// Auxiliary outputs, comma separated: EXR channels, or extra files beside a PNG.
     #[arg(long, value_enum, value_delimiter = ',')]
     aov: Vec<Aov>,
@@ -174,6 +160,37 @@ pub struct RenderArgs {
     /// Enable the Khronos validation layer.
     #[arg(long)]
     validation: bool,
+}
+
+/// The arguments of `ashlight render` only (not of `bench`, which takes the others):
+/// sequences of an animation's frames.
+#[derive(Args, Debug)]
+pub struct SequenceArgs {
+    /// Render frames FIRST to LAST (every STEP-th) of the animation at --fps, in one process
+    /// with one upload, into an output template with {frame} (-o 'walk_{frame:04}.png').
+    #[arg(long, value_name = "FIRST-LAST[:STEP]", value_parser = parse::frames)]
+    frames: Option<parse::FrameRange>,
+    /// Frames per second of --frames and --video.
+    #[arg(long, default_value_t = 30.0, value_parser = parse::positive_f32)]
+    fps: f32,
+    /// Loop the animation: times past its end wrap around to its start.
+    #[arg(long = "loop")]
+    looping: bool,
+    /// Write the frames (default: the whole animation) as an H.264 MP4 video, encoded by the
+    /// system's ffmpeg; PNGs are written too only when -o has {frame}.
+    #[arg(long, value_name = "FILE.mp4")]
+    video: Option<PathBuf>,
+}
+
+/// `ashlight render`: what to render and how, and sequences.
+#[derive(Args, Debug)]
+pub struct RenderCommand {
+    /// What to render and how.
+    #[command(flatten)]
+    pub render: RenderArgs,
+    /// Frame sequences and video.
+    #[command(flatten)]
+    pub sequence: SequenceArgs,
 }
 
 /// What to render: a file or a built-in.
@@ -323,14 +340,16 @@ pub fn list_builtins() {
 }
 
 /// Runs `ashlight render`.
-pub fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
+pub fn run(command: &RenderCommand, quiet: bool) -> Result<(), Failure> {
     let started = Instant::now();
+    let args = &command.render;
     if args.list_builtins {
         list_builtins();
         return Ok(());
     }
-    if args.frames.is_some() || args.video.is_some() {
-        return sequence::run(args, quiet);
+    let sequence = &command.sequence;
+    if sequence.frames.is_some() || sequence.video.is_some() {
+        return sequence::run(args, sequence, quiet);
     }
     let jobs = jobs_of(args);
     let to_stdout = args.output == "-";

@@ -4,7 +4,7 @@
 //! named by an output template with `{frame}`, and/or piped as raw RGBA to the system's
 //! `ffmpeg`. Images are encoded on a second thread while the next frame renders.
 
-use super::{check_validation, context_desc, extension, options, RenderArgs};
+use super::{check_validation, context_desc, extension, options, RenderArgs, SequenceArgs};
 use crate::failure::{self, Failure};
 use crate::parse::FrameRange;
 use ashlight::{AnimatedScene, Playback, Readback, RenderOutput, Renderer};
@@ -15,7 +15,7 @@ use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc;
 
 /// Runs `ashlight render` with `--frames` or `--video`.
-pub(super) fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
+pub(super) fn run(args: &RenderArgs, seq: &SequenceArgs, quiet: bool) -> Result<(), Failure> {
     let path = single_input(args)?;
     let loading = args.loading();
     let animated = AnimatedScene::load(&path, &loading.options)?;
@@ -30,18 +30,18 @@ pub(super) fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
         )));
     };
     let duration = animated.scene.animations[animation].duration();
-    let range = args.frames.unwrap_or(FrameRange {
+    let range = seq.frames.unwrap_or(FrameRange {
         first: 0,
-        last: (duration * args.fps).floor() as u32,
+        last: (duration * seq.fps).floor() as u32,
         step: 1,
     });
-    check_range(&range, args, (&animated, animation))?;
-    let template = image_template(args)?;
+    check_range(&range, seq, (&animated, animation))?;
+    let template = image_template(args, seq)?;
     let mut renderer = Renderer::with_context(Context::new(context_desc(args))?)?;
     let first = animated.at(Some(animation), 0.0);
     let size = options(args, &first);
-    let video = match &args.video {
-        Some(p) => Some(Video::start(p, (size.width, size.height), args.fps)?),
+    let video = match &seq.video {
+        Some(p) => Some(Video::start(p, (size.width, size.height), seq.fps)?),
         None => None,
     };
     let progress = (!quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()))
@@ -60,7 +60,7 @@ pub(super) fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
         });
         let rendered = render_frames(
             &mut renderer,
-            args,
+            (args, seq),
             (&animated, animation, duration),
             &range,
             (&send, progress.as_ref()),
@@ -84,7 +84,7 @@ pub(super) fn run(args: &RenderArgs, quiet: bool) -> Result<(), Failure> {
 /// Renders every frame of `range` and hands it to the writer; stops when the writer has.
 fn render_frames(
     renderer: &mut Renderer,
-    args: &RenderArgs,
+    (args, seq): (&RenderArgs, &SequenceArgs),
     (animated, animation, duration): (&AnimatedScene, usize, f32),
     range: &FrameRange,
     (send, progress): (
@@ -92,14 +92,14 @@ fn render_frames(
         Option<&indicatif::ProgressBar>,
     ),
 ) -> Result<(), Failure> {
-    let readback = match (image_template(args)?, args.png16) {
+    let readback = match (image_template(args, seq)?, args.png16) {
         (Some(t), _) if extension(Path::new(&t)) == "exr" => Readback::Hdr,
         (_, true) => Readback::Ldr16,
         _ => Readback::Ldr8,
     };
     for frame in range.frames() {
-        let mut time = frame as f32 / args.fps;
-        if args.looping && duration > 0.0 {
+        let mut time = frame as f32 / seq.fps;
+        if seq.looping && duration > 0.0 {
             time %= duration;
         }
         let scene = animated.at(Some(animation), time);
@@ -128,7 +128,7 @@ fn single_input(args: &RenderArgs) -> Result<PathBuf, Failure> {
 /// Fails unless every frame of `range` lies within the animation (or `--loop` wraps).
 fn check_range(
     range: &FrameRange,
-    args: &RenderArgs,
+    args: &SequenceArgs,
     (animated, animation): (&AnimatedScene, usize),
 ) -> Result<(), Failure> {
     let anim = &animated.scene.animations[animation];
@@ -149,9 +149,9 @@ fn check_range(
 
 /// The output template images are written by (`None`: only the video), checked to name
 /// the frame and to be PNG or EXR.
-fn image_template(args: &RenderArgs) -> Result<Option<String>, Failure> {
+fn image_template(args: &RenderArgs, seq: &SequenceArgs) -> Result<Option<String>, Failure> {
     let named = args.output.contains("{frame");
-    if args.video.is_some() && !named {
+    if seq.video.is_some() && !named {
         return Ok(None);
     }
     if !named {
