@@ -32,7 +32,7 @@ pub use error::{Error, Result};
 pub use options::{Aov, CameraOptions, RenderOptions, ShadowMode, UpAxis};
 pub use output::{sibling, write_atomically, AovImage, Readback, RenderOutput, Timings};
 pub use render_scene::{
-    default_light_rig, Deforming, LookAt, Object, Preset, RenderScene, SceneCamera,
+    default_light_rig, Deforming, LookAt, Object, Preset, RenderScene, SceneAnimation, SceneCamera,
 };
 pub use renderer::embed;
 pub use renderer::{camera_meta, effective_settings, Renderer};

@@ -136,6 +136,10 @@ pub struct RenderOptions {
     pub hdri: Option<std::path::PathBuf>,
     /// Multiplies the environment's radiance.
     pub hdri_intensity: f32,
+    /// Seconds into the scene's animation ([`crate::RenderScene::animation`]): the render
+    /// draws that moment (`None`, or a scene without one: the scene as it is). Frame after
+    /// frame of one animation, only its pose and the uniforms change on the GPU.
+    pub time: Option<f32>,
 }
 
 impl Default for RenderOptions {
@@ -163,6 +167,7 @@ impl Default for RenderOptions {
             aovs: Vec::new(),
             hdri: None,
             hdri_intensity: 1.0,
+            time: None,
         }
     }
 }
@@ -179,6 +184,9 @@ impl RenderOptions {
         }
         if !matches!(self.msaa, 1 | 4) {
             return bad(format!("--msaa {} must be 1 or 4", self.msaa));
+        }
+        if self.time.is_some_and(|t| !t.is_finite()) {
+            return bad("the animation time must be a finite number of seconds".into());
         }
         if !(1..=8).contains(&self.ssaa) {
             return bad(format!("--ssaa {} must be between 1 and 8", self.ssaa));

@@ -89,6 +89,19 @@ pub struct RenderScene {
     pub preset: Preset,
     /// An environment the scene brings itself (used when no `--hdri` is given).
     pub environment: Option<std::sync::Arc<ashlight_passes::textures::EquirectImage>>,
+    /// The animation that poses this scene at [`crate::RenderOptions::time`]
+    /// ([`crate::AnimatedScene::playing`]); `None`: it stays as it is.
+    pub animation: Option<SceneAnimation>,
+}
+
+/// An animation of the glTF scene a [`RenderScene`] was made from: a render with
+/// [`crate::RenderOptions::time`] set draws the scene at that moment of it.
+#[derive(Clone, Debug)]
+pub struct SceneAnimation {
+    /// The scene with its animations.
+    pub source: std::sync::Arc<crate::AnimatedScene>,
+    /// Which animation plays (`None`: none; times pose the skins' rest).
+    pub animation: Option<usize>,
 }
 
 /// The plane `(a, b, c, d)` a primitive lies in after `world`, if it is flat.
@@ -209,6 +222,7 @@ impl RenderScene {
                 size: None,
             },
             environment: None,
+            animation: None,
         }
     }
 }

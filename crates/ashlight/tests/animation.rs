@@ -90,3 +90,37 @@ fn frames_of_one_animation_share_one_upload_and_match_the_cpu_pose() {
     }
     ctx.validation().assert_clean();
 }
+
+#[test]
+fn a_host_poses_a_playing_scene_by_the_time_in_its_options() {
+    let ctx = Context::new(ContextDesc::for_tests()).expect("a Vulkan device");
+    let mut renderer = Renderer::with_context(ctx.clone()).unwrap();
+    let animated = std::sync::Arc::new(fox());
+    let run = animated.scene.find_animation("Run");
+    let playing = animated.playing(run);
+    for (n, time) in [0.2f32, 0.7].into_iter().enumerate() {
+        let timed = RenderOptions {
+            time: Some(time),
+            ..options()
+        };
+        let out = renderer.render(&playing, &timed, Readback::Ldr8).unwrap();
+        assert_eq!(
+            out.timings.scene_reused,
+            n > 0,
+            "the second moment reuses the upload"
+        );
+        let at = renderer
+            .render(&animated.at(run, time), &options(), Readback::Ldr8)
+            .unwrap();
+        assert!(
+            out.ldr8 == at.ldr8,
+            "the moment {time} s drawn by its time and by at()"
+        );
+    }
+    let bad = RenderOptions {
+        time: Some(f32::NAN),
+        ..options()
+    };
+    assert!(renderer.render(&playing, &bad, Readback::Ldr8).is_err());
+    ctx.validation().assert_clean();
+}

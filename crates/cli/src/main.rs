@@ -14,6 +14,8 @@ mod render;
 mod test;
 #[cfg(feature = "window")]
 mod view;
+#[cfg(feature = "window")]
+mod view_player;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

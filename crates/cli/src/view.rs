@@ -4,12 +4,15 @@
 //! Mouse: left drag orbits, right or middle drag pans, the wheel zooms. Keys: `L` switches
 //! Phong / Cook-Torrance, `M` cycles the Phong shading mode (flat, Gouraud, Phong), `S`
 //! cycles shadows (off, maps, planar, both), `W` toggles wireframe, `R` resets the camera,
-//! `Esc`/`Q` quits. The title shows the settings and the frame time.
+//! `Esc`/`Q` quits. A glTF file with animations plays its first (view_player.rs): space
+//! pauses, `[`/`]` switch animation, the arrow keys scrub. The title shows the settings, the
+//! animation and the frame time.
 
 use crate::failure::{Failure, OTHER};
+use crate::view_player::Player;
 use ashlight::{
-    builtin, effective_settings, CameraOptions, FrameToken, HostTarget, PhongMode, RenderOptions,
-    RenderScene, Renderer, ShadingModel, ShadowMode,
+    builtin, effective_settings, AnimatedScene, CameraOptions, FrameToken, HostTarget, PhongMode,
+    RenderOptions, RenderScene, Renderer, ShadingModel, ShadowMode,
 };
 use ashlight_device::{
     vk, Access, Context, ContextDesc, Surface, Swapchain, SwapchainDesc, ValidationCounters,
@@ -43,7 +46,7 @@ pub struct ViewArgs {
     /// failure).
     #[arg(long)]
     frames: Option<u64>,
-    /// Every 5 frames, press the next of the keys L, M, S, W, R (for automated runs that
+    /// Every 5 frames, press the next of the keys L, M, S, W, R, ] (for automated runs that
     /// exercise every setting).
     #[arg(long)]
     cycle_keys: bool,
@@ -74,7 +77,7 @@ impl PresentMode {
 }
 
 /// The keys `--cycle-keys` presses in turn.
-const CYCLED_KEYS: [&str; 5] = ["l", "m", "s", "w", "r"];
+const CYCLED_KEYS: [&str; 6] = ["l", "m", "s", "w", "r", "]"];
 
 /// The orbit camera the mouse drives.
 #[derive(Clone, Copy, Debug)]
@@ -176,11 +179,13 @@ struct Viewer {
     panning: bool,
     frames: u64,
     frame_time: Duration,
+    /// The animation playing, for a glTF file that has some.
+    player: Option<Player>,
 }
 
 impl Viewer {
     fn new(event_loop: &ActiveEventLoop, args: &ViewArgs) -> Result<Self, Failure> {
-        let scene = load(&args.scene, args.asset_root.as_deref())?;
+        let (scene, player) = load(&args.scene, args.asset_root.as_deref())?;
         let window = event_loop
             .create_window(
                 Window::default_attributes()
@@ -216,6 +221,7 @@ impl Viewer {
             panning: false,
             frames: 0,
             frame_time: Duration::ZERO,
+            player,
         })
     }
 
@@ -253,6 +259,10 @@ impl Viewer {
             queue_family: self.ctx.graphics_queue().family,
         };
         self.options.camera = self.orbit.camera();
+        if let Some(player) = &mut self.player {
+            player.advance(self.frame_time);
+            self.options.time = Some(player.time);
+        }
         // SAFETY: the frame's command buffer is recording, outside any rendering; the image
         // is the acquired one, in TRANSFER_DST_OPTIMAL; `present` submits it once to the
         // context's queue under its lock, and the token is given back after its fence.
@@ -282,8 +292,12 @@ impl Viewer {
             (false, true) => "planar",
             (true, true) => "maps+planar",
         };
+        let playing = self
+            .player
+            .as_ref()
+            .map_or(String::new(), |p| format!(" — {}", p.describe()));
         self.window.set_title(&format!(
-            "ashlight view — {} — {model}, shadows {shadows}{} — {:.1} ms",
+            "ashlight view — {}{playing} — {model}, shadows {shadows}{} — {:.1} ms",
             self.scene.name,
             if s.wireframe { ", wireframe" } else { "" },
             self.frame_time.as_secs_f64() * 1e3
@@ -293,6 +307,19 @@ impl Viewer {
     /// Handles a key; false to quit.
     fn key(&mut self, key: &Key) -> bool {
         let s = effective_settings(&self.scene, &self.options);
+        let playback = match key {
+            Key::Named(NamedKey::Space) => Some(" "),
+            Key::Named(NamedKey::ArrowLeft) => Some("left"),
+            Key::Named(NamedKey::ArrowRight) => Some("right"),
+            Key::Character(c) if c.as_str() == "[" || c.as_str() == "]" => Some(c.as_str()),
+            _ => None,
+        };
+        if let (Some(k), Some(player)) = (playback, &mut self.player) {
+            if player.key(k) {
+                self.scene = player.scene();
+            }
+            return true;
+        }
         match key {
             Key::Named(NamedKey::Escape) => return false,
             Key::Character(c) => match c.to_lowercase().as_str() {
@@ -328,17 +355,23 @@ impl Viewer {
     }
 }
 
-fn load(scene: &str, asset_root: Option<&Path>) -> Result<RenderScene, Failure> {
+/// The scene to view — a glTF file (playing its first animation, if it has one) or a
+/// built-in — and its player.
+fn load(scene: &str, asset_root: Option<&Path>) -> Result<(RenderScene, Option<Player>), Failure> {
     let path = Path::new(scene);
     let is_file = path.exists()
         || matches!(
             path.extension().and_then(|e| e.to_str()),
             Some("gltf" | "glb")
         );
-    Ok(if is_file {
-        ashlight::load_scene_with(path, &crate::render::load_options(asset_root, None))?
-    } else {
-        builtin::load(scene)?
+    if !is_file {
+        return Ok((builtin::load(scene)?, None));
+    }
+    let options = crate::render::load_options(asset_root, None);
+    let animated = Arc::new(AnimatedScene::load(path, &options)?);
+    Ok(match Player::new(animated.clone()) {
+        Some(player) => (player.scene(), Some(player)),
+        None => (animated.at(None, 0.0), None),
     })
 }
 

@@ -168,6 +168,18 @@ impl AnimatedScene {
         out
     }
 
+    /// The scene at the start of `animation` (`None`: the rest pose), carrying the
+    /// animation: a render with [`crate::RenderOptions::time`] draws it at that moment —
+    /// what a host that renders frame after frame hands the renderer each frame.
+    pub fn playing(self: &Arc<Self>, animation: Option<usize>) -> RenderScene {
+        let mut scene = self.at(animation, 0.0);
+        scene.animation = Some(crate::SceneAnimation {
+            source: self.clone(),
+            animation,
+        });
+        scene
+    }
+
     /// The scene to render for `playback`.
     pub fn posed(&self, playback: &Playback) -> Result<RenderScene> {
         let animation = self.animation(playback)?;

@@ -175,6 +175,7 @@ fn teapot(
             size: Some((512, 512)),
         },
         environment: None,
+        animation: None,
     }
 }
 
@@ -205,6 +206,7 @@ fn cube(name: &str, centre_normals: bool) -> RenderScene {
             size: Some((512, 512)),
         },
         environment: None,
+        animation: None,
     }
 }
 
@@ -269,6 +271,7 @@ fn tori() -> RenderScene {
             size: Some((384, 512)),
         },
         environment: None,
+        animation: None,
     }
 }
 
@@ -317,6 +320,7 @@ fn shadows(name: &str, techniques: ShadowTechniques) -> RenderScene {
             size: Some((512, 512)),
         },
         environment: None,
+        animation: None,
     }
 }
 
@@ -352,6 +356,7 @@ fn spotlight_wall() -> RenderScene {
             size: Some((512, 512)),
         },
         environment: None,
+        animation: None,
     }
 }
 
@@ -399,6 +404,7 @@ fn cube_grid() -> RenderScene {
             size: Some((512, 512)),
         },
         environment: None,
+        animation: None,
     }
 }
 

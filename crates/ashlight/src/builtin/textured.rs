@@ -58,6 +58,7 @@ pub(super) fn torus_textured() -> RenderScene {
             size: Some((512, 512)),
         },
         environment: None,
+        animation: None,
     }
 }
 
@@ -125,6 +126,7 @@ pub(super) fn torus_bump() -> RenderScene {
             size: Some((512, 512)),
         },
         environment: None,
+        animation: None,
     }
 }
 
@@ -206,5 +208,6 @@ pub(super) fn mirror_sphere() -> RenderScene {
             size: Some((512, 512)),
         },
         environment: Some(std::sync::Arc::new(blue_room())),
+        animation: None,
     }
 }

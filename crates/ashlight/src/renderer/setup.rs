@@ -196,6 +196,15 @@ impl Renderer {
         options: &RenderOptions,
     ) -> Result<FrameSetup> {
         options.validate()?;
+        // A scene that carries its animation is drawn at the moment `options.time` names.
+        let posed;
+        let scene = match (options.time, &scene.animation) {
+            (Some(time), Some(a)) => {
+                posed = a.source.at(a.animation, time);
+                &posed
+            }
+            _ => scene,
+        };
         if scene.objects.is_empty() {
             tracing::warn!(
                 "scene {:?} has nothing to draw: the image shows only its background",

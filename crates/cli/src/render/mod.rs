@@ -267,6 +267,7 @@ pub(crate) fn options(args: &RenderArgs, scene: &RenderScene) -> RenderOptions {
         aovs: args.aov.clone(),
         hdri: args.hdri.clone(),
         hdri_intensity: args.hdri_intensity,
+        time: None,
     }
 }
 

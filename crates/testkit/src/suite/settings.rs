@@ -164,6 +164,7 @@ impl Settings {
             aovs: Vec::new(),
             hdri: None,
             hdri_intensity: d.hdri_intensity,
+            time: None,
         };
         options.validate().map_err(|e| e.to_string())?;
         Ok(options)
