@@ -8,9 +8,13 @@
 // Everything a branch or loop depends on is read from storage buffers, never from push
 // constants or uniforms (docs/lavapipe.md: lavapipe recompiles shaders that branch on those).
 
-// Floats per vertex of the vertex buffer (MeshVertex: position 3, normal 3, uv0 2, uv1 2,
-// tangent 4, colour 4).
-const FLOATS: u32 = 18u;
+// One vertex of the vertex buffer (MeshVertex: position 3, normal 3, uv0 2, uv1 2, tangent 4,
+// colour 4 floats). Each buffer access is bounds-checked with a branch (crates/shaders), so a
+// vertex is read and written whole, once.
+struct Vertex {
+    f: array<f32, 18>,
+}
+
 const NORMAL: u32 = 3u;
 const TANGENT: u32 = 10u;
 
@@ -27,13 +31,13 @@ struct DeformObject {
     // Where its vertices start in the scene's vertex buffer.
     out_base: u32,
     count: u32,
-    // Its first joint matrix in `pose` (4 vec4 each) and how many it has (0: not skinned).
+    // Its first joint matrix in `pose` and how many it has (0: not skinned).
     joint_base: u32,
     joint_count: u32,
     // Its first target's first delta in `deltas`, and its target count.
     target_base: u32,
     target_count: u32,
-    // Its first morph weight in `pose` (one per vec4, in x).
+    // Its first morph weight, in floats from the start of `pose` (packed 16 a matrix).
     weight_base: u32,
     pad: u32,
 }
@@ -53,19 +57,23 @@ struct Delta {
     tangent: vec4<f32>,
 }
 
-// The deformable vertices at rest (unmorphed), FLOATS each, in the order of `influences`.
-@group(0) @binding(0) var<storage, read> rest: array<f32>;
+// The deformable vertices at rest (unmorphed), in the order of `influences`.
+@group(0) @binding(0) var<storage, read> rest: array<Vertex>;
 @group(0) @binding(1) var<storage, read> influences: array<Influence>;
 @group(0) @binding(2) var<storage, read> objects: Objects;
 // Per object, per target, per vertex: target_base + target · count + vertex.
 @group(0) @binding(3) var<storage, read> deltas: array<Delta>;
-// This frame's joint matrices (columns) and morph weights.
-@group(0) @binding(4) var<storage, read> pose: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read_write> vertices: array<f32>;
+// This frame's joint matrices, then its morph weights packed 16 a matrix.
+@group(0) @binding(4) var<storage, read> pose: array<mat4x4<f32>>;
+@group(0) @binding(5) var<storage, read_write> vertices: array<Vertex>;
 
 fn joint_matrix(object: DeformObject, j: u32) -> mat4x4<f32> {
-    let b = (object.joint_base + min(j, object.joint_count - 1u)) * 4u;
-    return mat4x4<f32>(pose[b], pose[b + 1u], pose[b + 2u], pose[b + 3u]);
+    return pose[object.joint_base + min(j, object.joint_count - 1u)];
+}
+
+fn morph_weight(object: DeformObject, k: u32) -> f32 {
+    let i = object.weight_base + k;
+    return pose[i / 16u][(i % 16u) / 4u][i % 4u];
 }
 
 fn unit_or_zero(v: vec3<f32>) -> vec3<f32> {
@@ -77,9 +85,14 @@ fn unit_or_zero(v: vec3<f32>) -> vec3<f32> {
 fn blend(object: DeformObject, inf: Influence) -> mat4x4<f32> {
     var m = mat4x4<f32>(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
     var total = 0.0;
+    // Influences without weight are skipped: most vertices have fewer than eight.
     for (var k = 0u; k < 4u; k = k + 1u) {
-        m = m + joint_matrix(object, inf.joints0[k]) * inf.weights0[k];
-        m = m + joint_matrix(object, inf.joints1[k]) * inf.weights1[k];
+        if inf.weights0[k] != 0.0 {
+            m = m + joint_matrix(object, inf.joints0[k]) * inf.weights0[k];
+        }
+        if inf.weights1[k] != 0.0 {
+            m = m + joint_matrix(object, inf.joints1[k]) * inf.weights1[k];
+        }
         total = total + inf.weights0[k] + inf.weights1[k];
     }
     if total <= 0.0 {
@@ -93,10 +106,6 @@ fn blend(object: DeformObject, inf: Influence) -> mat4x4<f32> {
     return m;
 }
 
-fn read3(i: u32) -> vec3<f32> {
-    return vec3<f32>(rest[i], rest[i + 1u], rest[i + 2u]);
-}
-
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let v = id.x;
@@ -105,13 +114,12 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let inf = influences[v];
     let object = objects.list[inf.object.x];
-    let r = v * FLOATS;
-    var p = read3(r);
-    var n = read3(r + NORMAL);
-    var t = read3(r + TANGENT);
-    let handedness = rest[r + TANGENT + 3u];
+    var out = rest[v];
+    var p = vec3<f32>(out.f[0], out.f[1], out.f[2]);
+    var n = vec3<f32>(out.f[NORMAL], out.f[NORMAL + 1u], out.f[NORMAL + 2u]);
+    var t = vec3<f32>(out.f[TANGENT], out.f[TANGENT + 1u], out.f[TANGENT + 2u]);
     for (var k = 0u; k < object.target_count; k = k + 1u) {
-        let w = pose[object.weight_base + k].x;
+        let w = morph_weight(object, k);
         let d = deltas[object.target_base + k * object.count + inf.object.y];
         p = p + w * d.position.xyz;
         n = n + w * d.normal.xyz;
@@ -128,15 +136,14 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     n = unit_or_zero(n);
     t = unit_or_zero(t);
-    let o = (object.out_base + inf.object.y) * FLOATS;
-    vertices[o] = p.x;
-    vertices[o + 1u] = p.y;
-    vertices[o + 2u] = p.z;
-    vertices[o + NORMAL] = n.x;
-    vertices[o + NORMAL + 1u] = n.y;
-    vertices[o + NORMAL + 2u] = n.z;
-    vertices[o + TANGENT] = t.x;
-    vertices[o + TANGENT + 1u] = t.y;
-    vertices[o + TANGENT + 2u] = t.z;
-    vertices[o + TANGENT + 3u] = handedness;
+    out.f[0] = p.x;
+    out.f[1] = p.y;
+    out.f[2] = p.z;
+    out.f[NORMAL] = n.x;
+    out.f[NORMAL + 1u] = n.y;
+    out.f[NORMAL + 2u] = n.z;
+    out.f[TANGENT] = t.x;
+    out.f[TANGENT + 1u] = t.y;
+    out.f[TANGENT + 2u] = t.z;
+    vertices[object.out_base + inf.object.y] = out;
 }

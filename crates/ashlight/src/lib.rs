@@ -39,7 +39,9 @@ pub use renderer::{camera_meta, effective_settings, Renderer};
 
 pub use ashlight_device as device;
 pub use ashlight_passes::textures::CacheDir;
-pub use ashlight_passes::{MsaaShading, PhongMode, ShadingModel, Tonemap, Viewer};
+pub use ashlight_passes::{
+    Deformable, MsaaShading, ObjectPose, PhongMode, ShadingModel, Tonemap, Viewer,
+};
 pub use ashlight_scene as scene;
 
 /// Loads a glTF 2.0 file (`.gltf` or `.glb`) as a [`RenderScene`], reading external files

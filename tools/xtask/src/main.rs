@@ -2,8 +2,11 @@
 //! (`tests/render/manifest.toml`) with the same runner as its test and rewrites the goldens
 //! and `DRIVER.txt` for review in `git diff`; `cargo run -p xtask -- render-tests [FILTER]`
 //! compares without writing goldens; `cargo run --release -p xtask -- suite-bench [JOBS...]`
-//! times a 100-test suite against the sum of its frames (see `suite_bench.rs`).
+//! times a 100-test suite against the sum of its frames (see `suite_bench.rs`);
+//! `cargo run --release -p xtask -- skinning-bench [VERTICES]` times the deformation pass
+//! (`skinning_bench.rs`).
 
+mod skinning_bench;
 mod suite_bench;
 
 use ashlight::device::{Context, ContextDesc};
@@ -12,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 const USAGE: &str =
-    "usage: cargo run -p xtask -- bless [FILTER] | render-tests [FILTER] | suite-bench [JOBS...]";
+    "usage: cargo run -p xtask -- bless [FILTER] | render-tests [FILTER] | suite-bench [JOBS...] | skinning-bench [VERTICES]";
 
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -43,6 +46,19 @@ fn suite(bless: bool, filter: Option<String>) -> Result<bool, Box<dyn std::error
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
     let (task, filter) = (args.next(), args.next());
+    if task.as_deref() == Some("skinning-bench") {
+        let Ok(vertices) = filter.as_deref().unwrap_or("100000").parse::<usize>() else {
+            eprintln!("{USAGE}");
+            return ExitCode::from(2);
+        };
+        return match skinning_bench::run(vertices) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("xtask: error: {e}");
+                ExitCode::FAILURE
+            }
+        };
+    }
     if task.as_deref() == Some("suite-bench") {
         let jobs: Result<Vec<usize>, _> = filter
             .iter()

@@ -155,12 +155,12 @@ impl DeformGather {
         }
         let storage = ash::vk::BufferUsageFlags::STORAGE_BUFFER;
         let upload = |name: &str, bytes: &[u8]| ctx.create_buffer_with_data(name, bytes, storage);
-        // The weights follow every joint matrix in the pose buffer.
+        // The weights follow every joint matrix in the pose buffer (in floats: 16 a matrix).
         let layout: Vec<GpuDeformObject> = self
             .objects
             .iter()
             .map(|o| GpuDeformObject {
-                weight_base: o.weight_base + 4 * self.joints,
+                weight_base: o.weight_base + 16 * self.joints,
                 ..*o
             })
             .collect();
@@ -181,7 +181,8 @@ impl DeformGather {
             draws: self.draws.clone(),
             layout,
             vertex_count: self.rest.len() as u32,
-            pose_vec4s: (4 * self.joints + self.weights).max(1),
+            // Whole matrices: the joints', then the weights' 16 a matrix.
+            pose_vec4s: 4 * (self.joints + self.weights.div_ceil(16)).max(1),
         }))
     }
 }
@@ -198,14 +199,14 @@ pub(crate) struct DeformBuffers {
     pub(crate) layout: Vec<GpuDeformObject>,
     /// Deformable vertices in all.
     pub(crate) vertex_count: u32,
-    /// The size of a frame's pose in vec4s.
+    /// The size of a frame's pose in vec4s (whole matrices).
     pub(crate) pose_vec4s: u32,
 }
 
 impl DeformBuffers {
-    /// A frame's pose buffer contents: per object its joint matrices, then its morph
-    /// weights (one per vec4); `poses` per draw of the scene (`None` or short: identity
-    /// joints and zero weights).
+    /// A frame's pose buffer contents: every object's joint matrices, then every object's
+    /// morph weights packed four a vec4; `poses` per draw of the scene (`None` or short:
+    /// identity joints and zero weights).
     pub(crate) fn pose_data(&self, poses: &[Option<&ObjectPose>]) -> Vec<[f32; 4]> {
         let mut out = vec![[0.0; 4]; self.pose_vec4s as usize];
         for (object, &draw) in self.layout.iter().zip(&self.draws) {
@@ -223,7 +224,8 @@ impl DeformBuffers {
                     .and_then(|p| p.morph_weights.get(t))
                     .copied()
                     .unwrap_or(0.0);
-                out[object.weight_base as usize + t][0] = w;
+                let at = object.weight_base as usize + t;
+                out[at / 4][at % 4] = w;
             }
         }
         out
