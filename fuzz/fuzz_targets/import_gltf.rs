@@ -1,5 +1,6 @@
-//! Feeds arbitrary bytes to the in-memory glTF importer. Any panic, abort, hang or
-//! out-of-memory is a bug: bad input must come back as a `SceneError`.
+//! Feeds arbitrary bytes to the in-memory glTF importer, and plays every animation of what
+//! it accepts at a few times (posing, morphing and skinning on the CPU). Any panic, abort,
+//! hang or out-of-memory is a bug: bad input must come back as a `SceneError`.
 
 #![no_main]
 
@@ -16,5 +17,14 @@ fuzz_target!(|data: &[u8]| {
         parallel_images: false,
         ..LoadOptions::default()
     };
-    let _ = Scene::from_slice(data, None, &options);
+    let Ok(scene) = Scene::from_slice(data, None, &options) else {
+        return;
+    };
+    for animation in 0..scene.animations.len().min(4) {
+        let end = scene.animations[animation].duration();
+        for time in [-1.0, 0.0, end * 0.37, end, end + 1.0] {
+            let _ = scene.posed(Some(animation), time);
+        }
+    }
+    let _ = scene.posed(None, 0.0);
 });

@@ -479,3 +479,36 @@ fn skin_weights_that_do_not_sum_to_one_are_normalised_with_a_warning() {
     let p = posed.meshes[posed.nodes[0].mesh.unwrap()].primitives[0].positions[0];
     assert!((p - Vec3::new(0.5, 0.0, 0.0)).length() < 1e-6, "{p}");
 }
+
+#[test]
+fn every_valid_corpus_file_and_asset_poses_at_any_time() {
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus");
+    let mut files: Vec<_> = std::fs::read_dir(&corpus)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| {
+            p.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with("valid_")
+        })
+        .collect();
+    files.extend(["Fox/Fox.glb", "SimpleSkin/SimpleSkin.gltf", "Box/Box.glb"].map(asset));
+    for file in files {
+        let Ok(scene) = Scene::load(&file, &LoadOptions::default()) else {
+            continue; // some need their folder's files; corpus.rs checks every one loads
+        };
+        for a in 0..scene.animations.len() {
+            let end = scene.animations[a].duration();
+            for t in [-1.0, 0.0, end * 0.5, end, end + 2.0, f32::NAN] {
+                let posed = scene.posed(Some(a), t);
+                assert!(
+                    !posed.bounds.size().is_nan(),
+                    "{}: bounds at {t}",
+                    file.display()
+                );
+            }
+        }
+        scene.posed(None, 0.0);
+    }
+}
