@@ -37,6 +37,20 @@ pub struct Deforming {
     pub pose: ObjectPose,
 }
 
+/// Where a glTF scene's nodes are and what its materials, lights and cameras are at one
+/// moment (one of each per the scene's own, in the same order).
+#[derive(Clone, Copy, Debug)]
+pub struct Placement<'a> {
+    /// Every node's world transform.
+    pub worlds: &'a [Mat4],
+    /// The materials.
+    pub materials: &'a [Material],
+    /// The `KHR_lights_punctual` lights.
+    pub lights: &'a [ashlight_scene::Light],
+    /// The cameras.
+    pub cameras: &'a [ashlight_scene::Camera],
+}
+
 /// A camera placed in the scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneCamera {
@@ -148,14 +162,33 @@ impl RenderScene {
     /// preset is the glTF BRDF with shadow maps.
     pub fn from_gltf(scene: &Scene, name: &str) -> Self {
         let worlds: Vec<Mat4> = scene.nodes.iter().map(|n| n.world).collect();
-        Self::from_gltf_placed(scene, name, &worlds)
+        let placement = Placement {
+            worlds: &worlds,
+            materials: &scene.materials,
+            lights: &scene.lights,
+            cameras: &scene.cameras,
+        };
+        Self::from_gltf_placed(scene, name, &placement)
     }
 
-    /// [`RenderScene::from_gltf`] with every node's world transform taken from `worlds`
-    /// (a pose of the scene's nodes, one per node) instead of the node's own.
-    pub fn from_gltf_placed(scene: &Scene, name: &str, worlds: &[Mat4]) -> Self {
+    /// [`RenderScene::from_gltf`] with the nodes, materials, lights and cameras where and as
+    /// `placement` has them (a moment of an animation) instead of the file's own.
+    pub fn from_gltf_placed(scene: &Scene, name: &str, placement: &Placement<'_>) -> Self {
+        let worlds = placement.worlds;
         let world_of = |node: usize, own: Mat4| worlds.get(node).copied().unwrap_or(own);
-        let mut materials = scene.materials.clone();
+        let light_of = |node: usize, own| {
+            scene.nodes[node]
+                .light
+                .and_then(|l| placement.lights.get(l))
+                .unwrap_or(own)
+        };
+        let camera_of = |node: usize, own| {
+            scene.nodes[node]
+                .camera
+                .and_then(|c| placement.cameras.get(c))
+                .unwrap_or(own)
+        };
+        let mut materials = placement.materials.to_vec();
         let default_material = materials.len();
         materials.push(scene.default_material.clone());
         let objects = scene
@@ -172,7 +205,7 @@ impl RenderScene {
             .collect();
         let lights: Vec<LightDesc> = scene
             .light_instances()
-            .map(|(node, world, light)| (world_of(node, world), light))
+            .map(|(node, world, light)| (world_of(node, world), light_of(node, light)))
             .map(|(world, light)| {
                 let colour = light.color * light.intensity;
                 let position = world.transform_point3(Vec3::ZERO);
@@ -199,6 +232,7 @@ impl RenderScene {
             .collect();
         let cameras = scene
             .camera_instances()
+            .map(|(node, world, c)| (node, world, camera_of(node, c)))
             .map(|(node, world, c)| SceneCamera {
                 world: world_of(node, world),
                 projection: c.projection,

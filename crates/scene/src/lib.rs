@@ -23,9 +23,10 @@
 //! `.gltf` (external files relative to the file, or base64 data URIs) and `.glb`; every
 //! accessor component type, normalised integers, byte strides, sparse accessors; node
 //! hierarchies with TRS or matrices; the default or a chosen scene
-//! ([`LoadOptions::scene`]). Extensions: `KHR_lights_punctual`,
-//! `KHR_materials_emissive_strength`, `KHR_texture_transform`, `KHR_materials_unlit`,
-//! `KHR_mesh_quantization` ([`SUPPORTED_EXTENSIONS`]). A *required* extension outside that list
+//! ([`LoadOptions::scene`]); skins, morph targets and keyframe animations, played by
+//! [`animate`] ([`Scene::posed`]). Extensions: those of [`SUPPORTED_EXTENSIONS`] — punctual
+//! lights, the material extensions, texture transforms and WebP, mesh quantization and
+//! meshopt compression, animation pointers. A *required* extension outside that list
 //! is a [`SceneError::UnsupportedExtension`]; an unsupported *optional* one is recorded in
 //! [`Scene::warnings`] and logged with `tracing::warn!`. PNG and JPEG images are decoded in
 //! parallel, with size limits ([`LoadOptions::max_image_dimension`]).

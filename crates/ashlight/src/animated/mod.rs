@@ -7,10 +7,10 @@
 
 mod plan;
 
-use crate::render_scene::Deforming;
+use crate::render_scene::{Deforming, Placement};
 use crate::{Error, RenderScene, Result};
 use ashlight_passes::{Deformable, ObjectPose};
-use ashlight_scene::animate::joint_matrices;
+use ashlight_scene::animate::{apply_properties, joint_matrices, Animated};
 use ashlight_scene::{LoadOptions, Scene};
 use plan::DrawPlan;
 use std::collections::HashMap;
@@ -118,7 +118,35 @@ impl AnimatedScene {
             Some(a) => self.scene.pose(a, time),
             None => self.scene.rest_pose(),
         };
-        let mut out = RenderScene::from_gltf_placed(&self.scene, &self.name, &pose.worlds);
+        let (mut materials, mut lights, mut cameras);
+        let placement = if pose.properties.is_empty() {
+            Placement {
+                worlds: &pose.worlds,
+                materials: &self.scene.materials,
+                lights: &self.scene.lights,
+                cameras: &self.scene.cameras,
+            }
+        } else {
+            // KHR_animation_pointer: this moment's materials, lights and cameras.
+            (materials, lights, cameras) = (
+                self.scene.materials.clone(),
+                self.scene.lights.clone(),
+                self.scene.cameras.clone(),
+            );
+            let mut animated = Animated {
+                materials: &mut materials,
+                lights: &mut lights,
+                cameras: &mut cameras,
+            };
+            apply_properties(&pose.properties, &mut animated);
+            Placement {
+                worlds: &pose.worlds,
+                materials: &materials,
+                lights: &lights,
+                cameras: &cameras,
+            }
+        };
+        let mut out = RenderScene::from_gltf_placed(&self.scene, &self.name, &placement);
         let plans = self.plan(animation);
         for ((object, draw), plan) in out
             .objects

@@ -10,6 +10,7 @@ mod extent;
 mod kinematics;
 mod morph;
 mod pose;
+mod properties;
 mod quaternion;
 mod sampler;
 mod skinning;
@@ -24,5 +25,6 @@ pub use kinematics::{
 };
 pub(crate) use morph::displace;
 pub use pose::Pose;
+pub use properties::{apply_properties, Animated};
 pub use quaternion::{lerp, slerp_weights, Quaternion, NEAR_PARALLEL_F32, NEAR_PARALLEL_F64};
 pub use skinning::{blend_matrix, joint_matrices, skin_primitive};

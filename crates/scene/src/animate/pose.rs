@@ -5,7 +5,7 @@
 //! against.
 
 use super::skinning::{joint_matrices, skin_primitive};
-use crate::model::{AnimatedProperty, Node, Scene, Trs};
+use crate::model::{AnimatedProperty, Node, PointerTarget, Scene, Trs};
 use glam::{Mat4, Quat, Vec3};
 
 /// Every node's transforms and morph weights at one time.
@@ -17,6 +17,8 @@ pub struct Pose {
     pub worlds: Vec<Mat4>,
     /// Per node, the morph weights an animation gives it (`None`: not animated).
     pub morph_weights: Vec<Option<Vec<f32>>>,
+    /// The material, light and camera properties its `KHR_animation_pointer` channels set.
+    pub properties: Vec<(PointerTarget, Vec<f32>)>,
 }
 
 impl Scene {
@@ -36,6 +38,7 @@ impl Scene {
             locals: self.nodes.iter().map(|n| n.local).collect(),
             worlds: self.nodes.iter().map(|n| n.world).collect(),
             morph_weights: vec![None; self.nodes.len()],
+            properties: Vec::new(),
         }
     }
 
@@ -77,10 +80,19 @@ impl Scene {
             .zip(&trs)
             .map(|(n, t)| t.map_or(n.local, |t| t.matrix()))
             .collect();
+        let properties = anim
+            .pointers
+            .iter()
+            .filter_map(|p| {
+                let s = anim.samplers.get(p.sampler)?;
+                Some((p.target, s.sample(time, false)))
+            })
+            .collect();
         Pose {
             worlds: world_transforms(&self.nodes, &locals),
             locals,
             morph_weights,
+            properties,
         }
     }
 
@@ -94,6 +106,14 @@ impl Scene {
             None => self.rest_pose(),
         };
         let mut out = self.clone();
+        super::apply_properties(
+            &pose.properties,
+            &mut super::Animated {
+                materials: &mut out.materials,
+                lights: &mut out.lights,
+                cameras: &mut out.cameras,
+            },
+        );
         for (node, (local, world)) in out
             .nodes
             .iter_mut()

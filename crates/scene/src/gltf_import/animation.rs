@@ -120,6 +120,7 @@ pub(crate) fn load_animations(
         out.push(Animation {
             name: a.name().map(str::to_owned),
             channels,
+            pointers: Vec::new(),
             samplers,
         });
     }

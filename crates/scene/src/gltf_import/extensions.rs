@@ -15,6 +15,7 @@ pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "EXT_texture_webp",
     "KHR_mesh_quantization",
     "EXT_meshopt_compression",
+    "KHR_animation_pointer",
 ];
 
 /// Whether `name` is in [`SUPPORTED_EXTENSIONS`].

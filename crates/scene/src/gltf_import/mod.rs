@@ -18,6 +18,7 @@ mod meshes;
 mod meshopt;
 mod morph;
 mod nodes;
+mod pointer;
 mod rigging;
 mod spec_gloss;
 mod uri;
@@ -44,9 +45,25 @@ pub(crate) struct Ctx {
     /// Materials whose specular-glossiness textures are converted once the images are
     /// decoded (spec_gloss.rs).
     pub spec_gloss_bakes: Vec<spec_gloss::PendingBake>,
+    /// The `KHR_animation_pointer` channels taken out of the JSON (pointer.rs).
+    pub pointer_channels: Vec<pointer::RawPointer>,
 }
 
 impl Ctx {
+    /// The state of an import of `file` with `options`, nothing read yet.
+    fn new(file: PathBuf, base_dir: Option<PathBuf>, options: LoadOptions) -> Self {
+        Self {
+            file,
+            base_dir,
+            options,
+            warnings: Vec::new(),
+            variant: None,
+            texture_images: Vec::new(),
+            spec_gloss_bakes: Vec::new(),
+            pointer_channels: Vec::new(),
+        }
+    }
+
     /// Where this file's external URIs are looked up, and the tree they must stay inside.
     pub fn uri_base(&self) -> uri::UriBase<'_> {
         uri::UriBase {
@@ -96,15 +113,7 @@ fn import(
     expect_glb: bool,
     options: &LoadOptions,
 ) -> Result<Scene, SceneError> {
-    let mut ctx = Ctx {
-        file,
-        base_dir,
-        options: options.clone(),
-        warnings: Vec::new(),
-        variant: None,
-        texture_images: Vec::new(),
-        spec_gloss_bakes: Vec::new(),
-    };
+    let mut ctx = Ctx::new(file, base_dir, options.clone());
     let parts = container::split(bytes, &ctx.file, expect_glb)?;
     let (doc, extensions_required) = document(parts.json, &mut ctx)?;
     let variants: Vec<String> = doc
@@ -129,15 +138,7 @@ fn import(
     let mut materials = materials::load_materials(&doc, &mut usage, &mut ctx)?;
     // The images decode on the other workers while this one reads the meshes (and makes
     // their tangents): both take milliseconds to tens of them.
-    let image_ctx = Ctx {
-        file: ctx.file.clone(),
-        base_dir: ctx.base_dir.clone(),
-        options: ctx.options.clone(),
-        warnings: Vec::new(),
-        variant: None,
-        texture_images: Vec::new(),
-        spec_gloss_bakes: Vec::new(),
-    };
+    let image_ctx = Ctx::new(ctx.file.clone(), ctx.base_dir.clone(), ctx.options.clone());
     let load_images = || images::load_images(&doc, &buffers, &image_ctx);
     let load_meshes = |ctx: &mut Ctx| -> Result<_, SceneError> {
         let mut meshes = meshes::load_meshes(&doc, &reader, ctx)?;
@@ -316,10 +317,11 @@ fn image_problems(root: &gltf::json::Root) -> Vec<String> {
 /// The glTF document of `json`, checked (required extensions, what the `gltf` crate would
 /// unwrap, its validation as the specification allows), and its required extensions.
 fn document(json: &[u8], ctx: &mut Ctx) -> Result<(gltf::Document, Vec<String>), SceneError> {
-    let mut root = parse_root(json).map_err(|source| SceneError::Json {
+    let (mut root, pointers) = parse_root(json).map_err(|source| SceneError::Json {
         file: ctx.file.clone(),
         source,
     })?;
+    ctx.pointer_channels = pointers;
     // ashlight decides which required extensions it supports (the `gltf` crate's own list
     // lacks KHR_mesh_quantization), so they are checked here and hidden from its validation.
     let extensions_required = std::mem::take(&mut root.extensions_required);
@@ -372,22 +374,33 @@ fn chosen_variant(variants: &[String], ctx: &Ctx) -> Result<Option<u32>, SceneEr
     }
 }
 
-/// The glTF JSON. JSON does not tell integers from floats: a file may write an index or a
-/// count as `1.0`, which the `gltf` crate's integer fields refuse; when the fast parse fails,
-/// such numbers are made integers and the parse is tried again (a file with no such number
-/// fails with the first error).
-fn parse_root(json: &[u8]) -> Result<gltf::json::Root, gltf::json::Error> {
+/// The glTF JSON, and its `KHR_animation_pointer` channels (taken out: the `gltf` crate
+/// refuses channels without a node). JSON does not tell integers from floats: a file may
+/// write an index or a count as `1.0`, which the `gltf` crate's integer fields refuse; when
+/// the fast parse fails, such numbers are made integers and the parse is tried again (a file
+/// with no such number fails with the first error).
+type ParsedRoot = (gltf::json::Root, Vec<pointer::RawPointer>);
+
+fn parse_root(json: &[u8]) -> Result<ParsedRoot, gltf::json::Error> {
+    let pointers_named = json.windows(21).any(|w| w == b"KHR_animation_pointer");
     let first = match gltf::json::Root::from_slice(json) {
-        Ok(root) => return Ok(root),
-        Err(e) => e,
+        Ok(root) if !pointers_named => return Ok((root, Vec::new())),
+        Ok(_) => None,
+        Err(e) => Some(e),
     };
-    let Ok(mut value) = serde_json::from_slice::<serde_json::Value>(json) else {
-        return Err(first);
-    };
-    if !integral_floats_to_integers(&mut value) {
-        return Err(first);
+    let mut value = serde_json::from_slice::<serde_json::Value>(json)?;
+    let pointers = pointer::take_pointer_channels(&mut value);
+    let parsed = serde_json::from_value::<gltf::json::Root>(value.clone());
+    match (parsed, first) {
+        (Ok(root), _) => Ok((root, pointers)),
+        (Err(e), first) => {
+            if !integral_floats_to_integers(&mut value) {
+                return Err(first.unwrap_or(e));
+            }
+            let root = serde_json::from_value(value).map_err(|e2| first.unwrap_or(e2))?;
+            Ok((root, pointers))
+        }
     }
-    serde_json::from_value(value).map_err(|_| first)
 }
 
 /// Rewrites every float with an integral value (within ±2⁵³) as an integer; whether any was.

@@ -19,6 +19,14 @@ pub(crate) fn load(
 ) -> Result<(Vec<Skin>, Vec<Animation>), SceneError> {
     let skins = super::animation::load_skins(doc, reader)?;
     let mut animations = super::animation::load_animations(doc, reader)?;
+    let counts = super::pointer::Counts {
+        nodes: nodes.len(),
+        materials: doc.materials().len(),
+        lights: doc.lights().map_or(0, Iterator::count),
+        cameras: doc.cameras().len(),
+    };
+    let pointers = std::mem::take(&mut ctx.pointer_channels);
+    super::pointer::add_to(&pointers, &mut animations, &counts, ctx)?;
     check_animations(&mut animations, nodes, meshes, ctx)?;
     check_skins(&skins, nodes, meshes, ctx)?;
     Ok((skins, animations))

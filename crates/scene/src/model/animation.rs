@@ -71,10 +71,99 @@ pub struct Channel {
 pub struct Animation {
     /// The name in the file, if any.
     pub name: Option<String>,
-    /// Its channels.
+    /// Its channels on nodes (`KHR_animation_pointer` channels on node properties included).
     pub channels: Vec<Channel>,
+    /// Its `KHR_animation_pointer` channels on material, light and camera properties.
+    pub pointers: Vec<PointerChannel>,
     /// Its samplers.
     pub samplers: Vec<AnimationSampler>,
+}
+
+/// A `KHR_animation_pointer` channel: a sampler driving a material, light or camera property.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointerChannel {
+    /// Index into [`Animation::samplers`].
+    pub sampler: usize,
+    /// What it drives.
+    pub target: PointerTarget,
+}
+
+/// The property a [`PointerChannel`] drives (its JSON pointer, resolved).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PointerTarget {
+    /// `/materials/N/…`.
+    Material(usize, MaterialProperty),
+    /// `/extensions/KHR_lights_punctual/lights/N/…`.
+    Light(usize, LightProperty),
+    /// `/cameras/N/…`.
+    Camera(usize, CameraProperty),
+}
+
+impl PointerTarget {
+    /// Floats per value.
+    pub fn components(&self) -> usize {
+        match self {
+            Self::Material(_, MaterialProperty::BaseColorFactor) => 4,
+            Self::Material(_, MaterialProperty::EmissiveFactor)
+            | Self::Light(_, LightProperty::Color) => 3,
+            _ => 1,
+        }
+    }
+}
+
+/// An animatable material property.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MaterialProperty {
+    /// `pbrMetallicRoughness/baseColorFactor`.
+    BaseColorFactor,
+    /// `pbrMetallicRoughness/metallicFactor`.
+    MetallicFactor,
+    /// `pbrMetallicRoughness/roughnessFactor`.
+    RoughnessFactor,
+    /// `emissiveFactor`.
+    EmissiveFactor,
+    /// `extensions/KHR_materials_emissive_strength/emissiveStrength`.
+    EmissiveStrength,
+    /// `alphaCutoff`.
+    AlphaCutoff,
+    /// `normalTexture/scale`.
+    NormalScale,
+    /// `occlusionTexture/strength`.
+    OcclusionStrength,
+    /// `extensions/KHR_materials_ior/ior`.
+    Ior,
+}
+
+/// An animatable `KHR_lights_punctual` light property.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightProperty {
+    /// `color`.
+    Color,
+    /// `intensity`.
+    Intensity,
+    /// `range`.
+    Range,
+    /// `spot/innerConeAngle`.
+    InnerConeAngle,
+    /// `spot/outerConeAngle`.
+    OuterConeAngle,
+}
+
+/// An animatable camera property.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CameraProperty {
+    /// `perspective/yfov`.
+    Yfov,
+    /// `perspective/aspectRatio`.
+    AspectRatio,
+    /// `perspective/znear` or `orthographic/znear`.
+    Znear,
+    /// `perspective/zfar` or `orthographic/zfar`.
+    Zfar,
+    /// `orthographic/xmag`.
+    Xmag,
+    /// `orthographic/ymag`.
+    Ymag,
 }
 
 impl Animation {
@@ -104,6 +193,11 @@ impl Animation {
             times.push(0.0);
         }
         times
+    }
+
+    /// Whether it drives material, light or camera properties (`KHR_animation_pointer`).
+    pub fn drives_properties(&self) -> bool {
+        !self.pointers.is_empty()
     }
 
     /// Whether a channel of this animation drives node `node`'s morph weights.

@@ -8,7 +8,8 @@ mod morph;
 mod texture;
 
 pub use animation::{
-    AnimatedProperty, Animation, AnimationSampler, Channel, Interpolation, Skin, Trs,
+    AnimatedProperty, Animation, AnimationSampler, CameraProperty, Channel, Interpolation,
+    LightProperty, MaterialProperty, PointerChannel, PointerTarget, Skin, Trs,
 };
 pub use camera_light::{Camera, Light, LightKind, Projection};
 pub use material::{

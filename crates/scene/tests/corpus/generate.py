@@ -338,3 +338,36 @@ d["meshes"][0]["primitives"][0]["material"] = 0
 d["meshes"][0]["primitives"][0]["extensions"] = {"KHR_materials_variants": {"mappings": [
     {"material": 1, "variants": [0]}, {"material": 2, "variants": [1]}]}}
 write("valid_material_variants.gltf", d)
+# KHR_animation_pointer: the triangle's base colour goes from red to blue over 2 s and a spot
+# light's intensity falls from 4 to 1, by JSON pointer; the node turns a quarter about z by
+# an ordinary channel (the render suite has goldens at 0 and 1 s).
+d = base()
+T = struct.pack("<2f", 0, 2)
+COL = struct.pack("<8f", 1, 0, 0, 1, 0, 0, 1, 1)
+INT = struct.pack("<2f", 4, 1)
+ROT = struct.pack("<8f", 0, 0, 0, 1, 0, 0, 0.7071068, 0.7071068)
+extra = T + COL + INT + ROT
+d["buffers"][0] = {"byteLength": len(DATA + extra), "uri": uri(DATA + extra)}
+offset = len(DATA)
+for size, count, kind in [(8, 2, "SCALAR"), (32, 2, "VEC4"), (8, 2, "SCALAR"), (32, 2, "VEC4")]:
+    d["bufferViews"].append({"buffer": 0, "byteOffset": offset, "byteLength": size})
+    acc = {"bufferView": len(d["bufferViews"]) - 1, "componentType": 5126, "count": count, "type": kind}
+    if len(d["accessors"]) == 2:
+        acc["min"], acc["max"] = [0], [2]
+    d["accessors"].append(acc)
+    offset += size
+d["extensionsUsed"] = ["KHR_animation_pointer", "KHR_lights_punctual"]
+d["extensions"] = {"KHR_lights_punctual": {"lights": [
+    {"type": "spot", "intensity": 4, "spot": {"innerConeAngle": 0.3, "outerConeAngle": 0.8}}]}}
+d["scenes"][0]["nodes"] = [0, 1]
+d["nodes"].append({"translation": [0.4, 0.4, 2], "extensions": {"KHR_lights_punctual": {"light": 0}}})
+d["materials"] = [{"pbrMetallicRoughness": {"baseColorFactor": [1, 0, 0, 1], "metallicFactor": 0}}]
+d["meshes"][0]["primitives"][0]["material"] = 0
+pointer = lambda p: {"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": p}}}
+d["animations"] = [{"name": "fade", "samplers": [
+    {"input": 2, "output": 3}, {"input": 2, "output": 4}, {"input": 2, "output": 5}],
+    "channels": [
+        {"sampler": 0, "target": pointer("/materials/0/pbrMetallicRoughness/baseColorFactor")},
+        {"sampler": 1, "target": pointer("/extensions/KHR_lights_punctual/lights/0/intensity")},
+        {"sampler": 2, "target": {"node": 0, "path": "rotation"}}]}]
+write("valid_animation_pointer.gltf", d)
