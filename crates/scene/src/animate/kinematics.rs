@@ -1,7 +1,8 @@
 //! Kinematic chains with one-degree-of-freedom rotational joints and inverse kinematics
 //! (chapter XIII §4; docs/animation.md §8): forward kinematics, the Jacobian of an end point,
 //! and the course's pseudo-inverse step with its rest-pose term and joint weights — plus,
-//! flagged as not from the course, the Jacobian transpose and damped least squares.
+//! flagged as not from the course, the Jacobian transpose, damped least squares and cyclic
+//! coordinate descent.
 
 use super::dense::Matrix;
 use glam::{DMat3, DVec3};
@@ -131,6 +132,44 @@ impl Chain {
                 .iter_mut()
                 .zip(&step)
                 .for_each(|(t, s)| *t += goal.epsilon * limit * s);
+        }
+        theta
+    }
+}
+
+impl Chain {
+    /// Cyclic coordinate descent (not in the course; the common alternative to the Jacobian
+    /// methods): for each joint from the end point's parent up to the root, the turn about
+    /// its current axis that brings the end point nearest `target`, repeated for up to
+    /// `iterations` sweeps or until the end point is within `tolerance`. Returns the angles.
+    pub fn solve_ccd(
+        &self,
+        angles: &[f64],
+        (end, target): (usize, DVec3),
+        tolerance: f64,
+        iterations: usize,
+    ) -> Vec<f64> {
+        let mut theta = angles.to_vec();
+        theta.resize(self.links.len(), 0.0);
+        for _ in 0..iterations {
+            if (self.forward(&theta).positions[end] - target).length() <= tolerance {
+                break;
+            }
+            let mut joint = self.links[end].parent;
+            while let Some(y) = joint {
+                let pose = self.forward(&theta);
+                let axis = pose.axes[y].normalize_or_zero();
+                // Both directions in the plane perpendicular to the axis.
+                let flat = |v: DVec3| v - axis * axis.dot(v);
+                let (from, to) = (
+                    flat(pose.positions[end] - pose.positions[y]),
+                    flat(target - pose.positions[y]),
+                );
+                if from.length() > 1e-12 && to.length() > 1e-12 {
+                    theta[y] += axis.dot(from.cross(to)).atan2(from.dot(to));
+                }
+                joint = self.links[y].parent;
+            }
         }
         theta
     }
@@ -297,6 +336,27 @@ mod tests {
         let h = null_space_projection(&j, &[0.3, -0.2]);
         assert!(close(&h, &[0.14, -0.28], 1e-12), "{h:?}");
         assert!(close(&j.mul(&Matrix::column(&h)).data, &[0.0; 3], 1e-12));
+    }
+
+    #[test]
+    fn cyclic_coordinate_descent_reaches_a_reachable_target_and_stretches_for_another() {
+        let target = DVec3::new(1.0, 1.6, 0.0);
+        let theta = arm().solve_ccd(&bent(), (2, target), 1e-10, 500);
+        let end = arm().forward(&theta).positions[2];
+        assert!((end - target).length() < 1e-9, "{end}");
+        // Two unit links reach 1.6² + 1² away only with the elbow at ±38.739425°.
+        assert!(
+            (theta[1].cos() - 0.78).abs() < 1e-8,
+            "{}",
+            theta[1].to_degrees()
+        );
+        // Out of reach: the arm points straight at the target.
+        let far = DVec3::new(3.0, 3.0, 0.0);
+        let theta = arm().solve_ccd(&bent(), (2, far), 1e-10, 500);
+        let end = arm().forward(&theta).positions[2];
+        assert!(
+            (end.length() - 2.0).abs() < 1e-6 && end.normalize().dot(far.normalize()) > 1.0 - 1e-9
+        );
     }
 
     #[test]
