@@ -5,6 +5,7 @@
 //! (interval arithmetic on the displacements). The renderer fits shadow maps and culls with
 //! these bounds while the GPU moves the vertices.
 
+use super::skinning::influences;
 use crate::model::{Aabb, Primitive};
 use glam::{Mat4, Vec3};
 
@@ -51,20 +52,9 @@ impl DeformExtent {
                 boxes[0] = boxes[0].include(*p);
                 continue;
             }
-            let sets = [
-                (&prim.joints, &prim.weights),
-                (&prim.joints_1, &prim.weights_1),
-            ];
-            for (js, ws) in sets {
-                let (Some(j), Some(w)) = (js.get(v), ws.get(v)) else {
-                    continue;
-                };
-                for k in 0..4 {
-                    if w[k] != 0.0 {
-                        if let Some(b) = boxes.get_mut(usize::from(j[k])) {
-                            *b = b.include(*p);
-                        }
-                    }
+            for (j, _) in influences(prim, v) {
+                if let Some(b) = boxes.get_mut(j) {
+                    *b = b.include(*p);
                 }
             }
         }

@@ -27,4 +27,4 @@ pub(crate) use morph::displace;
 pub use pose::Pose;
 pub use properties::{apply_properties, Animated};
 pub use quaternion::{lerp, slerp_weights, Quaternion, NEAR_PARALLEL_F32, NEAR_PARALLEL_F64};
-pub use skinning::{blend_matrix, joint_matrices, skin_primitive};
+pub use skinning::{blend_matrix, influences, joint_matrices, skin_primitive};

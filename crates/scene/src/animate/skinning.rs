@@ -25,26 +25,28 @@ pub fn joint_matrices(skin: &Skin, worlds: &[Mat4], mesh_world: Mat4) -> Vec<Mat
         .collect()
 }
 
+/// Vertex `v`'s influences with weight: `(joint, weight)` over `JOINTS_0`/`WEIGHTS_0` and
+/// `JOINTS_1`/`WEIGHTS_1`.
+pub fn influences(prim: &Primitive, v: usize) -> impl Iterator<Item = (usize, f32)> + '_ {
+    let sets = [
+        (&prim.joints, &prim.weights),
+        (&prim.joints_1, &prim.weights_1),
+    ];
+    sets.into_iter()
+        .filter_map(move |(js, ws)| Some((js.get(v)?, ws.get(v)?)))
+        .flat_map(|(j, w)| (0..4).map(move |k| (usize::from(j[k]), w[k])))
+        .filter(|&(_, w)| w != 0.0)
+}
+
 /// `Σ w_k J_{j_k}` over both sets of influences of vertex `v` (joints outside `joints` and
 /// vertices without weight keep the identity).
 pub fn blend_matrix(prim: &Primitive, v: usize, joints: &[Mat4]) -> Mat4 {
     let mut m = Mat4::ZERO;
     let mut total = 0.0;
-    let sets = [
-        (&prim.joints, &prim.weights),
-        (&prim.joints_1, &prim.weights_1),
-    ];
-    for (js, ws) in sets {
-        let (Some(j), Some(w)) = (js.get(v), ws.get(v)) else {
-            continue;
-        };
-        for k in 0..4 {
-            if let Some(jm) = joints.get(usize::from(j[k])) {
-                if w[k] != 0.0 {
-                    m += *jm * w[k];
-                    total += w[k];
-                }
-            }
+    for (j, w) in influences(prim, v) {
+        if let Some(jm) = joints.get(j) {
+            m += *jm * w;
+            total += w;
         }
     }
     if total > 0.0 {
