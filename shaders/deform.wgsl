@@ -3,7 +3,7 @@
 // which every drawing pass then reads. Morph targets first, `p = p₀ + Σ wᵢ·Δpᵢ` (normals and
 // tangents alike), then linear blend skinning, `M = Σ w_k J_{j_k}` over both sets of four
 // influences: positions by `M`, normals by the inverse-transpose of its 3×3 (the cofactor
-// matrix over the determinant), tangents by `M`, keeping their handedness.
+// matrix over the determinant), tangents by `M`, their handedness flipped where `M` mirrors.
 //
 // Everything a branch or loop depends on is read from storage buffers, never from push
 // constants or uniforms (docs/lavapipe.md: lavapipe recompiles shaders that branch on those).
@@ -106,9 +106,13 @@ fn blend(object: DeformObject, inf: Influence) -> mat4x4<f32> {
     return m;
 }
 
+// Invocations per row of the dispatch: past 65535 work groups (4,194,240 vertices) the
+// dispatch has more rows (the limit every device supports is per dimension).
+const ROW: u32 = 4194240u;
+
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let v = id.x;
+    let v = id.y * ROW + id.x;
     if v >= objects.vertex_count {
         return;
     }
@@ -133,6 +137,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let det = dot(a[0], cofactors[0]);
         n = cofactors * n * select(1.0, -1.0, det < 0.0);
         t = a * t;
+        out.f[TANGENT + 3u] = out.f[TANGENT + 3u] * select(1.0, -1.0, det < 0.0);
     }
     n = unit_or_zero(n);
     t = unit_or_zero(t);

@@ -124,3 +124,65 @@ fn a_host_poses_a_playing_scene_by_the_time_in_its_options() {
     assert!(renderer.render(&playing, &bad, Readback::Ldr8).is_err());
     ctx.validation().assert_clean();
 }
+
+/// SimpleSkin with a morph target on its mesh that the file weights 1 (moving every vertex
+/// 0.3 along x) and no animation of the weights.
+fn simple_skin_with_default_morph() -> AnimatedScene {
+    use ashlight::scene::{MorphTarget, MorphTargets, NormalSource};
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/assets/SimpleSkin/SimpleSkin.gltf");
+    let mut scene = ashlight::scene::Scene::load(&path, &Default::default()).unwrap();
+    let mesh = &mut scene.meshes[0];
+    let prim = &mut mesh.primitives[0];
+    let shift = glam::Vec3::new(0.3, 0.0, 0.0);
+    prim.morph = Some(std::sync::Arc::new(MorphTargets {
+        base_positions: prim.positions.clone(),
+        base_normals: prim.normals.clone(),
+        base_tangents: Vec::new(),
+        targets: vec![MorphTarget {
+            positions: vec![shift; prim.positions.len()],
+            ..MorphTarget::default()
+        }],
+        normals: NormalSource::File,
+    }));
+    prim.positions.iter_mut().for_each(|p| *p += shift);
+    prim.update_bounds();
+    mesh.morph_weights = vec![1.0];
+    AnimatedScene::new(scene, "simple skin".into())
+}
+
+#[test]
+fn a_skinned_mesh_keeps_the_morph_weights_its_file_gives_it() {
+    let animated = simple_skin_with_default_morph();
+    let scene = animated.at(None, 0.0);
+    let object = &scene.objects[0];
+    assert!(object.deforming.is_some(), "skinned: posed by the GPU");
+    assert!(
+        object.primitive.morph.is_none(),
+        "its vertices stay displaced as weighted"
+    );
+    let ctx = Context::new(ContextDesc::for_tests()).expect("a Vulkan device");
+    let mut renderer = Renderer::with_context(ctx.clone()).unwrap();
+    let out = renderer.render(&scene, &options(), Readback::Ldr8).unwrap();
+    let mut camera = options();
+    let world_from_camera = ashlight::camera::world_from_camera(&out.camera);
+    camera.camera.position = Some(out.camera.eye);
+    camera.camera.target = Some(world_from_camera.transform_point3(glam::Vec3::NEG_Z));
+    camera.camera.up = Some(ashlight::UpAxis(
+        world_from_camera.transform_vector3(glam::Vec3::Y),
+    ));
+    camera.camera.fov_deg = out.camera.fov_y.map(f32::to_degrees);
+    let cpu = RenderScene::from_gltf(&animated.scene.posed(None, 0.0), "cpu");
+    let reference = renderer
+        .render(&cpu, &camera, Readback::Ldr8)
+        .unwrap()
+        .ldr8
+        .unwrap();
+    let image = out.ldr8.unwrap();
+    let (worst, differing) = difference(&image, &reference);
+    assert!(
+        differing * 200 < image.len(),
+        "{differing} pixels differ, by up to {worst}"
+    );
+    ctx.validation().assert_clean();
+}

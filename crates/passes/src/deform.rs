@@ -12,6 +12,10 @@ use ashlight_graph::{Graph, GraphError, ImportedBuffer, PassKind};
 use ashlight_shaders::builtin;
 use std::hash::{Hash, Hasher};
 
+/// Invocations per row of the dispatch (deform.wgsl `ROW`): 65535 work groups of 64, the
+/// most in one dimension every device supports.
+const ROW: u32 = 65535 * 64;
+
 /// The deformation pass's pipeline (made when a scene first deforms) and each frame slot's
 /// pose buffer.
 #[derive(Default)]
@@ -99,7 +103,9 @@ impl Deformation {
                 Descriptor::Buffer(pose.raw()),
                 Descriptor::Buffer(target.buffer),
             ];
-            kernel.dispatch(ctx, pc.cmd, &descriptors, &[], [count, 1, 1]);
+            // Rows of deform.wgsl's ROW invocations: 65535 work groups of 64 each.
+            let rows = count.div_ceil(ROW);
+            kernel.dispatch(ctx, pc.cmd, &descriptors, &[], [count.min(ROW), rows, 1]);
             Ok(())
         });
         SceneInput::new(scene, Some(written))

@@ -179,6 +179,19 @@ fn a_morphed_and_skinned_sphere_matches_the_cpu() {
         let gpu = deform_on_gpu(ctx, &prim, 3, &pose);
         let cpu = skin_primitive(&prim.morphed(&pose.morph_weights), &joints);
         assert_matches(&gpu, &cpu, "sphere");
+        // Every joint a mirror: every tangent's handedness flips.
+        let mirrored = ObjectPose {
+            joints: vec![Mat4::from_scale(Vec3::new(1.0, -1.0, 1.0)); 3],
+            morph_weights: Vec::new(),
+        };
+        let gpu = deform_on_gpu(ctx, &prim, 3, &mirrored);
+        let cpu = skin_primitive(&prim.morphed(&[]), &mirrored.joints);
+        assert!(cpu
+            .tangents
+            .iter()
+            .zip(&prim.tangents)
+            .all(|(a, b)| a.w == -b.w));
+        assert_matches(&gpu, &cpu, "mirrored sphere");
     });
 }
 

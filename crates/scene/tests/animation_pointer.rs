@@ -146,6 +146,19 @@ fn pointers_ashlight_does_not_animate_are_warned_about_and_broken_ones_refused()
         "{:?}",
         scene.warnings
     );
+    // A pointer to a property the camera lacks (it is perspective).
+    let scene = with_pointers(&[(
+        "/cameras/0/orthographic/xmag",
+        "SCALAR",
+        vec![1.0],
+        vec![2.0],
+    )])
+    .unwrap();
+    assert!(scene.animations[0].pointers.is_empty());
+    assert!(scene
+        .warnings
+        .iter()
+        .any(|w| w.contains("does not apply to what it names")));
     let message = |r: Result<Scene, SceneError>| r.err().map(|e| e.to_string()).unwrap_or_default();
     let out_of_range = message(with_pointers(&[(
         "/materials/3/emissiveFactor",

@@ -163,6 +163,10 @@ impl AnimatedScene {
                 .unwrap_or(&mesh.morph_weights);
             if plan.cpu_morph {
                 object.primitive = draw.primitive.morphed(weights);
+            }
+            if !plan.gpu_morph {
+                // Its vertices are morphed already (at the weights the file or the CPU gave
+                // them): the GPU must not morph them again from the base.
                 object.primitive.morph = None;
             }
             if !plan.deforms() {

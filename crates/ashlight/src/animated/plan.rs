@@ -5,7 +5,7 @@
 //! that frames of one animation share one upload and its shadow maps fit every frame.
 
 use ashlight_scene::animate::{joint_matrices, DeformExtent, Pose};
-use ashlight_scene::{Aabb, NormalSource, Scene};
+use ashlight_scene::{Aabb, NormalSource, Primitive, Scene};
 
 /// How one draw deforms.
 #[derive(Clone, Debug, PartialEq)]
@@ -62,7 +62,18 @@ pub(super) fn plan(scene: &Scene, animation: Option<usize>) -> Vec<Option<DrawPl
             if joint_count == 0 && !morphed {
                 return None;
             }
-            let extent = DeformExtent::of(d.primitive, joint_count as usize);
+            // Without animated weights the vertices stay displaced as the file weights them.
+            let unmorphed;
+            let prim = if morphed {
+                d.primitive
+            } else {
+                unmorphed = Primitive {
+                    morph: None,
+                    ..d.primitive.clone()
+                };
+                &unmorphed
+            };
+            let extent = DeformExtent::of(prim, joint_count as usize);
             let targets = d.primitive.morph.as_ref().map_or(0, |m| m.targets.len());
             let weight_range = |t: usize| {
                 poses
@@ -87,7 +98,16 @@ pub(super) fn plan(scene: &Scene, animation: Option<usize>) -> Vec<Option<DrawPl
                 b.union(extent.bounds(&joints, &ranges))
             });
             // A margin for what sampling missed.
-            let pad = bounds.size().length() * 0.01;
+            let bounds = if bounds.is_empty() {
+                d.primitive.bounds
+            } else {
+                bounds
+            };
+            let pad = if bounds.is_empty() {
+                0.0
+            } else {
+                bounds.size().length() * 0.01
+            };
             Some(DrawPlan {
                 joint_count,
                 gpu_morph,

@@ -178,10 +178,12 @@ pub(super) fn frame_path(template: &str, model: &str, frame: u32) -> PathBuf {
             break;
         };
         let spec = &out[start + "{frame".len()..start + len];
+        // Ten digits hold every u32.
         let width = spec
             .strip_prefix(":0")
             .and_then(|w| w.parse::<usize>().ok())
-            .unwrap_or(0);
+            .unwrap_or(0)
+            .min(10);
         out.replace_range(start..=start + len, &format!("{frame:0width$}"));
     }
     PathBuf::from(out)
@@ -216,6 +218,8 @@ fn write_frames(
 struct Video {
     child: Child,
     stdin: Option<ChildStdin>,
+    /// Reads ffmpeg's messages as they come (a full pipe would stall it).
+    errors: Option<std::thread::JoinHandle<String>>,
     path: PathBuf,
 }
 
@@ -243,9 +247,17 @@ impl Video {
                 Failure::new(failure::OTHER, format!("--video {}: {why}", path.display()))
             })?;
         let stdin = child.stdin.take();
+        let errors = child.stderr.take().map(|mut e| {
+            std::thread::spawn(move || {
+                let mut text = String::new();
+                let _ = e.read_to_string(&mut text);
+                text
+            })
+        });
         Ok(Self {
             child,
             stdin,
+            errors,
             path: path.to_owned(),
         })
     }
@@ -258,20 +270,30 @@ impl Video {
             (None, None) => Vec::new(),
         };
         let result = match self.stdin.as_mut() {
-            Some(stdin) => stdin.write_all(&pixels).map_err(|e| e.to_string()),
-            None => Err("its input is closed".to_owned()),
+            Some(stdin) => stdin.write_all(&pixels),
+            None => return Err(self.failed("its input is closed")),
         };
-        result.map_err(|why| self.failed(&why))
+        // ffmpeg stopped reading: its own message says why.
+        result.map_err(|_| match self.stop() {
+            Ok(()) => self.failed("ffmpeg stopped reading its input"),
+            Err(f) => f,
+        })
     }
 
     /// Closes ffmpeg's input and waits for it; fails if it did.
     fn finish(mut self) -> Result<(), Failure> {
+        self.stop()
+    }
+
+    /// Closes ffmpeg's input and waits for it; fails with its last message if it failed.
+    fn stop(&mut self) -> Result<(), Failure> {
         drop(self.stdin.take());
         let status = self.child.wait().map_err(|e| self.failed(&e.to_string()))?;
-        let mut errors = String::new();
-        if let Some(mut e) = self.child.stderr.take() {
-            let _ = e.read_to_string(&mut errors);
-        }
+        let errors = self
+            .errors
+            .take()
+            .and_then(|t| t.join().ok())
+            .unwrap_or_default();
         if status.success() {
             return Ok(());
         }

@@ -13,7 +13,8 @@ use glam::{Mat4, Vec3};
 #[derive(Clone, Debug, PartialEq)]
 pub struct DeformExtent {
     /// Per joint, the box of the unmorphed positions of the vertices it moves (empty for
-    /// joints that move none); one box of all of them for an unskinned primitive.
+    /// joints that move none), then the box of the vertices no joint moves (all of them for
+    /// an unskinned primitive).
     boxes: Vec<Aabb>,
     /// Per morph target, the smallest and largest displacement per axis.
     targets: Vec<(Vec3, Vec3)>,
@@ -46,16 +47,20 @@ impl DeformExtent {
             })
             .unwrap_or_default();
         let skinned = joint_count > 0 && !prim.joints.is_empty();
-        let mut boxes = vec![Aabb::EMPTY; if skinned { joint_count } else { 1 }];
+        // Per joint, then one box of the vertices that stay put: unskinned ones, and skinned
+        // ones without weight (the identity moves them, on the CPU and the GPU alike).
+        let mut boxes = vec![Aabb::EMPTY; if skinned { joint_count + 1 } else { 1 }];
+        let still = boxes.len() - 1;
         for (v, p) in positions.iter().enumerate() {
-            if !skinned {
-                boxes[0] = boxes[0].include(*p);
-                continue;
-            }
-            for (j, _) in influences(prim, v) {
-                if let Some(b) = boxes.get_mut(j) {
-                    *b = b.include(*p);
+            let mut moved = false;
+            if skinned {
+                for (j, _) in influences(prim, v).filter(|&(j, _)| j < still) {
+                    boxes[j] = boxes[j].include(*p);
+                    moved = true;
                 }
+            }
+            if !moved {
+                boxes[still] = boxes[still].include(*p);
             }
         }
         Self {
@@ -84,7 +89,8 @@ impl DeformExtent {
                     min: b.min + lo,
                     max: b.max + hi,
                 };
-                let m = if self.skinned {
+                // The last box is of the vertices that stay put.
+                let m = if self.skinned && j + 1 < self.boxes.len() {
                     joints.get(j).copied().unwrap_or(Mat4::IDENTITY)
                 } else {
                     Mat4::IDENTITY

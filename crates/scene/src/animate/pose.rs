@@ -69,7 +69,7 @@ impl Scene {
             };
             match channel.property {
                 AnimatedProperty::Translation => t.translation = Vec3::from_slice(&v),
-                AnimatedProperty::Rotation => t.rotation = Quat::from_slice(&v).normalize(),
+                AnimatedProperty::Rotation => t.rotation = unit_or_identity(Quat::from_slice(&v)),
                 AnimatedProperty::Scale => t.scale = Vec3::from_slice(&v),
                 AnimatedProperty::MorphWeights => {}
             }
@@ -173,4 +173,14 @@ fn world_transforms(nodes: &[Node], locals: &[Mat4]) -> Vec<Mat4> {
         }
     }
     worlds
+}
+
+/// `q` normalised; the identity for a zero or non-finite quaternion (a file's zero key).
+fn unit_or_identity(q: Quat) -> Quat {
+    let len = q.length();
+    if len > 0.0 && len.is_finite() {
+        q / len
+    } else {
+        Quat::IDENTITY
+    }
 }

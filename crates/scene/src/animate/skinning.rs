@@ -5,7 +5,7 @@
 //! `M · p` with `M = Σ w_k J_{j_k}` is in the mesh node's space and the node's world
 //! transform takes it to world space — the same place `G(joint) · IBM · p` puts it, the
 //! mesh node's own transform cancelling. Normals go by the inverse-transpose of `M`'s 3×3
-//! and are renormalised; tangents by `M`, keeping their handedness.
+//! and are renormalised; tangents by `M`, their handedness flipped where `M` mirrors.
 
 use crate::model::{Primitive, Skin};
 use glam::{Mat3, Mat4, Vec4};
@@ -72,9 +72,39 @@ pub fn skin_primitive(prim: &Primitive, joints: &[Mat4]) -> Primitive {
         }
         if let Some(t) = prim.tangents.get(v) {
             let xyz = (linear * t.truncate()).normalize_or_zero();
-            out.tangents[v] = Vec4::from((xyz, t.w));
+            // A mirroring blend flips the bitangent n × t: the sign follows.
+            let w = if linear.determinant() < 0.0 {
+                -t.w
+            } else {
+                t.w
+            };
+            out.tangents[v] = Vec4::from((xyz, w));
         }
     }
     out.update_bounds();
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    #[test]
+    fn a_mirroring_joint_flips_the_bitangent_sign_and_a_vertex_without_weight_stays() {
+        let prim = Primitive {
+            positions: vec![Vec3::X, Vec3::Y],
+            normals: vec![Vec3::Z; 2],
+            tangents: vec![Vec4::new(1.0, 0.0, 0.0, 1.0); 2],
+            joints: vec![[0, 0, 0, 0]; 2],
+            weights: vec![Vec4::X, Vec4::ZERO],
+            ..Primitive::default()
+        };
+        let mirror = [Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0))];
+        let out = skin_primitive(&prim, &mirror);
+        assert_eq!(out.positions[0], Vec3::new(-1.0, 0.0, 0.0));
+        assert_eq!(out.tangents[0], Vec4::new(-1.0, 0.0, 0.0, -1.0));
+        assert_eq!(out.positions[1], Vec3::Y, "no weight: the identity");
+        assert_eq!(out.tangents[1].w, 1.0);
+    }
 }

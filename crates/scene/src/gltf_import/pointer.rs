@@ -153,7 +153,7 @@ fn resolve(pointer: &str, counts: &Counts) -> Result<Option<Resolved>, String> {
 /// rest as pointer channels. A channel without a pointer, with a sampler the animation lacks
 /// or an index out of range is an error; one ashlight does not animate, a warning.
 pub(crate) fn add_to(
-    raw: &[RawPointer],
+    (raw, doc): (&[RawPointer], &gltf::Document),
     animations: &mut [Animation],
     counts: &Counts,
     ctx: &mut Ctx,
@@ -185,6 +185,10 @@ pub(crate) fn add_to(
                 property,
                 sampler: r.sampler,
             }),
+            Some(Resolved::Property(target)) if !applies(target, doc) => ctx.warn(format!(
+                "animation {} channel {}: {pointer:?} does not apply to what it names (ignored)",
+                r.animation, r.channel
+            )),
             Some(Resolved::Property(target)) => {
                 let components = anim.samplers[r.sampler].components;
                 if components != target.components() {
@@ -205,4 +209,36 @@ pub(crate) fn add_to(
         }
     }
     Ok(())
+}
+
+/// Whether `target` is a property the thing it names has: a perspective camera's field of
+/// view, an orthographic one's magnification, a spot light's cones, a masked material's
+/// cutoff.
+fn applies(target: PointerTarget, doc: &gltf::Document) -> bool {
+    use gltf::camera::Projection as P;
+    match target {
+        PointerTarget::Camera(c, property) => {
+            let Some(camera) = doc.cameras().nth(c) else {
+                return false;
+            };
+            let perspective = matches!(camera.projection(), P::Perspective(_));
+            match property {
+                CameraProperty::Yfov | CameraProperty::AspectRatio => perspective,
+                CameraProperty::Xmag | CameraProperty::Ymag => !perspective,
+                CameraProperty::Znear | CameraProperty::Zfar => true,
+            }
+        }
+        PointerTarget::Light(l, LightProperty::InnerConeAngle | LightProperty::OuterConeAngle) => {
+            doc.lights()
+                .and_then(|mut ls| ls.nth(l))
+                .is_some_and(|light| {
+                    matches!(light.kind(), gltf::khr_lights_punctual::Kind::Spot { .. })
+                })
+        }
+        PointerTarget::Material(m, MaterialProperty::AlphaCutoff) => doc
+            .materials()
+            .nth(m)
+            .is_some_and(|mat| mat.alpha_mode() == gltf::material::AlphaMode::Mask),
+        _ => true,
+    }
 }

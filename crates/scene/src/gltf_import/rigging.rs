@@ -26,7 +26,7 @@ pub(crate) fn load(
         cameras: doc.cameras().len(),
     };
     let pointers = std::mem::take(&mut ctx.pointer_channels);
-    super::pointer::add_to(&pointers, &mut animations, &counts, ctx)?;
+    super::pointer::add_to((&pointers, doc), &mut animations, &counts, ctx)?;
     check_animations(&mut animations, nodes, meshes, ctx)?;
     check_skins(&skins, nodes, meshes, ctx)?;
     Ok((skins, animations))
