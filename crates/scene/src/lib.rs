@@ -95,6 +95,7 @@
 #![deny(missing_docs)]
 
 pub mod animate;
+pub mod curves;
 mod error;
 mod gltf_import;
 pub mod image_decode;
