@@ -3,6 +3,7 @@
 //! shadow footprint (RS-S1) and the spotlight on a wall (RS-S3); the textured ones are in
 //! `textured.rs`.
 
+mod curved;
 mod textured;
 
 use crate::render_scene::{LookAt, Object, Preset, RenderScene};
@@ -87,6 +88,20 @@ pub const BUILTINS: &[BuiltinInfo] = &[
     BuiltinInfo {
         name: "mirror-sphere",
         description: "RS-12: a mirror sphere reflecting a blue room's environment map",
+    },
+    BuiltinInfo {
+        name: "nurbs-sphere",
+        description:
+            "an exact NURBS sphere (rational quadratic arcs), tessellated with exact normals",
+    },
+    BuiltinInfo {
+        name: "nurbs-torus",
+        description: "an exact NURBS torus: a circle revolved by the four-arc NURBS circle",
+    },
+    BuiltinInfo {
+        name: "goblet",
+        description:
+            "a surface of revolution: a cubic B-spline profile (foot, stem, bowl) revolved",
     },
     BuiltinInfo {
         name: "cube-grid",
@@ -439,6 +454,9 @@ pub fn load(name: &str) -> Result<RenderScene> {
         "torus-bump" => textured::torus_bump(),
         "mirror-sphere" => textured::mirror_sphere(),
         "cube-grid" => cube_grid(),
+        "nurbs-sphere" => curved::nurbs_sphere(),
+        "nurbs-torus" => curved::nurbs_torus(),
+        "goblet" => curved::goblet(),
         _ => {
             return Err(Error::UnknownBuiltin {
                 name: name.into(),

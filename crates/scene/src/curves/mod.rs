@@ -12,14 +12,18 @@ mod bspline;
 mod error;
 mod interpolate;
 mod nurbs_surface;
+mod shapes;
 mod surface;
+mod tessellate;
 
 pub use bezier::{elevate_degree, hermite_to_bezier, is_flat, BezierCurve};
 pub use bspline::{BSpline, KnotVector, MAX_DEGREE};
 pub use error::CurveError;
 pub use interpolate::{catmull_rom, overhauser, tcb, Overhauser, Tcb};
 pub use nurbs_surface::NurbsSurface;
+pub use shapes::{goblet, nurbs_sphere, nurbs_torus, revolve};
 pub use surface::{revolution_half, RationalPatch, SurfacePoint};
+pub use tessellate::{tessellate, Outward, Surface};
 
 use glam::{DVec3, DVec4};
 

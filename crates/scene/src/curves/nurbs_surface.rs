@@ -63,6 +63,15 @@ impl NurbsSurface {
         })
     }
 
+    /// The parameter domains `((u0, u1), (v0, v1))`.
+    pub fn domain(&self) -> ((f64, f64), (f64, f64)) {
+        let (nu, nv) = (self.rows, self.columns);
+        (
+            (self.knots_u[self.ku], self.knots_u[nu]),
+            (self.knots_v[self.kv], self.knots_v[nv]),
+        )
+    }
+
     /// The spline along `v` of row `i` (valid: [`NurbsSurface::new`] checked the shape).
     fn row(&self, i: usize) -> BSpline {
         let points = self.net[i * self.columns..(i + 1) * self.columns].to_vec();
@@ -87,19 +96,41 @@ impl NurbsSurface {
         ]
     }
 
-    /// The point, partial derivatives and normal `normalize(r_u × r_v)` at `(u, v)`.
+    /// The point, partial derivatives and normal `normalize(r_u × r_v)` at `(u, v)`; where a
+    /// row of the net collapses to a point (a pole), the normal just inside the domain.
     pub fn at(&self, u: f64, v: f64) -> SurfacePoint {
+        let (point, du, dv) = self.partials(u, v);
+        let n = du.cross(dv);
+        let scale = (du.length() + dv.length()).max(1e-300);
+        let normal = if n.length() > 1e-12 * scale * scale {
+            Some(n.normalize())
+        } else {
+            let ((u0, u1), (v0, v1)) = self.domain();
+            let inward = |t: f64, lo: f64, hi: f64| {
+                let step = 1e-6 * (hi - lo);
+                if t < (lo + hi) / 2.0 {
+                    t + step
+                } else {
+                    t - step
+                }
+            };
+            let (_, du, dv) = self.partials(inward(u, u0, u1), inward(v, v0, v1));
+            let n = du.cross(dv);
+            (n.length() > 0.0).then(|| n.normalize())
+        };
+        SurfacePoint {
+            point,
+            du,
+            dv,
+            normal,
+        }
+    }
+
+    fn partials(&self, u: f64, v: f64) -> (glam::DVec3, glam::DVec3, glam::DVec3) {
         let [q, qu, qv] = self.homogeneous_at(u, v);
         let w = q.w;
         let d = |dq: DVec4| (dq.truncate() * w - q.truncate() * dq.w) / (w * w);
-        let (du, dv) = (d(qu), d(qv));
-        let n = du.cross(dv);
-        SurfacePoint {
-            point: q.truncate() / w,
-            du,
-            dv,
-            normal: (n.length() > 0.0).then(|| n.normalize()),
-        }
+        (q.truncate() / w, d(qu), d(qv))
     }
 }
 
