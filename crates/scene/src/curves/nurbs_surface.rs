@@ -24,6 +24,8 @@ pub struct NurbsSurface {
     columns: usize,
     /// The control points `⟨w·p, w⟩`.
     net: Vec<DVec4>,
+    /// Each row of the net as a spline along `v`, made once.
+    row_splines: Vec<BSpline>,
 }
 
 impl NurbsSurface {
@@ -52,6 +54,15 @@ impl NurbsSurface {
                 rule: "weights must be positive and points finite",
             });
         }
+        let row_splines = (0..rows)
+            .map(|i| {
+                BSpline::from_parts(
+                    kv,
+                    knots_v.values().to_vec(),
+                    net[i * columns..(i + 1) * columns].to_vec(),
+                )
+            })
+            .collect();
         Ok(Self {
             ku,
             kv,
@@ -60,6 +71,7 @@ impl NurbsSurface {
             rows,
             columns,
             net,
+            row_splines,
         })
     }
 
@@ -72,12 +84,6 @@ impl NurbsSurface {
         )
     }
 
-    /// The spline along `v` of row `i` (valid: [`NurbsSurface::new`] checked the shape).
-    fn row(&self, i: usize) -> BSpline {
-        let points = self.net[i * self.columns..(i + 1) * self.columns].to_vec();
-        BSpline::from_parts(self.kv, self.knots_v.clone(), points)
-    }
-
     /// The spline along `u` through `points` (one per row).
     fn along_u(&self, points: Vec<DVec4>) -> BSpline {
         BSpline::from_parts(self.ku, self.knots_u.clone(), points)
@@ -85,7 +91,7 @@ impl NurbsSurface {
 
     /// `Q(u, v)`, `Q_u`, `Q_v` (homogeneous).
     pub fn homogeneous_at(&self, u: f64, v: f64) -> [DVec4; 3] {
-        let rows: Vec<BSpline> = (0..self.rows).map(|i| self.row(i)).collect();
+        let rows = &self.row_splines;
         let at_v: Vec<DVec4> = rows.iter().map(|r| r.homogeneous_at(v)).collect();
         let dv_at_v: Vec<DVec4> = rows.iter().map(|r| r.homogeneous_derivative(v)).collect();
         let column = self.along_u(at_v);
