@@ -20,6 +20,7 @@ mod animated;
 pub mod bench;
 pub mod builtin;
 pub mod camera;
+mod curve_scene;
 mod error;
 mod options;
 mod output;
@@ -60,11 +61,30 @@ pub fn load_scene_with(
     load_scene_at(path, options, &Playback::default())
 }
 
-/// [`load_scene_with`] at a moment of one of the file's animations.
+/// [`load_scene_with`] at a moment of one of the file's animations. A `.toml` file is a
+/// curves-and-surfaces scene (docs/curves.md §6), which has no animations.
 pub fn load_scene_at(
     path: &std::path::Path,
     options: &ashlight_scene::LoadOptions,
     playback: &Playback,
 ) -> Result<RenderScene> {
-    AnimatedScene::load(path, options)?.posed(playback)
+    let is_toml = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    if !is_toml {
+        return AnimatedScene::load(path, options)?.posed(playback);
+    }
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "curves".into());
+    if let Some(asked) = &playback.animation {
+        return Err(Error::UnknownAnimation {
+            scene: name,
+            asked: asked.clone(),
+            available: "none".into(),
+        });
+    }
+    let file = ashlight_scene::curves::CurveScene::load(path)?;
+    Ok(curve_scene::from_curves(&file, &name))
 }

@@ -297,6 +297,16 @@ pub enum SceneError {
         reason: String,
     },
 
+    /// A curves-and-surfaces scene file (`.toml`, docs/curves.md §6) that cannot be read or
+    /// breaks a rule.
+    #[error("{file}: {reason}")]
+    BadCurveFile {
+        /// The file.
+        file: PathBuf,
+        /// What is wrong, naming the item.
+        reason: String,
+    },
+
     /// A material's `extras.ashlight` override is malformed.
     #[error("{file}: material {material}: bad extras.ashlight override: {reason}")]
     BadMaterialOverride {
@@ -367,6 +377,7 @@ impl SceneError {
             SceneError::BadHierarchy { .. } => "BadHierarchy",
             SceneError::BadAnimation { .. } => "BadAnimation",
             SceneError::BadSkin { .. } => "BadSkin",
+            SceneError::BadCurveFile { .. } => "BadCurveFile",
             SceneError::BadMaterialOverride { .. } => "BadMaterialOverride",
             SceneError::NoSuchVariant { .. } => "NoSuchVariant",
             SceneError::ImporterPanic { .. } => "ImporterPanic",
