@@ -22,6 +22,20 @@ fn options() -> RenderOptions {
     }
 }
 
+/// [`options`] with the camera `out` was rendered with: the same view of another scene,
+/// whatever its bounds.
+fn framed_as(out: &ashlight::RenderOutput) -> RenderOptions {
+    let mut camera = options();
+    let world_from_camera = ashlight::camera::world_from_camera(&out.camera);
+    camera.camera.position = Some(out.camera.eye);
+    camera.camera.target = Some(world_from_camera.transform_point3(glam::Vec3::NEG_Z));
+    camera.camera.up = Some(ashlight::UpAxis(
+        world_from_camera.transform_vector3(glam::Vec3::Y),
+    ));
+    camera.camera.fov_deg = out.camera.fov_y.map(f32::to_degrees);
+    camera
+}
+
 /// The largest channel difference between two images, and how many pixels differ at all.
 fn difference(a: &[[u8; 4]], b: &[[u8; 4]]) -> (u8, usize) {
     let mut worst = 0;
@@ -62,14 +76,7 @@ fn frames_of_one_animation_share_one_upload_and_match_the_cpu_pose() {
         for (o, g) in posed.objects.iter_mut().zip(&scene.objects) {
             o.planar_receiver = g.planar_receiver;
         }
-        let mut camera = options();
-        let world_from_camera = ashlight::camera::world_from_camera(&out.camera);
-        camera.camera.position = Some(out.camera.eye);
-        camera.camera.target = Some(world_from_camera.transform_point3(glam::Vec3::NEG_Z));
-        camera.camera.up = Some(ashlight::UpAxis(
-            world_from_camera.transform_vector3(glam::Vec3::Y),
-        ));
-        camera.camera.fov_deg = out.camera.fov_y.map(f32::to_degrees);
+        let camera = framed_as(&out);
         let ref_out = cpu.render(&posed, &camera, Readback::Ldr8).unwrap();
         let reference = ref_out.ldr8.unwrap();
         // Vertices a few ulps apart (GPU and CPU arithmetic) flip single pixels on edges:
@@ -164,14 +171,7 @@ fn a_skinned_mesh_keeps_the_morph_weights_its_file_gives_it() {
     let ctx = Context::new(ContextDesc::for_tests()).expect("a Vulkan device");
     let mut renderer = Renderer::with_context(ctx.clone()).unwrap();
     let out = renderer.render(&scene, &options(), Readback::Ldr8).unwrap();
-    let mut camera = options();
-    let world_from_camera = ashlight::camera::world_from_camera(&out.camera);
-    camera.camera.position = Some(out.camera.eye);
-    camera.camera.target = Some(world_from_camera.transform_point3(glam::Vec3::NEG_Z));
-    camera.camera.up = Some(ashlight::UpAxis(
-        world_from_camera.transform_vector3(glam::Vec3::Y),
-    ));
-    camera.camera.fov_deg = out.camera.fov_y.map(f32::to_degrees);
+    let camera = framed_as(&out);
     let cpu = RenderScene::from_gltf(&animated.scene.posed(None, 0.0), "cpu");
     let reference = renderer
         .render(&cpu, &camera, Readback::Ldr8)

@@ -444,27 +444,7 @@ mod tests {
         // neighbours carry the curve; ashlight's validation asks for positive ones, so the
         // course's circle is written with the middle points as weight-√2/2 corners.
         assert!(BSpline::new(2, knots.clone(), points).is_err());
-        let h = std::f64::consts::FRAC_1_SQRT_2;
-        let square = [
-            (1., 0.),
-            (1., 1.),
-            (0., 1.),
-            (-1., 1.),
-            (-1., 0.),
-            (-1., -1.),
-            (0., -1.),
-            (1., -1.),
-            (1., 0.),
-        ];
-        let points: Vec<DVec4> = square
-            .iter()
-            .enumerate()
-            .map(|(i, &(x, y))| {
-                super::super::weighted(DVec3::new(x, y, 0.0), if i % 2 == 1 { h } else { 1.0 })
-            })
-            .collect();
-        let knots = KnotVector::new(vec![0., 0., 0., 1., 1., 2., 2., 3., 3., 4., 4., 4.]).unwrap();
-        let circle = BSpline::new(2, knots, points).unwrap();
+        let circle = super::super::unit_circle();
         for i in 0..=400 {
             let r = circle.point(i as f64 / 100.0).length();
             assert!((r - 1.0).abs() < 1e-9, "radius {r}");

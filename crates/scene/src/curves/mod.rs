@@ -23,7 +23,7 @@ pub use error::CurveError;
 pub use interpolate::{catmull_rom, overhauser, tcb, Overhauser, Tcb};
 pub use nurbs_surface::NurbsSurface;
 pub use scene_file::{CurveMaterial, CurveScene, FileCurve, FileSurface};
-pub use shapes::{goblet, nurbs_sphere, nurbs_torus, revolve};
+pub use shapes::{goblet, nurbs_sphere, nurbs_torus, revolve, unit_circle};
 pub use surface::{revolution_half, RationalPatch, SurfacePoint};
 pub use tessellate::{tessellate, Outward, Surface};
 

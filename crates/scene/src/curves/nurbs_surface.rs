@@ -157,24 +157,17 @@ mod tests {
             (1., 1., h),
             (0., 1., 1.),
         ];
-        let around = [
-            (1., 0.),
-            (1., 1.),
-            (0., 1.),
-            (-1., 1.),
-            (-1., 0.),
-            (-1., -1.),
-            (0., -1.),
-            (1., -1.),
-            (1., 0.),
-        ];
+        let around: Vec<(f64, f64, f64)> = crate::curves::unit_circle()
+            .points()
+            .iter()
+            .map(|p| (p.x / p.w, p.y / p.w, p.w))
+            .collect();
         let net = profile
             .iter()
             .flat_map(|&(r, y, wp)| {
-                around.iter().enumerate().map(move |(j, &(x, z))| {
-                    let wc = if j % 2 == 1 { h } else { 1.0 };
-                    weighted(DVec3::new(r * x, y, r * z), wp * wc)
-                })
+                around
+                    .iter()
+                    .map(move |&(x, z, wc)| weighted(DVec3::new(r * x, y, r * z), wp * wc))
             })
             .collect();
         let ku = KnotVector::new(vec![0., 0., 0., 1., 1., 2., 2., 2.]).unwrap();

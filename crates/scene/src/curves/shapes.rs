@@ -21,6 +21,21 @@ fn circle_points() -> [(f64, f64, f64); 9] {
     ]
 }
 
+/// The unit circle in the xy plane as a NURBS curve of four quadratic arcs, from `(1, 0)`
+/// counter-clockwise.
+pub fn unit_circle() -> BSpline {
+    let points = circle_points()
+        .iter()
+        .map(|&(x, y, w)| weighted(DVec3::new(x, y, 0.0), w))
+        .collect();
+    BSpline::new(
+        2,
+        KnotVector::new(circle_knots()).expect("increasing"),
+        points,
+    )
+    .expect("the circle's points fit its knots")
+}
+
 /// The knots of [`circle_points`].
 fn circle_knots() -> Vec<f64> {
     vec![0., 0., 0., 1., 1., 2., 2., 3., 3., 4., 4., 4.]
