@@ -70,19 +70,8 @@ pub fn revolve(profile: &BSpline) -> Result<NurbsSurface, CurveError> {
 /// The circle of `radius` about `(cx, cy)` in the xy plane from its lowest point up the
 /// right-hand side (`half`: only to its highest point, for a sphere's profile).
 fn profile_circle(radius: f64, (cx, cy): (f64, f64), half: bool) -> Result<BSpline, CurveError> {
-    let h = std::f64::consts::FRAC_1_SQRT_2;
-    // From the bottom, counter-clockwise in (x, y): right side first.
-    let round = [
-        (0.0, -1.0, 1.0),
-        (1.0, -1.0, h),
-        (1.0, 0.0, 1.0),
-        (1.0, 1.0, h),
-        (0.0, 1.0, 1.0),
-        (-1.0, 1.0, h),
-        (-1.0, 0.0, 1.0),
-        (-1.0, -1.0, h),
-        (0.0, -1.0, 1.0),
-    ];
+    // The unit circle turned a quarter back: from the bottom, counter-clockwise in (x, y).
+    let round = circle_points().map(|(x, y, w)| (y, -x, w));
     let count = if half { 5 } else { 9 };
     let points = round[..count]
         .iter()
