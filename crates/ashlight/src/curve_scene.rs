@@ -1,17 +1,18 @@
 //! A curves-and-surfaces scene file (`.toml`, docs/curves.md §6) as a [`RenderScene`]: its
 //! surfaces tessellated with exact normals (double-sided: a file's surface has no known
 //! outside), its curves drawn as one-pixel line strips in their material's colour, under the
-//! default light rig.
+//! default light rig — with the control nets overlaid when asked (the course's figures): the
+//! control polygons as grey lines, the control points as points.
 
 use crate::render_scene::{Object, Preset, RenderScene};
 use ashlight_passes::{LightingSettings, ShadingModel};
 use ashlight_scene::curves::{tessellate, CurveScene, Outward};
 use ashlight_scene::{Aabb, Material, PhongParams, Primitive, Topology};
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec3, Vec4};
 
-/// The scene of `file` named `name`.
-pub fn from_curves(file: &CurveScene, name: &str) -> RenderScene {
-    let materials = file
+/// The scene of `file` named `name`, with its control nets when `show_control_net`.
+pub fn from_curves(file: &CurveScene, name: &str, show_control_net: bool) -> RenderScene {
+    let mut materials: Vec<Material> = file
         .materials
         .iter()
         .map(|m| Material {
@@ -66,6 +67,25 @@ pub fn from_curves(file: &CurveScene, name: &str) -> RenderScene {
         };
         objects.push(object(line, c.material, false));
     }
+    if show_control_net {
+        materials.push(Material {
+            name: Some("control net".into()),
+            base_color_factor: Vec4::new(0.55, 0.55, 0.55, 1.0),
+            ..Material::default()
+        });
+        let net = materials.len() - 1;
+        for polyline in control_polylines(file) {
+            let [line, points] =
+                [Topology::LineStrip, Topology::Points].map(|topology| Primitive {
+                    positions: polyline.clone(),
+                    topology,
+                    bounds: Aabb::from_points(&polyline),
+                    ..Primitive::default()
+                });
+            objects.push(object(line, net, false));
+            objects.push(object(points, net, false));
+        }
+    }
     RenderScene {
         name: name.to_owned(),
         objects,
@@ -85,4 +105,26 @@ pub fn from_curves(file: &CurveScene, name: &str) -> RenderScene {
         environment: None,
         animation: None,
     }
+}
+
+/// The control polygons of `file`: each curve's, and each surface net's rows and columns.
+fn control_polylines(file: &CurveScene) -> Vec<Vec<Vec3>> {
+    let mut out: Vec<Vec<Vec3>> = file
+        .curves
+        .iter()
+        .map(|c| {
+            c.curve
+                .points()
+                .iter()
+                .map(|p| (p.truncate() / p.w).as_vec3())
+                .collect()
+        })
+        .collect();
+    for s in &file.surfaces {
+        let (rows, columns, net) = s.surface.control_net();
+        let at = |i: usize, j: usize| net[i * columns + j].as_vec3();
+        out.extend((0..rows).map(|i| (0..columns).map(|j| at(i, j)).collect()));
+        out.extend((0..columns).map(|j| (0..rows).map(|i| at(i, j)).collect()));
+    }
+    out
 }

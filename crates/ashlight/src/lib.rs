@@ -74,17 +74,24 @@ pub fn load_scene_at(
     if !is_toml {
         return AnimatedScene::load(path, options)?.posed(playback);
     }
-    let name = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "curves".into());
     if let Some(asked) = &playback.animation {
         return Err(Error::UnknownAnimation {
-            scene: name,
+            scene: path.display().to_string(),
             asked: asked.clone(),
             available: "none".into(),
         });
     }
+    load_curves(path, false)
+}
+
+/// Loads a curves-and-surfaces scene file (`.toml`, docs/curves.md §6): its surfaces
+/// tessellated, its curves as lines, and with `show_control_net` the control polygons and
+/// points overlaid.
+pub fn load_curves(path: &std::path::Path, show_control_net: bool) -> Result<RenderScene> {
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "curves".into());
     let file = ashlight_scene::curves::CurveScene::load(path)?;
-    Ok(curve_scene::from_curves(&file, &name))
+    Ok(curve_scene::from_curves(&file, &name, show_control_net))
 }

@@ -139,6 +139,9 @@ pub struct RenderArgs {
     /// Seconds into the animation (times outside its keys hold its first or last pose).
     #[arg(long, value_name = "SECONDS", value_parser = parse::finite_f32)]
     time: Option<f32>,
+    /// With a curves-and-surfaces file (.toml): overlay the control polygons and points.
+    #[arg(long)]
+    show_control_net: bool,
     /// Auxiliary outputs, comma separated: EXR channels, or extra files beside a PNG.
     #[arg(long, value_enum, value_delimiter = ',')]
     aov: Vec<Aov>,
@@ -205,11 +208,16 @@ pub(crate) struct Loading {
     pub options: LoadOptions,
     /// The animation and time.
     pub playback: Playback,
+    /// Overlay a curves file's control nets.
+    pub show_control_net: bool,
 }
 
 impl Job {
     fn load(&self, loading: &Loading) -> Result<RenderScene, ashlight::Error> {
         match self {
+            Job::File(p) if extension(p) == "toml" && loading.playback.animation.is_none() => {
+                ashlight::load_curves(p, loading.show_control_net)
+            }
             Job::File(p) => ashlight::load_scene_at(p, &loading.options, &loading.playback),
             Job::Builtin(name) => match &loading.playback.animation {
                 // The built-ins have no animations.
@@ -306,6 +314,7 @@ impl RenderArgs {
                 animation: self.animation.clone(),
                 time: self.time,
             },
+            show_control_net: self.show_control_net,
         }
     }
 }

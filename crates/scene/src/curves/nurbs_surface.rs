@@ -75,6 +75,12 @@ impl NurbsSurface {
         })
     }
 
+    /// The control net's points (projected), row by row: `rows × columns`.
+    pub fn control_net(&self) -> (usize, usize, Vec<glam::DVec3>) {
+        let points = self.net.iter().map(|p| super::project(*p)).collect();
+        (self.rows, self.columns, points)
+    }
+
     /// The parameter domains `((u0, u1), (v0, v1))`.
     pub fn domain(&self) -> ((f64, f64), (f64, f64)) {
         let (nu, nv) = (self.rows, self.columns);
