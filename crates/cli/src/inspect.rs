@@ -1,6 +1,7 @@
 //! `ashlight inspect`: what a glTF file holds, without rendering it.
 
 use crate::failure::Failure;
+use ashlight_scene::curves::CurveScene;
 use ashlight_scene::{is_extension_supported, Projection, Scene};
 use serde_json::{json, Value};
 use std::path::PathBuf;
@@ -107,8 +108,64 @@ fn extension_report(scene: &Scene) -> Vec<Value> {
         .collect()
 }
 
+/// What `inspect` says of a curves-and-surfaces file: its surfaces (degrees, nets, the
+/// triangles their tessellation makes) and curves.
+fn curves_summary(file: &CurveScene) -> Value {
+    json!({
+        "materials": file.materials.iter().map(|m| m.name.clone()).collect::<Vec<_>>(),
+        "surfaces": file.surfaces.iter().map(|s| {
+            let (rows, columns, _) = s.surface.control_net();
+            let (cu, cv) = s.cells;
+            json!({ "control_points": [rows, columns], "cells": [cu, cv], "triangles_at_most": 2 * cu * cv })
+        }).collect::<Vec<_>>(),
+        "curves": file.curves.iter().map(|c| json!({
+            "degree": c.curve.degree(),
+            "control_points": c.curve.points().len(),
+            "knots": c.curve.knots().len(),
+            "segments": c.segments,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// `inspect` of a curves-and-surfaces file (`.toml`).
+fn inspect_curves(args: &InspectArgs) -> Result<(), Failure> {
+    let file = CurveScene::load(&args.input).map_err(ashlight::Error::from)?;
+    let s = curves_summary(&file);
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&s).unwrap_or_default());
+        return Ok(());
+    }
+    println!("{}", args.input.display());
+    let triangles: u64 = s["surfaces"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|x| x["triangles_at_most"].as_u64())
+        .sum();
+    println!(
+        "  {} surfaces (at most {triangles} triangles), {} curves, {} materials",
+        file.surfaces.len(),
+        file.curves.len(),
+        file.materials.len()
+    );
+    for (i, c) in s["curves"].as_array().into_iter().flatten().enumerate() {
+        println!(
+            "    curve {i}: degree {}, {} control points, {} knots",
+            c["degree"], c["control_points"], c["knots"]
+        );
+    }
+    Ok(())
+}
+
 /// Runs `ashlight inspect`.
 pub fn run(args: &InspectArgs) -> Result<(), Failure> {
+    if args
+        .input
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("toml"))
+    {
+        return inspect_curves(args);
+    }
     let options = crate::render::load_options(args.asset_root.as_deref(), None);
     let scene = Scene::load(&args.input, &options).map_err(ashlight::Error::from)?;
     let s = summary(&scene);

@@ -52,3 +52,30 @@ fn broken_scene_files_are_bad_input_in_one_line() {
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     }
 }
+
+#[test]
+fn inspect_counts_the_surfaces_and_curves() {
+    let out = ashlight().arg("inspect").arg(showcase()).output().unwrap();
+    assert_success(&out);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("2 surfaces (at most 6144 triangles), 2 curves, 3 materials"),
+        "{text}"
+    );
+    let out = ashlight()
+        .args(["inspect", "--json"])
+        .arg(showcase())
+        .output()
+        .unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // The [[surface]] (3 × 4), then the revolved profile (6 points × the circle's 9).
+    assert_eq!(
+        json["surfaces"][0]["control_points"],
+        serde_json::json!([3, 4])
+    );
+    assert_eq!(
+        json["surfaces"][1]["control_points"],
+        serde_json::json!([6, 9])
+    );
+    assert_eq!(json["curves"][1]["degree"], 3);
+}
