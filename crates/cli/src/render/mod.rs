@@ -215,8 +215,9 @@ pub(crate) struct Loading {
 impl Job {
     fn load(&self, loading: &Loading) -> Result<RenderScene, ashlight::Error> {
         match self {
-            Job::File(p) if extension(p) == "toml" && loading.playback.animation.is_none() => {
-                ashlight::load_curves(p, loading.show_control_net)
+            // load_scene_at reads curves files too; only the overlay needs asking for.
+            Job::File(p) if loading.show_control_net && extension(p) == "toml" => {
+                ashlight::load_curves(p, true)
             }
             Job::File(p) => ashlight::load_scene_at(p, &loading.options, &loading.playback),
             Job::Builtin(name) => match &loading.playback.animation {

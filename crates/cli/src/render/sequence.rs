@@ -37,6 +37,11 @@ pub(super) fn run(args: &RenderArgs, seq: &SequenceArgs, quiet: bool) -> Result<
     });
     check_range(&range, seq, (&animated, animation))?;
     let template = image_template(args, seq)?;
+    let readback = match (&template, args.png16) {
+        (Some(t), _) if extension(Path::new(t)) == "exr" => Readback::Hdr,
+        (_, true) => Readback::Ldr16,
+        _ => Readback::Ldr8,
+    };
     let mut renderer = Renderer::with_context(Context::new(context_desc(args))?)?;
     let first = animated.at(Some(animation), 0.0);
     let size = options(args, &first);
@@ -47,20 +52,14 @@ pub(super) fn run(args: &RenderArgs, seq: &SequenceArgs, quiet: bool) -> Result<
     let progress = (!quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()))
         .then(|| indicatif::ProgressBar::new(range.frames().count() as u64));
     let (send, receive) = mpsc::sync_channel::<(u32, RenderOutput)>(2);
-    let writer_template = template.clone();
     let model = animated.name.clone();
     let exr_float = args.exr_float;
     let written = std::thread::scope(|scope| {
-        let writer = scope.spawn(move || {
-            write_frames(
-                &receive,
-                (writer_template.as_deref(), &model, exr_float),
-                video,
-            )
-        });
+        let writer = scope
+            .spawn(move || write_frames(&receive, (template.as_deref(), &model, exr_float), video));
         let rendered = render_frames(
             &mut renderer,
-            (args, seq),
+            (args, seq, readback),
             (&animated, animation, duration),
             &range,
             (&send, progress.as_ref()),
@@ -84,7 +83,7 @@ pub(super) fn run(args: &RenderArgs, seq: &SequenceArgs, quiet: bool) -> Result<
 /// Renders every frame of `range` and hands it to the writer; stops when the writer has.
 fn render_frames(
     renderer: &mut Renderer,
-    (args, seq): (&RenderArgs, &SequenceArgs),
+    (args, seq, readback): (&RenderArgs, &SequenceArgs, Readback),
     (animated, animation, duration): (&AnimatedScene, usize, f32),
     range: &FrameRange,
     (send, progress): (
@@ -92,11 +91,6 @@ fn render_frames(
         Option<&indicatif::ProgressBar>,
     ),
 ) -> Result<(), Failure> {
-    let readback = match (image_template(args, seq)?, args.png16) {
-        (Some(t), _) if extension(Path::new(&t)) == "exr" => Readback::Hdr,
-        (_, true) => Readback::Ldr16,
-        _ => Readback::Ldr8,
-    };
     for frame in range.frames() {
         let mut time = frame as f32 / seq.fps;
         if seq.looping && duration > 0.0 {
